@@ -64,6 +64,7 @@ void kepler_residual(double sqrt_mu, const S& r0, const S& sig0, const S& alpha,
 
 double solve_chi(double mu, double r0, double sig0, double alpha, double dt) {
   const double sqrt_mu = std::sqrt(mu);
+  if (dt == 0.0) return 0.0;
   double chi;
   if (alpha > 1e-12) {
     chi = sqrt_mu * dt * alpha;
@@ -72,7 +73,7 @@ double solve_chi(double mu, double r0, double sig0, double alpha, double dt) {
     const double sgn = dt >= 0.0 ? 1.0 : -1.0;
     const double arg = -2.0 * mu * alpha * dt /
                        (sig0 * sqrt_mu * r0 / r0 + sgn * std::sqrt(-mu * a) * (1.0 - r0 * alpha));
-    chi = sgn * std::sqrt(-a) * std::log(std::max(arg, 1e-300));
+    chi = arg > 0.0 ? sgn * std::sqrt(-a) * std::log(arg) : sqrt_mu * dt / r0;
     if (!std::isfinite(chi)) chi = sqrt_mu * dt / r0;
   } else {
     chi = sqrt_mu * dt / r0;

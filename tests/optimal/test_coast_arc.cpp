@@ -73,3 +73,20 @@ TEST(KeplerCoastArc, PartialsMatchCentralDifferences) {
     }
   }
 }
+
+TEST(KeplerCoastArc, ZeroDurationOnHyperbolaAndEllipseIsIdentity) {
+  // A zero-length final coast on an escape orbit occurs while OPBURN iterates from a rough
+  // estimate; it must give the start state, the identity and the state rate.
+  Z hyper = transfer_orbit_state();
+  hyper.segment<3>(3) << 0.1, 1.6, 0.0;
+  for (const Z& z0 : {transfer_orbit_state(), hyper}) {
+    const auto arc = to::kepler_coast_arc(1.0, z0, 0.0);
+    EXPECT_LT((arc.z - z0).norm(), 1e-15);
+    EXPECT_LT((arc.dz_dz0 - Eigen::Matrix<double, 13, 13>::Identity()).norm(), 1e-12);
+    const double h = 1e-6;
+    const auto ap = to::kepler_coast_arc(1.0, z0, h, false);
+    const auto am = to::kepler_coast_arc(1.0, z0, -h, false);
+    const Z rate = (ap.z - am.z) / (2.0 * h);
+    EXPECT_LT((arc.dz_dtau - rate).norm(), 1e-7 * std::max(1.0, rate.norm()));
+  }
+}
