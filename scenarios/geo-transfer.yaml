@@ -1,12 +1,15 @@
 # OPBURN (NASA TN D-7882) Table IV: 278 km circular orbit to geosynchronous orbit with a 29 deg
-# plane change, two burns, T/W 0.3 (thrust 133 447 N; Table IV(b) also gives 88 964 and
-# 44 482 N: --set vehicle.thrust_N=88964). The planner's switch-time estimates of Table V
-# (900, 1050, 20320, 20600 s, both posigrade) are the burns below; from them alone our chain
-# does not converge, so the run starts from Table V's omega solution (initial_costate and
-# initial_switch_times_s; final coast ending at the last cutoff). Delete those two keys to run
-# from the estimate. Three burns (Table V): burns 1180-1520, 10660-10950, 29600-29800 s and
-# initial_costate [0.680, 0.211, 0.00023, 0.205, 0.638, -0.172],
-# initial_switch_times_s [1180, 1518, 10662, 10953, 29656, 29928, 29928], max_iterations 400.
+# plane change, thrust 133 447 N (T/W 0.3). Table IV(b) also gives 88 964 N (T/W 0.2) and
+# 44 482 N (T/W 0.1): --set vehicle.thrust_N=88964. Two or three burns:
+# --set burn_plan=three_burn. The chain starts from the planner's estimates of Table V (switch
+# times, all burns posigrade) through the costate estimate, the omega program and the
+# inverse-square program.
+#
+# Table V's two-burn estimate prints t2 = 1050 s, but its own dV column (3163 m/s for burn 1)
+# needs a 750 s burn at this thrust, i.e. t2 = 1650 s; from 900-1650 s the costate estimate
+# gives sum dV 5480.8 m/s (Table V: 5485). 1650 s is used; from 1050 s the chain does not
+# converge (docs/methods-opburn.md). For T/W 0.2 and 0.1 use geo-transfer-low-thrust.yaml
+# (continuation in thrust).
 name: geo-transfer
 problem: multiburn_optimization
 epoch: 2000-01-01T12:00:00 TDB
@@ -26,11 +29,15 @@ final_state:
   flight_path_angle_deg: 0
   azimuth_deg: 61
 vehicle: {thrust_N: 133447, isp_s: 420, mass_kg: 45360}
-burns:
-  - {ignition_estimate_s: 900, cutoff_estimate_s: 1050, direction: posigrade}
-  - {ignition_estimate_s: 20320, cutoff_estimate_s: 20600, direction: posigrade}
-initial_costate: [0.699, 0.185, -0.0007, 0.173, 0.651, -0.168]
-initial_switch_times_s: [956, 1591, 20252, 20522, 20522]
-stages: [omega, inverse_square]
+burn_plan: two_burn
+burn_plans:
+  two_burn:
+    - {ignition_estimate_s: 900, cutoff_estimate_s: 1650, direction: posigrade}
+    - {ignition_estimate_s: 20320, cutoff_estimate_s: 20600, direction: posigrade}
+  three_burn:
+    - {ignition_estimate_s: 1180, cutoff_estimate_s: 1520, direction: posigrade}
+    - {ignition_estimate_s: 10660, cutoff_estimate_s: 10950, direction: posigrade}
+    - {ignition_estimate_s: 29600, cutoff_estimate_s: 29800, direction: posigrade}
+stages: [costate_estimate, omega, inverse_square]
 options:
-  max_iterations: 400
+  max_iterations: 1000

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "kinds.hpp"
@@ -43,7 +44,9 @@ class MultiburnRun final : public ProblemRun {
 
   RunOutput solve(const RunContext& ctx) override {
     if (ctx.progress) ctx.progress(fmt::format("multiburn: {} burns", p_.burns.size()));
-    const auto r = optimal::solve_multiburn(p_, o_);
+    optimal::MultiburnOptions opts = o_;
+    if (ctx.progress) opts.progress = ctx.progress;
+    const auto r = optimal::solve_multiburn(p_, opts);
     RunOutput out;
     out.result = r.solve;
     for (auto& m : out.result.maneuvers) m.start_epoch = epoch_ + m.start_s;
@@ -90,6 +93,23 @@ class MultiburnRun final : public ProblemRun {
                       {"thrusting", s.thrusting}});
     }
     b["primer_samples"] = prim;
+    if (!r.continuation.empty()) {
+      nlohmann::json cont = nlohmann::json::array();
+      for (const auto& c : r.continuation) {
+        cont.push_back({{"thrust_N", c.thrust_N},
+                        {"thrust_to_weight", c.thrust_to_weight},
+                        {"status", std::string(to_string(c.status))},
+                        {"iterations", c.iterations},
+                        {"total_dv_mps", c.total_dv_mps}});
+      }
+      b["thrust_continuation"] = cont;
+      int ok = 0;
+      for (const auto& c : r.continuation) ok += c.status == SolveStatus::Converged;
+      out.summary.push_back(
+          fmt::format("thrust continuation: {} solves ({} converged), T/W {:.4f} to {:.4f}",
+                      r.continuation.size(), ok, r.continuation.front().thrust_to_weight,
+                      r.continuation.back().thrust_to_weight));
+    }
     for (const auto& s : r.stages) {
       out.summary.push_back(fmt::format(
           "{:<16} {:<13} {:>3} iterations, sum dV {:.2f} m/s", optimal::to_string(s.stage),
@@ -128,27 +148,46 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
   p.thrust_N = veh.number("thrust_N", Range::positive());
   p.isp_s = veh.number("isp_s", Range::positive());
   p.mass_kg = veh.number("mass_kg", Range::positive());
-  const auto burns = root.children("burns");
-  if (burns.empty() || burns.size() > 12) {
-    root.fail("burns", fmt::format("expected 1 to 12 burns, got {}", burns.size()));
-  }
-  double prev = -1e300;
-  for (const auto& bn : burns) {
-    optimal::BurnEstimate b;
-    b.ignition_s = bn.number("ignition_estimate_s", Range{prev, 1e9, false, false});
-    b.cutoff_s = bn.number("cutoff_estimate_s", Range{b.ignition_s, 1e9, true, false});
-    prev = b.cutoff_s;
-    const std::string dir =
-        bn.string_or("direction", "posigrade",
-                     {"posigrade", "retrograde", "orbit_normal", "anti_normal", "vector"});
-    b.direction = optimal::burn_direction_from_string(dir);
-    if (b.direction == optimal::BurnDirection::Vector) {
-      b.vector = bn.vec3("vector");
-      if (!(b.vector.norm() > 0.0)) bn.fail("vector", "must be nonzero");
-    } else {
-      bn.accept({"vector"});
+  // The burns: one list, or named lists under burn_plans with burn_plan choosing one (so
+  // `--set burn_plan=three_burn` switches the structure). Every plan is checked.
+  auto read_burns = [](const ScenarioNode& owner, const std::string& key) {
+    const auto list = owner.children(key);
+    if (list.empty() || list.size() > 12) {
+      owner.fail(key, fmt::format("expected 1 to 12 burns, got {}", list.size()));
     }
-    p.burns.push_back(b);
+    std::vector<optimal::BurnEstimate> out;
+    double prev = -1e300;
+    for (const auto& bn : list) {
+      optimal::BurnEstimate b;
+      b.ignition_s = bn.number("ignition_estimate_s", Range{prev, 1e9, false, false});
+      b.cutoff_s = bn.number("cutoff_estimate_s", Range{b.ignition_s, 1e9, true, false});
+      prev = b.cutoff_s;
+      const std::string dir =
+          bn.string_or("direction", "posigrade",
+                       {"posigrade", "retrograde", "orbit_normal", "anti_normal", "vector"});
+      b.direction = optimal::burn_direction_from_string(dir);
+      if (b.direction == optimal::BurnDirection::Vector) {
+        b.vector = bn.vec3("vector");
+        if (!(b.vector.norm() > 0.0)) bn.fail("vector", "must be nonzero");
+      } else {
+        bn.accept({"vector"});
+      }
+      out.push_back(b);
+    }
+    return out;
+  };
+  if (root.has("burn_plans")) {
+    if (root.has("burns")) root.fail("burns", "give either burns or burn_plans, not both");
+    const auto plans = root.child("burn_plans");
+    const auto names = plans.keys();
+    if (names.empty()) root.fail("burn_plans", "must name at least one plan");
+    std::map<std::string, std::vector<optimal::BurnEstimate>> all;
+    for (const auto& name : names) all[name] = read_burns(plans, name);
+    p.burns = all.at(root.string("burn_plan", names));
+  } else {
+    p.burns = read_burns(root, "burns");
+    root.accept({"burn_plan"});
+    if (root.has("burn_plan")) root.fail("burn_plan", "is used only together with burn_plans");
   }
   const int n = static_cast<int>(p.burns.size());
   if (root.has("final_time_estimate_s")) {
@@ -179,6 +218,15 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     }
   } else if (root.has("initial_switch_times_s")) {
     root.fail("initial_switch_times_s", "is used only together with initial_costate");
+  }
+  if (auto tc = root.child_opt("thrust_continuation")) {
+    optimal::ThrustContinuation c;
+    c.start_thrust_N = tc->number("start_thrust_N", Range::positive());
+    c.step_ratio = tc->number_or("step_ratio", c.step_ratio, Range{0.0, 1.0, true, true});
+    c.min_step_ratio =
+        tc->number_or("min_step_ratio", c.min_step_ratio, Range{c.step_ratio, 1.0, true, true});
+    c.max_steps = tc->integer_or("max_steps", c.max_steps, 1, 10000);
+    p.thrust_continuation = c;
   }
   if (auto opt = root.child_opt("options")) {
     o.max_iterations = opt->integer_or("max_iterations", o.max_iterations, 1, 100000);

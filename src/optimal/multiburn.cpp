@@ -319,6 +319,7 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
   update_weights(alpha);
   d = std::pow(10.0, j) * 0.5 * ev.f.dot(W.cwiseProduct(ev.f));
   double gamma = o.gamma0;
+  double nu = 2.0;  // growth factor of gamma after a rejected step
   double last_step = 0.0;
   int it = 0;
   for (;; ++it) {
@@ -364,11 +365,23 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
       if (tmax > o.max_time_step) scale = std::min(scale, o.max_time_step / tmax);
       const double lmax = step.head<6>().norm();
       if (lmax > o.max_costate_step) scale = std::min(scale, o.max_costate_step / lmax);
+      // Fraction to the boundary: the penalty of eq A1 is a wall about a millisecond thick, flat
+      // on both sides of it, so a step that jumps over it is not pushed back. A step that would
+      // make a nonnegative constrained arc negative is shortened to halve that arc instead.
+      for (int arc : s.constrained_arcs) {
+        const double a_now = duration_s(alpha, arc);
+        if (a_now < 0.0) continue;
+        const double da = (step[6 + arc] - (arc >= 1 ? step[6 + arc - 1] : 0.0)) * s.tu;
+        if (a_now + scale * da < 0.0) scale = std::min(scale, 0.5 * a_now / std::abs(da));
+      }
       step *= scale;
       if (!step.allFinite()) {
-        gamma *= 10.0;
+        gamma *= nu;
+        nu *= 2.0;
         continue;
       }
+      // Decrease of J' predicted by its quadratic model (Gauss-Newton part of eq A12).
+      const double predicted = -(g.dot(step) + 0.5 * step.dot(A * step));
       const VecX trial = alpha + step;
       try {
         const Evaluation et = eval(trial, false);
@@ -377,14 +390,22 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
           accepted = true;
           last_step = step.norm();
           alpha = trial;
-          gamma = std::max(gamma * 0.1, 1e-12);
+          // gamma follows the ratio of actual to predicted decrease (trust-region rule): a step
+          // that did what the quadratic model said divides gamma by 10, a poorly predicted one
+          // keeps or doubles it.
+          const double rho = predicted > 0.0 ? (cur - c) / predicted : 0.0;
+          const double q = 2.0 * rho - 1.0;
+          gamma = std::max(gamma * std::max(o.gamma_min_factor, 1.0 - q * q * q), 1e-12);
+          nu = 2.0;
           d = std::pow(10.0, j) * cur;  // d = 10^j C, C = J' of the previous iteration
           ev = eval(alpha, true);
         } else {
-          gamma *= 10.0;
+          gamma *= nu;
+          nu *= 2.0;
         }
       } catch (const Error&) {
-        gamma *= 10.0;
+        gamma *= nu;
+        nu *= 2.0;
       }
     }
     if (!accepted) {
@@ -555,19 +576,44 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
       raw.push_back({ev.t[k] + dt, z, false, k, -z.head<3>() / (rn * rn * rn)});
     }
   }
-  // Mass multiplier lambda_m(t) = int_t^tf T p/m^2 dt over the burns (backward trapezoid on
-  // the samples), lambda0 from the modified switching function at the last cutoff (eq 43).
-  std::vector<double> lm(raw.size(), 0.0);
-  for (int i = static_cast<int>(raw.size()) - 2; i >= 0; --i) {
-    double inc = 0.0;
-    if (raw[i].burn && raw[i + 1].burn && raw[i].arc == raw[i + 1].arc) {
-      auto f = [&](const Raw& r) {
-        return s.thrust * r.z.segment<3>(6).norm() / (r.z[12] * r.z[12]);
-      };
-      inc = 0.5 * (f(raw[i]) + f(raw[i + 1])) * (raw[i + 1].t - raw[i].t);
+  // Mass multiplier lambda_m(t) = int_t^tf T p/m^2 dt over the burns, lambda0 from the
+  // modified switching function at the last cutoff (eq 43). The samples of one burn are equally
+  // spaced; each interval is integrated with the cubic through its four nearest samples (error
+  // O(h^4); a trapezoid left ~5e-5 of S at the switches of the 600 s GEO burns), the trapezoid
+  // when a burn has fewer than four samples.
+  auto integrand = [&](const Raw& r) {
+    return s.thrust * r.z.segment<3>(6).norm() / (r.z[12] * r.z[12]);
+  };
+  std::vector<double> inc(raw.size(), 0.0);  // integral over [t_i, t_i+1]
+  for (std::size_t i0 = 0; i0 < raw.size();) {
+    std::size_t i1 = i0;
+    while (i1 + 1 < raw.size() && raw[i1 + 1].burn && raw[i0].burn &&
+           raw[i1 + 1].arc == raw[i0].arc) {
+      ++i1;
     }
-    lm[i] = lm[i + 1] + inc;
+    if (raw[i0].burn && i1 > i0) {
+      const std::size_t nint = i1 - i0;  // intervals
+      std::vector<double> f(nint + 1);
+      for (std::size_t q = 0; q <= nint; ++q) f[q] = integrand(raw[i0 + q]);
+      const double h = (raw[i1].t - raw[i0].t) / static_cast<double>(nint);
+      for (std::size_t q = 0; q < nint; ++q) {
+        double v;
+        if (nint < 3) {
+          v = 0.5 * h * (f[q] + f[q + 1]);
+        } else if (q == 0) {
+          v = h / 24.0 * (9.0 * f[0] + 19.0 * f[1] - 5.0 * f[2] + f[3]);
+        } else if (q == nint - 1) {
+          v = h / 24.0 * (9.0 * f[nint] + 19.0 * f[nint - 1] - 5.0 * f[nint - 2] + f[nint - 3]);
+        } else {
+          v = h / 24.0 * (-f[q - 1] + 13.0 * f[q] + 13.0 * f[q + 1] - f[q + 2]);
+        }
+        inc[i0 + q] = v;
+      }
+    }
+    i0 = i1 + 1;
   }
+  std::vector<double> lm(raw.size(), 0.0);
+  for (int i = static_cast<int>(raw.size()) - 2; i >= 0; --i) lm[i] = lm[i + 1] + inc[i];
   const ArcState& zl = ev.z[2 * n];
   const Vec3 gc = -zl.head<3>() / std::pow(zl.head<3>().norm(), 3);
   const double lambda0 = s.c * zl.segment<3>(6).norm() / zl[12] +
@@ -616,7 +662,8 @@ StageReport make_stage_report(Stage st, const Setup& s, const MultiburnProblem& 
 
 }  // namespace
 
-MultiburnResult solve_multiburn(const MultiburnProblem& problem, const MultiburnOptions& options) {
+static MultiburnResult solve_chain(const MultiburnProblem& problem,
+                                   const MultiburnOptions& options) {
   validate(problem, options);
   Setup s = detail::make_setup(problem);
   detail::add_default_constraints(s, options.constrain_burns_and_interior_coasts);
@@ -647,6 +694,7 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
   SolveStatus overall = SolveStatus::Converged;
   std::string overall_message;
   int total_iterations = 0;
+  bool started_from_estimate = false;  // alpha is the costate estimate, no stage run yet
 
   auto ensure_estimate = [&]() -> detail::EstimateResult {
     auto est = detail::estimate_costate(s, options);
@@ -663,6 +711,7 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
     if (st == Stage::CostateEstimate) {
       const auto est = ensure_estimate();
       alpha = est.alpha;
+      started_from_estimate = true;
       solve.iterations = est.iterations;
       solve.status = est.directions_met ? SolveStatus::Converged : SolveStatus::NotConverged;
       solve.message = fmt::format(
@@ -675,8 +724,34 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
       rec.values = {{"worst_direction_error_rad", est.worst_angle_rad}};
       solve.history.push_back(rec);
     } else {
+      const bool from_estimate = alpha.size() == 0 || started_from_estimate;
       if (alpha.size() == 0) alpha = ensure_estimate().alpha;
-      const auto lm = solve_stage(s, m, alpha, options, to_string(st));
+      auto lm = solve_stage(s, m, alpha, options, to_string(st));
+      if (lm.solve.status != SolveStatus::Converged && from_estimate &&
+          !problem.final_time_estimate_s && alpha[6 + 2 * n] != alpha[6 + 2 * n - 1]) {
+        // The final coast of the estimate is timed on the target orbit from where the estimated
+        // trajectory ends; when the estimated burns leave the vehicle far from the intended
+        // place (Table V's GEO estimate overshoots the apogee threefold) that coast is wrong by
+        // hours. The planner's last burn is meant to end on the target orbit near the final
+        // point, so the stage is restarted with a zero final coast.
+        VecX retry = alpha;
+        retry[6 + 2 * n] = retry[6 + 2 * n - 1];
+        auto second = solve_stage(s, m, retry, options, to_string(st) + " (zero final coast)");
+        std::vector<IterationRecord> hist = lm.solve.history;
+        hist.insert(hist.end(), second.solve.history.begin(), second.solve.history.end());
+        const int its = lm.solve.iterations + second.solve.iterations;
+        if (second.solve.status == SolveStatus::Converged) {
+          second.solve.message +=
+              fmt::format(" (restarted with a zero final coast after: {})", lm.solve.message);
+          lm = std::move(second);
+        } else {
+          lm.solve.message +=
+              fmt::format("; restarted with a zero final coast: {}", second.solve.message);
+        }
+        lm.solve.history = std::move(hist);
+        lm.solve.iterations = its;
+      }
+      started_from_estimate = false;
       alpha = lm.alpha;
       solve = lm.solve;
     }
@@ -768,6 +843,124 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
   }
   result.solve.trajectory = std::move(tab);
   return result;
+}
+
+MultiburnResult solve_multiburn(const MultiburnProblem& problem, const MultiburnOptions& options) {
+  if (!problem.thrust_continuation) return solve_chain(problem, options);
+  const ThrustContinuation& tc = *problem.thrust_continuation;
+  const double target = problem.thrust_N;
+  if (!(tc.start_thrust_N > 0.0) || !std::isfinite(tc.start_thrust_N)) {
+    throw InputError(
+        fmt::format("multiburn problem: thrust_continuation.start_thrust_N must be > 0, got {}",
+                    tc.start_thrust_N));
+  }
+  if (!(tc.step_ratio > 0.0 && tc.step_ratio < 1.0)) {
+    throw InputError(
+        fmt::format("multiburn problem: thrust_continuation.step_ratio must be in (0, 1), got {}",
+                    tc.step_ratio));
+  }
+  if (!(tc.min_step_ratio > tc.step_ratio && tc.min_step_ratio < 1.0)) {
+    throw InputError(fmt::format(
+        "multiburn problem: thrust_continuation.min_step_ratio must be in (step_ratio = {}, 1), "
+        "got {}",
+        tc.step_ratio, tc.min_step_ratio));
+  }
+  const double weight = problem.mass_kg * problem.g0;
+  MultiburnProblem cur = problem;
+  cur.thrust_continuation.reset();
+  cur.thrust_N = tc.start_thrust_N;
+  validate(cur, options);  // the burn estimates are the planner's for the start thrust
+  MultiburnResult best = solve_chain(cur, options);
+  std::vector<ContinuationStep> steps;
+  std::vector<IterationRecord> history = best.solve.history;
+  int iterations = best.solve.iterations;
+  steps.push_back({cur.thrust_N, cur.thrust_N / weight, best.solve.status, best.solve.iterations,
+                   best.total_dv_mps});
+  auto finish = [&](MultiburnResult r, SolveStatus status, const std::string& message) {
+    r.continuation = steps;
+    r.solve.history = history;
+    r.solve.iterations = iterations;
+    r.solve.status = status;
+    r.solve.message = message;
+    return r;
+  };
+  if (best.solve.status != SolveStatus::Converged) {
+    return finish(best, best.solve.status,
+                  fmt::format("thrust continuation: the first solve at {} N failed: {}",
+                              cur.thrust_N, best.solve.message));
+  }
+  const int n = static_cast<int>(problem.burns.size());
+  double log_step = -std::log(tc.step_ratio);
+  double thrust = cur.thrust_N;
+  for (int k = 0; k < tc.max_steps && thrust != target; ++k) {
+    const double dir = target > thrust ? 1.0 : -1.0;
+    double next = thrust * std::exp(dir * log_step);
+    if ((dir > 0.0 && next > target) || (dir < 0.0 && next < target)) next = target;
+    // Seed: the last solution with each burn scaled about its midpoint by thrust / next.
+    MultiburnProblem q = cur;
+    q.thrust_N = next;
+    q.stages = {Stage::InverseSquare};
+    q.initial_costate = best.costate;
+    q.final_time_estimate_s.reset();
+    std::vector<double> ts(best.switch_times_s.begin() + 1, best.switch_times_s.end());
+    const double final_coast = ts[2 * n] - ts[2 * n - 1];
+    for (int i = 0; i < n; ++i) {
+      const double mid = 0.5 * (ts[2 * i] + ts[2 * i + 1]);
+      const double half = 0.5 * (ts[2 * i + 1] - ts[2 * i]) * thrust / next;
+      ts[2 * i] = mid - half;
+      ts[2 * i + 1] = mid + half;
+      q.burns[i].ignition_s = ts[2 * i];
+      q.burns[i].cutoff_s = ts[2 * i + 1];
+    }
+    ts[2 * n] = ts[2 * n - 1] + final_coast;
+    q.initial_switch_times_s = ts;
+    MultiburnResult r;
+    try {
+      r = solve_chain(q, options);
+    } catch (const InputError& e) {
+      // The scaled burns may no longer fit the vehicle (more propellant than mass).
+      r.solve.status = SolveStatus::Infeasible;
+      r.solve.message = e.what();
+    }
+    steps.push_back({next, next / weight, r.solve.status, r.solve.iterations, r.total_dv_mps});
+    if (options.progress) {
+      options.progress(
+          fmt::format("thrust continuation: T = {:.0f} N (T/W {:.4f}): {}, {} "
+                      "iterations, sum dV {:.2f} m/s",
+                      next, next / weight,
+                      r.solve.status == SolveStatus::Converged ? "converged" : "not converged",
+                      r.solve.iterations, r.total_dv_mps));
+    }
+    for (auto h : r.solve.history) {
+      h.note = fmt::format("{} T = {:.0f} N", h.note, next);
+      history.push_back(h);
+    }
+    iterations += r.solve.iterations;
+    if (r.solve.status == SolveStatus::Converged) {
+      best = std::move(r);
+      cur = q;
+      thrust = next;
+      log_step = std::min(-std::log(tc.step_ratio), 1.5 * log_step);
+    } else {
+      log_step *= 0.5;
+      if (log_step < -std::log(tc.min_step_ratio)) {
+        return finish(best, SolveStatus::NotConverged,
+                      fmt::format("thrust continuation stopped at {:.1f} N (T/W {:.4f}); the step "
+                                  "to {:.1f} N failed: {}",
+                                  thrust, thrust / weight, next, r.solve.message));
+      }
+    }
+  }
+  if (thrust != target) {
+    return finish(best, SolveStatus::NotConverged,
+                  fmt::format("thrust continuation: {} steps used, stopped at {:.1f} N",
+                              tc.max_steps, thrust));
+  }
+  return finish(
+      best, SolveStatus::Converged,
+      fmt::format("thrust continuation from {:.1f} N to {:.1f} N (T/W {:.4f}) in {} "
+                  "solves: {}",
+                  tc.start_thrust_N, target, target / weight, steps.size(), best.solve.message));
 }
 
 }  // namespace targetkit::optimal

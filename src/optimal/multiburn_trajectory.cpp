@@ -313,18 +313,35 @@ EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options)
   z1l << x1, P1, D1, 1.0;
   Vec6 lam0 = kepler_coast_arc(1.0, z1l, -t[1], false).z.segment<6>(6);
   lam0 /= lam0.norm();
-  // Final coast estimate: time along the post-burn orbit to the target's direction.
-  const Vec3 r = z_end.head<3>(), v = z_end.segment<3>(3);
-  const Vec3 hvec = r.cross(v);
-  const Vec3 rf = s.xf.head<3>();
-  const double theta = std::atan2(hvec.normalized().dot(r.cross(rf)), r.dot(rf));
-  const double energy = 0.5 * v.squaredNorm() - 1.0 / r.norm();
+  // Final coast estimate. After the last burn the vehicle is meant to be on the target orbit,
+  // so the coast is timed on that orbit: the signed angle from the direction of R(t2n) to R_F
+  // (in (-pi, pi], the final coast may be negative) over the target's mean motion, with the
+  // eccentric anomaly for an elliptic target. The post-burn orbit of a rough estimate can be far
+  // from the target (an apogee three times too high in the GEO case of Table V), so timing the
+  // coast on it puts the final time revolutions away.
+  const Vec3 r = z_end.head<3>();
+  const Vec3 rf = s.xf.head<3>(), vf = s.xf.tail<3>();
+  const Vec3 hf = rf.cross(vf);
+  const Vec3 r_in_plane = r - hf.normalized().dot(r) * hf.normalized();
+  const double theta = std::atan2(hf.normalized().dot(r_in_plane.cross(rf)), r_in_plane.dot(rf));
+  const double energy_f = 0.5 * vf.squaredNorm() - 1.0 / rf.norm();
   double dt;
-  if (energy < 0.0) {
-    const double a = -0.5 / energy;
-    dt = theta * std::sqrt(a * a * a);
+  if (energy_f < 0.0) {
+    // Kepler's equation on the target ellipse: mean anomaly difference between the true
+    // anomaly of R_F and that of R_F rotated back by theta.
+    const double a = -0.5 / energy_f;
+    const Vec3 ev = vf.cross(hf) - rf.normalized();
+    const double e = std::min(ev.norm(), 0.99);
+    const double nu_f = e > 1e-10 ? std::atan2(hf.normalized().dot(ev.cross(rf)), ev.dot(rf)) : 0.0;
+    auto mean_anomaly = [&](double nu) {
+      const double E = 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu));
+      return E - e * std::sin(E);
+    };
+    double dM = mean_anomaly(nu_f) - mean_anomaly(nu_f - theta);
+    dM = std::remainder(dM, 2.0 * M_PI);
+    dt = dM * std::sqrt(a * a * a);
   } else {
-    dt = theta * r.norm() / v.norm();
+    dt = theta * rf.norm() / vf.norm();
   }
   out.alpha = VecX::Zero(s.unknowns());
   out.alpha.head<6>() = lam0;

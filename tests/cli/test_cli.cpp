@@ -268,3 +268,24 @@ TEST_F(CliTest, EventsAreLocatedAndTerminalEventStops) {
                 1e-9);
   }
 }
+
+// OPBURN through the command: `--set burn_plan=three_burn` switches the geosynchronous transfer
+// of Table V to three burns, solved from the planner's estimates; an unknown plan names the
+// plans there are.
+TEST_F(CliTest, GeoTransferBurnPlanIsSelectedBySet) {
+  const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/geo-transfer.yaml";
+  const auto out = dir_ / "geo3";
+  const auto o =
+      run_cli("run '" + scenario + "' --set burn_plan=three_burn --out '" + out.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("status"), "converged");
+  const auto& b = j.at("multiburn_optimization");
+  ASSERT_EQ(b.at("burns").size(), 3u);
+  EXPECT_NEAR(b.at("total_dv_mps").get<double>(), 4255.0, 3.0);  // Table V, three burns
+  const auto bad = run_cli("check '" + scenario + "' --set burn_plan=four_burn");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("burn_plan"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("two_burn, three_burn"), std::string::npos) << bad.out;
+}

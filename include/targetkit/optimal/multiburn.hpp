@@ -9,6 +9,7 @@
 /// arcs, eqs 23-29), the inverse-square program (numerical thrust arcs with variational
 /// equations); each is solved by the modified Newton/gradient iteration of eq A12 with the
 /// penalty function of eq A1 for nonnegative arc durations.
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -53,6 +54,26 @@ std::string to_string(Stage stage);
 /// @throws InputError naming the valid spellings.
 Stage stage_from_string(const std::string& text);
 
+/// Continuation in thrust (beyond the paper; its CONCLUSIONS, recommendation 3): the stage chain
+/// is run at start_thrust_N, then the thrust is stepped to MultiburnProblem::thrust_N, each step
+/// an inverse-square solve started from the previous solution with every burn's duration scaled
+/// about its midpoint by the thrust ratio (equal propellant for equal dV). A failed step is
+/// retried with half the step (in log thrust) until a step is below min_step_ratio.
+struct ThrustContinuation {
+  double start_thrust_N = 0.0;    ///< > 0, the thrust of the first (full-chain) solve
+  double step_ratio = 0.85;       ///< first step: thrust multiplied (or divided) by this, (0, 1)
+  double min_step_ratio = 0.995;  ///< give up when a step would change thrust by less
+  int max_steps = 200;            ///< solves after the first
+};
+
+/// One continuation solve.
+struct ContinuationStep {
+  double thrust_N = 0.0, thrust_to_weight = 0.0;  ///< T / (m0 g0)
+  SolveStatus status = SolveStatus::NotConverged;
+  int iterations = 0;
+  double total_dv_mps = 0.0;
+};
+
 /// A multiburn transfer (SI). Arc indices: 0 = initial coast (t0..t1), 2i-1 = burn i,
 /// 2i = coast after burn i, 2n = final coast.
 struct MultiburnProblem {
@@ -73,13 +94,20 @@ struct MultiburnProblem {
   std::optional<Vec6> initial_costate;
   /// Starting switch times t1..t2n+1 [s] with initial_costate (default: the burn estimates).
   std::vector<double> initial_switch_times_s;
+  /// Reach thrust_N by continuation from another thrust (see ThrustContinuation).
+  std::optional<ThrustContinuation> thrust_continuation;
 };
 
 /// Iteration settings.
 struct MultiburnOptions {
   int max_iterations = 150;  ///< per stage (Jacobian evaluations)
   double tolerance = 1e-10;  ///< on max |f_i| in canonical units
-  double gamma0 = 1e-4;      ///< initial gamma of eq A12 (W_x = I)
+  /// Initial gamma of eq A12 (W_x = I). After each step gamma follows the ratio of the actual to
+  /// the predicted decrease of J' (Nielsen's gain-ratio rule); a fixed factor of 0.1 per
+  /// accepted step walked the GEO transfer of Table V off to other revolutions.
+  double gamma0 = 1e-4;
+  /// Smallest factor applied to gamma after a well-predicted step (Nielsen: 1/3).
+  double gamma_min_factor = 1.0 / 3.0;
   /// Largest change of a switch time per iteration, in units of sqrt(|R0|^3/mu).
   double max_time_step = 0.3;
   double max_costate_step = 0.5;  ///< largest |delta lambda| per iteration (|lambda| = 1)
@@ -97,6 +125,8 @@ struct MultiburnOptions {
   /// from s = 0 to 1 (beyond the paper; experimental: on the GEO transfer from the planner's
   /// estimate it does not get past s = 0).
   bool residual_homotopy = false;
+  /// Called with one line per thrust-continuation solve (long runs); may be empty.
+  std::function<void(const std::string&)> progress;
 };
 
 /// One burn of a solution.
@@ -155,6 +185,9 @@ struct MultiburnResult {
   std::vector<OrbitReport> intermediate_orbits;
   double total_dv_mps = 0.0;
   std::vector<TrajectorySample> samples;  ///< along the last stage's trajectory
+  /// With a thrust continuation: every solve in order (the first is the stage chain); failed
+  /// tries are listed too. The stages above are those of the last converged solve.
+  std::vector<ContinuationStep> continuation;
 };
 
 /// Solves the multiburn problem through the stages it names.

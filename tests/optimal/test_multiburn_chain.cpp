@@ -1,0 +1,198 @@
+// The OPBURN chain from the planner's estimates alone (costate estimate -> omega -> inverse
+// square) on the geosynchronous transfer of NASA TN D-7882 Tables IV-V, and the continuation in
+// thrust that goes beyond the paper (T/W 0.1 with three burns; T/W 3 and 10 towards the
+// impulsive bound).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "opburn_cases.hpp"
+#include "targetkit/core/error.hpp"
+#include "targetkit/optimal/multiburn.hpp"
+
+namespace to = targetkit::optimal;
+using targetkit::SolveStatus;
+
+namespace {
+constexpr double kImpulsiveBound = 4249.9;  // issue 5: Hohmann with a 2.22 / 26.78 deg split
+
+// Table V's two-burn estimate with t2 = 1650 s: the printed 1050 s contradicts the same column's
+// burn-1 dV of 3163 m/s, which needs a 750 s burn at 133 447 N and Isp 420 s.
+to::MultiburnProblem two_burn_estimate(double thrust_N = 133447.0) {
+  auto p = opburn_cases::geo_transfer(2, thrust_N);
+  p.burns[0].cutoff_s = 1650.0;
+  return p;
+}
+
+to::MultiburnOptions options() {
+  to::MultiburnOptions o;
+  o.max_iterations = 1000;
+  return o;
+}
+
+const to::StageReport& stage(const to::MultiburnResult& r, to::Stage s) {
+  for (const auto& st : r.stages) {
+    if (st.stage == s) return st;
+  }
+  throw std::runtime_error("stage missing");
+}
+
+// The switching function is zero at every switch, > 0 on burns, < 0 on interior coasts, and H
+// is constant (zero) along the trajectory (eqs 32, 34).
+void expect_optimality_certificate(const to::MultiburnResult& r) {
+  ASSERT_FALSE(r.samples.empty());
+  const auto& t = r.switch_times_s;
+  double hmax = 0.0;
+  for (const auto& s : r.samples) {
+    hmax = std::max(hmax, std::abs(s.hamiltonian));
+    bool at_switch = false;
+    for (std::size_t k = 1; k + 1 < t.size(); ++k) at_switch |= std::abs(s.t_s - t[k]) < 1e-6;
+    if (at_switch) {
+      EXPECT_NEAR(s.switching_function, 0.0, 1e-5) << "t = " << s.t_s;
+    } else if (s.thrusting) {
+      EXPECT_GT(s.switching_function, 0.0) << "burning at t = " << s.t_s;
+    } else {
+      // Interior coasts t2i..t2i+1 only: the initial and final coasts may run backwards in
+      // time (a negative final coast overlaps the last burn) and carry no switching condition.
+      for (std::size_t k = 2; k + 2 < t.size(); k += 2) {
+        if (s.t_s > t[k] && s.t_s < t[k + 1]) {
+          EXPECT_LT(s.switching_function, 0.0) << "coasting at t = " << s.t_s;
+        }
+      }
+    }
+  }
+  EXPECT_LT(hmax, 1e-8);
+}
+}  // namespace
+
+// Table V "initial estimate" columns: with t2 = 1650 s the costate-estimate trajectory gives
+// burn dV 3163 / 2329 m/s and an intermediate orbit of 420 x 126 725 km.
+TEST(MultiburnChain, TwoBurnEstimateMatchesTableVEstimateColumn) {
+  auto p = two_burn_estimate();
+  p.stages = {to::Stage::CostateEstimate};
+  const auto r = to::solve_multiburn(p);
+  const auto& st = r.stages.at(0);
+  ASSERT_EQ(st.burns.size(), 2u);
+  EXPECT_NEAR(st.burns[0].dv_mps, 3163.0, 10.0);
+  EXPECT_NEAR(st.burns[1].dv_mps, 2329.0, 10.0);
+  ASSERT_EQ(st.intermediate_orbits.size(), 1u);
+  EXPECT_NEAR(st.intermediate_orbits[0].perigee_altitude_km, 420.0, 10.0);
+  // The apogee of a near-escape orbit is sensitive: 121 570 km against 126 725 km (4 %).
+  EXPECT_NEAR(st.intermediate_orbits[0].apogee_altitude_km, 126725.0, 0.05 * 126725.0);
+}
+
+// Table V, two burns: the full chain from the planner's estimate reproduces the inverse-square
+// column (dV 4269 m/s, split 2.15 / 26.85 deg, first burn 1005-1637 s).
+TEST(MultiburnChain, TwoBurnConvergesFromThePlannersEstimate) {
+  // 200 samples per arc: the certificate integrates the mass multiplier along the samples, and
+  // with 40 its quadrature error (~3e-8 of H on these 600 s burns) is above the 1e-8 test.
+  auto o = options();
+  o.samples_per_arc = 200;
+  const auto r = to::solve_multiburn(two_burn_estimate(), o);
+  ASSERT_EQ(r.solve.status, SolveStatus::Converged) << r.solve.message;
+  EXPECT_EQ(stage(r, to::Stage::Omega).solve.status, SolveStatus::Converged);
+  EXPECT_NEAR(stage(r, to::Stage::Omega).total_dv_mps, 4283.0, 3.0);
+  EXPECT_NEAR(r.total_dv_mps, 4269.0, 3.0);
+  ASSERT_EQ(r.burns.size(), 2u);
+  EXPECT_NEAR(r.burns[0].inclination_change_deg, 2.15, 0.1);
+  EXPECT_NEAR(r.burns[1].inclination_change_deg, 26.85, 0.1);
+  EXPECT_NEAR(r.switch_times_s[1], 1005.0, 10.0);
+  EXPECT_NEAR(r.switch_times_s[2], 1637.0, 10.0);
+  EXPECT_GT(r.total_dv_mps, kImpulsiveBound);
+  expect_optimality_certificate(r);
+}
+
+// With the printed t2 = 1050 s (a 150 s first burn, apogee 2 166 km) the chain does not reach
+// the solution; it must say so, with its history, and not claim convergence.
+TEST(MultiburnChain, PrintedTwoBurnEstimateReportsNonConvergence) {
+  auto p = opburn_cases::geo_transfer(2);
+  to::MultiburnOptions o;
+  o.max_iterations = 100;
+  const auto r = to::solve_multiburn(p, o);
+  EXPECT_NE(r.solve.status, SolveStatus::Converged);
+  EXPECT_FALSE(r.solve.history.empty());
+  EXPECT_NE(r.solve.message.find("max |f|"), std::string::npos) << r.solve.message;
+}
+
+// Table V, three burns, from the planner's estimate: dV 4255 m/s and the 1.17 / 1.03 / 26.8 deg
+// split.
+TEST(MultiburnChain, ThreeBurnConvergesFromThePlannersEstimate) {
+  const auto r = to::solve_multiburn(opburn_cases::geo_transfer(3), options());
+  ASSERT_EQ(r.solve.status, SolveStatus::Converged) << r.solve.message;
+  EXPECT_NEAR(r.total_dv_mps, 4255.0, 3.0);
+  ASSERT_EQ(r.burns.size(), 3u);
+  EXPECT_NEAR(r.burns[0].inclination_change_deg, 1.17, 0.1);
+  EXPECT_NEAR(r.burns[1].inclination_change_deg, 1.03, 0.1);
+  EXPECT_NEAR(r.burns[2].inclination_change_deg, 26.8, 0.1);
+  EXPECT_GT(r.total_dv_mps, kImpulsiveBound);
+}
+
+// Beyond the paper (CONCLUSIONS, recommendation 3): the three-burn case at T/W 0.1 with the
+// inverse-square program, by continuation in thrust from the T/W 0.3 chain. Every solve
+// converges, dV rises monotonically as thrust falls and stays above the impulsive bound, and
+// the T/W 0.1 answer passes the optimality certificate.
+TEST(MultiburnChain, ThreeBurnAtThrustToWeightPointOneByContinuation) {
+  auto p = opburn_cases::geo_transfer(3, 44482.0);
+  p.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
+  const auto r = to::solve_multiburn(p, options());
+  ASSERT_EQ(r.solve.status, SolveStatus::Converged) << r.solve.message;
+  ASSERT_GE(r.continuation.size(), 2u);
+  EXPECT_NEAR(r.continuation.front().thrust_to_weight, 0.3, 1e-3);
+  EXPECT_NEAR(r.continuation.back().thrust_to_weight, 0.1, 1e-3);
+  double previous = 0.0;
+  for (const auto& c : r.continuation) {
+    if (c.status != SolveStatus::Converged) continue;
+    EXPECT_GT(c.total_dv_mps, previous) << "T = " << c.thrust_N;
+    previous = c.total_dv_mps;
+  }
+  EXPECT_EQ(r.stages.back().stage, to::Stage::InverseSquare);
+  EXPECT_GT(r.total_dv_mps, 4255.0);
+  ASSERT_EQ(r.burns.size(), 3u);
+  EXPECT_NEAR(r.burns[0].inclination_change_deg + r.burns[1].inclination_change_deg +
+                  r.burns[2].inclination_change_deg,
+              29.0, 0.01);
+  expect_optimality_certificate(r);
+}
+
+// Issue 5: at T/W 3 and 10 the two-burn finite solution approaches the impulsive optimum
+// (4249.9 m/s, 2.22 deg at perigee) from above.
+TEST(MultiburnChain, TwoBurnApproachesTheImpulsiveBoundAtHighThrust) {
+  const double weight = 45360.0 * 9.80665;
+  double split = 0.0;
+  const double bound =
+      to::impulsive_hohmann_plane_change(opburn_cases::kMu, 6655965.0, 42164047.0, 29.0, &split);
+  double previous_gap = 1e9;
+  for (double tw : {0.3, 3.0, 10.0}) {
+    auto p = two_burn_estimate(tw * weight);
+    p.burns = two_burn_estimate().burns;  // the planner's estimate is for T/W 0.3
+    if (tw != 0.3) p.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
+    const auto r = to::solve_multiburn(p, options());
+    ASSERT_EQ(r.solve.status, SolveStatus::Converged) << "T/W " << tw << ": " << r.solve.message;
+    const double gap = r.total_dv_mps - bound;
+    EXPECT_GT(gap, 0.0) << "T/W " << tw;
+    EXPECT_LT(gap, previous_gap) << "T/W " << tw;
+    previous_gap = gap;
+    if (tw == 10.0) {
+      EXPECT_LT(gap, 0.2);
+      EXPECT_NEAR(r.burns[0].inclination_change_deg, split, 0.02);
+    }
+  }
+}
+
+TEST(MultiburnChain, InvalidContinuationIsRejectedWithItsValue) {
+  auto p = opburn_cases::geo_transfer(3, 44482.0);
+  p.thrust_continuation = to::ThrustContinuation{133447.0, 1.2};
+  try {
+    (void)to::solve_multiburn(p);
+    FAIL() << "expected InputError";
+  } catch (const targetkit::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("step_ratio must be in (0, 1), got 1.2"),
+              std::string::npos)
+        << e.what();
+  }
+  p.thrust_continuation = to::ThrustContinuation{-1.0, 0.85};
+  EXPECT_THROW((void)to::solve_multiburn(p), targetkit::InputError);
+}
