@@ -44,6 +44,28 @@ to::MultiburnProblem geo() {
   return p;
 }
 
+// Table IV/V from the planner's estimates alone (two-burn t2 = 1650 s, see
+// scenarios/geo-transfer.yaml), 2 or 3 burns, at `thrust_N` (continuation from 133 447 N when
+// lower).
+to::MultiburnProblem geo_estimate(int burns, double thrust_N = 133447.0) {
+  to::MultiburnProblem p = geo();
+  p.initial_costate.reset();
+  p.initial_switch_times_s.clear();
+  if (burns == 2) {
+    p.burns = {{900.0, 1650.0, to::BurnDirection::Posigrade, {}},
+               {20320.0, 20600.0, to::BurnDirection::Posigrade, {}}};
+  } else {
+    p.burns = {{1180.0, 1520.0, to::BurnDirection::Posigrade, {}},
+               {10660.0, 10950.0, to::BurnDirection::Posigrade, {}},
+               {29600.0, 29800.0, to::BurnDirection::Posigrade, {}}};
+  }
+  if (thrust_N != p.thrust_N) {
+    p.thrust_continuation = to::ThrustContinuation{p.thrust_N, 0.85};
+    p.thrust_N = thrust_N;
+  }
+  return p;
+}
+
 // Problem that runs `stage` alone from the converged solution of the stage before it.
 to::MultiburnProblem stage_alone(to::MultiburnProblem p, to::Stage stage) {
   if (stage == to::Stage::CostateEstimate) {
@@ -55,7 +77,7 @@ to::MultiburnProblem stage_alone(to::MultiburnProblem p, to::Stage stage) {
                                             : std::vector<to::Stage>{to::Stage::Omega};
   if (p.initial_costate) before.stages = {to::Stage::Omega};
   to::MultiburnOptions o;
-  o.max_iterations = 400;
+  o.max_iterations = 1000;
   const auto r = to::solve_multiburn(before, o);
   if (stage == to::Stage::InverseSquare || !p.initial_costate) {
     p.initial_costate = r.stages.back().costate;
@@ -70,7 +92,7 @@ to::MultiburnProblem stage_alone(to::MultiburnProblem p, to::Stage stage) {
 
 void run(benchmark::State& state, const to::MultiburnProblem& p) {
   to::MultiburnOptions o;
-  o.max_iterations = 400;
+  o.max_iterations = 1000;
   int iterations = 0;
   for (auto _ : state) {
     const auto r = to::solve_multiburn(p, o);
@@ -112,6 +134,36 @@ void BM_GeoTransfer2_InverseSquare(benchmark::State& s) {
   static const auto p = stage_alone(geo(), to::Stage::InverseSquare);
   run(s, p);
 }
+// Costate estimate + omega program (the estimate takes ~0.1 ms; a failed first try is restarted
+// with a zero final coast inside the chain, so the stage is not run alone here).
+void BM_GeoTransfer2Estimate_EstimateAndOmega(benchmark::State& s) {
+  static const auto p = [] {
+    auto q = geo_estimate(2);
+    q.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
+    return q;
+  }();
+  run(s, p);
+}
+void BM_GeoTransfer2Estimate_FullChain(benchmark::State& s) {
+  static const auto p = geo_estimate(2);
+  run(s, p);
+}
+void BM_GeoTransfer3Estimate_EstimateAndOmega(benchmark::State& s) {
+  static const auto p = [] {
+    auto q = geo_estimate(3);
+    q.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
+    return q;
+  }();
+  run(s, p);
+}
+void BM_GeoTransfer3Estimate_InverseSquare(benchmark::State& s) {
+  static const auto p = stage_alone(geo_estimate(3), to::Stage::InverseSquare);
+  run(s, p);
+}
+void BM_GeoTransfer3_ContinuationToTW01(benchmark::State& s) {
+  static const auto p = geo_estimate(3, 44482.0);
+  run(s, p);
+}
 void BM_ShuttleAoa_FullChain(benchmark::State& s) {
   static const auto p = shuttle(1);
   run(s, p);
@@ -126,6 +178,11 @@ BENCHMARK(BM_ShuttleAoaConstrained_Omega)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShuttleAoaConstrained_InverseSquare)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeoTransfer2_Omega)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeoTransfer2_InverseSquare)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer2Estimate_EstimateAndOmega)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer2Estimate_FullChain)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer3Estimate_EstimateAndOmega)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer3Estimate_InverseSquare)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer3_ContinuationToTW01)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShuttleAoa_FullChain)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

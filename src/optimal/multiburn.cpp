@@ -695,6 +695,7 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
   std::string overall_message;
   int total_iterations = 0;
   bool started_from_estimate = false;  // alpha is the costate estimate, no stage run yet
+  double alternative_coast = 0.0;      // final coast of a restart from the estimate (canonical)
 
   auto ensure_estimate = [&]() -> detail::EstimateResult {
     auto est = detail::estimate_costate(s, options);
@@ -711,6 +712,7 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
     if (st == Stage::CostateEstimate) {
       const auto est = ensure_estimate();
       alpha = est.alpha;
+      alternative_coast = est.final_coast_alternative;
       started_from_estimate = true;
       solve.iterations = est.iterations;
       solve.status = est.directions_met ? SolveStatus::Converged : SolveStatus::NotConverged;
@@ -725,28 +727,31 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
       solve.history.push_back(rec);
     } else {
       const bool from_estimate = alpha.size() == 0 || started_from_estimate;
-      if (alpha.size() == 0) alpha = ensure_estimate().alpha;
+      if (alpha.size() == 0) {
+        const auto est = ensure_estimate();
+        alpha = est.alpha;
+        alternative_coast = est.final_coast_alternative;
+      }
       auto lm = solve_stage(s, m, alpha, options, to_string(st));
       if (lm.solve.status != SolveStatus::Converged && from_estimate &&
-          !problem.final_time_estimate_s && alpha[6 + 2 * n] != alpha[6 + 2 * n - 1]) {
-        // The final coast of the estimate is timed on the target orbit from where the estimated
-        // trajectory ends; when the estimated burns leave the vehicle far from the intended
-        // place (Table V's GEO estimate overshoots the apogee threefold) that coast is wrong by
-        // hours. The planner's last burn is meant to end on the target orbit near the final
-        // point, so the stage is restarted with a zero final coast.
+          !problem.final_time_estimate_s) {
+        // The estimate gives two final coasts: timed on the target orbit from where the
+        // estimated trajectory ends, and zero (the last burn ending at the final point); it
+        // starts from the one its post-burn energy favours (estimate_costate). A stage that
+        // fails from one is restarted once from the other.
         VecX retry = alpha;
-        retry[6 + 2 * n] = retry[6 + 2 * n - 1];
-        auto second = solve_stage(s, m, retry, options, to_string(st) + " (zero final coast)");
+        retry[6 + 2 * n] = retry[6 + 2 * n - 1] + alternative_coast;
+        const std::string label = fmt::format("final coast {:.1f} s", alternative_coast * s.tu);
+        auto second = solve_stage(s, m, retry, options, to_string(st) + " (" + label + ")");
         std::vector<IterationRecord> hist = lm.solve.history;
         hist.insert(hist.end(), second.solve.history.begin(), second.solve.history.end());
         const int its = lm.solve.iterations + second.solve.iterations;
         if (second.solve.status == SolveStatus::Converged) {
           second.solve.message +=
-              fmt::format(" (restarted with a zero final coast after: {})", lm.solve.message);
+              fmt::format(" (restarted with a {} after: {})", label, lm.solve.message);
           lm = std::move(second);
         } else {
-          lm.solve.message +=
-              fmt::format("; restarted with a zero final coast: {}", second.solve.message);
+          lm.solve.message += fmt::format("; restarted with a {}: {}", label, second.solve.message);
         }
         lm.solve.history = std::move(hist);
         lm.solve.iterations = its;

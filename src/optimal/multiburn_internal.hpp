@@ -73,6 +73,9 @@ struct EstimateResult {
   int iterations = 0;
   bool directions_met = false;
   double worst_angle_rad = 0.0;
+  /// Final-coast durations (canonical): the one in alpha, and the one a failed first stage is
+  /// restarted with (timed on the target orbit / zero, in the order the estimate suggests).
+  double final_coast_primary = 0.0, final_coast_alternative = 0.0;
 };
 EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options);
 

@@ -343,10 +343,18 @@ EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options)
   } else {
     dt = theta * rf.norm() / vf.norm();
   }
+  // Timing the coast on the target orbit presumes the estimate ends near it. When the
+  // post-burn orbit's energy is more than 10 % off the target's (Table V's GEO estimates: 37 %
+  // and 69 %) the phase of R(t2n) says little about where the converged last burn ends, and a
+  // zero final coast (the last burn ending at the final point) is tried first.
+  const double energy_end = 0.5 * z_end.segment<3>(3).squaredNorm() - 1.0 / r.norm();
+  const bool near_target = std::abs(energy_end - energy_f) <= 0.1 * std::abs(energy_f);
+  out.final_coast_primary = near_target ? dt : 0.0;
+  out.final_coast_alternative = near_target ? 0.0 : dt;
   out.alpha = VecX::Zero(s.unknowns());
   out.alpha.head<6>() = lam0;
   for (int k = 1; k <= 2 * n; ++k) out.alpha[6 + k - 1] = t[k];
-  out.alpha[6 + 2 * n] = t[2 * n] + dt;
+  out.alpha[6 + 2 * n] = t[2 * n] + out.final_coast_primary;
   return out;
 }
 
