@@ -9,7 +9,9 @@ inline constexpr double kMu = 3.98602e14;
 
 /// Table I: example 1 or 2. Final radius 6 490 941 m (ERRATA: the English column, 21 295 738
 /// ft), initial flight-path angle 0.2 deg (ERRATA). Burn estimates of Table II.
-inline targetkit::optimal::MultiburnProblem shuttle_aoa(int example) {
+/// english_speeds: the speeds from Table I's English column (25 700 and 25 650 ft/s = 7833.36 and
+/// 7818.12 m/s) instead of the metric column's rounded 7833 and 7818 m/s.
+inline targetkit::optimal::MultiburnProblem shuttle_aoa(int example, bool english_speeds = false) {
   namespace to = targetkit::optimal;
   to::MultiburnProblem p;
   p.name = example == 1 ? "shuttle-aoa" : "shuttle-aoa-2";
@@ -19,6 +21,14 @@ inline targetkit::optimal::MultiburnProblem shuttle_aoa(int example) {
     p.final_state = to::spherical_to_cartesian({6490941.0, 258.5, 0.0, 7818.0, -0.715, 90.0});
   } else {
     p.final_state = to::spherical_to_cartesian({6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0});
+  }
+  if (english_speeds) {
+    constexpr double ft = 0.3048;
+    p.initial_state = to::spherical_to_cartesian({6470763.0, 13.2, 0.0, 25700.0 * ft, 0.2, 90.0});
+    p.final_state =
+        example == 1
+            ? to::spherical_to_cartesian({6490941.0, 258.5, 0.0, 25650.0 * ft, -0.715, 90.0})
+            : to::spherical_to_cartesian({6490941.0, 261.5, 0.0, 25700.0 * ft, -0.815, 90.0});
   }
   p.thrust_N = 53378.0;
   p.isp_s = 313.2;

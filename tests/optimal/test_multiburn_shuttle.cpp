@@ -92,6 +92,28 @@ TEST(MultiburnShuttle, DISABLED_SwitchTimesAndDvOfTableII) {
   EXPECT_NEAR(st.total_dv_mps, 68.2, 0.3);
 }
 
+// Table I gives the speeds in both units; the metric column (7833, 7818 m/s) is the English one
+// (25 700, 25 650 ft/s) rounded to 1 m/s, and the paper computed in English units. With the
+// English speeds both programs reproduce Table II's dV within the 0.3 m/s and its
+// intermediate orbit within 1 km. The switch times stay off: t1, t2 by 1.0 s, t3, t4 by 6.3 s
+// (docs/validation.md).
+TEST(MultiburnShuttle, EnglishUnitSpeedsReproduceTableIIDv) {
+  const auto r = to::solve_multiburn(opburn_cases::shuttle_aoa(1, true));
+  ASSERT_EQ(r.solve.status, targetkit::SolveStatus::Converged) << r.solve.message;
+  for (auto s : {to::Stage::Omega, to::Stage::InverseSquare}) {
+    const auto& st = stage(r, s);
+    ASSERT_EQ(st.burns.size(), 2u);
+    EXPECT_NEAR(st.burns[0].dv_mps, 38.5, 0.3) << to::to_string(s);
+    EXPECT_NEAR(st.burns[1].dv_mps, s == to::Stage::Omega ? 29.6 : 29.7, 0.3) << to::to_string(s);
+    EXPECT_NEAR(st.total_dv_mps, 68.2, 0.3) << to::to_string(s);
+    ASSERT_EQ(st.intermediate_orbits.size(), 1u);
+    EXPECT_NEAR(st.intermediate_orbits[0].perigee_altitude_km, 91.3, 1.0) << to::to_string(s);
+    EXPECT_NEAR(st.intermediate_orbits[0].apogee_altitude_km, s == to::Stage::Omega ? 171.1 : 171.3,
+                1.0)
+        << to::to_string(s);
+  }
+}
+
 // Optimality by an independent path: the switching function S (eq 34, with the mass
 // multiplier integrated separately along the samples) is zero at every switch, positive on
 // burns and negative on coasts; H (eq 32) is constant (= 0) along the converged
