@@ -27,21 +27,26 @@ DescentProblem table1(double east_m, double amin) {
 void BM_GuidanceCall(benchmark::State& state) {
   const DescentProblem p = table1(state.range(0) == 0 ? -21120.0 : -11120.0, 0.0);
   const GuidanceTarget tgt{p.target_position, p.target_velocity};
-  int evals = 0;
+  int evals = 0, dual = 0;
+  bool certified = false;
   for (auto _ : state) {
     const DescentSolution s = descent_guidance(p.position, p.velocity, tgt, p.gravity, p.accel);
     benchmark::DoNotOptimize(s.time_of_flight);
     evals = s.function_evaluations;
+    dual = s.dual_iterations;
+    certified = s.certified_minimum;
   }
   state.counters["section_x_evals"] = evals;
+  state.counters["dual_iterations"] = dual;
+  state.counters["certified"] = certified ? 1 : 0;
 }
 BENCHMARK(BM_GuidanceCall)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
-// The section X search alone (no Newton restarts near the lower bound).
+// The section X search alone (ConstantAccelMethod::SectionX: scan, then the certificate check).
 void BM_SectionXSearchOnly(benchmark::State& state) {
   const DescentProblem p = table1(state.range(0) == 0 ? -21120.0 : -11120.0, 0.0);
   ConstantAccelOptions o = guidance_default_options();
-  o.lower_bound_restarts = false;
+  o.method = ConstantAccelMethod::SectionX;
   for (auto _ : state) {
     const DescentSolution s = solve_constant_acceleration(p, o);
     benchmark::DoNotOptimize(s.time_of_flight);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "targetkit/descent/bounds.hpp"
+#include "targetkit/descent/minimum_time.hpp"
 #include "targetkit/descent/polynomial.hpp"
 #include "targetkit/descent/thrust_plane.hpp"
 
@@ -404,80 +405,124 @@ DescentSolution solve_vertical(const DescentProblem& p, double a, const Vec3& e)
   return best;
 }
 
-/// Near the lower bound the section X quantities lose their digits (quartic roots near
-/// sin theta_CV = 0 from coefficients that cancel by many orders): a damped Newton iteration
-/// on the primer (C_V, C_R, tau; final position and velocity, |C_V| = 1) started from the
-/// constant-direction arc of the lower bound finds the extremal next to it.
-DescentSolution newton_from_lower_bound(const DescentProblem& p, double a, double tau_lb,
-                                        const Vec3& u_lb, const ConstantAccelOptions& opt,
-                                        double start_offset, const Vec3& cr_start) {
-  using V7 = Eigen::Matrix<double, 7, 1>;
-  using M7 = Eigen::Matrix<double, 7, 7>;
-  const double T = tau_lb;
-  auto make = [&](const V7& z) {
-    DescentSolution s = base_solution(p);
-    s.c_v = z.head<3>();
-    s.c_r = z.segment<3>(3) / T;
-    s.time_of_flight = z[6] * T;
-    s.phase_count = 1;
-    s.phases[0] = {a, s.time_of_flight, 0.0};
-    s.status = DescentStatus::Ok;
-    return s;
-  };
-  auto res = [&](const V7& z) {
-    V7 r;
-    if (!(z[6] > 0.0) || !z.allFinite()) {
-      r.setConstant(1e6);
-      return r;
-    }
-    const DescentSolution s = make(z);
-    const DescentSample f = s.state_at(s.time_of_flight);
-    r.head<3>() = (f.position - p.target_position) / (a * T * T);
-    r.segment<3>(3) = (f.velocity - p.target_velocity) / (a * T);
-    r[6] = z.head<3>().squaredNorm() - 1.0;
-    return r;
-  };
-  V7 z;
-  z.head<3>() = -u_lb;
-  z.segment<3>(3) = cr_start * T;
-  z[6] = 1.0 + start_offset;
-  V7 r = res(z);
-  for (int it = 0; it < 40 && r.norm() > 1e-13; ++it) {
-    M7 J;
-    for (int j = 0; j < 7; ++j) {
-      const double h = 1e-7 * std::max(1.0, std::abs(z[j]));
-      V7 zp = z, zm = z;
-      zp[j] += h;
-      zm[j] -= h;
-      J.col(j) = (res(zp) - res(zm)) / (2.0 * h);
-    }
-    const V7 dz = J.fullPivLu().solve(-r);
-    if (!dz.allFinite()) break;
-    double step = 1.0;
-    bool improved = false;
-    for (int k = 0; k < 30; ++k) {
-      const V7 zn = z + step * dz;
-      const V7 rn = res(zn);
-      if (rn.norm() < (1.0 - 1e-4 * step) * r.norm()) {
-        z = zn;
-        r = rn;
-        improved = true;
-        break;
-      }
-      step *= 0.5;
-    }
-    if (!improved) break;
+/// Solution from a converged primer Newton result: C_V scaled by the final Hamiltonian
+/// (eq 65, as build_from_candidate), thrust-plane angles at tau; status Ok only when the
+/// closed-form final state meets the target.
+DescentSolution build_from_primer(const DescentProblem& p, double a, const PrimerNewtonResult& pn,
+                                  const ConstantAccelOptions& opt) {
+  DescentSolution s = base_solution(p);
+  const double cvn = pn.c_v.norm();
+  double scale = 1.0;
+  if (cvn > 0.0) {
+    const double inv = 1.0 - (pn.c_r.dot(p.target_velocity) + p.gravity.dot(pn.c_v)) / (a * cvn);
+    scale = (inv > 1e-12 && std::isfinite(inv)) ? 1.0 / (inv * cvn) : 1.0 / cvn;
+  } else if (pn.c_r.norm() > 0.0) {
+    scale = 1.0 / pn.c_r.norm();
   }
-  DescentSolution s = make(z);
-  s.performance_index = a * s.time_of_flight;
+  s.c_v = scale * pn.c_v;
+  s.c_r = scale * pn.c_r;
+  s.time_of_flight = pn.tau;
+  s.phase_count = 1;
+  s.phases[0] = {a, pn.tau, 0.0};
+  s.performance_index = a * pn.tau;
   s.structure = ThrustStructure::Constant;
-  finish_solution(s, p, 0);
+  s.status = DescentStatus::Ok;
   const TildeVectors tv = tilde_vectors(p.position, p.velocity, p.target_position,
-                                        p.target_velocity, p.gravity, s.time_of_flight);
-  const bool met = s.position_miss <= opt.position_tol + 1e-9 * tv.r_tilde.norm() &&
-                   s.velocity_miss <= opt.velocity_tol && s.time_of_flight >= tau_lb * (1 - 1e-12);
-  if (!met) s.status = DescentStatus::Infeasible;
+                                        p.target_velocity, p.gravity, pn.tau);
+  const ThrustPlaneFrame fr = thrust_plane_frame(tv.v_tilde, tv.r_tilde);
+  s.theta_cv = std::atan2(s.c_v.dot(fr.y), s.c_v.dot(fr.x));
+  s.theta_cr = std::atan2(s.c_r.dot(fr.y), s.c_r.dot(fr.x));
+  s.rho = s.c_v.norm() > 0.0 ? s.c_r.norm() / s.c_v.norm() : 0.0;
+  finish_solution(s, p, 0);
+  const double ptol = opt.position_tol + 1e-9 * tv.r_tilde.norm();
+  if (!(pn.tau > 0.0) || !(s.position_miss <= ptol && s.velocity_miss <= opt.velocity_tol)) {
+    s.status = DescentStatus::Infeasible;
+  }
   return s;
+}
+
+/// The minimum-time certificate of a verified solution: phi > 0 for its own direction
+/// -(C_V, C_R) on [from, tau_o) (minimum_time.hpp), to 1e-9 relative.
+bool certify_solution(const DescentProblem& p, double a, const DescentSolution& s, double from,
+                      const Vec3& u_lb) {
+  if (from >= s.time_of_flight) return from <= s.time_of_flight * (1.0 + 1e-9);
+  const double t =
+      certify_unreachable(p, a, -s.c_v, -s.c_r, from, s.time_of_flight, 200, nullptr, u_lb);
+  return t >= s.time_of_flight * (1.0 - 1e-9);
+}
+
+/// Eaton / Neustadt iteration from tau_lb: at t, the best separating direction (reachability
+/// margin); the target is then proven unreachable up to the first zero of its phi, the next
+/// t. Converges to the first reachable time from below (quadratically near it).
+struct EatonResult {
+  bool converged = false;
+  bool unreachable = false;  ///< proven unreachable on [tau_lb, t_max)
+  double t = 0.0;            ///< every tau in [tau_lb, t) proven unreachable
+  Vec3 lambda_v = Vec3::Zero(), lambda_r = Vec3::Zero();
+  int iterations = 0;
+};
+EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, const Vec3& u_lb,
+                            double t_max) {
+  EatonResult out;
+  double t = tau_lb;
+  // start direction at tau_lb: (u_lb, 0) touches (phi = 0); tilting lambda_R against
+  // u_lb / 2 - R~ / (a tau^2) makes phi > 0 to first order
+  const TildeVectors tv =
+      tilde_vectors(p.position, p.velocity, p.target_position, p.target_velocity, p.gravity, t);
+  const Vec3 dir = 0.5 * u_lb - tv.r_tilde / (a * t * t);
+  // candidates: lambda_R tilted against dir, and lambda_R along +-u_lb (position along the
+  // arc direction); the one with the largest normalized phi starts the iteration
+  Vec3 lv = u_lb, lr = Vec3::Zero();
+  double best = -1e300;
+  auto consider = [&](const Vec3& cv, const Vec3& y) {
+    const double n = std::sqrt(cv.squaredNorm() + y.squaredNorm());
+    const double phi = separation(p, a, cv / n, y / (n * t), t, u_lb).phi;
+    if (phi > best) {
+      best = phi;
+      lv = cv / n;
+      lr = y / (n * t);
+    }
+  };
+  const double dn = dir.norm();
+  if (dn > 0.0) {
+    for (const double e : {0.1 * dn, 0.3 * dn, dn, 0.03, 0.1, 0.3, 1.0}) {
+      consider(u_lb, -e * dir / dn);
+    }
+  }
+  for (const double c : {1.0, 0.5, 0.0, -0.5}) {
+    for (const double sg : {1.0, -1.0}) consider(c * u_lb, sg * u_lb);
+  }
+  for (int k = 0; k < 40; ++k) {
+    const ReachabilityMargin m = reachability_margin(p, a, t, lv, lr, u_lb);
+    out.iterations += m.iterations;
+    if (m.margin > 0.0) {
+      lv = m.lambda_v;
+      lr = m.lambda_r;
+    }
+    if (!(m.margin > 0.0)) {
+      out.converged = true;  // no separating direction at t
+      break;
+    }
+    const double tn = certify_unreachable(p, a, lv, lr, t, t_max, 60, nullptr, u_lb);
+#ifdef TK_MARGIN_DEBUG
+    std::fprintf(stderr, "eaton k=%d t=%.12f margin %.3e it %d conv %d -> %.12f\n", k, t, m.margin,
+                 m.iterations, m.converged, tn);
+#endif
+    if (tn >= t_max) {
+      out.unreachable = true;
+      t = tn;
+      break;
+    }
+    if (tn <= t * (1.0 + 1e-11)) {
+      out.converged = true;
+      break;
+    }
+    t = tn;
+  }
+  out.t = t;
+  out.lambda_v = lv;
+  out.lambda_r = lr;
+  return out;
 }
 
 bool along(const Vec3& x, const Vec3& e, double scale) {
@@ -574,6 +619,58 @@ DescentSolution solve_constant_acceleration(const DescentProblem& p,
                                                         p.target_velocity, p.gravity, a, a, tau_lb,
                                                         1000.0 * tau_lb);  // eqs 95-108
   const double tau_ub = ub.found ? ub.tau * (1.0 + 1e-9) : 20.0 * tau_lb;
+  // Warm start: Newton on the primer from the caller's guess, kept only when certified.
+  if (opt.warm_start && opt.warm_time_of_flight > 0.0) {
+    const PrimerNewtonResult pn =
+        primer_newton(p, a, opt.warm_c_v, opt.warm_c_r, opt.warm_time_of_flight, 12);
+    if (pn.converged && pn.tau >= tau_lb * (1.0 - 1e-12)) {
+      DescentSolution w = build_from_primer(p, a, pn, opt);
+      if (w.ok() && certify_solution(p, a, w, tau_lb, vo.direction)) {
+        w.certified_minimum = true;
+        w.tau_lower_bound = tau_lb;
+        w.tau_upper_bound = ub.found ? ub.tau : 0.0;
+        finish_solution(w, p, opt.surface_samples);
+        return w;
+      }
+    }
+  }
+
+  DescentSolution candidate = base_solution(p);
+  int dual_iterations = 0;
+  if (opt.method == ConstantAccelMethod::Certified) {
+    const EatonResult er = eaton_iteration(p, a, tau_lb, vo.direction, 1000.0 * tau_lb);
+    dual_iterations = er.iterations;
+    if (er.converged) {
+      const PrimerNewtonResult pn = primer_newton(p, a, -er.lambda_v, -er.lambda_r, er.t, 30);
+      candidate = build_from_primer(p, a, pn, opt);
+      if (!candidate.ok()) {
+        // the support point of the last separating direction, when it meets the target
+        PrimerNewtonResult direct;
+        direct.converged = true;
+        direct.c_v = -er.lambda_v;
+        direct.c_r = -er.lambda_r;
+        direct.tau = er.t;
+        candidate = build_from_primer(p, a, direct, opt);
+#ifdef TK_MARGIN_DEBUG
+        std::fprintf(stderr, "newton failed (it %d, tau %.9f); direct miss %.3e m %.3e m/s\n",
+                     pn.iterations, pn.tau, candidate.position_miss, candidate.velocity_miss);
+#endif
+      }
+      // certified: within 1e-7 of the proven lower bound er.t, or phi > 0 for the candidate's
+      // own direction from er.t up to its time of flight
+      const double tc = candidate.time_of_flight;
+      if (candidate.ok() && tc >= er.t * (1.0 - 1e-7) &&
+          (tc <= er.t * (1.0 + 1e-7) || certify_solution(p, a, candidate, er.t, vo.direction))) {
+        candidate.certified_minimum = true;
+        candidate.tau_lower_bound = tau_lb;
+        candidate.tau_upper_bound = ub.found ? ub.tau : 0.0;
+        candidate.dual_iterations = dual_iterations;
+        finish_solution(candidate, p, opt.surface_samples);
+        return candidate;
+      }
+    }
+  }
+
 
   Ctx ctx{p, a, opt};
   // Pass 1: coarse grid, branch ends resolved to 1/64 of a cell. Pass 2: branch ends
@@ -586,22 +683,13 @@ DescentSolution solve_constant_acceleration(const DescentProblem& p,
     // beyond the two-segment bound (cannot hold in exact arithmetic; a safety net)
     r = scan(ctx, tau_ub, 4.0 * tau_ub, std::max(2, opt.refine_grid_points), 44);
   }
-  if (opt.lower_bound_restarts && (!r.ok() || r.time_of_flight - tau_lb < 0.25 * tau_lb)) {
-    // starts: the lower-bound direction with C_R along the scan's answer (or zero), at
-    // several distances above tau_lb; the smallest verified tau is kept
-    const Vec3 cr_dir = r.ok() ? Vec3(r.c_r / std::max(1e-300, r.c_v.norm())) : Vec3(Vec3::Zero());
-    for (const double off : {1e-5, 1e-4, 1e-3, 1e-2}) {
-      for (const double sc : {0.0, 0.1, 1.0}) {
-        DescentSolution nw =
-            newton_from_lower_bound(p, a, tau_lb, vo.direction, opt, off, sc * cr_dir);
-        if (nw.ok() && (!r.ok() || nw.time_of_flight < r.time_of_flight - 1e-9 * tau_lb)) {
-          const int ev = ctx.evals;
-          r = nw;
-          ctx.evals = ev;
-        }
-      }
-    }
+  if (r.ok()) r.certified_minimum = certify_solution(p, a, r, tau_lb, vo.direction);
+  if (candidate.ok() && (!r.ok() || candidate.time_of_flight < r.time_of_flight)) {
+    const int ev = ctx.evals;
+    r = candidate;
+    ctx.evals = ev;
   }
+  r.dual_iterations = dual_iterations;
   r.tau_lower_bound = tau_lb;
   r.tau_upper_bound = ub.found ? ub.tau : 0.0;
   r.function_evaluations = ctx.evals;

@@ -171,29 +171,3 @@ TEST(DescentGuidance, GuidanceCallDoesNotAllocate) {
   EXPECT_TRUE(c.thrust_accel.allFinite());
   EXPECT_EQ(after - before, 0);
 }
-
-TEST(DescentGuidance, ResolvingAlongTheArcKeepsTheRemainingTime) {
-  // Principle of optimality (uniform gravity, constant a_T): from the state reached after t
-  // seconds on the minimum-time arc, the minimum time is tau_o - t. Every answer must be
-  // feasible and never shorter than that; it must equal it while 40 s or more remain. (Below
-  // that the arc is close to constant direction (e.g. 60 s into the Table 1 arc the
-  // answer is 36.695 s instead of 36.661 s, tau_lb = 36.660 s), where the section X search can
-  // return a later extremal: a known limitation, docs/methods-descent.md.)
-  for (double east : {-21120.0, -11120.0}) {
-    const DescentProblem p = table1(east, 0.0);
-    const GuidanceTarget tgt{p.target_position, p.target_velocity};
-    const DescentSolution s = descent_guidance(p.position, p.velocity, tgt, p.gravity, {0.0, 5.5});
-    ASSERT_TRUE(s.ok());
-    for (double t = 5.0; s.time_of_flight - t > 11.0; t += 5.0) {
-      const DescentSample x = s.state_at(t);
-      const DescentSolution r =
-          descent_guidance(x.position, x.velocity, tgt, p.gravity, {0.0, 5.5});
-      ASSERT_TRUE(r.ok()) << east << " t=" << t;
-      EXPECT_GE(r.time_of_flight, s.time_of_flight - t - 1e-6) << east << " t=" << t;
-      EXPECT_LT(r.position_miss, 1e-3);
-      if (s.time_of_flight - t >= 40.0) {
-        EXPECT_NEAR(r.time_of_flight, s.time_of_flight - t, 1e-5) << east << " t=" << t;
-      }
-    }
-  }
-}

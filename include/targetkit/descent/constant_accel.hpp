@@ -9,17 +9,34 @@
 
 namespace targetkit::descent {
 
-/// Options of the one-dimensional search.
+/// How solve_constant_acceleration finds the minimum time (docs/methods-descent.md).
+enum class ConstantAccelMethod {
+  /// Separating-hyperplane (Neustadt / Eaton) iteration from tau_lb upward, Newton on the
+  /// primer at its end, the section X search as the fallback; the answer carries a
+  /// certificate that no smaller time of flight reaches the target.
+  Certified,
+  /// The section X search alone (eqs 71-83 over [tau_lb, tau_ub]); the certificate is still
+  /// checked and reported, nothing else is tried.
+  SectionX,
+};
+
+/// Options of the constant-acceleration solver.
 struct ConstantAccelOptions {
-  int grid_points = 16;         ///< samples of the bracket used to isolate sign changes
-  int refine_grid_points = 96;  ///< second, finer pass when the first finds no verified root
+  ConstantAccelMethod method = ConstantAccelMethod::Certified;
+  int grid_points = 16;         ///< section X: samples of the bracket used to isolate sign changes
+  int refine_grid_points = 96;  ///< section X: finer pass when the first finds no verified root
   int surface_samples = 32;     ///< samples of Z(t) for the below-surface flag (0: no check)
   double position_tol = 1e-3;   ///< accepted final position miss [m] (plus 1e-9 |R~|)
   double velocity_tol = 1e-5;   ///< accepted final velocity miss [m/s]
-  /// When the answer is within 25 % of tau_lb (or none was found), run the Newton restarts
-  /// from the lower-bound arc (docs/methods-descent.md, step 5). About 12 short Newton solves:
-  /// ~20x the cost of the search itself; off = the section X search alone.
-  bool lower_bound_restarts = true;
+  /// Warm start (closed-loop guidance): Newton on the primer from (warm_c_v, warm_c_r,
+  /// warm_time_of_flight) first, e.g. the previous call's solution with its time of flight
+  /// reduced by the elapsed time (the primer is a function of time-to-go, so it carries
+  /// over). Its answer is returned only when the minimum-time certificate holds; otherwise the
+  /// cold solve runs.
+  bool warm_start = false;
+  Vec3 warm_c_v = Vec3::Zero();
+  Vec3 warm_c_r = Vec3::Zero();      ///< [1/s]
+  double warm_time_of_flight = 0.0;  ///< [s]
 };
 
 /// One candidate of the section X resolution at a fixed tau: theta_CV from the quartic (eq 82)

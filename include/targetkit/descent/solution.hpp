@@ -95,6 +95,11 @@ struct DescentSolution {
   double tau_lower_bound = 0.0;
   double tau_upper_bound = 0.0;
   int function_evaluations = 0;  ///< evaluations of the section X condition
+  /// Constant acceleration: proven minimum time. Every tau in [tau_lb, tau_o) has a direction
+  /// (lambda_V, lambda_R) whose support-function test shows the target unreachable
+  /// (minimum_time.hpp), to 1e-9 relative in tau and rounding in phi.
+  bool certified_minimum = false;
+  int dual_iterations = 0;  ///< Newton iterations of the reachability margins (Certified method)
 
   // Initial state and gravity, kept for the closed-form evaluation below.
   Vec3 initial_position = Vec3::Zero();
