@@ -4,12 +4,12 @@
 // impulsive bound).
 #include <gtest/gtest.h>
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "opburn_cases.hpp"
+#include "optimality_certificate.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
@@ -40,32 +40,6 @@ const to::StageReport& stage(const to::MultiburnResult& r, to::Stage s) {
   throw std::runtime_error("stage missing");
 }
 
-// The switching function is zero at every switch, > 0 on burns, < 0 on interior coasts, and H
-// is constant (zero) along the trajectory (eqs 32, 34).
-void expect_optimality_certificate(const to::MultiburnResult& r) {
-  ASSERT_FALSE(r.samples.empty());
-  const auto& t = r.switch_times_s;
-  double hmax = 0.0;
-  for (const auto& s : r.samples) {
-    hmax = std::max(hmax, std::abs(s.hamiltonian));
-    bool at_switch = false;
-    for (std::size_t k = 1; k + 1 < t.size(); ++k) at_switch |= std::abs(s.t_s - t[k]) < 1e-6;
-    if (at_switch) {
-      EXPECT_NEAR(s.switching_function, 0.0, 1e-5) << "t = " << s.t_s;
-    } else if (s.thrusting) {
-      EXPECT_GT(s.switching_function, 0.0) << "burning at t = " << s.t_s;
-    } else {
-      // Interior coasts t2i..t2i+1 only: the initial and final coasts may run backwards in
-      // time (a negative final coast overlaps the last burn) and carry no switching condition.
-      for (std::size_t k = 2; k + 2 < t.size(); k += 2) {
-        if (s.t_s > t[k] && s.t_s < t[k + 1]) {
-          EXPECT_LT(s.switching_function, 0.0) << "coasting at t = " << s.t_s;
-        }
-      }
-    }
-  }
-  EXPECT_LT(hmax, 1e-8);
-}
 }  // namespace
 
 // Table V "initial estimate" columns: with t2 = 1650 s the costate-estimate trajectory gives
@@ -102,7 +76,7 @@ TEST(MultiburnChain, TwoBurnConvergesFromThePlannersEstimate) {
   EXPECT_NEAR(r.switch_times_s[1], 1005.0, 10.0);
   EXPECT_NEAR(r.switch_times_s[2], 1637.0, 10.0);
   EXPECT_GT(r.total_dv_mps, kImpulsiveBound);
-  expect_optimality_certificate(r);
+  opburn_cases::expect_optimality_certificate(r, 1e-5, 1e-8);
 }
 
 // With the printed t2 = 1050 s (a 150 s first burn, apogee 2 166 km) the chain does not reach
@@ -154,7 +128,7 @@ TEST(MultiburnChain, ThreeBurnAtThrustToWeightPointOneByContinuation) {
   EXPECT_NEAR(r.burns[0].inclination_change_deg + r.burns[1].inclination_change_deg +
                   r.burns[2].inclination_change_deg,
               29.0, 0.01);
-  expect_optimality_certificate(r);
+  opburn_cases::expect_optimality_certificate(r, 1e-5, 1e-8);
 }
 
 // Issue 5: at T/W 3 and 10 the two-burn finite solution approaches the impulsive optimum

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "opburn_cases.hpp"
+#include "optimality_certificate.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
@@ -119,23 +120,7 @@ TEST(MultiburnShuttle, EnglishUnitSpeedsReproduceTableIIDv) {
 // burns and negative on coasts; H (eq 32) is constant (= 0) along the converged
 // inverse-square trajectory.
 TEST(MultiburnShuttle, SwitchingFunctionAndHamiltonianCertifyOptimality) {
-  const auto& r = example1();
-  ASSERT_FALSE(r.samples.empty());
-  const auto& t = r.switch_times_s;
-  double hmax = 0.0;
-  for (const auto& s : r.samples) {
-    hmax = std::max(hmax, std::abs(s.hamiltonian));
-    bool at_switch = false;
-    for (std::size_t k = 1; k + 1 < t.size(); ++k) at_switch |= std::abs(s.t_s - t[k]) < 1e-6;
-    if (at_switch) {
-      EXPECT_NEAR(s.switching_function, 0.0, 1e-6) << "t = " << s.t_s;
-    } else if (s.thrusting) {
-      EXPECT_GT(s.switching_function, 0.0) << "burning at t = " << s.t_s;
-    } else if (s.t_s > t[1] && s.t_s < t[t.size() - 2]) {
-      EXPECT_LT(s.switching_function, 0.0) << "coasting at t = " << s.t_s;
-    }
-  }
-  EXPECT_LT(hmax, 1e-8);
+  opburn_cases::expect_optimality_certificate(example1(), 1e-6, 1e-8);
 }
 
 // Segmented omega arcs (beyond the paper, its recommendation 1): re-initializing the gravity
