@@ -105,12 +105,12 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   TeiMission m;
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");
   m.epoch = epoch;
-  root.string("case", {"trans_earth_injection"});
+  (void)root.string("case", {"trans_earth_injection"});  // validated: the only case
   // Model.
   if (auto model = root.child_opt("model")) {
     m.central = parse_body(model->string_or("central_body", "moon", {"moon", "earth"}));
     m.sun = model->boolean_or("sun", true);
-    model->string_or("ephemeris", "analytic", {"analytic"});
+    (void)model->string_or("ephemeris", "analytic", {"analytic"});  // validated only
     m.ephemeris_cache_step_s =
         model->number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
     m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
@@ -118,8 +118,8 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   }
   // Initial state (Moon-centred ICRF).
   const auto st = root.child("initial_state");
-  st.string("center", {"moon"});
-  st.string_or("frame", "icrf", {"icrf", "j2000"});
+  (void)st.string("center", {"moon"});  // validated: states are Moon-centred
+  (void)st.string_or("frame", "icrf", {"icrf", "j2000"});
   m.initial_state_moon << vec_km(st, "position_km"), vec_km(st, "velocity_kmps");
   if (!(m.initial_state_moon.head<3>().norm() > constants::kMoonMeanRadius)) {
     st.fail("position_km", fmt::format("the initial position must be above the lunar surface "
@@ -132,7 +132,7 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   }
   // Maneuvers and guess generator.
   const auto man = root.child("maneuvers");
-  man.integer("count", 3, 3);
+  (void)man.integer("count", 3, 3);  // validated: three maneuvers
   m.tei1_delay_s = 60.0 * man.number_or("tei1_delay_min", 20.0, Range::closed(1.0, 1e4));
   m.tei1_search_s = 60.0 * man.number_or("tei1_search_min", 60.0, Range::closed(0.0, 1e4));
   m.intermediate_apoapsis_radius_m =

@@ -14,7 +14,7 @@
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/constraints.hpp"
-#include "targetkit/targeting/ephemeris_cache.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
 namespace targetkit::targeting {

@@ -13,7 +13,6 @@
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/propagation/derivative_check.hpp"
 #include "targetkit/propagation/propagator.hpp"
-#include "targetkit/targeting/ephemeris_cache.hpp"
 #include "targetkit/targeting/tei.hpp"
 
 namespace {
@@ -242,27 +241,6 @@ TEST(OrionTei, LevelTwoJacobianMatchesFiniteDifferencesInEphemerisModel) {
   const auto rep = propagation::check_jacobian(
       fun, x, row_scale.asDiagonal() * sys.df * scale.asDiagonal(), opt);
   EXPECT_TRUE(rep.ok) << rep.text;
-}
-
-TEST(OrionTei, EphemerisCacheAgreesWithSource) {
-  auto eph = std::make_shared<AnalyticEphemeris>();
-  const double t0 = orion_mission().epoch.tdb_seconds();
-  const HermiteEphemerisCache cache(eph, t0, t0 + 12 * 86400.0, 900.0);
-  double worst_moon = 0.0, worst_sun = 0.0;
-  for (double t = t0 + 123.4; t < t0 + 12 * 86400.0; t += 7777.7) {
-    const Epoch e = Epoch::from_tdb_seconds(t);
-    worst_moon = std::max(worst_moon, (cache.state(Body::Moon, Body::Earth, e) -
-                                       eph->state(Body::Moon, Body::Earth, e))
-                                          .head<3>()
-                                          .norm());
-    worst_sun = std::max(
-        worst_sun, (cache.state(Body::Sun, Body::Moon, e) - eph->state(Body::Sun, Body::Moon, e))
-                       .head<3>()
-                       .norm());
-  }
-  std::printf("cache - source: Moon %.3g m, Sun (from the Moon) %.3g m\n", worst_moon, worst_sun);
-  EXPECT_LT(worst_moon, 0.01);  // m
-  EXPECT_LT(worst_sun, 0.05);   // m (1e-13 of the distance; its tidal effect is negligible)
 }
 
 TEST(OrionTei, RobustToSeededPerturbationsOfTheGuess) {

@@ -44,7 +44,7 @@ struct TeiMission {
   Body central = Body::Moon;
   bool sun = true;  ///< include the Sun as a third body
   /// Node spacing of the Hermite cache of the ephemeris over [epoch - 2 d, epoch + 20 d]
-  /// (ephemeris_cache.hpp); 0 evaluates the given ephemeris directly.
+  /// (ephemeris/hermite_cache.hpp); 0 evaluates the given ephemeris directly.
   double ephemeris_cache_step_s = 900.0;
   propagation::IntegratorOptions integrator = {1e-12, 1e-7, 0.0, 0.0, 1000000, false};
   TargeterOptions targeter = default_targeter_options();

@@ -1,4 +1,4 @@
-#include "targetkit/targeting/ephemeris_cache.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 
 #include "targetkit/core/error.hpp"
 
-namespace targetkit::targeting {
+namespace targetkit {
 
 HermiteEphemerisCache::HermiteEphemerisCache(std::shared_ptr<const Ephemeris> source, double t0,
                                              double t1, double step)
@@ -73,4 +73,4 @@ Vec6 HermiteEphemerisCache::state(Body target, Body center, const Epoch& epoch) 
   return wrt_earth(target, t) - wrt_earth(center, t);
 }
 
-}  // namespace targetkit::targeting
+}  // namespace targetkit

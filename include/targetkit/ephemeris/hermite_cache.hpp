@@ -6,11 +6,12 @@
 /// With 1800 s nodes the Moon position differs from ERFA Moon98 by well under a centimetre
 /// (interpolation error h^4 |x''''| / 384, |x''''| ~ r n^4).
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "targetkit/ephemeris/ephemeris.hpp"
 
-namespace targetkit::targeting {
+namespace targetkit {
 
 class HermiteEphemerisCache final : public Ephemeris {
  public:
@@ -28,4 +29,4 @@ class HermiteEphemerisCache final : public Ephemeris {
   std::string name_;
 };
 
-}  // namespace targetkit::targeting
+}  // namespace targetkit
