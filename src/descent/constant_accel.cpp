@@ -462,7 +462,8 @@ struct EatonResult {
   int iterations = 0;
 };
 EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, const Vec3& u_lb,
-                            double t_max) {
+                            double t_max, const ConstantAccelOptions& opt, int margin_iterations,
+                            DescentSolution& early) {
   EatonResult out;
   double t = tau_lb;
   // start direction at tau_lb: (u_lb, 0) touches (phi = 0); tilting lambda_R against
@@ -493,7 +494,7 @@ EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, co
     for (const double sg : {1.0, -1.0}) consider(c * u_lb, sg * u_lb);
   }
   for (int k = 0; k < 40; ++k) {
-    const ReachabilityMargin m = reachability_margin(p, a, t, lv, lr, u_lb);
+    const ReachabilityMargin m = reachability_margin(p, a, t, lv, lr, u_lb, margin_iterations);
     out.iterations += m.iterations;
     if (m.margin > 0.0) {
       lv = m.lambda_v;
@@ -516,6 +517,22 @@ EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, co
     if (tn <= t * (1.0 + 1e-11)) {
       out.converged = true;
       break;
+    }
+    if (tn - t < 1e-3 * t) {
+      // close to the first reachable time: Newton on the primer from here; kept when the
+      // certificate of its own direction closes the gap [tn, tau_o)
+      const PrimerNewtonResult pn = primer_newton(p, a, -lv, -lr, tn, 12);
+      if (pn.converged && pn.tau >= tn * (1.0 - 1e-7)) {
+        DescentSolution c = build_from_primer(p, a, pn, opt);
+        if (c.ok() &&
+            (c.time_of_flight <= tn * (1.0 + 1e-7) || certify_solution(p, a, c, tn, u_lb))) {
+          c.certified_minimum = true;
+          early = c;
+          out.converged = true;
+          t = tn;
+          break;
+        }
+      }
     }
     t = tn;
   }
@@ -638,39 +655,49 @@ DescentSolution solve_constant_acceleration(const DescentProblem& p,
   DescentSolution candidate = base_solution(p);
   int dual_iterations = 0;
   if (opt.method == ConstantAccelMethod::Certified) {
-    const EatonResult er = eaton_iteration(p, a, tau_lb, vo.direction, 1000.0 * tau_lb);
-    dual_iterations = er.iterations;
-    if (er.converged) {
+    // short margin solves first (any separating direction is a proof; the iteration only
+    // needs them to be good), full ones if that does not end with a certified arc
+    for (const int margin_iterations : {3, 10}) {
+      DescentSolution early = base_solution(p);
+      const EatonResult er = eaton_iteration(p, a, tau_lb, vo.direction, 1000.0 * tau_lb, opt,
+                                             margin_iterations, early);
+      dual_iterations += er.iterations;
+      if (early.certified_minimum) {
+        early.tau_lower_bound = tau_lb;
+        early.tau_upper_bound = ub.found ? ub.tau : 0.0;
+        early.dual_iterations = dual_iterations;
+        finish_solution(early, p, opt.surface_samples);
+        return early;
+      }
+      if (!er.converged) continue;
       const PrimerNewtonResult pn = primer_newton(p, a, -er.lambda_v, -er.lambda_r, er.t, 30);
-      candidate = build_from_primer(p, a, pn, opt);
-      if (!candidate.ok()) {
+      DescentSolution c = build_from_primer(p, a, pn, opt);
+      if (!c.ok()) {
         // the support point of the last separating direction, when it meets the target
         PrimerNewtonResult direct;
         direct.converged = true;
         direct.c_v = -er.lambda_v;
         direct.c_r = -er.lambda_r;
         direct.tau = er.t;
-        candidate = build_from_primer(p, a, direct, opt);
-#ifdef TK_MARGIN_DEBUG
-        std::fprintf(stderr, "newton failed (it %d, tau %.9f); direct miss %.3e m %.3e m/s\n",
-                     pn.iterations, pn.tau, candidate.position_miss, candidate.velocity_miss);
-#endif
+        c = build_from_primer(p, a, direct, opt);
       }
       // certified: within 1e-7 of the proven lower bound er.t, or phi > 0 for the candidate's
       // own direction from er.t up to its time of flight
-      const double tc = candidate.time_of_flight;
-      if (candidate.ok() && tc >= er.t * (1.0 - 1e-7) &&
-          (tc <= er.t * (1.0 + 1e-7) || certify_solution(p, a, candidate, er.t, vo.direction))) {
-        candidate.certified_minimum = true;
-        candidate.tau_lower_bound = tau_lb;
-        candidate.tau_upper_bound = ub.found ? ub.tau : 0.0;
-        candidate.dual_iterations = dual_iterations;
-        finish_solution(candidate, p, opt.surface_samples);
-        return candidate;
+      const double tc = c.time_of_flight;
+      if (c.ok() && tc >= er.t * (1.0 - 1e-7) &&
+          (tc <= er.t * (1.0 + 1e-7) || certify_solution(p, a, c, er.t, vo.direction))) {
+        c.certified_minimum = true;
+        c.tau_lower_bound = tau_lb;
+        c.tau_upper_bound = ub.found ? ub.tau : 0.0;
+        c.dual_iterations = dual_iterations;
+        finish_solution(c, p, opt.surface_samples);
+        return c;
+      }
+      if (c.ok() && (!candidate.ok() || c.time_of_flight < candidate.time_of_flight)) {
+        candidate = c;
       }
     }
   }
-
 
   Ctx ctx{p, a, opt};
   // Pass 1: coarse grid, branch ends resolved to 1/64 of a cell. Pass 2: branch ends

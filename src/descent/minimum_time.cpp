@@ -191,8 +191,8 @@ double certify_unreachable(const DescentProblem& p, double a, const Vec3& lv, co
 }
 
 ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double tau,
-                                       const Vec3& start_v, const Vec3& start_r,
-                                       const Vec3& u_ref) {
+                                       const Vec3& start_v, const Vec3& start_r, const Vec3& u_ref,
+                                       int max_iterations) {
   using V6 = Eigen::Matrix<double, 6, 1>;
   ReachabilityMargin out;
   const TildeVectors tv =
@@ -222,7 +222,7 @@ ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double
   z.normalize();
   double f = f_grad(z, g);
   const double gtol = 1e-8 * (1.0 + b.norm()) * (u_ref.squaredNorm() > 0.0 ? 1e-3 : 1.0);
-  for (int it = 0; it < 10; ++it) {
+  for (int it = 0; it < max_iterations; ++it) {
     out.iterations = it + 1;
     const V6 gt = g - g.dot(z) * z;  // gradient on the unit sphere
     if (gt.norm() <= gtol) {
@@ -237,9 +237,13 @@ ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double
     hess.topRightCorner<3, 3>() = k1;
     hess.bottomLeftCorner<3, 3>() = k1;
     hess.bottomRightCorner<3, 3>() = k2;
-    const Mat6 proj = Mat6::Identity() - z * z.transpose();
-    // exact where f < 0 (the separating region); |f| keeps it positive definite elsewhere
-    const Mat6 ht = proj * hess * proj + (std::abs(f) + 1e-15) * proj + z * z.transpose();
+    const Mat6 zz = z * z.transpose();
+    const Mat6 proj = Mat6::Identity() - zz;
+    // P H P = H - z (H z)^T - (H z) z^T + (z.H z) z z^T; exact where f < 0 (the separating
+    // region), |f| keeps it positive definite elsewhere
+    const V6 hz = hess * z;
+    Mat6 ht = hess - z * hz.transpose() - hz * z.transpose() + (z.dot(hz) + 1.0) * zz;
+    ht += (std::abs(f) + 1e-15) * proj;
     // Levenberg-Marquardt damping keeps the step within ~30 degrees on the sphere (the
     // Hessian is nearly singular along C_R parallel to C_V near a constant-direction arc)
     V6 d = V6::Zero();

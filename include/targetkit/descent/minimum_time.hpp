@@ -55,7 +55,7 @@ struct ReachabilityMargin {
 };
 ReachabilityMargin reachability_margin(const DescentProblem& problem, double accel, double tau,
                                        const Vec3& start_v, const Vec3& start_r,
-                                       const Vec3& u_ref = Vec3::Zero());
+                                       const Vec3& u_ref = Vec3::Zero(), int max_iterations = 10);
 
 /// Final position and velocity of the bilinear-tangent arc (eq 15, |a_T| = accel, one phase)
 /// and their partial derivatives with respect to C_V, C_R and tau.
