@@ -210,6 +210,7 @@ struct LandingSpec {
   bool divert = false;
   double position_tol = 1.0, velocity_tol = 0.5;
   double mass_kg = 0.0, isp_s = 0.0;
+  bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
   // Monte Carlo only
   sim::MonteCarloOptions mc;
   std::size_t plot_runs = 100;
@@ -263,7 +264,20 @@ LandingSpec read_landing(const ScenarioNode& root) {
     s.isp_s = v->number_or("isp_s", 0.0, Range::non_negative());
   }
   if (auto g = root.child_opt("guidance")) {
-    c.guidance_gravity_mps2 = g->number_or("surface_gravity_mps2", 1.635, Range::non_negative());
+    // g_o of eq 109: Table 3's 1.635 m/s^2 (or surface_gravity_mps2), or the simulation's own
+    // GM/R^2 (gravity: model), which removes the Table 3 / Table 4 mismatch
+    const std::string gsrc = g->string_or("gravity", "table3", {"table3", "model"});
+    if (gsrc == "model") {
+      if (g->has("surface_gravity_mps2")) {
+        g->fail("surface_gravity_mps2",
+                "guidance.gravity: model takes g_o = moon.gm_km3ps2 / moon.radius_km^2; remove "
+                "guidance.surface_gravity_mps2 or set guidance.gravity: table3");
+      }
+      c.guidance_gravity_mps2 = c.planet.surface_gravity();
+      s.gravity_model = true;
+    } else {
+      c.guidance_gravity_mps2 = g->number_or("surface_gravity_mps2", 1.635, Range::non_negative());
+    }
     c.centripetal_correction = g->boolean_or("centripetal_correction", true);
     c.guidance_period_s = g->number_or("period_s", 10.0, Range::positive());
     c.open_loop_tgo_s = g->number_or("open_loop_time_to_go_s", 10.0, Range::non_negative());
@@ -493,6 +507,7 @@ class LandingSimulationRun final : public ProblemRun {
     add_constraints(out.result, o, s_);
     const FirstCall fc = first_call(r, s_.config);
     out.block["config"] = config_json(s_.config);
+    out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["nominal"] = outcome_json(o);
     out.block["guidance_calls"] = calls_json(r);
     if (fc.ok) {
@@ -627,6 +642,7 @@ class LandingMonteCarloRun final : public ProblemRun {
 
     const FirstCall fc = first_call(nominal, s_.config);
     out.block["config"] = config_json(s_.config);
+    out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["nominal"] = outcome_json(nominal.outcome);
     if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);
     out.block["monte_carlo"] = {{"runs", sm.runs},

@@ -133,6 +133,34 @@ TEST(MonteCarlo, DispersedRunsLandWithinTolerance) {
   }
 }
 
+TEST(MonteCarlo, ModelGravityHundredDispersedRunsPrimaryAndDivertWithinTolerance) {
+  // Rea & Bishop section XII acceptance (issue 6): 100 dispersed runs (Table 5, seed 1) to the
+  // primary and, with the same dispersed states, to the divert site all land within 1 m and
+  // 0.5 m/s, both east ranges of Table 1 (ERRATA), in the guidance frame of the scenario files,
+  // when the guidance's g_o of eq 109 is the simulated GM/R^2 (guidance.gravity: model).
+  for (const double east : {-21120.0, -11120.0}) {
+    for (const bool divert : {false, true}) {
+      LandingConfig c;
+      c.initial.range_east_m = east;
+      c.guidance_frame = GuidanceFrame::VehicleCurvilinear;
+      c.guidance_gravity_mps2 = c.planet.surface_gravity();
+      if (divert) c.divert = rea_bishop_divert_target();
+      MonteCarloOptions o;
+      o.runs = 100;
+      o.seed = 1;
+      const auto r = run_monte_carlo(c, constant_acceleration_guidance(), o);
+      EXPECT_EQ(r.summary.completed, 100u) << east << " divert " << divert;
+      EXPECT_EQ(r.summary.guidance_failures, 0u) << east << " divert " << divert;
+      EXPECT_EQ(r.summary.within_tolerance, 100u) << east << " divert " << divert;
+      for (const auto& run : r.runs) {
+        EXPECT_LT(run.outcome.final.position_error_m, 1.0) << east << " run " << run.index;
+        EXPECT_LT(run.outcome.final.velocity_error_mps, 0.5) << east << " run " << run.index;
+        if (divert) EXPECT_TRUE(run.outcome.redesignated) << east << " run " << run.index;
+      }
+    }
+  }
+}
+
 TEST(MonteCarlo, BadOptionsRejected) {
   LandingConfig c;
   MonteCarloOptions o;
