@@ -137,8 +137,13 @@ SectionXEvaluation evaluate_section_x(const Vec3& r0, const Vec3& v0, const Vec3
 
 void finish_solution(DescentSolution& s, const DescentProblem& p, int surface_samples) {
   const DescentSample fin = s.state_at(s.time_of_flight);
-  s.position_miss = p.sigma.no_position() ? 0.0 : (fin.position - p.target_position).norm();
-  s.velocity_miss = (fin.velocity - p.target_velocity).norm();
+  Vec3 dr = fin.position - p.target_position, dv = fin.velocity - p.target_velocity;
+  for (int i = 0; i < 3; ++i) {
+    if (!p.sigma.position[i]) dr[i] = 0.0;  // free components are not misses (eq 6)
+    if (!p.sigma.velocity[i]) dv[i] = 0.0;
+  }
+  s.position_miss = dr.norm();
+  s.velocity_miss = dv.norm();
   double zmin = std::min(p.position.z(), fin.position.z());
   for (int i = 1; i < surface_samples; ++i) {
     const double t = s.time_of_flight * i / surface_samples;
@@ -542,6 +547,55 @@ EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, co
   return out;
 }
 
+}  // namespace
+
+/// Per-component switches of eq 6 (other than all / velocity only): Newton on the primer with
+/// the transversality conditions (C_R,i = 0 for a free position component, C_V,i = 0 for a free
+/// velocity component), started from the fully constrained solution and, failing that, from
+/// the lower-bound arc of the constrained problem; verified on the constrained components; the
+/// certificate of its own direction (whose free components are zero) is checked from 1e-3 tau.
+static DescentSolution solve_general_switches(const DescentProblem& p,
+                                              const ConstantAccelOptions& opt) {
+  const double a = p.accel.max;
+  DescentProblem full = p;
+  full.sigma = ConstraintSwitches{};
+  ConstantAccelOptions o = opt;
+  o.warm_start = false;
+  DescentSolution best = base_solution(p);
+  best.status = DescentStatus::Infeasible;
+  best.reason = InfeasibleReason::PositionUnreachable;
+  const DescentSolution f = solve_constant_acceleration(full, o);
+  const VelocityOnlySolution vo =
+      velocity_only_constant(p.target_velocity - p.velocity, p.gravity, a);
+  struct Start {
+    Vec3 cv, cr;
+    double tau;
+  };
+  std::array<Start, 3> starts{};
+  int ns = 0;
+  if (f.ok()) starts[ns++] = {f.c_v, f.c_r, f.time_of_flight};
+  if (vo.feasible) starts[ns++] = {-vo.direction, Vec3::Zero(), vo.tau};
+  if (opt.warm_start && opt.warm_time_of_flight > 0.0) {
+    starts[ns++] = {opt.warm_c_v, opt.warm_c_r, opt.warm_time_of_flight};
+  }
+  for (int k = 0; k < ns; ++k) {
+    const PrimerNewtonResult pn =
+        primer_newton(p, a, starts[k].cv, starts[k].cr, starts[k].tau, 40);
+    if (!pn.converged) continue;
+    DescentSolution c = build_from_primer(p, a, pn, opt);
+    if (c.ok() && (!best.ok() || c.time_of_flight < best.time_of_flight)) best = c;
+  }
+  if (!best.ok()) return best;
+  best.reason = InfeasibleReason::None;
+  const double tc = best.time_of_flight;
+  best.certified_minimum =
+      certify_unreachable(p, a, -best.c_v, -best.c_r, 1e-3 * tc, tc, 400) >= tc * (1.0 - 1e-9);
+  finish_solution(best, p, opt.surface_samples);
+  return best;
+}
+
+namespace {
+
 bool along(const Vec3& x, const Vec3& e, double scale) {
   return (x - x.dot(e) * e).norm() <= 1e-9 * scale;
 }
@@ -556,6 +610,9 @@ DescentSolution solve_constant_acceleration(const DescentProblem& p,
   const Vec3 dv = p.target_velocity - p.velocity;
   const VelocityOnlySolution vo = velocity_only_constant(dv, p.gravity, a);  // eqs 84-94
 
+  if (!p.sigma.all_velocity() || (!p.sigma.all_position() && !p.sigma.no_position())) {
+    return solve_general_switches(p, opt);
+  }
   if (p.sigma.no_position()) {
     if (!vo.feasible) {
       s.status = DescentStatus::Infeasible;

@@ -48,10 +48,20 @@ void validate(const DescentProblem& p, bool require_constant) {
   }
   const bool full = p.sigma.all_position() && p.sigma.all_velocity();
   const bool vel_only = p.sigma.no_position() && p.sigma.all_velocity();
-  if (!full && !vel_only) {
+  const bool any =
+      !p.sigma.no_position() || p.sigma.velocity[0] || p.sigma.velocity[1] || p.sigma.velocity[2];
+  if (!any) {
     throw InputError(fmt::format(
-        "sigma (eq 6 switches) must be all position and all velocity on, or all position off "
-        "and all velocity on; received position {}{}{} velocity {}{}{}",
+        "sigma (eq 6 switches): at least one final position or velocity component must be "
+        "constrained; received position {}{}{} velocity {}{}{}",
+        int(p.sigma.position[0]), int(p.sigma.position[1]), int(p.sigma.position[2]),
+        int(p.sigma.velocity[0]), int(p.sigma.velocity[1]), int(p.sigma.velocity[2])));
+  }
+  if (!require_constant && !full && !vel_only) {
+    throw InputError(fmt::format(
+        "sigma (eq 6 switches): the bounded-thrust solver supports all position and all "
+        "velocity on, or all position off and all velocity on (per-component switches: "
+        "constant thrust acceleration only); received position {}{}{} velocity {}{}{}",
         int(p.sigma.position[0]), int(p.sigma.position[1]), int(p.sigma.position[2]),
         int(p.sigma.velocity[0]), int(p.sigma.velocity[1]), int(p.sigma.velocity[2])));
   }

@@ -114,6 +114,20 @@ TEST(DescentBounded, PhasesFromPrimerFollowSwitchingCondition) {
   EXPECT_DOUBLE_EQ(ph[1].accel, 0.5);
 }
 
+TEST(DescentBounded, PerComponentSwitchesAreRejectedByTheBoundedSolver) {
+  DescentProblem p = table1(-21120.0, 1.0);
+  p.sigma.position = {true, false, true};
+  try {
+    (void)solve_bounded_acceleration(p);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "sigma (eq 6 switches): the bounded-thrust solver supports all position and all "
+              "velocity on, or all position off and all velocity on (per-component switches: "
+              "constant thrust acceleration only); received position 101 velocity 111");
+  }
+}
+
 TEST(DescentBounded, InvalidBoundsThrow) {
   DescentProblem p = table1(-21120.0, 6.0);  // a_min > a_max
   try {

@@ -417,6 +417,14 @@ TEST(DescentConstant, BadInputsThrowNamedErrors) {
   p.accel.max = -2.0;
   EXPECT_THROW((void)solve_constant_acceleration(p), InputError);
   p = table1();
-  p.sigma.position = {true, false, true};
-  EXPECT_THROW((void)solve_constant_acceleration(p), InputError);
+  p.sigma.position = {false, false, false};
+  p.sigma.velocity = {false, false, false};
+  try {
+    (void)solve_constant_acceleration(p);
+    FAIL() << "no throw";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "sigma (eq 6 switches): at least one final position or velocity component must be "
+              "constrained; received position 000 velocity 000");
+  }
 }

@@ -115,3 +115,31 @@ TEST(DescentReference, SeededRandomStatesAnalyticMatchesIpopt) {
     expect_analytic_matches_ipopt(p, ("random state " + std::to_string(i)).c_str());
   }
 }
+
+TEST(DescentReference, PerComponentSwitchesAnalyticMatchesIpopt) {
+  // Rea & Bishop eq 6 with per-component switches, constant a_T: the primer Newton path (free
+  // position component -> C_R,i = 0, free velocity component -> C_V,i = 0) against the Ipopt
+  // transcription with the same free final components.
+  {
+    DescentProblem p = table1(-11120.0);
+    p.sigma.velocity = {false, false, true};  // horizontal final velocity free
+    const DescentSolution s = solve_constant_acceleration(p);
+    ASSERT_TRUE(s.ok());
+    EXPECT_NEAR(s.c_v.x(), 0.0, 1e-9 * s.c_v.norm());
+    EXPECT_NEAR(s.c_v.y(), 0.0, 1e-9 * s.c_v.norm());
+    expect_analytic_matches_ipopt(p, "east -11120 m, horizontal final velocity free");
+  }
+  {
+    DescentProblem p = table1(-21120.0);
+    p.sigma.position = {true, true, false};  // final altitude free
+    const DescentSolution s = solve_constant_acceleration(p);
+    ASSERT_TRUE(s.ok());
+    EXPECT_NEAR(s.c_r.z(), 0.0, 1e-9 * s.c_r.norm());
+    expect_analytic_matches_ipopt(p, "east -21120 m, final altitude free");
+  }
+  {
+    DescentProblem p = table1(-11120.0);
+    p.sigma.position = {true, false, true};  // north free
+    expect_analytic_matches_ipopt(p, "east -11120 m, final north position free");
+  }
+}

@@ -46,8 +46,9 @@ struct DescentProblem {
 /// @param require_constant  the constant-acceleration solver uses accel.max only and does
 ///        not look at accel.min.
 /// @throws InputError naming the parameter, the valid range and the value received:
-///         NaN/Inf anywhere, accel.max <= 0, accel.min < 0, accel.min > accel.max, a sigma
-///         combination other than {all position, all velocity} or {no position, all velocity}.
+///         NaN/Inf anywhere, accel.max <= 0, accel.min < 0, accel.min > accel.max, no sigma
+///         switch on at all, or (bounded solver, require_constant = false) a sigma combination
+///         other than {all position, all velocity} or {no position, all velocity}.
 void validate(const DescentProblem& problem, bool require_constant);
 
 /// Topocentric state from the paper's Table 1 quantities (Rea & Bishop Table 1): range north

@@ -349,6 +349,9 @@ IpoptDescentResult solve_once(const DescentProblem& problem, const IpoptDescentO
   app->Options()->SetNumericValue("tol", options.tol);
   app->Options()->SetIntegerValue("max_iter", options.max_iter);
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (options.max_cpu_time_s > 0.0) {
+    app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) return out;
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
   out.iterations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;

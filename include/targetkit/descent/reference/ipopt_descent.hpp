@@ -20,7 +20,8 @@ struct IpoptDescentOptions {
   double initial_tau = 0.0;    ///< initial guess of tau [s]; 0: max(2 dR/(V_o+V_f), dV/(0.8 a_max))
   bool constant_accel = true;  ///< sigma fixed at accel.max; else a_min <= sigma <= a_max
   double tol = 1e-10;
-  int max_iter = 400;  ///< per attempt; a second attempt starts from 1.5 x the guessed tau
+  int max_iter = 400;           ///< per attempt; a second attempt starts from 1.5 x the guessed tau
+  double max_cpu_time_s = 0.0;  ///< per attempt (Ipopt max_cpu_time); 0: no limit
 };
 
 struct IpoptDescentResult {
