@@ -211,6 +211,7 @@ struct LandingSpec {
   double position_tol = 1.0, velocity_tol = 0.5;
   double mass_kg = 0.0, isp_s = 0.0;
   bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
+  bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
   // Monte Carlo only
   sim::MonteCarloOptions mc;
   std::size_t plot_runs = 100;
@@ -260,6 +261,11 @@ LandingSpec read_landing(const ScenarioNode& root) {
   if (auto v = root.child_opt("vehicle")) {
     const double a = v->number_or("thrust_accel_mps2", 5.5, Range::positive());
     c.accel = {a, a};
+    if (v->has("min_thrust_accel_mps2")) {
+      // bounded guidance (section IX): a_min <= a_T <= thrust_accel_mps2
+      c.accel.min = v->number_or("min_thrust_accel_mps2", a, Range::closed(0.0, a));
+      s.bounded = true;
+    }
     s.mass_kg = v->number_or("initial_mass_kg", 0.0, Range::non_negative());
     s.isp_s = v->number_or("isp_s", 0.0, Range::non_negative());
   }
@@ -492,7 +498,8 @@ class LandingSimulationRun final : public ProblemRun {
   explicit LandingSimulationRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext&) override {
     RunOutput out;
-    const auto guidance = sim::constant_acceleration_guidance();
+    const auto guidance =
+        s_.bounded ? sim::bounded_acceleration_guidance() : sim::constant_acceleration_guidance();
     const sim::LandingResult r = sim::simulate_landing(s_.config, guidance);
     const auto& o = r.outcome;
     out.result.status = landing_status(o);
@@ -508,6 +515,8 @@ class LandingSimulationRun final : public ProblemRun {
     const FirstCall fc = first_call(r, s_.config);
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
+    out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
+    out.block["config"]["min_thrust_accel_mps2"] = s_.config.accel.min;
     out.block["nominal"] = outcome_json(o);
     out.block["guidance_calls"] = calls_json(r);
     if (fc.ok) {
@@ -592,7 +601,8 @@ class LandingMonteCarloRun final : public ProblemRun {
   explicit LandingMonteCarloRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const auto guidance = sim::constant_acceleration_guidance();
+    const auto guidance =
+        s_.bounded ? sim::bounded_acceleration_guidance() : sim::constant_acceleration_guidance();
     const sim::LandingResult nominal = sim::simulate_landing(s_.config, guidance);
     sim::MonteCarloOptions o = s_.mc;
     const auto t0 = std::chrono::steady_clock::now();
@@ -643,6 +653,8 @@ class LandingMonteCarloRun final : public ProblemRun {
     const FirstCall fc = first_call(nominal, s_.config);
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
+    out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
+    out.block["config"]["min_thrust_accel_mps2"] = s_.config.accel.min;
     out.block["nominal"] = outcome_json(nominal.outcome);
     if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);
     out.block["monte_carlo"] = {{"runs", sm.runs},

@@ -9,4 +9,14 @@ GuidanceLaw constant_acceleration_guidance(const descent::ConstantAccelOptions& 
   };
 }
 
+GuidanceLaw bounded_acceleration_guidance() {
+  return [](const descent::DescentProblem& p) {
+    descent::DescentProblem q = p;
+    q.surface_z = -1e300;  // the simulation watches the altitude itself
+    descent::BoundedOptions o;
+    o.surface_samples = 0;
+    return descent::solve_bounded_acceleration(q, o);
+  };
+}
+
 }  // namespace targetkit::sim

@@ -177,6 +177,36 @@ TEST(Landing, ConsistentGuidanceGravityMeetsToleranceTightly) {
   }
 }
 
+TEST(Landing, BoundedThrustGuidanceLands) {
+  // Bounded thrust acceleration 1 <= a_T <= 5.5 m/s^2 (Rea & Bishop section IX; Table 6's
+  // optimizer column is the bounded problem): the closed loop with the bounded guidance law
+  // lands on the primary and the divert site within 1 m and 0.5 m/s (guidance gravity GM/R^2),
+  // never commands outside the bounds, and uses no more delta-V than the constant-5.5 loop.
+  for (bool divert : {false, true}) {
+    LandingConfig c = corrected_config();
+    c.guidance_gravity_mps2 = c.planet.surface_gravity();
+    c.guidance_frame = GuidanceFrame::VehicleCurvilinear;
+    if (divert) c.divert = rea_bishop_divert_target();
+    const LandingOutcome k = simulate_landing(c, constant_acceleration_guidance()).outcome;
+    c.accel = {1.0, 5.5};
+    c.sample_interval_s = 0.5;
+    const LandingResult r = simulate_landing(c, bounded_acceleration_guidance());
+    const LandingOutcome& o = r.outcome;
+    ASSERT_EQ(o.status, LandingStatus::Completed) << "divert " << divert;
+    EXPECT_EQ(o.guidance_failures, 0);
+    EXPECT_LT(o.final.position_error_m, 1.0) << "divert " << divert;
+    EXPECT_LT(o.final.velocity_error_mps, 0.5) << "divert " << divert;
+    EXPECT_LE(o.performance_index_mps, k.performance_index_mps + 1e-6) << "divert " << divert;
+    bool below_max = false;
+    for (const LandingSample& smp : r.trajectory) {
+      EXPECT_GE(smp.thrust_accel_mps2, 1.0 - 1e-9);
+      EXPECT_LE(smp.thrust_accel_mps2, 5.5 + 1e-9);
+      if (smp.thrust_accel_mps2 < 5.0) below_max = true;
+    }
+    EXPECT_TRUE(below_max) << "no throttled phase was flown";
+  }
+}
+
 TEST(Landing, StepSizeConvergence) {
   // RK4 with the command evaluated at each stage: halving the step changes the end state by
   // far less than the acceptance tolerance.

@@ -1,6 +1,7 @@
 #pragma once
 /// @file Guidance laws for the closed-loop simulation: adapters from the descent module's
 /// guidance call to sim::GuidanceLaw.
+#include "targetkit/descent/bounded.hpp"
 #include "targetkit/descent/guidance.hpp"
 #include "targetkit/sim/landing.hpp"
 
@@ -11,5 +12,12 @@ namespace targetkit::sim {
 /// problem's position, velocity, target and (eq 109) gravity. Thread-safe and allocation-free.
 GuidanceLaw constant_acceleration_guidance(
     const descent::ConstantAccelOptions& options = descent::guidance_default_options());
+
+/// Bounded thrust acceleration a_min <= a_T <= a_max (Rea & Bishop section IX, problem.accel =
+/// {a_min, a_max}): one descent::solve_bounded_acceleration call per guidance call (structures
+/// max, max-min, min-max, max-min-max from the primer's switching function, eq 17-18; never above
+/// the constant-a_max performance index). Thread-safe; unlike the constant-acceleration law it
+/// is not checked for allocation-freedom.
+GuidanceLaw bounded_acceleration_guidance();
 
 }  // namespace targetkit::sim

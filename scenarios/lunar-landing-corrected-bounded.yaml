@@ -1,0 +1,47 @@
+# Rea & Bishop section XII closed loop with the bounded-thrust guidance of section IX
+# (1 <= a_T <= 5.5 m/s^2, the bounds of Table 6's optimizer column), corrected east range
+# -11 120 m (ERRATA.md), guidance gravity GM/R^2 (guidance.gravity: model). Variant of
+# lunar-landing-corrected.yaml; keys: docs/methods-sim.md.
+name: lunar-landing-corrected-bounded
+description: Rea & Bishop closed-loop lunar landing with bounded-thrust guidance (1 to 5.5 m/s^2), primary target, corrected east range -11 120 m (ERRATA), guidance gravity GM/R^2
+problem: landing_simulation
+moon:                      # Table 4
+  radius_km: 1737.4
+  gm_km3ps2: 4902.8
+  rotation_period_h: 655.728
+initial_state:             # Table 1
+  range_north_m: 3100
+  range_east_m: -11120   # ERRATA.md correction of Table 1
+  altitude_m: 6000
+  speed_mps: 350
+  flight_path_deg: -18.65
+  azimuth_deg: 104
+  convention: local_horizontal
+primary_target:            # Table 2, primary
+  latitude_deg: 58.9
+  longitude_deg: 146.73
+  altitude_m: 100
+  altitude_rate_mps: -5
+divert:                    # Table 2, divert (printed coordinates, ERRATA.md)
+  enabled: false
+  latitude_deg: 58.91649
+  longitude_deg: 146.76298
+  altitude_m: 100
+  altitude_rate_mps: -5
+  redesignation_range_m: 2000
+vehicle:                   # Table 3
+  thrust_accel_mps2: 5.5       # a_Tmax
+  min_thrust_accel_mps2: 1.0   # a_Tmin: bounded guidance (section IX)
+guidance:                  # section XII, eq 109
+  gravity: model           # g_o = GM/R^2 of the moon block
+  centripetal_correction: true
+  period_s: 10
+  open_loop_time_to_go_s: 10
+  frame: vehicle_curvilinear  # or target_topocentric (docs/methods-sim.md, "Guidance frame")
+simulation:
+  step_s: 0.05
+  max_time_s: 2000
+  sample_interval_s: 0.5
+tolerance:
+  position_m: 1.0
+  velocity_mps: 0.5
