@@ -21,7 +21,8 @@ LandingConfig config(double east, bool divert) {
 
 void BM_ClosedLoopLanding(benchmark::State& state) {
   const LandingConfig c = config(state.range(0) == 0 ? -11120.0 : -21120.0, state.range(1) != 0);
-  const auto g = constant_acceleration_guidance();
+  const auto g = constant_acceleration_guidance(targetkit::descent::guidance_default_options(),
+                                                state.range(2) != 0);
   int calls = 0, steps = 0;
   for (auto _ : state) {
     const LandingResult r = simulate_landing(c, g);
@@ -33,10 +34,12 @@ void BM_ClosedLoopLanding(benchmark::State& state) {
   state.counters["rk4_steps"] = steps;
 }
 BENCHMARK(BM_ClosedLoopLanding)
-    ->ArgNames({"printed_east", "divert"})
-    ->Args({0, 0})
-    ->Args({1, 0})
-    ->Args({0, 1})
+    ->ArgNames({"printed_east", "divert", "warm_start"})
+    ->Args({0, 0, 0})
+    ->Args({1, 0, 0})
+    ->Args({0, 1, 0})
+    ->Args({0, 0, 1})
+    ->Args({1, 0, 1})
     ->Unit(benchmark::kMicrosecond);
 
 void BM_MonteCarloThroughput(benchmark::State& state) {

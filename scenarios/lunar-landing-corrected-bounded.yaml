@@ -35,6 +35,7 @@ vehicle:                   # Table 3
 guidance:                  # section XII, eq 109
   gravity: model           # g_o = GM/R^2 of the moon block
   centripetal_correction: true
+  warm_start: false         # true: each call starts from the previous solution (certified answers only)
   period_s: 10
   open_loop_time_to_go_s: 10
   frame: vehicle_curvilinear  # or target_topocentric (docs/methods-sim.md, "Guidance frame")

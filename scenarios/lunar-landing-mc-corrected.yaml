@@ -33,6 +33,7 @@ vehicle:                   # Table 3
 guidance:                  # section XII, eq 109
   surface_gravity_mps2: 1.635
   centripetal_correction: true
+  warm_start: false         # true: each call starts from the previous solution (certified answers only)
   period_s: 10
   open_loop_time_to_go_s: 10
   frame: vehicle_curvilinear  # or target_topocentric (docs/methods-sim.md, "Guidance frame")

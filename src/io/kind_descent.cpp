@@ -212,6 +212,7 @@ struct LandingSpec {
   double mass_kg = 0.0, isp_s = 0.0;
   bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
   bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
+  bool warm_start = false;     ///< guidance.warm_start: each call from the previous solution
   // Monte Carlo only
   sim::MonteCarloOptions mc;
   std::size_t plot_runs = 100;
@@ -285,6 +286,7 @@ LandingSpec read_landing(const ScenarioNode& root) {
       c.guidance_gravity_mps2 = g->number_or("surface_gravity_mps2", 1.635, Range::non_negative());
     }
     c.centripetal_correction = g->boolean_or("centripetal_correction", true);
+    s.warm_start = g->boolean_or("warm_start", false);
     c.guidance_period_s = g->number_or("period_s", 10.0, Range::positive());
     c.open_loop_tgo_s = g->number_or("open_loop_time_to_go_s", 10.0, Range::non_negative());
     const std::string frame =
@@ -516,6 +518,7 @@ class LandingSimulationRun final : public ProblemRun {
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
+    out.block["config"]["guidance_warm_start"] = s_.warm_start;
     out.block["config"]["min_thrust_accel_mps2"] = s_.config.accel.min;
     out.block["nominal"] = outcome_json(o);
     out.block["guidance_calls"] = calls_json(r);
@@ -654,6 +657,7 @@ class LandingMonteCarloRun final : public ProblemRun {
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
+    out.block["config"]["guidance_warm_start"] = s_.warm_start;
     out.block["config"]["min_thrust_accel_mps2"] = s_.config.accel.min;
     out.block["nominal"] = outcome_json(nominal.outcome);
     if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);

@@ -176,6 +176,7 @@ struct Flight {
   double t_call = 0.0;
   double t_final = 0.0;
   Mat3 cmd_frame = Mat3::Identity();  // enu -> fixed of the frame the command is expressed in
+  int sol_target = -1;                // target index of sol
 
   /// Local east/north/up axes at planet-fixed position r.
   static Mat3 local_axes(const Vec3& r) {
@@ -338,7 +339,12 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
         guidance_gravity(xf, cfg.planet, cfg.guidance_gravity_mps2, cfg.centripetal_correction);
     p.accel = cfg.accel;
     p.surface_z = 0.0;
-    const descent::DescentSolution s = guidance(p);
+    GuidanceContext gctx;
+    if (fl.have_solution && fl.sol_target == fl.active) {
+      gctx.previous = &fl.sol;
+      gctx.since_previous_s = t - fl.t_call;
+    }
+    const descent::DescentSolution s = guidance(p, gctx);
     ++out.guidance_calls;
     const bool ok = usable(s);
     if (record) {
@@ -362,6 +368,7 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
     if (s.passes_below_surface) out.predicted_below_surface = true;
     if (out.guidance_calls == 1 || !fl.have_solution) out.first_time_to_go_s = s.time_of_flight;
     fl.sol = s;
+    fl.sol_target = fl.active;
     fl.have_solution = true;
     fl.t_call = t;
     fl.t_final = t + s.time_of_flight;

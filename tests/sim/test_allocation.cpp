@@ -28,13 +28,17 @@ TEST(Allocation, ClosedLoopFlightWithoutRecordAllocatesNothing) {
   c.initial.range_east_m = -11120.0;
   c.divert = rea_bishop_divert_target();
   c.sample_interval_s = 0.0;
-  const GuidanceLaw g = constant_acceleration_guidance();
-  (void)simulate_landing(c, g);  // warm-up (function-local statics)
-  const long before = g_allocations.load();
-  const LandingResult r = simulate_landing(c, g);
-  const long after = g_allocations.load();
-  ASSERT_TRUE(r.outcome.completed());
-  EXPECT_GT(r.outcome.steps, 1000);
-  EXPECT_EQ(after - before, 0) << "allocations during one flight of " << r.outcome.steps
-                               << " steps and " << r.outcome.guidance_calls << " guidance calls";
+  for (const bool warm : {false, true}) {
+    const GuidanceLaw g =
+        constant_acceleration_guidance(targetkit::descent::guidance_default_options(), warm);
+    (void)simulate_landing(c, g);  // warm-up (function-local statics)
+    const long before = g_allocations.load();
+    const LandingResult r = simulate_landing(c, g);
+    const long after = g_allocations.load();
+    ASSERT_TRUE(r.outcome.completed());
+    EXPECT_GT(r.outcome.steps, 1000);
+    EXPECT_EQ(after - before, 0) << "allocations during one flight of " << r.outcome.steps
+                                 << " steps and " << r.outcome.guidance_calls
+                                 << " guidance calls, warm start " << warm;
+  }
 }

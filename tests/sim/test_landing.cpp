@@ -207,6 +207,33 @@ TEST(Landing, BoundedThrustGuidanceLands) {
   }
 }
 
+TEST(Landing, WarmStartedGuidanceFliesTheSameLanding) {
+  // Warm start from the previous call (primer unchanged in time-to-go, time of flight minus the
+  // elapsed time; kept only when certified): the same flights, printed and corrected east,
+  // primary and divert, both guidance frames.
+  for (const double east : {-21120.0, -11120.0}) {
+    for (const bool divert : {false, true}) {
+      for (const GuidanceFrame fr :
+           {GuidanceFrame::TargetTopocentric, GuidanceFrame::VehicleCurvilinear}) {
+        LandingConfig c = corrected_config();
+        c.initial.range_east_m = east;
+        c.guidance_frame = fr;
+        if (divert) c.divert = rea_bishop_divert_target();
+        const LandingOutcome cold = simulate_landing(c, constant_acceleration_guidance()).outcome;
+        const LandingOutcome warm =
+            simulate_landing(
+                c, constant_acceleration_guidance(descent::guidance_default_options(), true))
+                .outcome;
+        ASSERT_EQ(warm.status, cold.status);
+        EXPECT_EQ(warm.guidance_calls, cold.guidance_calls);
+        EXPECT_NEAR(warm.time_of_flight_s, cold.time_of_flight_s, 1e-6) << east << " " << divert;
+        EXPECT_NEAR(warm.final.position_error_m, cold.final.position_error_m, 1e-6);
+        EXPECT_NEAR(warm.performance_index_mps, cold.performance_index_mps, 1e-5);
+      }
+    }
+  }
+}
+
 TEST(Landing, StepSizeConvergence) {
   // RK4 with the command evaluated at each stage: halving the step changes the end state by
   // far less than the acceptance tolerance.
@@ -265,8 +292,8 @@ TEST(Landing, FailingGuidanceNeverFliesNaN) {
   // command, counts the failures, and the flight ends without a NaN anywhere.
   const auto good = constant_acceleration_guidance();
   int calls = 0;
-  GuidanceLaw bad = [&](const descent::DescentProblem& p) {
-    descent::DescentSolution s = good(p);
+  GuidanceLaw bad = [&](const descent::DescentProblem& p, const GuidanceContext&) {
+    descent::DescentSolution s = good(p, GuidanceContext{});
     if (++calls > 1) s.c_v = Vec3::Constant(std::nan(""));
     return s;
   };

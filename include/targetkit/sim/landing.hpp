@@ -27,7 +27,15 @@ namespace targetkit::sim {
 /// One guidance call: the problem of Rea & Bishop section III posed in the target's
 /// topocentric frame (position, velocity, target, switches, eq 109 gravity, bounds), answered
 /// with a fixed-size solution whose thrust_accel(t) profile is flown open loop.
-using GuidanceLaw = std::function<descent::DescentSolution(const descent::DescentProblem&)>;
+/// What a guidance law may use besides the problem: the last accepted solution of the same
+/// target (its command profile is expressed in the frame the current problem is posed in) and
+/// the time since that call, e.g. for a warm start.
+struct GuidanceContext {
+  const descent::DescentSolution* previous = nullptr;  ///< null on the first call / new target
+  double since_previous_s = 0.0;                       ///< [s]
+};
+using GuidanceLaw =
+    std::function<descent::DescentSolution(const descent::DescentProblem&, const GuidanceContext&)>;
 
 /// Lander state in the quantities of Rea & Bishop Table 1 (also the dispersed quantities of
 /// Table 5).
