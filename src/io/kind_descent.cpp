@@ -115,7 +115,9 @@ json solution_json(const descent::DescentSolution& s) {
           {"min_z_m", s.min_z},
           {"tau_lower_bound_s", s.tau_lower_bound},
           {"tau_upper_bound_s", s.tau_upper_bound},
-          {"function_evaluations", s.function_evaluations}};
+          {"function_evaluations", s.function_evaluations},
+          {"certified_minimum", s.certified_minimum},
+          {"dual_iterations", s.dual_iterations}};
 }
 
 class PoweredDescentRun final : public ProblemRun {
@@ -135,7 +137,7 @@ class PoweredDescentRun final : public ProblemRun {
       return out;
     }
     r.status = SolveStatus::Converged;
-    r.iterations = sol.function_evaluations;
+    r.iterations = sol.function_evaluations + sol.dual_iterations;
     r.message = fmt::format(
         "constant thrust acceleration {} m/s^2: time of flight {:.4f} s, "
         "performance index {:.4f} m/s{}",
