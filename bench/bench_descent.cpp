@@ -42,6 +42,28 @@ void BM_GuidanceCall(benchmark::State& state) {
 }
 BENCHMARK(BM_GuidanceCall)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
+// A warm-started call: the state 10 s along the first call's arc, started from that call's
+// primer with its time of flight reduced by 10 s (the closed-loop option guidance.warm_start).
+void BM_GuidanceCallWarmStart(benchmark::State& state) {
+  const DescentProblem p = table1(state.range(0) == 0 ? -21120.0 : -11120.0, 0.0);
+  const GuidanceTarget tgt{p.target_position, p.target_velocity};
+  const DescentSolution first = descent_guidance(p.position, p.velocity, tgt, p.gravity, p.accel);
+  const DescentSample x = first.state_at(10.0);
+  ConstantAccelOptions o = guidance_default_options();
+  o.warm_start = true;
+  o.warm_c_v = first.c_v;
+  o.warm_c_r = first.c_r;
+  o.warm_time_of_flight = first.time_of_flight - 10.0;
+  bool certified = false;
+  for (auto _ : state) {
+    const DescentSolution s = descent_guidance(x.position, x.velocity, tgt, p.gravity, p.accel, o);
+    benchmark::DoNotOptimize(s.time_of_flight);
+    certified = s.certified_minimum && s.dual_iterations == 0;
+  }
+  state.counters["answered_warm"] = certified ? 1 : 0;
+}
+BENCHMARK(BM_GuidanceCallWarmStart)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
 // The section X search alone (ConstantAccelMethod::SectionX: scan, then the certificate check).
 void BM_SectionXSearchOnly(benchmark::State& state) {
   const DescentProblem p = table1(state.range(0) == 0 ? -21120.0 : -11120.0, 0.0);
