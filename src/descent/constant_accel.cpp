@@ -588,8 +588,49 @@ static DescentSolution solve_general_switches(const DescentProblem& p,
   if (!best.ok()) return best;
   best.reason = InfeasibleReason::None;
   const double tc = best.time_of_flight;
-  best.certified_minimum =
-      certify_unreachable(p, a, -best.c_v, -best.c_r, 1e-3 * tc, tc, 400) >= tc * (1.0 - 1e-9);
+  // lower bound from the constrained velocity components: |P (dV - g tau)| <= a tau, P the
+  // projection on them (eqs 84-94 restricted); below it the target is unreachable
+  double t0 = 1e-3 * tc;
+  {
+    Vec3 pdv = p.target_velocity - p.velocity, pg = p.gravity;
+    for (int i = 0; i < 3; ++i) {
+      if (!p.sigma.velocity[i]) pdv[i] = pg[i] = 0.0;
+    }
+    const double qa = pg.squaredNorm() - a * a, qb = -2.0 * pdv.dot(pg), qc = pdv.squaredNorm();
+    const double disc = qb * qb - 4.0 * qa * qc;
+    if (qc > 0.0 && qa < 0.0 && disc >= 0.0) {
+      const double r = (-qb - std::sqrt(disc)) / (2.0 * qa);  // the positive root (qa < 0)
+      if (r > t0 && r <= tc) t0 = r;
+    }
+  }
+  best.tau_lower_bound = t0;
+  // Eaton iteration over directions restricted to the constrained components; each step is
+  // also tried with the answer's own direction, which closes the last interval
+  Vec6 keep;
+  for (int i = 0; i < 3; ++i) {
+    keep[i] = p.sigma.velocity[i] ? 1.0 : 0.0;
+    keep[3 + i] = p.sigma.position[i] ? 1.0 : 0.0;
+  }
+  double t = t0;
+  Vec3 lv = Vec3::Zero(), lr = Vec3::Zero();
+  for (int k = 0; k < 40 && !best.certified_minimum; ++k) {
+    if (certify_unreachable(p, a, -best.c_v, -best.c_r, t, tc, 400) >= tc * (1.0 - 1e-9)) {
+      best.certified_minimum = true;
+      break;
+    }
+    const ReachabilityMargin m = reachability_margin(p, a, t, lv, lr, Vec3::Zero(), 10, keep);
+    best.dual_iterations += m.iterations;
+    if (!(m.margin > 0.0)) break;
+    lv = m.lambda_v;
+    lr = m.lambda_r;
+    const double tn = certify_unreachable(p, a, lv, lr, t, tc, 200);
+    if (tn >= tc * (1.0 - 1e-9)) {
+      best.certified_minimum = true;
+      break;
+    }
+    if (tn <= t * (1.0 + 1e-11)) break;
+    t = tn;
+  }
   finish_solution(best, p, opt.surface_samples);
   return best;
 }

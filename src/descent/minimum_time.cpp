@@ -192,9 +192,10 @@ double certify_unreachable(const DescentProblem& p, double a, const Vec3& lv, co
 
 ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double tau,
                                        const Vec3& start_v, const Vec3& start_r, const Vec3& u_ref,
-                                       int max_iterations) {
+                                       int max_iterations, const Vec6& keep) {
   using V6 = Eigen::Matrix<double, 6, 1>;
   ReachabilityMargin out;
+  const bool masked = keep.minCoeff() < 1.0;
   const TildeVectors tv =
       tilde_vectors(p.position, p.velocity, p.target_position, p.target_velocity, p.gravity, tau);
   // b - (u, u / 2): the target relative to the end of the constant-direction arc along u
@@ -206,6 +207,7 @@ ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double
     const Excess ex = support_excess(z.head<3>(), z.tail<3>(), 1.0, u_ref);
     grad.head<3>() = ex.grad_v - b.head<3>();
     grad.tail<3>() = ex.grad_r - b.tail<3>();
+    if (masked) grad = grad.cwiseProduct(keep);
     return ex.value - z.dot(b);
   };
   V6 z, g;
@@ -215,6 +217,7 @@ ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double
     z.head<3>() = tv.v_tilde / (a * tau);
     z.tail<3>() = tv.r_tilde / (a * tau * tau);
   }
+  if (masked) z = z.cwiseProduct(keep);
   if (!(z.norm() > 0.0)) {
     out.converged = true;  // V~ = R~ = 0: the coasting arc reaches the target
     return out;
@@ -244,6 +247,16 @@ ReachabilityMargin reachability_margin(const DescentProblem& p, double a, double
     const V6 hz = hess * z;
     Mat6 ht = hess - z * hz.transpose() - hz * z.transpose() + (z.dot(hz) + 1.0) * zz;
     ht += (std::abs(f) + 1e-15) * proj;
+    if (masked) {
+      // directions restricted to the kept components (free final components of eq 6)
+      for (int i = 0; i < 6; ++i) {
+        if (keep[i] == 0.0) {
+          ht.row(i).setZero();
+          ht.col(i).setZero();
+          ht(i, i) = 1.0;
+        }
+      }
+    }
     // Levenberg-Marquardt damping keeps the step within ~30 degrees on the sphere (the
     // Hessian is nearly singular along C_R parallel to C_V near a constant-direction arc)
     V6 d = V6::Zero();

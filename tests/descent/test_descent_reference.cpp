@@ -127,6 +127,7 @@ TEST(DescentReference, PerComponentSwitchesAnalyticMatchesIpopt) {
     ASSERT_TRUE(s.ok());
     EXPECT_NEAR(s.c_v.x(), 0.0, 1e-9 * s.c_v.norm());
     EXPECT_NEAR(s.c_v.y(), 0.0, 1e-9 * s.c_v.norm());
+    EXPECT_TRUE(s.certified_minimum);
     expect_analytic_matches_ipopt(p, "east -11120 m, horizontal final velocity free");
   }
   {
@@ -135,11 +136,13 @@ TEST(DescentReference, PerComponentSwitchesAnalyticMatchesIpopt) {
     const DescentSolution s = solve_constant_acceleration(p);
     ASSERT_TRUE(s.ok());
     EXPECT_NEAR(s.c_r.z(), 0.0, 1e-9 * s.c_r.norm());
+    EXPECT_TRUE(s.certified_minimum);
     expect_analytic_matches_ipopt(p, "east -21120 m, final altitude free");
   }
   {
     DescentProblem p = table1(-11120.0);
     p.sigma.position = {true, false, true};  // north free
+    EXPECT_TRUE(solve_constant_acceleration(p).certified_minimum);
     expect_analytic_matches_ipopt(p, "east -11120 m, final north position free");
   }
 }

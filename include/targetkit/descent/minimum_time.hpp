@@ -45,7 +45,8 @@ double certify_unreachable(const DescentProblem& problem, double accel, const Ve
 /// h = f + |(x, y)|^2 / 2 is minimized by Newton's method (analytic gradient from the closed-form
 /// integrals, Gauss-Legendre Hessian, Armijo steps). Its minimizer is m (x, y)^ with
 /// m = max(0, -min over unit (x, y) of f): m > 0 means unreachable at tau, and (x, y)^ is the
-/// best separating direction there.
+/// best separating direction there. `keep` (1 or 0 per component of (lambda_V, lambda_R))
+/// restricts the directions, e.g. to the constrained final components of eq 6.
 struct ReachabilityMargin {
   double margin = 0.0;  ///< m [-]
   Vec3 lambda_v = Vec3::Zero();
@@ -55,7 +56,8 @@ struct ReachabilityMargin {
 };
 ReachabilityMargin reachability_margin(const DescentProblem& problem, double accel, double tau,
                                        const Vec3& start_v, const Vec3& start_r,
-                                       const Vec3& u_ref = Vec3::Zero(), int max_iterations = 10);
+                                       const Vec3& u_ref = Vec3::Zero(), int max_iterations = 10,
+                                       const Vec6& keep = Vec6::Ones());
 
 /// Final position and velocity of the bilinear-tangent arc (eq 15, |a_T| = accel, one phase)
 /// and their partial derivatives with respect to C_V, C_R and tau.
