@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "targetkit/descent/bounds.hpp"
 #include "targetkit/descent/constant_accel.hpp"
@@ -237,4 +238,37 @@ TEST(DescentMinimumTime, CertificateStepsNeverSkipAZeroOfPhi) {
   }
   EXPECT_LE(tz, first + 1e-3);
   EXPECT_GT(tz, first - 1e-3);
+}
+
+TEST(DescentMinimumTime, CertifiedAnswerIsNeverLongerThanTheSectionXSearch) {
+  // 1000 seeded states over a wide box around Table 1 (north +-3 km, east -22..-2 km, altitude
+  // 0.1-5.9 km, speed 150-350 m/s, flight-path -35..-5 deg, azimuth 70..130 deg): the certified
+  // solver answers every one with a certificate, and the independent section X search never
+  // finds a verified arc that is shorter (it may find a longer extremal or none).
+  constexpr double kD = 3.14159265358979323846 / 180.0;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> un(-1.0, 1.0);
+  int certified = 0, sx_found = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const double north = 3000 * un(rng), east = -12000 + 10000 * un(rng),
+                 alt = 3000 + 2900 * un(rng), speed = 150 + 200 * (0.5 + 0.5 * un(rng));
+    const double fpa = (-20 + 15 * un(rng)) * kD, az = (100 + 30 * un(rng)) * kD;
+    const Vec6 x = topocentric_state(north, east, alt, speed, fpa, az);
+    DescentProblem p = table1(-11120.0);
+    p.position = x.head<3>();
+    p.velocity = x.tail<3>();
+    const DescentSolution s = solve_constant_acceleration(p);
+    ConstantAccelOptions o;
+    o.method = ConstantAccelMethod::SectionX;
+    const DescentSolution q = solve_constant_acceleration(p, o);
+    ASSERT_TRUE(s.ok()) << "state " << i;
+    EXPECT_LT(s.position_miss, 1e-3);
+    if (s.certified_minimum) ++certified;
+    if (q.ok()) {
+      ++sx_found;
+      EXPECT_GE(q.time_of_flight, s.time_of_flight - 1e-6) << "state " << i;
+    }
+  }
+  EXPECT_EQ(certified, 1000);
+  EXPECT_GT(sx_found, 990);
 }
