@@ -11,10 +11,10 @@
 #include "targetkit/core/frames.hpp"
 #include "targetkit/core/geodesy.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/constraints.hpp"
-#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
 namespace targetkit::targeting {

@@ -8,6 +8,7 @@
 #include <new>
 #include <random>
 
+#include "descent_cases.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/descent/bounded.hpp"
 #include "targetkit/descent/guidance.hpp"
@@ -31,19 +32,8 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-DescentProblem table1(double east_m, double amin) {
-  const Vec6 x = topocentric_state(3100.0, east_m, 6000.0, 350.0, -18.65 * kDeg, 104.0 * kDeg);
-  DescentProblem p;
-  p.position = x.head<3>();
-  p.velocity = x.tail<3>();
-  p.target_position = Vec3(0.0, 0.0, 100.0);
-  p.target_velocity = Vec3(0.0, 0.0, -5.0);
-  p.gravity = Vec3(0.0, 0.0, -1.635);
-  p.accel = {amin, 5.5};
-  return p;
-}
+using descent_cases::kDeg;
+using descent_cases::table1;
 
 void expect_bounded_matches_ipopt(const DescentProblem& p, const char* what) {
   const DescentSolution b = solve_bounded_acceleration(p);

@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "descent_cases.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/descent/bounds.hpp"
 #include "targetkit/descent/constant_accel.hpp"
@@ -16,21 +17,8 @@ using namespace targetkit::descent;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-/// Rea & Bishop Table 1 initial state (with a chosen east range), Table 2 target (100 m,
-/// -5 m/s altitude rate, no horizontal velocity), Table 3 thrust acceleration and gravity.
-DescentProblem table1(double east_m = -21120.0) {
-  const Vec6 x = topocentric_state(3100.0, east_m, 6000.0, 350.0, -18.65 * kDeg, 104.0 * kDeg);
-  DescentProblem p;
-  p.position = x.head<3>();
-  p.velocity = x.tail<3>();
-  p.target_position = Vec3(0.0, 0.0, 100.0);
-  p.target_velocity = Vec3(0.0, 0.0, -5.0);
-  p.gravity = Vec3(0.0, 0.0, -1.635);
-  p.accel = {0.0, 5.5};
-  return p;
-}
+using descent_cases::kDeg;
+using descent_cases::table1;
 
 /// Independent path: fixed-step RK4 of eq 1 with the commanded thrust acceleration.
 Vec6 integrate_commands(const DescentSolution& s, int steps) {

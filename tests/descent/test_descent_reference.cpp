@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "descent_cases.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/reference/ipopt_descent.hpp"
 
@@ -14,19 +15,8 @@ using namespace targetkit::descent::reference;
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-DescentProblem table1(double east_m) {
-  const Vec6 x = topocentric_state(3100.0, east_m, 6000.0, 350.0, -18.65 * kDeg, 104.0 * kDeg);
-  DescentProblem p;
-  p.position = x.head<3>();
-  p.velocity = x.tail<3>();
-  p.target_position = Vec3(0.0, 0.0, 100.0);
-  p.target_velocity = Vec3(0.0, 0.0, -5.0);
-  p.gravity = Vec3(0.0, 0.0, -1.635);
-  p.accel = {0.0, 5.5};
-  return p;
-}
+using descent_cases::kDeg;
+using descent_cases::table1;
 
 }  // namespace
 
