@@ -175,3 +175,15 @@ TEST(DescentGuidance, GuidanceCallDoesNotAllocate) {
   EXPECT_TRUE(c.thrust_accel.allFinite());
   EXPECT_EQ(after - before, 0);
 }
+
+// The bounded solve (section IX, a_min <= a_T <= a_max) runs inside the bounded guidance law of
+// the landing simulation, so it is held to the same rule: no heap allocation.
+TEST(DescentGuidance, BoundedSolveDoesNotAllocate) {
+  const DescentProblem p = table1(-11120.0, 1.0);
+  (void)solve_bounded_acceleration(p);  // warm-up
+  const long before = g_allocations.load();
+  const DescentSolution s = solve_bounded_acceleration(p);
+  const long after = g_allocations.load();
+  EXPECT_TRUE(s.ok());
+  EXPECT_EQ(after - before, 0);
+}

@@ -42,3 +42,20 @@ TEST(Allocation, ClosedLoopFlightWithoutRecordAllocatesNothing) {
                                  << " guidance calls, warm start " << warm;
   }
 }
+
+TEST(Allocation, BoundedThrustFlightAllocatesNothing) {
+  using namespace targetkit::sim;
+  LandingConfig c;
+  c.initial.range_east_m = -11120.0;
+  c.accel = {1.0, 5.5};
+  c.sample_interval_s = 0.0;
+  const GuidanceLaw g = bounded_acceleration_guidance();
+  (void)simulate_landing(c, g);  // warm-up
+  const long before = g_allocations.load();
+  const LandingResult r = simulate_landing(c, g);
+  const long after = g_allocations.load();
+  ASSERT_TRUE(r.outcome.completed());
+  EXPECT_EQ(after - before, 0) << "allocations during one bounded-thrust flight of "
+                               << r.outcome.steps << " steps and " << r.outcome.guidance_calls
+                               << " guidance calls";
+}

@@ -21,8 +21,8 @@ GuidanceLaw constant_acceleration_guidance(
 /// Bounded thrust acceleration a_min <= a_T <= a_max (Rea & Bishop section IX, problem.accel =
 /// {a_min, a_max}): one descent::solve_bounded_acceleration call per guidance call (structures
 /// max, max-min, min-max, max-min-max from the primer's switching function, eq 17-18; never above
-/// the constant-a_max performance index). Thread-safe; unlike the constant-acceleration law it
-/// is not checked for allocation-freedom.
+/// the constant-a_max performance index). Thread-safe; allocates nothing (operator-new counting
+/// tests in tests/descent and tests/sim).
 GuidanceLaw bounded_acceleration_guidance();
 
 }  // namespace targetkit::sim
