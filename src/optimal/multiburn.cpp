@@ -251,13 +251,8 @@ struct LmOutcome {
 };
 
 LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const MultiburnOptions& o,
-                 const std::string& stage_name, const VecX* offset = nullptr) {
-  // f - offset = 0 (offset: the residual homotopy of solve_stage).
-  auto eval = [&](const VecX& a, bool partials) {
-    Evaluation e = detail::evaluate(s, m, a, partials);
-    if (offset) e.f -= *offset;
-    return e;
-  };
+                 const std::string& stage_name) {
+  auto eval = [&](const VecX& a, bool partials) { return detail::evaluate(s, m, a, partials); };
   const int N = s.unknowns();
   LmOutcome out;
   out.solve.status = SolveStatus::NotConverged;
@@ -420,57 +415,6 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
   out.alpha = alpha;
   out.max_error = weighted_max(ev.f);
   return out;
-}
-
-// One optimization stage: the iteration of eq A12 from alpha; if it fails, a residual homotopy
-// (solve f(alpha) = (1 - s) f(alpha0) for s from 0 to 1, adaptive steps in s) carries the
-// starting point to the solution, each step started from the previous one.
-LmOutcome solve_stage(const Setup& s, const ModelOptions& m, const VecX& alpha0,
-                      const MultiburnOptions& o, const std::string& name) {
-  LmOutcome direct = run_lm(s, m, alpha0, o, name);
-  if (direct.solve.status == SolveStatus::Converged || !o.residual_homotopy) return direct;
-  VecX r0;
-  try {
-    r0 = detail::evaluate(s, m, alpha0, false).f;
-  } catch (const Error&) {
-    return direct;
-  }
-  LmOutcome out;
-  out.solve.history = direct.solve.history;
-  VecX alpha = alpha0;
-  double sval = 0.0, ds = 0.1;
-  int total = direct.solve.iterations;
-  MultiburnOptions inner = o;
-  inner.max_iterations = 40;
-  inner.tolerance = std::max(o.tolerance, 1e-8);
-  for (int guard = 0; guard < 200 && sval < 1.0; ++guard) {
-    const double next = std::min(1.0, sval + ds);
-    const VecX off = (1.0 - next) * r0;
-    LmOutcome step = run_lm(s, m, alpha, inner, name + " homotopy s=" + fmt::format("{:.3f}", next),
-                            next < 1.0 ? &off : nullptr);
-    total += step.solve.iterations;
-    for (auto& h : step.solve.history) out.solve.history.push_back(h);
-    if (step.solve.status == SolveStatus::Converged) {
-      alpha = step.alpha;
-      sval = next;
-      ds = std::min(0.25, ds * 1.5);
-    } else {
-      ds *= 0.5;
-      if (ds < 1e-3) break;
-    }
-  }
-  if (sval < 1.0) {
-    direct.solve.history = out.solve.history;
-    direct.solve.iterations = total;
-    direct.solve.message += fmt::format("; residual homotopy stopped at s = {:.3f}", sval);
-    return direct;
-  }
-  LmOutcome fin = run_lm(s, m, alpha, o, name + " (after homotopy)");
-  for (auto& h : fin.solve.history) out.solve.history.push_back(h);
-  fin.solve.history = out.solve.history;
-  fin.solve.iterations += total;
-  fin.solve.message += " after a residual homotopy";
-  return fin;
 }
 
 double inclination_deg(const Vec6& x) {
@@ -732,7 +676,7 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
         alpha = est.alpha;
         alternative_coast = est.final_coast_alternative;
       }
-      auto lm = solve_stage(s, m, alpha, options, to_string(st));
+      auto lm = run_lm(s, m, alpha, options, to_string(st));
       if (lm.solve.status != SolveStatus::Converged && from_estimate &&
           !problem.final_time_estimate_s) {
         // The estimate gives two final coasts: timed on the target orbit from where the
@@ -742,7 +686,7 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
         VecX retry = alpha;
         retry[6 + 2 * n] = retry[6 + 2 * n - 1] + alternative_coast;
         const std::string label = fmt::format("final coast {:.1f} s", alternative_coast * s.tu);
-        auto second = solve_stage(s, m, retry, options, to_string(st) + " (" + label + ")");
+        auto second = run_lm(s, m, retry, options, to_string(st) + " (" + label + ")");
         std::vector<IterationRecord> hist = lm.solve.history;
         hist.insert(hist.end(), second.solve.history.begin(), second.solve.history.end());
         const int its = lm.solve.iterations + second.solve.iterations;

@@ -121,10 +121,6 @@ struct MultiburnOptions {
   int omega_segments = 1;                ///< >1: segmented omega arcs (beyond the paper)
   double integration_tolerance = 1e-12;  ///< inverse-square thrust arcs (rel = abs)
   int samples_per_arc = 40;              ///< trajectory samples per arc (even)
-  /// When the iteration fails from the starting point, follow f(alpha) = (1 - s) f(alpha0)
-  /// from s = 0 to 1 (beyond the paper; experimental: on the GEO transfer from the planner's
-  /// estimate it does not get past s = 0).
-  bool residual_homotopy = false;
   /// Called with one line per thrust-continuation solve (long runs); may be empty.
   std::function<void(const std::string&)> progress;
 };
