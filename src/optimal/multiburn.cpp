@@ -385,12 +385,12 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
           accepted = true;
           last_step = step.norm();
           alpha = trial;
-          // gamma follows the ratio of actual to predicted decrease (trust-region rule): a step
-          // that did what the quadratic model said divides gamma by 10, a poorly predicted one
-          // keeps or doubles it.
+          // gamma follows the gain ratio rho of actual to predicted decrease (Nielsen's rule):
+          // gamma * max(1/3, 1 - (2 rho - 1)^3), so a step that did what the quadratic model
+          // said divides gamma by 3 and a poorly predicted one raises it (up to twice).
           const double rho = predicted > 0.0 ? (cur - c) / predicted : 0.0;
           const double q = 2.0 * rho - 1.0;
-          gamma = std::max(gamma * std::max(o.gamma_min_factor, 1.0 - q * q * q), 1e-12);
+          gamma = std::max(gamma * std::max(1.0 / 3.0, 1.0 - q * q * q), 1e-12);
           nu = 2.0;
           d = std::pow(10.0, j) * cur;  // d = 10^j C, C = J' of the previous iteration
           ev = eval(alpha, true);
@@ -457,16 +457,6 @@ void report(const Setup& s, const MultiburnProblem& p, const Evaluation& ev,
   }
 }
 
-// State at offset `dt` into arc k (value only).
-ArcState arc_point(const Setup& s, const ModelOptions& m, int k, const ArcState& z0, double dt) {
-  if (k % 2 == 0) return kepler_coast_arc(1.0, z0, dt, false).z;
-  if (m.model == ArcModel::Omega && m.omega_segments > 1) {
-    // Walk the segments of the full arc (their lengths are fixed by the full duration).
-    return z0;  // handled by the caller
-  }
-  return detail::burn_arc(s, m, z0, dt, false).z;
-}
-
 std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
                                      const MultiburnProblem& p, const Evaluation& ev, int per_arc) {
   const int n = s.n;
@@ -515,7 +505,7 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
     }
     for (int jj = 0; jj <= per_arc; ++jj) {
       const double dt = tau * jj / per_arc;
-      const ArcState z = jj == 0 ? z0 : arc_point(s, m, k, z0, dt);
+      const ArcState z = jj == 0 ? z0 : kepler_coast_arc(1.0, z0, dt, false).z;
       const double rn = z.head<3>().norm();
       raw.push_back({ev.t[k] + dt, z, false, k, -z.head<3>() / (rn * rn * rn)});
     }

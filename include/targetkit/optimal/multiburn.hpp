@@ -106,8 +106,6 @@ struct MultiburnOptions {
   /// the predicted decrease of J' (Nielsen's gain-ratio rule); a fixed factor of 0.1 per
   /// accepted step walked the GEO transfer of Table V off to other revolutions.
   double gamma0 = 1e-4;
-  /// Smallest factor applied to gamma after a well-predicted step (Nielsen: 1/3).
-  double gamma_min_factor = 1.0 / 3.0;
   /// Largest change of a switch time per iteration, in units of sqrt(|R0|^3/mu).
   double max_time_step = 0.3;
   double max_costate_step = 0.5;  ///< largest |delta lambda| per iteration (|lambda| = 1)
