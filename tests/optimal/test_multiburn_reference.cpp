@@ -196,3 +196,32 @@ TEST(DirectShooting, GeoTwoBurnTableVSecondBurnCostsMillimetresPerSecond) {
   EXPECT_GT(penalty, 0.0);
   EXPECT_LT(penalty, 1e-2);
 }
+
+// Table V, three burns, T/W 0.3. With the second burn's ignition t3 held at OPBURN's value the
+// direct solution is OPBURN's; walked to Table V's t3 = 10 654 s it reproduces Table V's t1, t2
+// and t4, at a cost of millimetres per second: the split of the perigee dV between burns 1 and 2
+// is nearly free, which is why our t3 ... t6 differ from Table V's by 100-180 s.
+TEST(DirectShooting, GeoThreeBurnTableVTimesLieAlongANearlyFreeSplit) {
+  const auto p = opburn_cases::geo_transfer(3);
+  const auto r = to::solve_multiburn(p);
+  ASSERT_EQ(r.solve.status, targetkit::SolveStatus::Converged);
+  tr::DirectMultiburnOptions o;
+  o.steering_degree = 4;
+  const auto d0 = tr::walk_switch_time(p, tr::start_from(r), 3, r.switch_times_s[3], 30.0, o);
+  print("direct, t3 fixed at OPBURN's", d0);
+  ASSERT_TRUE(d0.converged) << d0.message;
+  EXPECT_NEAR(d0.total_dv_mps, r.total_dv_mps, 1e-3);
+  for (int k = 1; k <= 6; ++k) EXPECT_NEAR(d0.switch_times_s[k], r.switch_times_s[k], 1.0) << k;
+  tr::DirectMultiburnStart s;
+  s.switch_times_s.assign(d0.switch_times_s.begin() + 1, d0.switch_times_s.end());
+  s.steering = d0.steering;
+  const auto dp = tr::walk_switch_time(p, s, 3, 10654.0, 30.0, o);
+  print("direct, walked to Table V's t3", dp);
+  ASSERT_TRUE(dp.converged) << dp.message;
+  const double penalty = dp.total_dv_mps - r.total_dv_mps;
+  std::printf("  cost of Table V's t3 = 10654 s: %.2f mm/s\n", 1e3 * penalty);
+  EXPECT_GT(penalty, 0.0);
+  EXPECT_LT(penalty, 2e-2);
+  const double table_v[4] = {1175.0, 1514.0, 10654.0, 10944.0};  // inverse-square t1 ... t4
+  for (int k = 1; k <= 4; ++k) EXPECT_NEAR(dp.switch_times_s[k], table_v[k - 1], 3.0) << k;
+}

@@ -201,7 +201,13 @@ class DirectNlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
-    const Vec6 r = fly(k_, x).final_state - k_.xf;
+    Vec6 r;
+    try {
+      r = fly(k_, x).final_state - k_.xf;
+    } catch (const Error& e) {  // e.g. a Kepler arc that does not converge: reject the point
+      out_.message = e.what();
+      return false;
+    }
     for (int i = 0; i < kFinalRows; ++i) g[i] = r(i);
     for (int i = 0; i < linear_rows(); ++i) g[kFinalRows + i] = x[i + 1] - x[i];
     return std::isfinite(r.sum());
@@ -228,15 +234,20 @@ class DirectNlp : public Ipopt::TNLP {
     std::vector<double> xp(x, x + n_);
     int e = 0;
     std::vector<Vec6> col(n_);
-    for (int j = 0; j < n_; ++j) {
-      const double h = o_.fd_step * std::max(1.0, std::abs(x[j]));
-      auto at = [&](double dx) {
-        xp[j] = x[j] + dx;
-        const Vec6 v = fly(k_, xp.data()).final_state;
-        xp[j] = x[j];
-        return v;
-      };
-      col[j] = (-at(2 * h) + 8.0 * at(h) - 8.0 * at(-h) + at(-2 * h)) / (12.0 * h);
+    try {
+      for (int j = 0; j < n_; ++j) {
+        const double h = o_.fd_step * std::max(1.0, std::abs(x[j]));
+        auto at = [&](double dx) {
+          xp[j] = x[j] + dx;
+          const Vec6 v = fly(k_, xp.data()).final_state;
+          xp[j] = x[j];
+          return v;
+        };
+        col[j] = (-at(2 * h) + 8.0 * at(h) - 8.0 * at(-h) + at(-2 * h)) / (12.0 * h);
+      }
+    } catch (const Error& e) {
+      out_.message = e.what();
+      return false;
     }
     for (int r = 0; r < kFinalRows; ++r) {
       for (int j = 0; j < n_; ++j) vals[e++] = col[j](r);
@@ -439,6 +450,42 @@ DirectMultiburnResult solve_direct(const MultiburnProblem& problem,
     }
     degree = next;
   }
+}
+
+DirectMultiburnResult walk_switch_time(const MultiburnProblem& problem, DirectMultiburnStart start,
+                                       int k, double target_s, double max_step_s,
+                                       const DirectMultiburnOptions& options) {
+  check(problem, start, options);
+  const int n = static_cast<int>(problem.burns.size());
+  if (k < 1 || k > 2 * n || !std::isfinite(target_s)) {
+    throw InputError(fmt::format(
+        "direct multiburn: walk_switch_time needs 1 <= k <= {} and a finite target, got ({}, {})",
+        2 * n, k, target_s));
+  }
+  if (!(max_step_s > 0.0)) {
+    throw InputError(fmt::format("direct multiburn: max_step_s must be > 0 s, got {}", max_step_s));
+  }
+  DirectMultiburnOptions o = options;
+  o.fixed_switch_times.emplace_back(k, 0.0);
+  const double from = start.switch_times_s[k - 1];
+  const int steps =
+      std::max(1, static_cast<int>(std::ceil(std::abs(target_s - from) / max_step_s)));
+  DirectMultiburnResult r;
+  int total_iterations = 0;
+  for (int i = 1; i <= steps; ++i) {
+    const double t = from + (target_s - from) * i / steps;
+    const double shift = t - start.switch_times_s[k - 1];
+    start.switch_times_s[k - 1] = t;
+    start.switch_times_s[k] += shift;
+    o.fixed_switch_times.back().second = t;
+    r = solve_direct(problem, start, o);
+    total_iterations += r.iterations;
+    if (!r.converged) break;
+    start.switch_times_s.assign(r.switch_times_s.begin() + 1, r.switch_times_s.end());
+    start.steering = r.steering;
+  }
+  r.iterations = total_iterations;
+  return r;
 }
 
 }  // namespace targetkit::optimal::reference

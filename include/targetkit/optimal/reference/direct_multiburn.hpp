@@ -18,6 +18,7 @@
 ///
 /// Switch times can be held fixed, which gives the cost of moving a burn away from the
 /// optimum (a profile of the cost along a switch time).
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -57,6 +58,7 @@ struct DirectMultiburnResult {
   double final_position_error_m = 0.0;    ///< |R(t2n+1) - R_f|
   double final_velocity_error_mps = 0.0;  ///< |V(t2n+1) - V_f|
   std::vector<double> steering;           ///< coefficients (see DirectMultiburnStart)
+  std::string message;                    ///< last evaluation failure (a propagation error), if any
 };
 
 /// A start from an OPBURN solution: its switch times and ignition directions.
@@ -67,6 +69,16 @@ DirectMultiburnStart start_from(const MultiburnResult& solution);
 DirectMultiburnResult solve_direct(const MultiburnProblem& problem,
                                    const DirectMultiburnStart& start,
                                    const DirectMultiburnOptions& options = {});
+
+/// Holds switch time k (1 <= k <= 2n) fixed and walks it from the start's value to target_s in
+/// steps of at most max_step_s, each solve started from the last with the next switch time
+/// moved by the same step (the burn keeps its length). This follows the cost along a nearly
+/// free direction, where one long jump starts too far from feasibility. Other fixed times in
+/// options stay fixed. Returns the solve at target_s, or the first that did not converge.
+/// @throws InputError as solve_direct, or for max_step_s <= 0.
+DirectMultiburnResult walk_switch_time(const MultiburnProblem& problem, DirectMultiburnStart start,
+                                       int k, double target_s, double max_step_s,
+                                       const DirectMultiburnOptions& options = {});
 
 /// Final-state residual (canonical units: length |R0|, time sqrt(|R0|^3/mu)) of the
 /// transcription at a variable vector x = (t1 ... t2n+1 canonical, steering coefficients).
