@@ -104,6 +104,48 @@ TEST(MultiburnChain, ThreeBurnConvergesFromThePlannersEstimate) {
   EXPECT_GT(r.total_dv_mps, kImpulsiveBound);
 }
 
+// The split of the perigee dV between the first two burns is nearly free: J' has a long curved
+// valley there, along which the plain step of eq A12 creeps (318 iterations of the omega stage).
+// With the geodesic acceleration the omega stage from the planner's three-burn estimate needs a
+// fraction of that and reaches the same extremal; every accelerated step met the
+// 2 |a| <= 0.75 |v| criterion, and without the option no step is accelerated.
+TEST(MultiburnChain, GeodesicAccelerationFollowsTheNearlyFreePerigeeSplit) {
+  auto p = opburn_cases::geo_transfer(3);
+  p.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
+  auto o = options();
+  const auto fast = to::solve_multiburn(p, o);
+  o.geodesic_acceleration = false;
+  const auto plain = to::solve_multiburn(p, o);
+  ASSERT_EQ(fast.solve.status, SolveStatus::Converged) << fast.solve.message;
+  ASSERT_EQ(plain.solve.status, SolveStatus::Converged) << plain.solve.message;
+  const int n_fast = stage(fast, to::Stage::Omega).solve.iterations;
+  const int n_plain = stage(plain, to::Stage::Omega).solve.iterations;
+  EXPECT_LE(n_fast, 60);
+  EXPECT_LE(4 * n_fast, n_plain);
+  EXPECT_NEAR(fast.total_dv_mps, plain.total_dv_mps, 1e-6);
+  ASSERT_EQ(fast.switch_times_s.size(), plain.switch_times_s.size());
+  for (std::size_t k = 0; k < fast.switch_times_s.size(); ++k) {
+    EXPECT_NEAR(fast.switch_times_s[k], plain.switch_times_s[k], 0.01) << "t" << k;
+  }
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(fast.costate[i], plain.costate[i], 1e-6) << i;
+  auto value = [](const targetkit::IterationRecord& h, const std::string& name) {
+    for (const auto& [key, v] : h.values) {
+      if (key == name) return v;
+    }
+    throw std::runtime_error("history value missing: " + name);
+  };
+  int accelerated = 0;
+  for (const auto& h : fast.solve.history) {
+    if (h.note != "omega" || value(h, "accelerated") == 0.0) continue;
+    ++accelerated;
+    EXPECT_LE(value(h, "acceleration_ratio"), 0.75) << "iteration " << h.iteration;
+  }
+  EXPECT_GT(accelerated, n_fast / 2);
+  for (const auto& h : plain.solve.history) {
+    if (h.note == "omega") EXPECT_EQ(value(h, "accelerated"), 0.0);
+  }
+}
+
 // Beyond the paper (CONCLUSIONS, recommendation 3): the three-burn case at T/W 0.1 with the
 // inverse-square program, by continuation in thrust from the T/W 0.3 chain. Every solve
 // converges, dV rises monotonically as thrust falls and stays above the impulsive bound, and

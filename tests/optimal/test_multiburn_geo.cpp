@@ -40,12 +40,10 @@ const to::MultiburnResult& three_burn() {
     lam << 0.680, 0.211, 0.00023, 0.205, 0.638, -0.172;
     p.initial_costate = lam;
     p.initial_switch_times_s = {1180, 1518, 10662, 10953, 29656, 29928, 29928};
-    // omega then inverse square (converging along the nearly flat dV split takes ~150
-    // iterations per stage).
+    // omega then inverse square, each within the default 150 iterations (about 20 each along
+    // the nearly free dV split with the geodesic acceleration; 354 and 167 without it).
     p.stages = {to::Stage::Omega, to::Stage::InverseSquare};
-    to::MultiburnOptions o;
-    o.max_iterations = 400;
-    return to::solve_multiburn(p, o);
+    return to::solve_multiburn(p);
   }();
   return r;
 }

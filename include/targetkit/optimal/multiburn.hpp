@@ -109,6 +109,10 @@ struct MultiburnOptions {
   /// Largest change of a switch time per iteration, in units of sqrt(|R0|^3/mu).
   double max_time_step = 0.3;
   double max_costate_step = 0.5;  ///< largest |delta lambda| per iteration (|lambda| = 1)
+  /// Also try the step of eq A12 corrected by its geodesic acceleration (second order along
+  /// curved valleys of J', estimated from the trial point) and take it where J' is lower
+  /// (docs/methods-opburn.md, "Iteration"). false: the plain step only.
+  bool geodesic_acceleration = true;
   /// Keep every burn and every interior coast nonnegative with the penalty of eq A1 (the
   /// paper's default); nonnegative_arcs adds the initial / final coasts.
   bool constrain_burns_and_interior_coasts = true;
