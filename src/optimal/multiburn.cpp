@@ -443,7 +443,12 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
       const VecX f_plain = try_point(plain);
       Candidate* chosen = &plain;
       Candidate accel;
-      if (o.geodesic_acceleration && f_plain.size() == N && plain.step.norm() > 0.0) {
+      // A very successful plain step (gain ratio >= 0.9, the usual trust-region threshold) shows
+      // the second-order term to be negligible; it is taken without trying the acceleration.
+      const bool very_successful =
+          plain.cost < cur && plain.predicted > 0.0 && cur - plain.cost >= 0.9 * plain.predicted;
+      if (o.geodesic_acceleration && !very_successful && f_plain.size() == N &&
+          plain.step.norm() > 0.0) {
         // Geodesic acceleration (M. K. Transtrum, J. P. Sethna, arXiv:1201.5885, 2012): the
         // step v of eq A12 is the first-order term of the path alpha + v t + a t^2 / 2 along
         // which the residual stays on its linear model; a = -(A + gamma I)^-1 F^T W_y f_vv with
