@@ -240,6 +240,7 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     if (o.penalty_k % 2 == 0) opt->fail("penalty_k", "must be odd (eq A1)");
     o.direction_tolerance_rad = opt->number_or("direction_tolerance_rad", o.direction_tolerance_rad,
                                                Range{0.0, M_PI, true, false});
+    o.geodesic_acceleration = opt->boolean_or("geodesic_acceleration", o.geodesic_acceleration);
   }
   return std::make_unique<MultiburnRun>(std::move(p), o, epoch);
 }
