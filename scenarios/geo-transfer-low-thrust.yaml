@@ -4,7 +4,9 @@
 # is run from Table V's planner estimates at T/W 0.3, then the thrust is stepped down to
 # vehicle.thrust_N by inverse-square solves, each started from the last solution with the burns
 # stretched about their midpoints (thrust_continuation). T/W 0.2: --set vehicle.thrust_N=88964;
-# two burns: --set burn_plan=two_burn; towards the impulsive bound: --set vehicle.thrust_N=4448200.
+# two burns: --set burn_plan=two_burn; towards the impulsive bound: --set vehicle.thrust_N=4448200;
+# the omega program's solution at the thrust (the paper's omega columns): --set
+# thrust_continuation.stage=omega.
 name: geo-transfer-low-thrust
 problem: multiburn_optimization
 epoch: 2000-01-01T12:00:00 TDB
@@ -24,7 +26,7 @@ final_state:
   flight_path_angle_deg: 0
   azimuth_deg: 61
 vehicle: {thrust_N: 44482, isp_s: 420, mass_kg: 45360}
-thrust_continuation: {start_thrust_N: 133447, step_ratio: 0.85}
+thrust_continuation: {start_thrust_N: 133447, step_ratio: 0.85, stage: inverse_square}
 burn_plan: three_burn
 burn_plans:
   # Planner's estimates for the start thrust (Table V, T/W 0.3; t2 of the two-burn plan as in

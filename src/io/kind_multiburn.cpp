@@ -226,6 +226,8 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     c.min_step_ratio =
         tc->number_or("min_step_ratio", c.min_step_ratio, Range{c.step_ratio, 1.0, true, true});
     c.max_steps = tc->integer_or("max_steps", c.max_steps, 1, 10000);
+    c.stage = optimal::stage_from_string(
+        tc->string_or("stage", "inverse_square", {"omega", "inverse_square"}));
     p.thrust_continuation = c;
   }
   if (auto opt = root.child_opt("options")) {

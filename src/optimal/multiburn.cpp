@@ -908,6 +908,11 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
         "got {}",
         tc.step_ratio, tc.min_step_ratio));
   }
+  if (tc.stage == Stage::CostateEstimate) {
+    throw InputError(
+        "multiburn problem: thrust_continuation.stage must be omega or inverse_square, got "
+        "costate_estimate");
+  }
   const double weight = problem.mass_kg * problem.g0;
   MultiburnProblem cur = problem;
   cur.thrust_continuation.reset();
@@ -942,7 +947,7 @@ MultiburnResult solve_multiburn(const MultiburnProblem& problem, const Multiburn
     // Seed: the last solution with each burn scaled about its midpoint by thrust / next.
     MultiburnProblem q = cur;
     q.thrust_N = next;
-    q.stages = {Stage::InverseSquare};
+    q.stages = {tc.stage};
     q.initial_costate = best.costate;
     q.final_time_estimate_s.reset();
     std::vector<double> ts(best.switch_times_s.begin() + 1, best.switch_times_s.end());

@@ -198,6 +198,38 @@ TEST(MultiburnChain, TwoBurnApproachesTheImpulsiveBoundAtHighThrust) {
   }
 }
 
+// The omega program traced down in thrust (thrust_continuation.stage = omega; the omega columns
+// of Tables VI and VII, withheld in our copy): at T/W 0.2 with three burns the omega solution
+// reached by continuation from T/W 0.3 is the one the chain reaches from the planner's
+// estimates stretched to that thrust, two different paths. Its dV lies above the inverse-square
+// optimum at that thrust (4260.96 m/s), by more than at T/W 0.3 (the omega gravity error grows
+// with the burn length), and it still splits the plane change 1.1 / 1.1 / 26.8 deg.
+TEST(MultiburnChain, OmegaContinuationReachesTheOmegaSolutionOfTheStretchedEstimate) {
+  auto cont = opburn_cases::geo_transfer(3, 88964.0);
+  to::ThrustContinuation tc{133447.0, 0.85};
+  tc.stage = to::Stage::Omega;
+  cont.thrust_continuation = tc;
+  const auto rc = to::solve_multiburn(cont, options());
+  ASSERT_EQ(rc.solve.status, SolveStatus::Converged) << rc.solve.message;
+  EXPECT_EQ(rc.stages.back().stage, to::Stage::Omega);
+  auto direct = opburn_cases::geo_transfer(3, 88964.0);
+  direct.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
+  for (auto& b : direct.burns) {  // Table V's estimate, each burn stretched by 0.3 / 0.2
+    const double mid = 0.5 * (b.ignition_s + b.cutoff_s), half = 0.75 * (b.cutoff_s - b.ignition_s);
+    b.ignition_s = mid - half;
+    b.cutoff_s = mid + half;
+  }
+  const auto rd = to::solve_multiburn(direct, options());
+  ASSERT_EQ(rd.solve.status, SolveStatus::Converged) << rd.solve.message;
+  EXPECT_NEAR(rc.total_dv_mps, rd.total_dv_mps, 1e-6);
+  for (std::size_t k = 1; k < rc.switch_times_s.size() - 1; ++k) {
+    EXPECT_NEAR(rc.switch_times_s[k], rd.switch_times_s[k], 1e-3) << k;
+  }
+  EXPECT_GT(rc.total_dv_mps, 4260.96 + 1.0);
+  ASSERT_EQ(rc.burns.size(), 3u);
+  EXPECT_NEAR(rc.burns[2].inclination_change_deg, 26.8, 0.1);
+}
+
 TEST(MultiburnChain, InvalidContinuationIsRejectedWithItsValue) {
   auto p = opburn_cases::geo_transfer(3, 44482.0);
   p.thrust_continuation = to::ThrustContinuation{133447.0, 1.2};
@@ -210,5 +242,9 @@ TEST(MultiburnChain, InvalidContinuationIsRejectedWithItsValue) {
         << e.what();
   }
   p.thrust_continuation = to::ThrustContinuation{-1.0, 0.85};
+  EXPECT_THROW((void)to::solve_multiburn(p), targetkit::InputError);
+  to::ThrustContinuation estimate_stage{133447.0, 0.85};
+  estimate_stage.stage = to::Stage::CostateEstimate;
+  p.thrust_continuation = estimate_stage;
   EXPECT_THROW((void)to::solve_multiburn(p), targetkit::InputError);
 }

@@ -64,6 +64,9 @@ struct ThrustContinuation {
   double step_ratio = 0.85;       ///< first step: thrust multiplied (or divided) by this, (0, 1)
   double min_step_ratio = 0.995;  ///< give up when a step would change thrust by less
   int max_steps = 200;            ///< solves after the first
+  /// The program of every step after the first: InverseSquare, or Omega to trace the omega
+  /// solution (with MultiburnOptions::omega_segments, the segmented one) down to the thrust.
+  Stage stage = Stage::InverseSquare;
 };
 
 /// One continuation solve.
