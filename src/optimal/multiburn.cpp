@@ -578,20 +578,20 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
     const ArcState& z0 = ev.z[k];
     if (burn && m.model == ArcModel::Omega) {
       const int segs = std::max(1, m.omega_segments);
+      const bool corrected = segs > 1;
       const double ts = tau / segs;
       ArcState zs = z0;
       const int per_seg = std::max(2, per_arc / segs);
       for (int q = 0; q < segs; ++q) {
-        const double w = propagation::schuler_frequency(1.0, zs.head<3>());
-        propagation::LinearGravityArcOptions lo;
-        lo.with_partials = false;
         for (int jj = (q == 0 ? 0 : 1); jj <= per_seg; ++jj) {
           const double dt = ts * jj / per_seg;
-          const ArcState z =
-              jj == 0 ? zs : propagation::linear_gravity_arc(w, s.thrust, s.c, zs, dt, lo).z;
-          raw.push_back({ev.t[k] + q * ts + dt, z, true, k, -w * w * z.head<3>()});
+          const ArcState z = jj == 0 ? zs : detail::omega_segment(s, zs, dt, corrected).z;
+          const double w = propagation::schuler_frequency(1.0, zs.head<3>());
+          const Vec3 R = z.head<3>();
+          const Vec3 g = corrected ? Vec3(-R / std::pow(R.norm(), 3)) : Vec3(-w * w * R);
+          raw.push_back({ev.t[k] + q * ts + dt, z, true, k, g});
         }
-        zs = propagation::linear_gravity_arc(w, s.thrust, s.c, zs, ts, lo).z;
+        zs = detail::omega_segment(s, zs, ts, corrected).z;
       }
       continue;
     }

@@ -50,6 +50,20 @@ struct BurnArc {
 BurnArc burn_arc(const Setup& s, const ModelOptions& m, const ArcState& z0, double tau,
                  bool partials);
 
+/// One segment of length h of an omega burn (omega from |R| at the segment start, eq 24). With
+/// `corrected` (segmented burns, beyond the paper) the closed-form arc is the middle of a
+/// Strang splitting: half a kick of the difference between the inverse-square and the omega
+/// field, the omega arc, half a kick again (velocity by g(R) + omega^2 R, primer rate by
+/// (G(R) + omega^2 I) P), which makes the segmented burn converge to the inverse-square arc at
+/// second order in h. Without it, the paper's closed form alone.
+struct OmegaSegment {
+  ArcState z;
+  Mat13 dz_dz0;    ///< total, through omega(R0) as well
+  ArcState dz_dh;  ///< at fixed z0
+  double omega = 0.0;
+};
+OmegaSegment omega_segment(const Setup& s, const ArcState& z0, double h, bool corrected);
+
 /// Result of one trajectory evaluation at alpha = (lambda(t0), t1..t2n+1).
 struct Evaluation {
   VecX f;                        ///< the 2n+7 boundary conditions

@@ -37,6 +37,33 @@ Eigen::Matrix<double, 1, 13> transversality_gradient(const ArcState& z) {
   return g;
 }
 
+// Difference between the inverse-square and the omega field at z (mu = 1): rows V and Pdot of
+// k = [0; g(R) + w^2 R; 0; (G(R) + w^2 I) P; 0], with dk/dz and dk/dw.
+struct FieldDifference {
+  ArcState k = ArcState::Zero();
+  Mat13 dk_dz = Mat13::Zero();
+  ArcState dk_dw = ArcState::Zero();
+};
+FieldDifference field_difference(const ArcState& z, double w) {
+  FieldDifference d;
+  const Vec3 R = z.segment<3>(0), P = z.segment<3>(6);
+  const double r2 = R.squaredNorm(), r = std::sqrt(r2), r5 = r2 * r2 * r;
+  const Mat3 G = gravity_gradient(R);
+  const double w2 = w * w;
+  d.k.segment<3>(3) = gravity(R) + w2 * R;
+  d.k.segment<3>(9) = G * P + w2 * P;
+  d.dk_dz.block<3, 3>(3, 0) = G + w2 * Mat3::Identity();
+  // d(G(R) P)/dR = 3 ((R.P) I + R P^T + P R^T) / r^5 - 15 (R.P) R R^T / r^7
+  const double rp = R.dot(P);
+  d.dk_dz.block<3, 3>(9, 0) =
+      (3.0 / r5) * (rp * Mat3::Identity() + R * P.transpose() + P * R.transpose()) -
+      (15.0 * rp / (r5 * r2)) * (R * R.transpose());
+  d.dk_dz.block<3, 3>(9, 6) = G + w2 * Mat3::Identity();
+  d.dk_dw.segment<3>(3) = 2.0 * w * R;
+  d.dk_dw.segment<3>(9) = 2.0 * w * P;
+  return d;
+}
+
 double angle_between(const Vec3& a, const Vec3& b) {
   return std::atan2(a.cross(b).norm(), a.dot(b));
 }
@@ -94,6 +121,38 @@ void add_default_constraints(Setup& s, bool burns_and_interior) {
                            s.constrained_arcs.end());
 }
 
+OmegaSegment omega_segment(const Setup& s, const ArcState& z0, double h, bool corrected) {
+  OmegaSegment out;
+  Vec3 dw_dr;
+  const double w = propagation::schuler_frequency(1.0, z0.head<3>(), &dw_dr);
+  out.omega = w;
+  Eigen::Matrix<double, 1, 13> dw_dz = Eigen::Matrix<double, 1, 13>::Zero();
+  dw_dz.head<3>() = dw_dr.transpose();
+  propagation::LinearGravityArcOptions lo;
+  lo.with_partials = true;  // the costate block (Psi) is needed even without partials
+  if (!corrected) {
+    const auto arc = propagation::linear_gravity_arc(w, s.thrust, s.c, z0, h, lo);
+    out.z = arc.z;
+    out.dz_dz0 = arc.dz_dz0 + arc.dz_domega * dw_dz;
+    out.dz_dh = arc.dz_dtau;
+    return out;
+  }
+  // Kick (h/2), omega arc (h), kick (h/2), all with the omega of the segment start.
+  const FieldDifference ka = field_difference(z0, w);
+  const ArcState za = z0 + 0.5 * h * ka.k;
+  const Mat13 dza_dz0 = Mat13::Identity() + 0.5 * h * (ka.dk_dz + ka.dk_dw * dw_dz);
+  const ArcState dza_dh = 0.5 * ka.k;
+  const auto arc = propagation::linear_gravity_arc(w, s.thrust, s.c, za, h, lo);
+  const Mat13 dzb_dz0 = arc.dz_dz0 * dza_dz0 + arc.dz_domega * dw_dz;
+  const ArcState dzb_dh = arc.dz_dz0 * dza_dh + arc.dz_dtau;
+  const FieldDifference kb = field_difference(arc.z, w);
+  const Mat13 kick_b = Mat13::Identity() + 0.5 * h * kb.dk_dz;
+  out.z = arc.z + 0.5 * h * kb.k;
+  out.dz_dz0 = kick_b * dzb_dz0 + 0.5 * h * kb.dk_dw * dw_dz;
+  out.dz_dh = kick_b * dzb_dh + 0.5 * kb.k;
+  return out;
+}
+
 BurnArc burn_arc(const Setup& s, const ModelOptions& m, const ArcState& z0, double tau,
                  bool partials) {
   BurnArc out;
@@ -121,45 +180,46 @@ BurnArc burn_arc(const Setup& s, const ModelOptions& m, const ArcState& z0, doub
     out.lambda_transition = out.dz_dz0.block<6, 6>(6, 6);
     return out;
   }
-  // Omega program: closed-form arcs, `segments` pieces each re-initializing omega (eq 24).
+  // Omega program: closed-form arcs, `segments` pieces each re-initializing omega (eq 24);
+  // several segments carry the inverse-square correction kicks (see omega_segment).
   const int segs = std::max(1, m.omega_segments);
+  const bool corrected = segs > 1;
   const double ts = tau / segs;
   ArcState z = z0;
   Mat13 J = Mat13::Identity();
   ArcState Jt = ArcState::Zero();
-  Mat13 J_pre = J;
-  ArcState Jt_pre = Jt;
-  Vec3 r_last = z0.head<3>();
-  double w_last = 0.0;
-  propagation::LinearGravityArcOptions lo;
-  lo.with_partials = true;  // the costate block (Psi) is needed even without partials
+  double w = 0.0;
   for (int k = 0; k < segs; ++k) {
-    if (k == segs - 1) {
-      J_pre = J;
-      Jt_pre = Jt;
-      r_last = z.head<3>();
-    }
-    Vec3 dw_dr;
-    const double w = propagation::schuler_frequency(1.0, z.head<3>(), &dw_dr);
-    const auto arc = propagation::linear_gravity_arc(w, s.thrust, s.c, z, ts, lo);
-    Mat13 Jseg = arc.dz_dz0;
-    Jseg.leftCols<3>() += arc.dz_domega * dw_dr.transpose();
-    Jt = Jseg * Jt + arc.dz_dtau / segs;
-    J = Jseg * J;
-    z = arc.z;
-    w_last = w;
+    const OmegaSegment seg = omega_segment(s, z, ts, corrected);
+    Jt = seg.dz_dz0 * Jt + seg.dz_dh / segs;
+    J = seg.dz_dz0 * J;
+    z = seg.z;
+    w = seg.omega;
   }
   out.z = z;
   out.dz_dz0 = J;
   out.dz_dtau = Jt;
-  const double w2 = w_last * w_last;
   const Vec3 R = z.head<3>();
-  out.g_end = -w2 * R;
-  if (partials) {
-    const double rl = r_last.norm();
-    const Eigen::Matrix<double, 1, 3> dw2_dr = (-3.0 / std::pow(rl, 5)) * r_last.transpose();
-    out.dg_dz0 = -R * (dw2_dr * J_pre.topRows<3>()) - w2 * J.topRows<3>();
-    out.dg_dtau = -R * (dw2_dr * Jt_pre.head<3>()) - w2 * Jt.head<3>();
+  if (corrected) {
+    // The corrected segments end on the inverse-square field: no gravity discontinuity.
+    out.g_end = gravity(R);
+    if (partials) {
+      const Mat3 G = gravity_gradient(R);
+      out.dg_dz0 = G * J.topRows<3>();
+      out.dg_dtau = G * Jt.head<3>();
+    }
+  } else {
+    // G_b = -w^2 R(tau) with w from |R| at ignition (eq 24).
+    out.g_end = -w * w * R;
+    if (partials) {
+      const double r0 = z0.head<3>().norm();
+      const Eigen::Matrix<double, 1, 3> dw2_dr =
+          (-3.0 / std::pow(r0, 5)) * z0.head<3>().transpose();
+      Eigen::Matrix<double, 3, 13> dg = -w * w * J.topRows<3>();
+      dg.leftCols<3>() -= R * dw2_dr;
+      out.dg_dz0 = dg;
+      out.dg_dtau = -w * w * Jt.head<3>();
+    }
   }
   out.lambda_transition = J.block<6, 6>(6, 6);
   return out;

@@ -173,6 +173,32 @@ TEST(MultiburnChain, ThreeBurnAtThrustToWeightPointOneByContinuation) {
   opburn_cases::expect_optimality_certificate(r, 1e-5, 1e-8);
 }
 
+// Segmented omega (beyond the paper, its recommendation 1: "segment thrust arcs in the omega
+// program ... reinitializing the gravity approximation"), with the correction kicks of
+// omega_segment: on the three-burn T/W 0.1 case, where the single-segment omega solution is
+// 55 m/s off and no starting iterate for the inverse-square program, the segmented omega
+// solution converges to the inverse-square one at second order in the segment length.
+TEST(MultiburnChain, SegmentedOmegaConvergesToTheInverseSquareSolutionAtLowThrust) {
+  auto p = opburn_cases::geo_transfer(3, 44482.0);
+  p.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
+  const auto is = to::solve_multiburn(p, options());
+  ASSERT_EQ(is.solve.status, SolveStatus::Converged) << is.solve.message;
+  double gap[2];
+  for (int i = 0; i < 2; ++i) {
+    auto q = opburn_cases::geo_transfer(3, 44482.0);
+    q.stages = {to::Stage::Omega};
+    q.initial_costate = is.costate;
+    q.initial_switch_times_s.assign(is.switch_times_s.begin() + 1, is.switch_times_s.end());
+    auto o = options();
+    o.omega_segments = 8 << i;  // 8, 16
+    const auto om = to::solve_multiburn(q, o);
+    ASSERT_EQ(om.solve.status, SolveStatus::Converged) << om.solve.message;
+    gap[i] = std::abs(om.total_dv_mps - is.total_dv_mps);
+  }
+  EXPECT_GT(gap[0] / gap[1], 3.0) << gap[0] << " " << gap[1];
+  EXPECT_LT(gap[1], 1.5);
+}
+
 // Issue 5: at T/W 3 and 10 the two-burn finite solution approaches the impulsive optimum
 // (4249.9 m/s, 2.22 deg at perigee) from above.
 TEST(MultiburnChain, TwoBurnApproachesTheImpulsiveBoundAtHighThrust) {

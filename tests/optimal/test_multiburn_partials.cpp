@@ -77,3 +77,37 @@ TEST_P(BoundaryConditionPartials, MatchCentralDifferences) {
 
 INSTANTIATE_TEST_SUITE_P(Programs, BoundaryConditionPartials,
                          ::testing::Values(td::ArcModel::Omega, td::ArcModel::InverseSquare));
+
+// Segmented omega arcs (beyond the paper, its recommendation 1) against the inverse-square arc
+// on the longest burn of Table V: the first burn of the two-burn GEO transfer at T/W 0.3 (633 s,
+// the radius grows by ~70 km), from the converged inverse-square state and costate. With the
+// correction kicks of omega_segment the end-state error falls by ~4 per doubling of the
+// segments (second order; omega re-initialized without them falls by ~2 at best).
+TEST(OmegaSegments, ConvergeToTheInverseSquareArcAtSecondOrder) {
+  auto problem = opburn_cases::geo_transfer(2);
+  problem.burns[0].cutoff_s = 1650.0;  // Table V's t2 misprint (docs/methods-opburn.md)
+  const auto r = to::solve_multiburn(problem);
+  ASSERT_EQ(r.solve.status, targetkit::SolveStatus::Converged);
+  const td::Setup s = td::make_setup(problem);
+  Eigen::VectorXd alpha(s.unknowns());
+  alpha.head<6>() = r.stages.back().costate_canonical;
+  for (int k = 1; k <= 2 * s.n + 1; ++k) alpha[5 + k] = r.switch_times_s[k] / s.tu;
+  td::ModelOptions is;
+  is.model = td::ArcModel::InverseSquare;
+  is.integration_tolerance = 1e-13;
+  const auto ev = td::evaluate(s, is, alpha, false);
+  const double tau = alpha[7] - alpha[6];
+  const td::ArcState ref = td::burn_arc(s, is, ev.z[1], tau, false).z;
+  double err[4];
+  for (int i = 0; i < 4; ++i) {
+    td::ModelOptions om;
+    om.omega_segments = 4 << i;  // 4, 8, 16, 32
+    const td::ArcState z = td::burn_arc(s, om, ev.z[1], tau, false).z;
+    err[i] = (z.head<12>() - ref.head<12>()).norm();
+  }
+  for (int i = 1; i < 4; ++i) {
+    const double ratio = err[i - 1] / err[i];
+    EXPECT_GT(ratio, 3.5) << "segments " << (4 << i) << ": error " << err[i];
+    EXPECT_LT(ratio, 4.5) << "segments " << (4 << i);
+  }
+}
