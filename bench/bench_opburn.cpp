@@ -90,9 +90,10 @@ to::MultiburnProblem stage_alone(to::MultiburnProblem p, to::Stage stage) {
   return p;
 }
 
-void run(benchmark::State& state, const to::MultiburnProblem& p) {
+void run(benchmark::State& state, const to::MultiburnProblem& p, int omega_segments = 1) {
   to::MultiburnOptions o;
   o.max_iterations = 1000;
+  o.omega_segments = omega_segments;
   int iterations = 0;
   for (auto _ : state) {
     const auto r = to::solve_multiburn(p, o);
@@ -164,6 +165,22 @@ void BM_GeoTransfer3_ContinuationToTW01(benchmark::State& s) {
   static const auto p = geo_estimate(3, 44482.0);
   run(s, p);
 }
+// T/W 0.1, three burns, Table V's estimates stretched by 3 about their midpoints: the chain with
+// 16-segment omega burns (scenarios/geo-transfer-low-thrust-segmented.yaml).
+void BM_GeoTransfer3TW01_SegmentedOmegaChain(benchmark::State& s) {
+  static const auto p = [] {
+    auto q = geo_estimate(3);
+    q.thrust_N = 44482.0;
+    for (auto& b : q.burns) {
+      const double mid = 0.5 * (b.ignition_s + b.cutoff_s);
+      const double half = 1.5 * (b.cutoff_s - b.ignition_s);
+      b.ignition_s = mid - half;
+      b.cutoff_s = mid + half;
+    }
+    return q;
+  }();
+  run(s, p, 16);
+}
 void BM_ShuttleAoa_FullChain(benchmark::State& s) {
   static const auto p = shuttle(1);
   run(s, p);
@@ -183,6 +200,7 @@ BENCHMARK(BM_GeoTransfer2Estimate_FullChain)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeoTransfer3Estimate_EstimateAndOmega)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeoTransfer3Estimate_InverseSquare)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeoTransfer3_ContinuationToTW01)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeoTransfer3TW01_SegmentedOmegaChain)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ShuttleAoa_FullChain)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -6,7 +6,7 @@
 # stretched about their midpoints (thrust_continuation). T/W 0.2: --set vehicle.thrust_N=88964;
 # two burns: --set burn_plan=two_burn; towards the impulsive bound: --set vehicle.thrust_N=4448200;
 # the omega program's solution at the thrust (the paper's omega columns): --set
-# thrust_continuation.stage=omega.
+# thrust_continuation.stage=omega (segmented: also --set options.omega_segments=16).
 name: geo-transfer-low-thrust
 problem: multiburn_optimization
 epoch: 2000-01-01T12:00:00 TDB
@@ -41,3 +41,4 @@ burn_plans:
 stages: [costate_estimate, omega, inverse_square]
 options:
   max_iterations: 1000
+  omega_segments: 1  # > 1: segmented omega arcs, e.g. --set options.omega_segments=16

@@ -199,6 +199,43 @@ TEST(MultiburnChain, SegmentedOmegaConvergesToTheInverseSquareSolutionAtLowThrus
   EXPECT_LT(gap[1], 1.5);
 }
 
+// Issue 5, beyond the paper 3 (segmented omega seeding): at T/W 0.1 the plain chain from Table
+// V's estimates stretched by the thrust ratio, with 16 omega segments, converges with the
+// inverse-square program for two and three burns, to the solutions the continuation in thrust
+// reaches (scenarios/geo-transfer-low-thrust-segmented.yaml). With the paper's single-segment
+// omega the three-burn inverse-square stage does not converge from the omega solution, as the
+// paper reports.
+TEST(MultiburnChain, SegmentedOmegaSeedsTheInverseSquareProgramAtThrustToWeightPointOne) {
+  for (int burns : {2, 3}) {
+    auto cont = burns == 2 ? two_burn_estimate(44482.0) : opburn_cases::geo_transfer(3, 44482.0);
+    cont.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
+    const auto rc = to::solve_multiburn(cont, options());
+    ASSERT_EQ(rc.solve.status, SolveStatus::Converged) << rc.solve.message;
+    auto p = burns == 2 ? two_burn_estimate(44482.0) : opburn_cases::geo_transfer(3, 44482.0);
+    for (auto& b : p.burns) {
+      const double mid = 0.5 * (b.ignition_s + b.cutoff_s),
+                   half = 1.5 * (b.cutoff_s - b.ignition_s);
+      b.ignition_s = mid - half;
+      b.cutoff_s = mid + half;
+    }
+    auto o = options();
+    o.omega_segments = 16;
+    const auto r = to::solve_multiburn(p, o);
+    ASSERT_EQ(r.solve.status, SolveStatus::Converged) << burns << " burns: " << r.solve.message;
+    EXPECT_NEAR(r.total_dv_mps, rc.total_dv_mps, 1e-3) << burns << " burns";
+    for (std::size_t k = 1; k + 1 < r.switch_times_s.size(); ++k) {
+      EXPECT_NEAR(r.switch_times_s[k], rc.switch_times_s[k], 0.05) << burns << " burns, t" << k;
+    }
+    EXPECT_LT(std::abs(stage(r, to::Stage::Omega).total_dv_mps - r.total_dv_mps), 10.0);
+    if (burns == 3) {
+      o.omega_segments = 1;
+      const auto one = to::solve_multiburn(p, o);
+      EXPECT_EQ(stage(one, to::Stage::Omega).solve.status, SolveStatus::Converged);
+      EXPECT_NE(one.solve.status, SolveStatus::Converged);
+    }
+  }
+}
+
 // Issue 5: at T/W 3 and 10 the two-burn finite solution approaches the impulsive optimum
 // (4249.9 m/s, 2.22 deg at perigee) from above.
 TEST(MultiburnChain, TwoBurnApproachesTheImpulsiveBoundAtHighThrust) {
