@@ -225,3 +225,27 @@ TEST(DirectShooting, GeoThreeBurnTableVTimesLieAlongANearlyFreeSplit) {
   const double table_v[4] = {1175.0, 1514.0, 10654.0, 10944.0};  // inverse-square t1 ... t4
   for (int k = 1; k <= 4; ++k) EXPECT_NEAR(dp.switch_times_s[k], table_v[k - 1], 3.0) << k;
 }
+
+// T/W 0.1 (Table VII withheld; the paper has no inverse-square three-burn solution): the
+// inverse-square solutions reached by continuation in thrust are the direct optimum too, two
+// burns with every time free, three burns with the second ignition held at ours.
+TEST(DirectShooting, GeoLowThrustInverseSquareSolutionsAreTheDirectOptimum) {
+  for (int burns : {2, 3}) {
+    auto p = opburn_cases::geo_transfer(burns, 44482.0);
+    if (burns == 2) p.burns[0].cutoff_s = 1650.0;  // Table V's t2 misprint
+    p.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
+    to::MultiburnOptions mo;
+    mo.max_iterations = 1000;
+    const auto r = to::solve_multiburn(p, mo);
+    ASSERT_EQ(r.solve.status, targetkit::SolveStatus::Converged) << r.solve.message;
+    const auto d = burns == 2
+                       ? tr::solve_direct(p, tr::start_from(r))
+                       : tr::walk_switch_time(p, tr::start_from(r), 3, r.switch_times_s[3], 30.0);
+    print(burns == 2 ? "direct, T/W 0.1, 2 burns" : "direct, T/W 0.1, 3 burns (t3 held)", d);
+    ASSERT_TRUE(d.converged) << d.message;
+    EXPECT_NEAR(d.total_dv_mps, r.total_dv_mps, 1e-3) << burns;
+    for (int k = 1; k <= 2 * burns; ++k) {
+      EXPECT_NEAR(d.switch_times_s[k], r.switch_times_s[k], 0.1) << burns << " burns, t" << k;
+    }
+  }
+}
