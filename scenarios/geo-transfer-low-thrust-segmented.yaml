@@ -3,8 +3,10 @@
 # (its CONCLUSIONS, recommendations 1 and 3): the omega program with 16 segmented burns, each
 # segment re-initializing omega and carrying correction kicks toward the inverse-square field,
 # is accurate enough at this thrust to seed the inverse-square program, which the paper's
-# single-segment omega solution was not (with --set options.omega_segments=1 the inverse-square
-# stage does not converge, as the paper reports). Two burns: --set burn_plan=two_burn.
+# single-segment omega solution was not (with --set options.omega_segments=1 --set
+# options.omega_fallback_segments=0 the inverse-square stage does not converge, as the paper
+# reports; with the default fallback the chain re-solves the omega program with 16 segments from
+# that solution and converges). Two burns: --set burn_plan=two_burn.
 name: geo-transfer-low-thrust-segmented
 problem: multiburn_optimization
 epoch: 2000-01-01T12:00:00 TDB
@@ -39,3 +41,4 @@ stages: [costate_estimate, omega, inverse_square]
 options:
   max_iterations: 1000
   omega_segments: 16  # --set options.omega_segments=1: the paper's omega program
+  omega_fallback_segments: 16  # 0: no segmented fallback after a failed inverse-square stage

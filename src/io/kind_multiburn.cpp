@@ -234,6 +234,8 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     o.max_iterations = opt->integer_or("max_iterations", o.max_iterations, 1, 100000);
     o.tolerance = opt->number_or("tolerance", o.tolerance, Range{1e-15, 1e-2, false, false});
     o.omega_segments = opt->integer_or("omega_segments", o.omega_segments, 1, 100);
+    o.omega_fallback_segments =
+        opt->integer_or("omega_fallback_segments", o.omega_fallback_segments, 0, 100);
     o.samples_per_arc = opt->integer_or("samples_per_arc", o.samples_per_arc, 2, 10000);
     if (o.samples_per_arc % 2) opt->fail("samples_per_arc", "must be even");
     o.integration_tolerance = opt->number_or("integration_tolerance", o.integration_tolerance,

@@ -200,6 +200,10 @@ void validate(const MultiburnProblem& p, const MultiburnOptions& o) {
   if (o.omega_segments < 1 || o.omega_segments > 100) {
     fail(fmt::format("options.omega_segments must be in [1, 100], got {}", o.omega_segments));
   }
+  if (o.omega_fallback_segments < 0 || o.omega_fallback_segments > 100) {
+    fail(fmt::format("options.omega_fallback_segments must be in [0, 100], got {}",
+                     o.omega_fallback_segments));
+  }
 }
 
 // Penalty of eq A1 for one arc duration a [s]: value, first and second derivative in a.
@@ -733,7 +737,8 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
   std::string overall_message;
   int total_iterations = 0;
   bool started_from_estimate = false;  // alpha is the costate estimate, no stage run yet
-  double alternative_coast = 0.0;      // final coast of a restart from the estimate (canonical)
+  VecX omega_alpha;  // a converged single-segment omega solution, for the segmented fallback
+  double alternative_coast = 0.0;  // final coast of a restart from the estimate (canonical)
 
   auto ensure_estimate = [&]() -> detail::EstimateResult {
     auto est = detail::estimate_costate(s, options);
@@ -793,6 +798,43 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
         }
         lm.solve.history = std::move(hist);
         lm.solve.iterations = its;
+      }
+      if (lm.solve.status != SolveStatus::Converged && st == Stage::InverseSquare &&
+          omega_alpha.size() > 0 && options.omega_fallback_segments > 1) {
+        // Segmented omega fallback: the single-segment omega solution was no starting iterate
+        // (long burns at low thrust); the omega program with segmented burns, which converges to
+        // the inverse-square arcs (omega_segment), is solved from it and seeds a second try.
+        ModelOptions ms = m;
+        ms.model = ArcModel::Omega;
+        ms.omega_segments = options.omega_fallback_segments;
+        const std::string tag = fmt::format("omega ({} segments)", ms.omega_segments);
+        auto seg = run_lm(s, ms, omega_alpha, options, tag);
+        std::vector<IterationRecord> hist = lm.solve.history;
+        hist.insert(hist.end(), seg.solve.history.begin(), seg.solve.history.end());
+        int its = lm.solve.iterations + seg.solve.iterations;
+        std::string note = fmt::format("; segmented fallback: {}", seg.solve.message);
+        if (seg.solve.status == SolveStatus::Converged) {
+          auto again =
+              run_lm(s, m, seg.alpha, options, to_string(st) + " (from the " + tag + " solution)");
+          hist.insert(hist.end(), again.solve.history.begin(), again.solve.history.end());
+          its += again.solve.iterations;
+          if (again.solve.status == SolveStatus::Converged) {
+            again.solve.message += fmt::format(
+                " (started from the {} solution after the single-segment start failed: {})", tag,
+                lm.solve.message);
+            lm = std::move(again);
+            note.clear();
+          } else {
+            note += fmt::format("; then {}", again.solve.message);
+          }
+        }
+        lm.solve.message += note;
+        lm.solve.history = std::move(hist);
+        lm.solve.iterations = its;
+      }
+      if (st == Stage::Omega && m.omega_segments == 1 &&
+          lm.solve.status == SolveStatus::Converged) {
+        omega_alpha = lm.alpha;
       }
       started_from_estimate = false;
       alpha = lm.alpha;

@@ -228,10 +228,19 @@ TEST(MultiburnChain, SegmentedOmegaSeedsTheInverseSquareProgramAtThrustToWeightP
     }
     EXPECT_LT(std::abs(stage(r, to::Stage::Omega).total_dv_mps - r.total_dv_mps), 10.0);
     if (burns == 3) {
+      // The paper's chain (one omega segment, no fallback) fails in the inverse-square stage;
+      // with the default segmented fallback the same chain recovers the solution.
       o.omega_segments = 1;
+      o.omega_fallback_segments = 0;
       const auto one = to::solve_multiburn(p, o);
       EXPECT_EQ(stage(one, to::Stage::Omega).solve.status, SolveStatus::Converged);
       EXPECT_NE(one.solve.status, SolveStatus::Converged);
+      o.omega_fallback_segments = 16;
+      const auto fallback = to::solve_multiburn(p, o);
+      ASSERT_EQ(fallback.solve.status, SolveStatus::Converged) << fallback.solve.message;
+      EXPECT_NEAR(fallback.total_dv_mps, rc.total_dv_mps, 1e-3);
+      EXPECT_NE(fallback.solve.message.find("16 segments"), std::string::npos)
+          << fallback.solve.message;
     }
   }
 }

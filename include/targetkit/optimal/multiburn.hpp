@@ -121,9 +121,14 @@ struct MultiburnOptions {
   bool constrain_burns_and_interior_coasts = true;
   double direction_tolerance_rad = 0.6;  ///< costate estimation, Figure 1
   int estimation_max_iterations = 20;
-  int penalty_k = 2501;                  ///< eq A1, odd
-  int penalty_j = 2;                     ///< d = 10^j C, eq A13
-  int omega_segments = 1;                ///< >1: segmented omega arcs (beyond the paper)
+  int penalty_k = 2501;    ///< eq A1, odd
+  int penalty_j = 2;       ///< d = 10^j C, eq A13
+  int omega_segments = 1;  ///< >1: segmented omega arcs (beyond the paper)
+  /// When the inverse-square stage fails from a converged single-segment omega solution, the
+  /// chain re-runs the omega program with this many segments from that solution and the
+  /// inverse-square program from the result (beyond the paper; its CONCLUSIONS, recommendations
+  /// 1 and 3). 0 disables the fallback; ignored when omega_segments > 1.
+  int omega_fallback_segments = 16;
   double integration_tolerance = 1e-12;  ///< inverse-square thrust arcs (rel = abs)
   int samples_per_arc = 40;              ///< trajectory samples per arc (even)
   /// Called with one line per thrust-continuation solve (long runs); may be empty.
