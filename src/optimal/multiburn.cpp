@@ -590,8 +590,10 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
         for (int jj = (q == 0 ? 0 : 1); jj <= per_seg; ++jj) {
           const double dt = ts * jj / per_seg;
           const ArcState z = jj == 0 ? zs : detail::omega_segment(s, zs, dt, corrected).z;
-          const double w = propagation::schuler_frequency(1.0, zs.head<3>());
+          // Field of the arc model at the sample: inverse square on corrected segments,
+          // -w^2 R with w from the segment start otherwise.
           const Vec3 R = z.head<3>();
+          const double w = corrected ? 0.0 : propagation::schuler_frequency(1.0, zs.head<3>());
           const Vec3 g = corrected ? Vec3(-R / std::pow(R.norm(), 3)) : Vec3(-w * w * R);
           raw.push_back({ev.t[k] + q * ts + dt, z, true, k, g});
         }

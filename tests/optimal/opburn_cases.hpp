@@ -61,4 +61,25 @@ inline targetkit::optimal::MultiburnProblem geo_transfer(int burns, double thrus
   return p;
 }
 
+/// geo_transfer() with Table V's two-burn t2 misprint corrected: the printed 1050 s contradicts
+/// the same column's burn-1 dV of 3163 m/s, which needs a 750 s burn at 133 447 N and Isp 420 s,
+/// so t2 = 1650 s (docs/methods-opburn.md). Three burns are as printed.
+inline targetkit::optimal::MultiburnProblem geo_transfer_estimate(int burns,
+                                                                  double thrust_N = 133447.0) {
+  auto p = geo_transfer(burns, thrust_N);
+  if (burns == 2) p.burns[0].cutoff_s = 1650.0;
+  return p;
+}
+
+/// Every burn estimate stretched about its midpoint by `factor` (the same propellant at
+/// 1/factor of the thrust the estimates were made for).
+inline void stretch_burns(targetkit::optimal::MultiburnProblem& p, double factor) {
+  for (auto& b : p.burns) {
+    const double mid = 0.5 * (b.ignition_s + b.cutoff_s);
+    const double half = 0.5 * factor * (b.cutoff_s - b.ignition_s);
+    b.ignition_s = mid - half;
+    b.cutoff_s = mid + half;
+  }
+}
+
 }  // namespace opburn_cases

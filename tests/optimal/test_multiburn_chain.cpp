@@ -19,12 +19,9 @@ using targetkit::SolveStatus;
 namespace {
 constexpr double kImpulsiveBound = 4249.9;  // issue 5: Hohmann with a 2.22 / 26.78 deg split
 
-// Table V's two-burn estimate with t2 = 1650 s: the printed 1050 s contradicts the same column's
-// burn-1 dV of 3163 m/s, which needs a 750 s burn at 133 447 N and Isp 420 s.
+// Table V's two-burn estimate with t2 = 1650 s (see opburn_cases::geo_transfer_estimate).
 to::MultiburnProblem two_burn_estimate(double thrust_N = 133447.0) {
-  auto p = opburn_cases::geo_transfer(2, thrust_N);
-  p.burns[0].cutoff_s = 1650.0;
-  return p;
+  return opburn_cases::geo_transfer_estimate(2, thrust_N);
 }
 
 to::MultiburnOptions options() {
@@ -207,17 +204,12 @@ TEST(MultiburnChain, SegmentedOmegaConvergesToTheInverseSquareSolutionAtLowThrus
 // paper reports.
 TEST(MultiburnChain, SegmentedOmegaSeedsTheInverseSquareProgramAtThrustToWeightPointOne) {
   for (int burns : {2, 3}) {
-    auto cont = burns == 2 ? two_burn_estimate(44482.0) : opburn_cases::geo_transfer(3, 44482.0);
+    auto cont = opburn_cases::geo_transfer_estimate(burns, 44482.0);
     cont.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
     const auto rc = to::solve_multiburn(cont, options());
     ASSERT_EQ(rc.solve.status, SolveStatus::Converged) << rc.solve.message;
-    auto p = burns == 2 ? two_burn_estimate(44482.0) : opburn_cases::geo_transfer(3, 44482.0);
-    for (auto& b : p.burns) {
-      const double mid = 0.5 * (b.ignition_s + b.cutoff_s),
-                   half = 1.5 * (b.cutoff_s - b.ignition_s);
-      b.ignition_s = mid - half;
-      b.cutoff_s = mid + half;
-    }
+    auto p = opburn_cases::geo_transfer_estimate(burns, 44482.0);
+    opburn_cases::stretch_burns(p, 3.0);  // estimates for T/W 0.3
     auto o = options();
     o.omega_segments = 16;
     const auto r = to::solve_multiburn(p, o);
@@ -286,11 +278,7 @@ TEST(MultiburnChain, OmegaContinuationReachesTheOmegaSolutionOfTheStretchedEstim
   EXPECT_EQ(rc.stages.back().stage, to::Stage::Omega);
   auto direct = opburn_cases::geo_transfer(3, 88964.0);
   direct.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
-  for (auto& b : direct.burns) {  // Table V's estimate, each burn stretched by 0.3 / 0.2
-    const double mid = 0.5 * (b.ignition_s + b.cutoff_s), half = 0.75 * (b.cutoff_s - b.ignition_s);
-    b.ignition_s = mid - half;
-    b.cutoff_s = mid + half;
-  }
+  opburn_cases::stretch_burns(direct, 1.5);  // Table V's estimate, stretched by 0.3 / 0.2
   const auto rd = to::solve_multiburn(direct, options());
   ASSERT_EQ(rd.solve.status, SolveStatus::Converged) << rd.solve.message;
   EXPECT_NEAR(rc.total_dv_mps, rd.total_dv_mps, 1e-6);

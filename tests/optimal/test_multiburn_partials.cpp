@@ -84,8 +84,7 @@ INSTANTIATE_TEST_SUITE_P(Programs, BoundaryConditionPartials,
 // correction kicks of omega_segment the end-state error falls by ~4 per doubling of the
 // segments (second order; omega re-initialized without them falls by ~2 at best).
 TEST(OmegaSegments, ConvergeToTheInverseSquareArcAtSecondOrder) {
-  auto problem = opburn_cases::geo_transfer(2);
-  problem.burns[0].cutoff_s = 1650.0;  // Table V's t2 misprint (docs/methods-opburn.md)
+  const auto problem = opburn_cases::geo_transfer_estimate(2);
   const auto r = to::solve_multiburn(problem);
   ASSERT_EQ(r.solve.status, targetkit::SolveStatus::Converged);
   const td::Setup s = td::make_setup(problem);

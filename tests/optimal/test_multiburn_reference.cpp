@@ -33,11 +33,7 @@ const to::MultiburnResult& shuttle_opburn(bool english) {
   return english ? e : m;
 }
 
-to::MultiburnProblem geo_problem() {
-  auto p = opburn_cases::geo_transfer(2);
-  p.burns[0].cutoff_s = 1650.0;  // Table V's t2 = 1050 s misprint (docs/methods-opburn.md)
-  return p;
-}
+to::MultiburnProblem geo_problem() { return opburn_cases::geo_transfer_estimate(2); }
 
 const to::MultiburnResult& geo_opburn() {
   static const to::MultiburnResult r = to::solve_multiburn(geo_problem());
@@ -231,8 +227,7 @@ TEST(DirectShooting, GeoThreeBurnTableVTimesLieAlongANearlyFreeSplit) {
 // burns with every time free, three burns with the second ignition held at ours.
 TEST(DirectShooting, GeoLowThrustInverseSquareSolutionsAreTheDirectOptimum) {
   for (int burns : {2, 3}) {
-    auto p = opburn_cases::geo_transfer(burns, 44482.0);
-    if (burns == 2) p.burns[0].cutoff_s = 1650.0;  // Table V's t2 misprint
+    auto p = opburn_cases::geo_transfer_estimate(burns, 44482.0);
     p.thrust_continuation = to::ThrustContinuation{133447.0, 0.85};
     to::MultiburnOptions mo;
     mo.max_iterations = 1000;
