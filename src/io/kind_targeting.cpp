@@ -34,34 +34,82 @@ class TargeterRun final : public ProblemRun {
                                pb.guess.points.size(), pb.guess.conic_delta_v_mps[0],
                                pb.guess.conic_delta_v_mps[1], pb.guess.conic_delta_v_mps[2]));
     }
-    const TargeterResult solved = pb.targeter->solve(pb.guess.points);
-    out.result = tei_report(pb, solved, samples_);
+    const std::vector<TeiStage> stages = solve_tei(pb, ctx.progress);
+    const TeiStage& last = stages.back();
+    out.result = tei_stage_report(pb, last, samples_);
+    const auto solved_points = last.flown_points();
     auto& b = out.block;
     b["model"] = pb.propagator->description();
     b["propagation_center"] = std::string(to_string(mission_.central));
-    b["patch_points"] = pb.guess.points.size();
+    b["patch_points"] = last.guess.size();
     b["iterations"] = out.result.iterations;
+    b["stage"] = last.name;
     b["delta_v_sum_mps"] = out.result.total_dv_mps();
     b["delta_v_sum_limit_mps"] = mission_.max_delta_v_sum_mps;
+    double propellant = 0.0;
+    for (const auto& m : out.result.maneuvers) propellant += m.propellant_kg;
+    b["propellant_kg"] = propellant;
+    if (mission_.propellant_budget_kg > 0.0) {
+      b["propellant_budget_kg"] = mission_.propellant_budget_kg;
+      b["propellant_margin_kg"] = mission_.propellant_budget_kg - propellant;
+    }
+    nlohmann::json stage_list = nlohmann::json::array();
+    for (const auto& st : stages) {
+      const auto& r = st.solved.result;
+      double dv = 0.0;
+      for (const auto& p : st.solved.points) {
+        if (p.maneuver) dv += delta_v(p).norm();
+        if (p.burn) dv += p.burn->delta_v(p.mass);
+      }
+      nlohmann::json j = {{"name", st.name},
+                          {"status", std::string(to_string(r.status))},
+                          {"message", r.message},
+                          {"iterations", r.iterations},
+                          {"patch_points", st.guess.size()},
+                          {"removed_patch_points", st.removed_points},
+                          {"delta_v_sum_mps", dv},
+                          {"propellant_kg", st.solved.points.empty()
+                                                ? 0.0
+                                                : st.solved.points.front().mass -
+                                                      st.solved.points.back().mass_minus}};
+      if (st.propellant_budget_kg > 0.0) j["propellant_budget_kg"] = st.propellant_budget_kg;
+      if (st.reflight) {
+        const auto& f = *st.reflight;
+        j["reflight"] = {{"altitude_error_m", f.altitude_error_m},
+                         {"longitude_error_deg", f.longitude_error_deg},
+                         {"azimuth_error_deg", f.azimuth_error_deg},
+                         {"flight_path_angle_error_deg", f.flight_path_angle_error_deg},
+                         {"final_mass_kg", f.final_mass_kg}};
+      }
+      stage_list.push_back(j);
+    }
+    b["stages"] = stage_list;
     nlohmann::json burns = nlohmann::json::array();
+    auto vec = [](const Vec3& v) { return nlohmann::json{v[0], v[1], v[2]}; };
     for (const auto& m : out.result.maneuvers) {
-      burns.push_back({{"name", m.name},
-                       {"ignition_tdb", format_epoch(m.start_epoch, TimeScale::TDB, 3)},
-                       {"ignition_utc", format_epoch(m.start_epoch, TimeScale::UTC, 3)},
-                       {"ignition_tdb_s", m.start_epoch.tdb_seconds()},
-                       {"delta_v_mps", m.dv_mps},
-                       {"delta_v_icrf_mps", {m.dv_vector[0], m.dv_vector[1], m.dv_vector[2]}},
-                       {"delta_v_vnb_moon_mps",
-                        {(*m.dv_vector_vnb)[0], (*m.dv_vector_vnb)[1], (*m.dv_vector_vnb)[2]}},
-                       {"propellant_kg", m.propellant_kg}});
+      nlohmann::json j = {{"name", m.name},
+                          {"ignition_tdb", format_epoch(m.start_epoch, TimeScale::TDB, 3)},
+                          {"ignition_utc", format_epoch(m.start_epoch, TimeScale::UTC, 3)},
+                          {"ignition_tdb_s", m.start_epoch.tdb_seconds()},
+                          {"duration_s", m.duration_s},
+                          {"delta_v_mps", m.dv_mps},
+                          {"delta_v_icrf_mps", vec(m.dv_vector)},
+                          {"delta_v_vnb_moon_mps", vec(*m.dv_vector_vnb)},
+                          {"propellant_kg", m.propellant_kg}};
+      if (!m.engine.empty()) {
+        j["engine"] = m.engine;
+        j["thrust_direction_icrf"] = vec(*m.direction);
+        j["thrust_direction_vnb_moon"] = vec(*m.direction_vnb);
+      }
+      burns.push_back(j);
     }
     b["maneuvers"] = burns;
-    const auto e = pb.entry->achieved(solved.points.back());
+    const auto e = last.entry->achieved(solved_points.back());
     b["entry_interface"] = {
         {"epoch_tdb",
-         format_epoch(Epoch::from_tdb_seconds(solved.points.back().t), TimeScale::TDB, 3)},
+         format_epoch(Epoch::from_tdb_seconds(solved_points.back().t), TimeScale::TDB, 3)},
         {"epoch_utc",
-         format_epoch(Epoch::from_tdb_seconds(solved.points.back().t), TimeScale::UTC, 3)},
+         format_epoch(Epoch::from_tdb_seconds(solved_points.back().t), TimeScale::UTC, 3)},
         {"altitude_km", e.altitude_m / 1000.0},
         {"longitude_deg", e.longitude_rad / kDeg},
         {"latitude_deg", e.latitude_rad / kDeg},
@@ -80,9 +128,29 @@ class TargeterRun final : public ProblemRun {
     out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
                                       out.result.iterations, out.result.message));
     for (const auto& m : out.result.maneuvers) {
-      out.summary.push_back(fmt::format("{}  {}  ΔV {:.4f} km/s", m.name,
-                                        format_epoch(m.start_epoch, TimeScale::TDB, 3),
-                                        m.dv_mps / 1000.0));
+      if (m.engine.empty()) {
+        out.summary.push_back(fmt::format("{}  {}  ΔV {:.4f} km/s", m.name,
+                                          format_epoch(m.start_epoch, TimeScale::TDB, 3),
+                                          m.dv_mps / 1000.0));
+      } else {
+        out.summary.push_back(fmt::format(
+            "{}  {}  {} engine  {:.4f} s  propellant {:.3f} kg  ΔV {:.4f} km/s", m.name,
+            format_epoch(m.start_epoch, TimeScale::TDB, 3), m.engine, m.duration_s,
+            m.propellant_kg, m.dv_mps / 1000.0));
+      }
+    }
+    if (mission_.propellant_budget_kg > 0.0) {
+      out.summary.push_back(fmt::format("propellant {:.3f} kg of {:.3f} kg (margin {:.3f} kg)",
+                                        propellant, mission_.propellant_budget_kg,
+                                        mission_.propellant_budget_kg - propellant));
+    }
+    if (last.reflight) {
+      const auto& f = *last.reflight;
+      out.summary.push_back(fmt::format(
+          "re-flight on the uncached ephemeris: altitude {:+.3f} m, longitude {:+.2e} deg, "
+          "azimuth {:+.2e} deg, fpa {:+.2e} deg",
+          f.altitude_error_m, f.longitude_error_deg, f.azimuth_error_deg,
+          f.flight_path_angle_error_deg));
     }
     out.summary.push_back(fmt::format("ΔV sum {:.4f} km/s (limit {:.4f})",
                                       out.result.total_dv_mps() / 1000.0,
@@ -147,8 +215,49 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
     m.departure_points = pp->integer_or("departure", 2, 0, 20);
     m.return_points = pp->integer_or("return", 3, 1, 40);
   }
+  // Finite burns, engines, engine out.
+  if (auto bn = root.child_opt("burns")) {
+    const auto eng = root.child("engines");
+    auto engine = [&](const std::string& name) {
+      const auto e = eng.child(name);
+      TeiEngine te;
+      te.name = name;
+      te.thrust_n = e.number("thrust_N", Range::positive());
+      te.isp_s = e.number("isp_s", Range::positive());
+      te.g0_mps2 = e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
+      return te;
+    };
+    TeiFiniteBurns fb;
+    const auto names = bn->strings("engines", eng.keys());
+    if (names.size() != 3) {
+      bn->fail("engines", fmt::format("give one engine per maneuver (TEI-1, TEI-2, TEI-3), got {}",
+                                      names.size()));
+    }
+    for (std::size_t k = 0; k < 3; ++k) fb.engines[k] = engine(names[k]);
+    fb.axes = bn->string_or("axes", "inertial", {"inertial", "vnb"}) == "vnb"
+                  ? dynamics::ThrustAxes::Vnb
+                  : dynamics::ThrustAxes::Model;
+    fb.placement = bn->number_or("placement", 0.5, Range::closed(0.0, 1.0));
+    fb.margin_s = bn->number_or("margin_s", 60.0, Range::closed(0.0, 3600.0));
+    fb.continuation_steps = bn->integer_or("continuation_steps", 0, 0, 100);
+    if (fb.continuation_steps > 0) {
+      fb.continuation_engine = engine(bn->string("continuation_from", eng.keys()));
+    } else {
+      bn->accept({"continuation_from"});
+    }
+    m.finite = fb;
+    if (auto eo = root.child_opt("engine_out")) {
+      const auto name = eo->string("engine", eng.keys());
+      m.engine_out = TeiEngineOut{engine(name)};
+    }
+    for (const auto& k : eng.keys()) (void)engine(k);  // every engine is validated
+  } else if (root.has("engine_out")) {
+    root.fail("engine_out", "an engine-out re-plan needs finite burns (a `burns` block)");
+  }
+  m.reflight = root.boolean_or("reflight", true);
   // Constraints.
   const auto con = root.child("constraints");
+  m.propellant_budget_kg = con.number_or("propellant_budget_kg", 0.0, Range::non_negative());
   const auto ei = con.child("entry_interface");
   m.entry.altitude_m = 1000.0 * ei.number("altitude_km", Range::closed(0.0, 1000.0));
   m.entry.longitude_rad = kDeg * ei.number("longitude_deg", Range::closed(-360.0, 360.0));
@@ -193,8 +302,9 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
 
 KindHandler kind_two_level_targeter() {
   return {"two_level_targeter",
-          "two-level targeter (impulsive): three-burn trans-Earth injection from lunar orbit to "
-          "entry-interface targets with a ΔV-sum limit",
+          "two-level targeter: three-burn trans-Earth injection from lunar orbit to "
+          "entry-interface targets with a ΔV-sum limit, impulsive then (burns) finite burns and "
+          "(engine_out) an engine-out re-plan",
           &load_targeter};
 }
 

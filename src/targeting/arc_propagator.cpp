@@ -1,8 +1,20 @@
 #include "targetkit/targeting/arc_propagator.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
 #include "targetkit/core/error.hpp"
 
 namespace targetkit::targeting {
+
+ArcEnd ArcPropagator::propagate_burn(double /*t0*/, const Vec6& /*x0*/, double /*m0*/,
+                                     const Burn& burn, double /*t1*/, bool /*with_stm*/) const {
+  throw InputError(fmt::format(
+      "finite burn with engine '{}': the arc propagator '{}' has no finite-burn model (use a "
+      "numerically integrated model)",
+      burn.engine, description()));
+}
 
 std::vector<std::pair<double, Vec6>> ArcPropagator::sample(double t0, const Vec6& x0, double t1,
                                                            int count) const {
@@ -19,6 +31,46 @@ std::vector<std::pair<double, Vec6>> ArcPropagator::sample(double t0, const Vec6
     x = propagate(t, x, tn, false).x;
     t = tn;
     out.emplace_back(t, x);
+  }
+  return out;
+}
+
+std::vector<ArcSample> ArcPropagator::sample_arc(double t0, const Vec6& x0, double m0,
+                                                 const Burn* burn, double t1, int count) const {
+  if (count < 2) {
+    throw InputError("sample_arc: count must be >= 2, got " + std::to_string(count));
+  }
+  std::vector<double> times;
+  for (int i = 0; i < count; ++i) {
+    times.push_back(t0 + (t1 - t0) * static_cast<double>(i) / static_cast<double>(count - 1));
+  }
+  const double tb = burn ? t0 + burn->duration : t0;
+  if (burn) {
+    // At least 20 samples inside the burn, and the burn end itself.
+    for (int i = 1; i < 20; ++i) times.push_back(t0 + burn->duration * i / 20.0);
+    times.push_back(tb);
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+  }
+  std::vector<ArcSample> out;
+  out.reserve(times.size());
+  out.push_back({t0, x0, m0, false});
+  Vec6 x = x0;
+  double m = m0;
+  for (std::size_t i = 1; i < times.size(); ++i) {
+    const double ta = times[i - 1], tn = times[i];
+    if (burn && ta < tb) {
+      // The direction is constant in its axes, so the burn restarts from each sample.
+      Burn piece = *burn;
+      piece.duration = std::min(tn, tb) - ta;
+      const ArcEnd e = propagate_burn(ta, x, m, piece, tn, false);
+      x = e.x;
+      m = e.mass;
+      out.push_back({tn, x, m, true});
+    } else {
+      x = propagate(ta, x, tn, false).x;
+      out.push_back({tn, x, m, false});
+    }
   }
   return out;
 }

@@ -167,14 +167,16 @@ double DeltaVSumLimit::delta_v_sum(const std::vector<PatchPoint>& points) {
   double s = 0.0;
   for (const auto& p : points) {
     if (p.maneuver) s += delta_v(p).norm();
+    if (p.burn) s += p.burn->delta_v(p.mass);
   }
   return s;
 }
 void DeltaVSumLimit::validate(const std::vector<PatchPoint>& points) const {
   for (const auto& p : points) {
-    if (p.maneuver) return;
+    if (p.maneuver || p.burn) return;
   }
-  throw InputError("delta-v sum: the problem has no maneuver point (mark at least one)");
+  throw InputError(
+      "delta-v sum: the problem has no maneuver or burn point (mark at least one)");
 }
 VecX DeltaVSumLimit::slack_scales() const { return VecX::Constant(1, std::sqrt(max_)); }
 void DeltaVSumLimit::initialize_slacks(const ConstraintContext& c, VecX& slacks) const {
@@ -186,6 +188,15 @@ void DeltaVSumLimit::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
   double sum = 0.0;
   for (int k = 0; k < c.layout.point_count(); ++k) {
     const auto& p = at(c, k);
+    if (p.burn) {
+      // Finite burn (Scarritt, Marchand & Weeks eqs. 22-23): ΔV from the rocket equation with
+      // the mass the burn starts with; the chain rule through V carries the mass coupling
+      // to every earlier burn's duration (eqs. 46-49).
+      sum += p.burn->delta_v(p.mass);
+      u(0, c.layout.burn_duration(k)) = p.burn->delta_v_per_duration(p.mass);
+      u(0, c.layout.m_plus(k)) = p.burn->delta_v_per_mass(p.mass);
+      continue;
+    }
     if (!p.maneuver) continue;
     const Vec3 dv = delta_v(p);
     const double m = dv.norm();
@@ -290,6 +301,52 @@ std::vector<ConstraintRecord> MinimumAltitude::records(const ConstraintContext& 
   const double h = (p.r - body_.state_at(p.t).head<3>()).norm() - radius_;
   return {{"altitude_" + body_name_ + "_" + point_label(c, point_) + "_km", h / 1000.0,
            altitude_ / 1000.0, tolerance_, h >= altitude_ - 1.0, "lower_bound"}};
+}
+
+}  // namespace targetkit::targeting
+
+namespace targetkit::targeting {
+
+// ---------------------------------------------------------------- propellant budget
+PropellantBudget::PropellantBudget(double budget, double tolerance)
+    : budget_(budget), tolerance_(tolerance) {
+  check_tolerance("propellant budget", tolerance);
+  if (!(budget > 0.0) || !std::isfinite(budget)) {
+    throw InputError(
+        fmt::format("propellant budget: the budget must be > 0 and finite, got {}", budget));
+  }
+}
+double PropellantBudget::used(const std::vector<PatchPoint>& points) {
+  return points.front().mass - points.back().mass_minus;
+}
+void PropellantBudget::validate(const std::vector<PatchPoint>& points) const {
+  if (!(points.front().mass > 0.0)) {
+    throw InputError(fmt::format(
+        "propellant budget: the initial mass (patch point 0) must be > 0, got {}",
+        points.front().mass));
+  }
+  if (!(budget_ < points.front().mass)) {
+    throw InputError(fmt::format(
+        "propellant budget: the budget {} must be less than the initial mass {}", budget_,
+        points.front().mass));
+  }
+}
+VecX PropellantBudget::slack_scales() const { return VecX::Constant(1, std::sqrt(budget_)); }
+void PropellantBudget::initialize_slacks(const ConstraintContext& c, VecX& slacks) const {
+  slacks[c.slack_offset] = std::sqrt(std::max(budget_ - used(c.points), 0.01 * budget_));
+}
+void PropellantBudget::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
+                                Eigen::Ref<MatX> u) const {
+  const double psi = c.slacks[c.slack_offset];
+  const int last = c.layout.point_count() - 1;
+  f[0] = used(c.points) - budget_ + psi * psi;
+  u(0, c.layout.m_minus(last)) = -1.0;  // the initial mass is fixed
+  u(0, c.layout.slack(c.slack_offset)) = 2.0 * psi;
+}
+VecX PropellantBudget::tolerances() const { return VecX::Constant(1, tolerance_); }
+std::vector<ConstraintRecord> PropellantBudget::records(const ConstraintContext& c) const {
+  const double s = used(c.points);
+  return {{"propellant_kg", s, budget_, tolerance_, s <= budget_ + tolerance_, "upper_bound"}};
 }
 
 }  // namespace targetkit::targeting

@@ -8,6 +8,12 @@ Level2Layout::Level2Layout(const std::vector<PatchPoint>& points, int slack_coun
     : n_(static_cast<int>(points.size())), slacks_(slack_count) {
   design_r_.assign(static_cast<std::size_t>(3 * n_), -1);
   design_t_.assign(static_cast<std::size_t>(n_), -1);
+  start_.assign(static_cast<std::size_t>(n_ + 1), 0);
+  for (int i = 0; i < n_; ++i) {
+    start_[static_cast<std::size_t>(i + 1)] =
+        start_[static_cast<std::size_t>(i)] +
+        (points[static_cast<std::size_t>(i)].burn ? kBurnBlock : kBlock);
+  }
   int column = 0;
   for (int i = 0; i < n_; ++i) {
     const auto& p = points[static_cast<std::size_t>(i)];

@@ -151,6 +151,132 @@ Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& f
   return rep;
 }
 
+VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass) {
+  const double accel = burn.engine_parameters.thrust / mass;
+  // Ideal ΔV of the burn, floored at one second of thrust so that the weight stays positive.
+  const double ideal = burn.delta_v(mass);
+  const double dv = std::isfinite(ideal) ? std::max(ideal, accel) : accel;
+  VecN<kBurnParameters> w;
+  w << dv * dv, dv * dv, dv * dv, accel * accel;
+  return w;
+}
+
+namespace {
+
+// Weighted minimum-norm right inverse W^-1 M^T (M W^-1 M^T)^-1 of a 3 x 4 matrix of full row
+// rank (Scarritt, Marchand & Weeks eq. 5 and the Z^T (Z Z^T)^-1 of eq. 14, with weights).
+MatN<kBurnParameters, 3> weighted_right_inverse(const MatN<3, kBurnParameters>& m,
+                                                const VecN<kBurnParameters>& w) {
+  const VecN<kBurnParameters> w_inv = w.cwiseInverse();
+  const MatN<kBurnParameters, 3> wm = w_inv.asDiagonal() * m.transpose();
+  const Mat3 g = m * wm;
+  Eigen::FullPivLU<Mat3> lu(g);
+  if (!lu.isInvertible()) {
+    throw NumericalError(
+        "burn arc: the position partials with respect to the burn direction and duration are "
+        "rank deficient (eq. 6)");
+  }
+  return wm * lu.inverse();
+}
+
+bool burn_fits(const Burn& b, double available) {
+  return b.duration > 0.0 && std::isfinite(b.duration) && b.duration < available &&
+         b.direction.allFinite() && b.direction.norm() > 0.0;
+}
+
+}  // namespace
+
+Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoint& from,
+                                 Burn& burn, double t_target, const Vec3& r_target,
+                                 const Level1Options& options) {
+  Level1ArcReport rep;
+  const double available = t_target - from.t;
+  const Vec6 x0 = make_state(from.r, from.v_minus);
+  const double m0 = from.mass;
+  if (!burn_fits(burn, available)) {
+    rep.message = fmt::format(
+        "burn at {} does not fit its arc: duration {:.6g} s, {:.6g} s to the next patch point",
+        from.name, burn.duration, available);
+    rep.initial_error = rep.final_error = std::numeric_limits<double>::infinity();
+    return rep;
+  }
+  burn.direction.normalize();
+  try {
+    rep.end = propagator.propagate_burn(from.t, x0, m0, burn, t_target, true);
+  } catch (const Error& e) {
+    rep.message = std::string("propagation failed: ") + e.what();
+    rep.initial_error = rep.final_error = std::numeric_limits<double>::infinity();
+    return rep;
+  }
+  Vec3 err = r_target - rep.end.x.head<3>();
+  double e = err.norm();
+  rep.initial_error = e;
+  for (rep.iterations = 0;; ++rep.iterations) {
+    if (!std::isfinite(e)) {
+      rep.message = "position error is not finite";
+      break;
+    }
+    if (e <= options.position_tolerance) {
+      rep.converged = true;
+      break;
+    }
+    if (rep.iterations >= options.max_iterations) {
+      rep.message = fmt::format("no convergence in {} Level I iterations (position error {:.6g})",
+                                options.max_iterations, e);
+      break;
+    }
+    // eq. 4-5: dr_k = M [du; dΔt], weighted minimum-norm step.
+    VecN<kBurnParameters> dy;
+    try {
+      dy = weighted_right_inverse(rep.end.burn_partials.topRows<3>(),
+                                  burn_parameter_weights(burn, m0)) *
+           err;
+    } catch (const NumericalError& ex) {
+      rep.message = ex.what();
+      break;
+    }
+    // Keep the duration inside (0, available): at most half-way to either bound per step.
+    double s = 1.0;
+    if (dy[3] < 0.0) s = std::min(s, 0.5 * burn.duration / -dy[3]);
+    if (dy[3] > 0.0) s = std::min(s, 0.5 * (available - burn.duration) / dy[3]);
+    if (options.max_velocity_step > 0.0) {
+      const VecN<kBurnParameters> w = burn_parameter_weights(burn, m0);
+      const double dv = std::sqrt(dy.cwiseProduct(w.cwiseProduct(dy)).sum());
+      if (dv > options.max_velocity_step) s = std::min(s, options.max_velocity_step / dv);
+    }
+    bool accepted = false;
+    for (int j = 0; j <= options.max_line_search_steps; ++j) {
+      Burn trial = burn;
+      trial.direction = (burn.direction + s * dy.head<3>()).normalized();
+      trial.duration = burn.duration + s * dy[3];
+      if (burn_fits(trial, available)) {
+        try {
+          ArcEnd end = propagator.propagate_burn(from.t, x0, m0, trial, t_target, true);
+          const Vec3 err_try = r_target - end.x.head<3>();
+          const double e_try = err_try.norm();
+          if (std::isfinite(e_try) && (!options.line_search || e_try < e)) {
+            burn = trial;
+            rep.end = end;
+            err = err_try;
+            e = e_try;
+            accepted = true;
+            break;
+          }
+        } catch (const Error&) {
+          if (!options.line_search) break;
+        }
+      }
+      s *= 0.8;  // York & Howell line-search attenuation s = 0.8^j
+    }
+    if (!accepted) {
+      rep.message = fmt::format("line search found no decrease of the position error {:.6g}", e);
+      break;
+    }
+  }
+  rep.final_error = e;
+  return rep;
+}
+
 // ------------------------------------------------------------------ targeter
 TwoLevelTargeter::TwoLevelTargeter(std::shared_ptr<const ArcPropagator> propagator,
                                    TargeterOptions options)
@@ -211,6 +337,41 @@ void TwoLevelTargeter::validate(const std::vector<PatchPoint>& points) const {
           "two-level targeter: a maneuver needs an interior patch point (in [1, {}]), got {}",
           n - 2, i));
     }
+    if (p.burn) {
+      const auto& b = *p.burn;
+      if (i == 0 || i == n - 1 || p.maneuver) {
+        throw InputError(fmt::format(
+            "two-level targeter: a burn needs an interior patch point (in [1, {}]) that is not "
+            "an impulsive maneuver, got point {} ({})",
+            n - 2, i, p.name));
+      }
+      const double available = points[static_cast<std::size_t>(i + 1)].t - p.t;
+      if (!(b.duration > 0.0) || !(b.duration < available)) {
+        throw InputError(fmt::format(
+            "two-level targeter: the burn at point {} ({}) must last > 0 s and end before the "
+            "next patch point ({:.6g} s later), got {:.6g} s",
+            i, p.name, available, b.duration));
+      }
+      if (!(b.engine_parameters.thrust > 0.0) || !(b.engine_parameters.exhaust_velocity > 0.0) ||
+          !std::isfinite(b.engine_parameters.thrust) ||
+          !std::isfinite(b.engine_parameters.exhaust_velocity)) {
+        throw InputError(fmt::format(
+            "two-level targeter: engine '{}' of the burn at point {} needs thrust > 0 and "
+            "exhaust velocity > 0, got {} and {}",
+            b.engine, i, b.engine_parameters.thrust, b.engine_parameters.exhaust_velocity));
+      }
+      if (!b.direction.allFinite() || !(b.direction.norm() > 0.0)) {
+        throw InputError(fmt::format(
+            "two-level targeter: the burn direction at point {} must be finite and non-zero", i));
+      }
+    }
+  }
+  for (const auto& p : points) {
+    if (p.burn && !(points.front().mass > 0.0 && std::isfinite(points.front().mass))) {
+      throw InputError(fmt::format(
+          "two-level targeter: a finite burn needs the initial mass (patch point 0) > 0, got {}",
+          points.front().mass));
+    }
   }
   for (const auto& c : constraints_) c->validate(points);
 }
@@ -219,7 +380,9 @@ std::vector<std::shared_ptr<const Constraint>> TwoLevelTargeter::all_constraints
     const std::vector<PatchPoint>& points) const {
   std::vector<std::shared_ptr<const Constraint>> all;
   for (int i = 1; i + 1 < static_cast<int>(points.size()); ++i) {
-    if (!points[static_cast<std::size_t>(i)].maneuver) {
+    // v^+ = v^- holds by construction where a burn starts (no row for it).
+    const auto& p = points[static_cast<std::size_t>(i)];
+    if (!p.maneuver && !p.burn) {
       all.push_back(std::make_shared<VelocityContinuity>(i, options_.velocity_tolerance));
     }
   }
@@ -231,11 +394,30 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
   Level1Report rep;
   const int n = static_cast<int>(points.size());
   rep.ends.resize(static_cast<std::size_t>(n - 1));
+  points.front().mass_minus = points.front().mass;
   for (int k = 0; k + 1 < n; ++k) {
     auto& from = points[static_cast<std::size_t>(k)];
     auto& to = points[static_cast<std::size_t>(k + 1)];
-    const Level1ArcReport arc =
-        correct_arc(*propagator_, from, from.v_plus, to.t, to.r, options_.level1);
+    Level1ArcReport arc;
+    if (from.burn) {
+      // At the start of every burn v^+ is overwritten by v^- (no impulse is counted twice) and
+      // the mass fed forward from the previous arc is the mass the burn starts with.
+      from.v_plus = from.v_minus;
+      from.mass = from.mass_minus;
+      arc = correct_burn_arc(*propagator_, from, *from.burn, to.t, to.r, options_.level1);
+      to.mass_minus = arc.end.mass;
+    } else {
+      arc = correct_arc(*propagator_, from, from.v_plus, to.t, to.r, options_.level1);
+      // Mass feed-forward (York & Howell, Level I): the mass leaving P_k is the mass arriving
+      // there, less the propellant of an impulsive maneuver (rocket equation).
+      if (k > 0) {
+        from.mass = from.mass_minus;
+        if (from.maneuver && options_.impulsive_isp_s > 0.0) {
+          from.mass *= std::exp(-delta_v(from).norm() / (options_.impulsive_isp_s * constants::kG0));
+        }
+      }
+      to.mass_minus = from.mass;
+    }
     rep.total_iterations += arc.iterations;
     rep.max_initial_error = std::max(rep.max_initial_error, arc.initial_error);
     rep.max_final_error = std::max(rep.max_final_error, arc.final_error);
@@ -249,16 +431,7 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
     }
     to.v_minus = arc.end.x.tail<3>();
   }
-  // Mass feed-forward (York & Howell, Level-I): the mass leaving P_k+1 is the mass arriving
-  // there, less the propellant of an impulsive maneuver (rocket equation).
-  for (int k = 0; k + 1 < n; ++k) {
-    auto& to = points[static_cast<std::size_t>(k + 1)];
-    double m = points[static_cast<std::size_t>(k)].mass;
-    if (to.maneuver && options_.impulsive_isp_s > 0.0) {
-      m *= std::exp(-delta_v(to).norm() / (options_.impulsive_isp_s * constants::kG0));
-    }
-    to.mass = m;
-  }
+  points.back().mass = points.back().mass_minus;
   return rep;
 }
 
@@ -299,17 +472,37 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   sys.tol = VecX::Zero(m);
   sys.u = MatX::Zero(m, nint);
   int row = 0, off = 0;
+  // A constraint declares its rows; the error rows start at a sentinel so that a constraint
+  // that writes fewer rows than it declares is caught (writing more is refused by the block
+  // sizes of f and u).
+  constexpr double kUnwritten = std::numeric_limits<double>::max();
   for (const auto& c : all) {
     const int r = c->rows();
-    const ConstraintContext ctx{points, lay, slacks, off};
-    c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
-    sys.tol.segment(row, r) = c->tolerances();
+    const VecX tol = c->tolerances();
     const auto names = c->row_names();
+    if (tol.size() != r || static_cast<int>(names.size()) != r ||
+        c->slack_scales().size() != c->slack_count()) {
+      throw Error(fmt::format(
+          "Level II: constraint '{}' declares {} rows and {} slacks but gives {} tolerances, {} "
+          "row names and {} slack scales",
+          c->name(), r, c->slack_count(), tol.size(), names.size(), c->slack_scales().size()));
+    }
+    const ConstraintContext ctx{points, lay, slacks, off};
+    sys.f.segment(row, r).setConstant(kUnwritten);
+    c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
+    for (int i = 0; i < r; ++i) {
+      if (sys.f[row + i] == kUnwritten) {
+        throw Error(fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
+                                c->name(), r, i));
+      }
+    }
+    sys.tol.segment(row, r) = tol;
     sys.row_names.insert(sys.row_names.end(), names.begin(), names.end());
     row += r;
     off += c->slack_count();
   }
-  // V = d𝒳/dX_II: identities for r, t and slacks; arc partials for v^+ and v^-.
+  // V = d𝒳/dX_II: identities for r, t and slacks; the arc partials, chained arc by arc in
+  // time order, for v^+, v^-, the masses and the burn parameters.
   sys.v = MatX::Zero(nint, ndes);
   const int n = lay.point_count();
   for (int i = 0; i < n; ++i) {
@@ -318,22 +511,63 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     }
     if (lay.design_t(i) >= 0) sys.v(lay.t(i), lay.design_t(i)) = 1.0;
   }
+  auto rows = [&](int first, int count) { return sys.v.middleRows(first, count); };
   for (int k = 0; k + 1 < n; ++k) {
     const auto& p = points[static_cast<std::size_t>(k)];
     const auto& q = points[static_cast<std::size_t>(k + 1)];
     const ArcEnd& end = ends[static_cast<std::size_t>(k)];
-    const Vec3 a_p = propagator_->derivative(p.t, make_state(p.r, p.v_plus)).tail<3>();
-    const Vec3 a_f = propagator_->derivative(q.t, end.x).tail<3>();
-    const CoastArcPartials part = coast_arc_partials(end.stm, p.v_plus, a_p, end.x.tail<3>(), a_f);
-    const int cols[8] = {lay.design_r(k, 0),     lay.design_r(k, 1),     lay.design_r(k, 2),
-                         lay.design_t(k),        lay.design_r(k + 1, 0), lay.design_r(k + 1, 1),
-                         lay.design_r(k + 1, 2), lay.design_t(k + 1)};
-    for (int j = 0; j < 8; ++j) {
-      if (cols[j] < 0) continue;
-      sys.v.block<3, 1>(lay.v_plus(k), cols[j]) = part.v_plus_start.col(j);
-      sys.v.block<3, 1>(lay.v_minus(k + 1), cols[j]) = part.v_minus_end.col(j);
+    const Vec6 f_q = propagator_->derivative(q.t, end.x);  // the burn ends before t_q
+    if (p.burn) {
+      // Burn arc (Scarritt, Marchand & Weeks eqs. 7-19, with v_k^+ = v_k^- and the mass).
+      // The burn starts with the state the previous arc delivers.
+      rows(lay.v_plus(k), 3) = rows(lay.v_minus(k), 3);
+      rows(lay.m_plus(k), 1) = rows(lay.m_minus(k), 1);
+      const Vec7& f0 = end.start_derivative;
+      const MatX rt_p = rows(lay.t(k), 1);
+      // Contemporaneous start perturbation [δr - v δt; δv - a δt; δm + ṁ δt] (eq. 9).
+      MatX d0(7, ndes);
+      d0.topRows(3) = rows(lay.r(k), 3) - f0.head<3>() * rt_p;
+      d0.middleRows(3, 3) = rows(lay.v_plus(k), 3) - f0.segment<3>(3) * rt_p;
+      d0.row(6) = rows(lay.m_plus(k), 1) - f0[6] * rt_p;
+      // The burn moves with t_k (fixed duration): its end T shifts too (the Δa_T δt_T term).
+      const MatX base = end.stm7 * d0 + end.burn_partials.col(3) * rt_p;
+      // Level I keeps r(t_{k+1}) = r_{k+1}: solve for the burn parameters by the same
+      // weighted minimum norm as Level I (eqs. 13-14).
+      const MatX rhs = rows(lay.r(k + 1), 3) - f_q.head<3>() * rows(lay.t(k + 1), 1) -
+                       base.topRows(3);
+      const MatN<kBurnParameters, 3> z = weighted_right_inverse(
+          end.burn_partials.topRows<3>(), burn_parameter_weights(*p.burn, p.mass));
+      const MatX ry = z * rhs;
+      rows(lay.burn_direction(k), 3) = ry.topRows(3);
+      rows(lay.burn_duration(k), 1) = ry.row(3);
+      // eqs. 15-19: v_{k+1}^- and the mass at the end of the arc.
+      const MatX e = base + end.burn_partials * ry;
+      rows(lay.v_minus(k + 1), 3) = e.middleRows(3, 3) + f_q.tail<3>() * rows(lay.t(k + 1), 1);
+      rows(lay.m_minus(k + 1), 1) = e.row(6);
+    } else {
+      const Vec3 a_p = propagator_->derivative(p.t, make_state(p.r, p.v_plus)).tail<3>();
+      const CoastArcPartials part =
+          coast_arc_partials(end.stm, p.v_plus, a_p, end.x.tail<3>(), f_q.tail<3>());
+      MatX cols(8, ndes);
+      cols << rows(lay.r(k), 3), rows(lay.t(k), 1), rows(lay.r(k + 1), 3), rows(lay.t(k + 1), 1);
+      rows(lay.v_plus(k), 3) = part.v_plus_start * cols;
+      rows(lay.v_minus(k + 1), 3) = part.v_minus_end * cols;
+      if (k > 0) {
+        rows(lay.m_plus(k), 1) = rows(lay.m_minus(k), 1);
+        const Vec3 dv = delta_v(p);
+        if (p.maneuver && options_.impulsive_isp_s > 0.0 && dv.norm() > 0.0) {
+          // m^+ = m^- exp(-|ΔV| / c): dm^+ = (m^+/m^-) dm^- - (m^+/c) û^T (dv^+ - dv^-).
+          const double c = options_.impulsive_isp_s * constants::kG0;
+          const double ratio = std::exp(-dv.norm() / c);
+          const Eigen::RowVector3d g = -(p.mass / c) * dv.normalized().transpose();
+          rows(lay.m_plus(k), 1) = ratio * rows(lay.m_minus(k), 1) +
+                                   g * (rows(lay.v_plus(k), 3) - rows(lay.v_minus(k), 3));
+        }
+      }
+      rows(lay.m_minus(k + 1), 1) = rows(lay.m_plus(k), 1);
     }
   }
+  rows(lay.m_plus(n - 1), 1) = rows(lay.m_minus(n - 1), 1);
   for (int j = 0; j < ns; ++j) sys.v(lay.slack(j), lay.design_slack(j)) = 1.0;
   sys.df = sys.u * sys.v;
   return sys;
@@ -504,12 +738,28 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
           if (lay.design_r(i, c) >= 0) p.r[c] += s * dx[lay.design_r(i, c)];
         }
         if (lay.design_t(i) >= 0) p.t += s * dx[lay.design_t(i)];
-        if (i + 1 < lay.point_count()) p.v_plus += s * dvars.segment<3>(lay.v_plus(i));
+        if (p.burn) {
+          // Warm start of Level I with the predicted burn parameters, kept valid.
+          const Vec3 u = p.burn->direction + s * dvars.segment<3>(lay.burn_direction(i));
+          if (u.allFinite() && u.norm() > 0.0) p.burn->direction = u.normalized();
+          const double d = p.burn->duration + s * dvars[lay.burn_duration(i)];
+          if (d > 0.0 && std::isfinite(d)) p.burn->duration = d;
+        } else if (i + 1 < lay.point_count()) {
+          p.v_plus += s * dvars.segment<3>(lay.v_plus(i));
+        }
         if (i > 0 && !(p.t > trial[static_cast<std::size_t>(i - 1)].t)) ordered = false;
+      }
+      for (int i = 1; i < lay.point_count() && ordered; ++i) {
+        const auto& prev = trial[static_cast<std::size_t>(i - 1)];
+        if (prev.burn && !(prev.t + prev.burn->duration < trial[static_cast<std::size_t>(i)].t)) {
+          failure = fmt::format("the update moves patch point {} into the burn that starts at {}",
+                                trial[static_cast<std::size_t>(i)].name, prev.name);
+          ordered = false;
+        }
       }
       for (int j = 0; j < lay.slack_count(); ++j) trial_slacks[j] += s * dx[lay.design_slack(j)];
       if (!ordered) {
-        failure = "the update reorders patch-point epochs";
+        if (failure.empty()) failure = "the update reorders patch-point epochs";
         continue;
       }
       Level1Report trial_l1 = level1(trial);
@@ -555,7 +805,7 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
   }
   double worst_dv = 0.0;
   for (std::size_t i = 1; i + 1 < points.size(); ++i) {
-    if (!points[i].maneuver)
+    if (!points[i].maneuver && !points[i].burn)
       worst_dv = std::max(worst_dv, (points[i].v_plus - points[i].v_minus).norm());
   }
   res.constraints.push_back({"velocity_discontinuity_max_mps", worst_dv, 0.0,

@@ -14,6 +14,7 @@
 #include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
+#include "targetkit/targeting/burn_seed.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
@@ -453,6 +454,30 @@ BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Bod
 
 }  // namespace
 
+namespace {
+
+// Constraints of one stage: fixed initial state (position and epoch held by the freedom
+// flags, velocity by a constraint), ΔV-sum limit (0: none), propellant budget (0: none),
+// entry interface at the last point.
+std::shared_ptr<const EntryInterfaceConstraint> add_stage_constraints(
+    TwoLevelTargeter& targeter, const TeiProblem& pb, const std::vector<PatchPoint>& points,
+    double max_delta_v_sum_mps, double propellant_budget_kg) {
+  const int n = static_cast<int>(points.size());
+  targeter.add_constraint(std::make_shared<FixedVelocity>(0, points.front().v_plus, true, 1e-6));
+  if (max_delta_v_sum_mps > 0.0) {
+    targeter.add_constraint(std::make_shared<DeltaVSumLimit>(max_delta_v_sum_mps, 1e-3));
+  }
+  if (propellant_budget_kg > 0.0) {
+    targeter.add_constraint(std::make_shared<PropellantBudget>(propellant_budget_kg, 1e-3));
+  }
+  auto entry =
+      std::make_shared<EntryInterfaceConstraint>(n - 1, pb.mission.entry, pb.origin_wrt_earth);
+  targeter.add_constraint(entry);
+  return entry;
+}
+
+}  // namespace
+
 TeiProblem build_tei_problem(const TeiMission& mission,
                              std::shared_ptr<const Ephemeris> ephemeris) {
   if (!ephemeris) throw InputError("TEI problem: ephemeris is null");
@@ -461,6 +486,7 @@ TeiProblem build_tei_problem(const TeiMission& mission,
   }
   TeiProblem pb;
   pb.mission = mission;
+  pb.source_ephemeris = ephemeris;
   if (mission.ephemeris_cache_step_s > 0.0) {
     const double t0 = mission.epoch.tdb_seconds();
     ephemeris = std::make_shared<HermiteEphemerisCache>(
@@ -485,60 +511,265 @@ TeiProblem build_tei_problem(const TeiMission& mission,
   pb.origin_wrt_earth = ephemeris_track(ephemeris, mission.central, Body::Earth);
   pb.moon = ephemeris_track(ephemeris, Body::Moon, mission.central);
   pb.guess = generate_tei_guess(mission, *ephemeris);
-  const int n = static_cast<int>(pb.guess.points.size());
-  // Fixed initial state: position and epoch held (freedom flags), velocity by a constraint.
-  const auto& p0 = pb.guess.points.front();
-  pb.targeter->add_constraint(std::make_shared<FixedVelocity>(0, p0.v_plus, true, 1e-6));
-  pb.targeter->add_constraint(std::make_shared<DeltaVSumLimit>(mission.max_delta_v_sum_mps, 1e-3));
-  auto entry =
-      std::make_shared<EntryInterfaceConstraint>(n - 1, mission.entry, pb.origin_wrt_earth);
-  pb.entry = entry;
-  pb.targeter->add_constraint(entry);
+  pb.entry = add_stage_constraints(*pb.targeter, pb, pb.guess.points,
+                                   mission.max_delta_v_sum_mps, 0.0);
   return pb;
 }
 
+namespace {
+
+Burn make_burn(const TeiEngine& e, dynamics::ThrustAxes axes) {
+  Burn b;
+  b.engine = e.name;
+  b.engine_parameters = dynamics::EngineParameters::from_si(e.thrust_n, e.isp_s, e.g0_mps2);
+  b.axes.axes = axes;
+  b.axes.vnb_center = Vec3::Zero();  // VNB of the state relative to the propagation centre
+  return b;
+}
+
+std::string stage_line(const TeiStage& st) {
+  const auto& r = st.solved.result;
+  return fmt::format("{} stage: {} after {} iterations ({} patch points): {}", st.name,
+                     to_string(r.status), r.iterations, st.guess.size(), r.message);
+}
+
+}  // namespace
+
+std::vector<PatchPoint> TeiStage::flown_points() const {
+  std::vector<PatchPoint> all = prefix;
+  all.insert(all.end(), solved.points.begin(), solved.points.end());
+  return all;
+}
+
+std::vector<TeiStage> solve_tei(const TeiProblem& pb,
+                                const std::function<void(const std::string&)>& progress) {
+  const auto& m = pb.mission;
+  std::vector<TeiStage> stages;
+  TeiStage imp;
+  imp.name = "impulsive";
+  imp.targeter = pb.targeter;
+  imp.entry = pb.entry;
+  imp.guess = pb.guess.points;
+  imp.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
+  imp.solved = imp.targeter->solve(imp.guess);
+  if (m.reflight && imp.solved.result.status == SolveStatus::Converged) {
+    imp.reflight = reflight_tei(pb, imp, pb.source_ephemeris);
+  }
+  if (progress) progress(stage_line(imp));
+  stages.push_back(imp);
+  if (!m.finite || imp.solved.result.status != SolveStatus::Converged) return stages;
+
+  // Finite burns seeded from the converged impulsive plan (sec. III.A), optionally through a
+  // thrust continuation from the strongest engine.
+  const auto& fb = *m.finite;
+  BurnSeedOptions so;
+  so.placement = fb.placement;
+  so.margin = fb.margin_s;
+  const int steps = std::max(0, fb.continuation_steps);
+  const TeiEngine& strongest = fb.continuation_engine;
+  std::vector<PatchPoint> from = imp.solved.points;
+  std::array<int, 3> index = {pb.guess.tei_index[0], pb.guess.tei_index[1],
+                              pb.guess.tei_index[2]};
+  TeiStage fin;
+  for (int step = (steps > 0 ? 0 : steps); step <= steps; ++step) {
+    std::vector<BurnSeedRequest> req;
+    for (std::size_t k = 0; k < 3; ++k) {
+      TeiEngine e = fb.engines[k];
+      if (steps > 0 && step < steps) {
+        // Geometric steps in thrust and Isp from the strongest engine to this burn's engine.
+        const double f = static_cast<double>(step) / steps;
+        e.thrust_n = strongest.thrust_n * std::pow(e.thrust_n / strongest.thrust_n, f);
+        e.isp_s = strongest.isp_s * std::pow(e.isp_s / strongest.isp_s, f);
+        e.g0_mps2 = strongest.g0_mps2;
+        e.name = fb.engines[k].name;
+      }
+      req.push_back({index[k], make_burn(e, fb.axes)});
+    }
+    const BurnSeed seed = seed_finite_burns(*pb.propagator, from, req, so);
+    fin = TeiStage{};
+    fin.name = step < steps ? fmt::format("continuation-{}", step) : "finite";
+    fin.guess = seed.points;
+    fin.removed_points = seed.removed;
+    fin.propellant_budget_kg = m.propellant_budget_kg;
+    fin.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
+    fin.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
+    // Intermediate steps carry no ΔV or propellant limits: they only move the trajectory.
+    const bool last_step = step == steps;
+    fin.entry = add_stage_constraints(*fin.targeter, pb, fin.guess,
+                                      last_step ? fin.delta_v_sum_limit_mps : 0.0,
+                                      last_step ? fin.propellant_budget_kg : 0.0);
+    fin.solved = fin.targeter->solve(fin.guess);
+    if (m.reflight && last_step && fin.solved.result.status == SolveStatus::Converged) {
+      fin.reflight = reflight_tei(pb, fin, pb.source_ephemeris);
+    }
+    if (progress) progress(stage_line(fin));
+    if (fin.solved.result.status != SolveStatus::Converged || last_step) break;
+    stages.push_back(fin);
+    from = fin.solved.points;
+    for (std::size_t k = 0; k < 3; ++k) index[k] = seed.burn_points[k];
+  }
+  stages.push_back(fin);
+  if (!m.engine_out || fin.solved.result.status != SolveStatus::Converged) return stages;
+
+  // Engine out after TEI-1: restart at the first patch point after the TEI-1 burn.
+  const auto& pts = fin.solved.points;
+  std::vector<int> burns;
+  for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
+    if (pts[static_cast<std::size_t>(i)].burn) burns.push_back(i);
+  }
+  if (burns.size() < 2) throw InputError("engine-out stage: the finite plan has fewer than two burns");
+  std::vector<PatchPoint> rest(pts.begin() + burns[0] + 1, pts.end());
+  auto& first = rest.front();
+  first.free_position = {false, false, false};
+  first.free_epoch = false;
+  first.mass = first.mass_minus;
+  const double used = pts.front().mass - first.mass;
+  TeiStage eo;
+  eo.name = "engine_out";
+  eo.prefix.assign(pts.begin(), pts.begin() + burns[0] + 1);
+  eo.propellant_budget_kg = m.propellant_budget_kg > 0.0 ? m.propellant_budget_kg - used : 0.0;
+  std::vector<BurnSeedRequest> req2;
+  for (std::size_t j = 1; j < burns.size(); ++j) {
+    req2.push_back({burns[j] - burns[0] - 1, make_burn(m.engine_out->engine, fb.axes)});
+  }
+  const BurnSeed seed2 = seed_finite_burns(*pb.propagator, rest, req2, so);
+  eo.guess = seed2.points;
+  eo.removed_points = seed2.removed;
+  eo.delta_v_sum_limit_mps = 0.0;  // the remaining propellant is the limit
+  eo.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
+  eo.entry = add_stage_constraints(*eo.targeter, pb, eo.guess, 0.0, eo.propellant_budget_kg);
+  eo.solved = eo.targeter->solve(eo.guess);
+  if (m.reflight && eo.solved.result.status == SolveStatus::Converged) {
+    eo.reflight = reflight_tei(pb, eo, pb.source_ephemeris);
+  }
+  if (progress) progress(stage_line(eo));
+  stages.push_back(eo);
+  return stages;
+}
+
+TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
+                         std::shared_ptr<const Ephemeris> ephemeris) {
+  if (!ephemeris) throw InputError("TEI re-flight: ephemeris is null");
+  const auto& m = pb.mission;
+  dynamics::EphemerisModelOptions mo;
+  mo.central = m.central;
+  mo.third_bodies = {m.central == Body::Earth ? Body::Moon : Body::Earth};
+  if (m.sun) mo.third_bodies.push_back(Body::Sun);
+  const ModelArcPropagator<dynamics::EphemerisModel> prop(
+      dynamics::EphemerisModel(ephemeris.get(), mo), m.integrator, "re-flight");
+  const auto pts = stage.flown_points();
+  Vec6 x = make_state(pts.front().r, pts.front().v_plus);
+  double mass = pts.front().mass;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    if (k > 0 && p.maneuver) x.tail<3>() += delta_v(p);
+    if (p.burn) {
+      const ArcEnd e = prop.propagate_burn(p.t, x, mass, *p.burn, pts[k + 1].t, false);
+      x = e.x;
+      mass = e.mass;
+    } else {
+      x = prop.propagate(p.t, x, pts[k + 1].t, false).x;
+    }
+  }
+  PatchPoint last = pts.back();
+  last.r = x.head<3>();
+  last.v_minus = x.tail<3>();
+  const EntryInterfaceConstraint entry(static_cast<int>(pts.size()) - 1, m.entry,
+                                       ephemeris_track(ephemeris, m.central, Body::Earth));
+  TeiReflight out;
+  out.achieved = entry.achieved(last);
+  out.final_mass_kg = mass;
+  const auto& e = out.achieved;
+  constexpr double kDeg = constants::kDegToRad;
+  out.altitude_error_m = e.altitude_m - m.entry.altitude_m;
+  out.longitude_error_deg = wrap_angle(e.longitude_rad - m.entry.longitude_rad) / kDeg;
+  out.azimuth_error_deg = wrap_angle(e.azimuth_rad - m.entry.azimuth_rad) / kDeg;
+  out.flight_path_angle_error_deg = (e.flight_path_angle_rad - m.entry.flight_path_angle_rad) / kDeg;
+  return out;
+}
+
 SolveResult tei_report(const TeiProblem& pb, const TargeterResult& solved, int samples_per_arc) {
+  TeiStage st;
+  st.name = "impulsive";
+  st.solved = solved;
+  return tei_stage_report(pb, st, samples_per_arc);
+}
+
+SolveResult tei_stage_report(const TeiProblem& pb, const TeiStage& stage, int samples_per_arc) {
+  const TargeterResult& solved = stage.solved;
   SolveResult r = solved.result;
-  const auto& pts = solved.points;
+  const auto pts = stage.flown_points();
   const double t0 = pb.mission.epoch.tdb_seconds();
-  for (int k = 0; k < 3; ++k) {
-    const auto& p = pts[static_cast<std::size_t>(pb.guess.tei_index[k])];
+  for (const auto& p : pts) {
+    if (!p.maneuver && !p.burn) continue;
     ManeuverRecord mr;
-    mr.name = "TEI-" + std::to_string(k + 1);
+    mr.name = p.name;
     mr.start_epoch = Epoch::from_tdb_seconds(p.t);
     mr.start_s = p.t - t0;
-    mr.duration_s = 0.0;
-    const Vec3 dv = delta_v(p);
-    mr.dv_mps = dv.norm();
-    mr.dv_vector = dv;
-    mr.dv_frame = "ICRF";
     const Vec6 moon = pb.moon.state_at(p.t);
     const Vec6 rel = make_state(p.r - moon.head<3>(), p.v_minus - moon.tail<3>());
-    mr.dv_vector_vnb = icrf_to_vnb_matrix(rel) * dv;
-    const auto& prev = pts[static_cast<std::size_t>(pb.guess.tei_index[k] - 1)];
-    mr.propellant_kg = prev.mass - p.mass;
+    const Mat3 to_vnb = icrf_to_vnb_matrix(rel);
+    mr.dv_frame = "ICRF";
+    if (p.burn) {
+      const Burn& b = *p.burn;
+      Vec3 dir = b.direction.normalized();
+      if (b.axes.axes == dynamics::ThrustAxes::Vnb) {
+        dir = vnb_to_icrf_matrix(make_state(p.r - b.axes.vnb_center, p.v_minus)) * dir;
+      }
+      mr.duration_s = b.duration;
+      mr.propellant_kg = b.propellant();
+      mr.dv_mps = b.delta_v(p.mass);
+      mr.dv_vector = mr.dv_mps * dir;
+      mr.direction = dir;
+      mr.direction_vnb = to_vnb * dir;
+      mr.dv_vector_vnb = mr.dv_mps * *mr.direction_vnb;
+      mr.engine = b.engine;
+    } else {
+      const Vec3 dv = delta_v(p);
+      mr.duration_s = 0.0;
+      mr.dv_mps = dv.norm();
+      mr.dv_vector = dv;
+      mr.dv_vector_vnb = to_vnb * dv;
+      mr.propellant_kg = p.mass_minus - p.mass;
+    }
     r.maneuvers.push_back(mr);
   }
-  // Trajectory: Earth-centred and Moon-centred ICRF columns.
+  // A budget that is not met makes the plan infeasible: name the budget and the shortfall.
+  if (stage.propellant_budget_kg > 0.0 && r.status != SolveStatus::Converged && !pts.empty()) {
+    const double used = PropellantBudget::used(solved.points);
+    if (used > stage.propellant_budget_kg) {
+      r.status = SolveStatus::Infeasible;
+      r.message = fmt::format(
+          "infeasible: the plan needs {:.1f} kg of propellant, the budget is {:.1f} kg "
+          "(shortfall {:.1f} kg); targeter: {}",
+          used, stage.propellant_budget_kg, used - stage.propellant_budget_kg, r.message);
+    }
+  }
+  // Trajectory: Earth-centred and Moon-centred ICRF columns, mass, engine on/off.
   auto& tab = r.trajectory;
-  tab.columns = {"t_s",      "epoch_tdb_s", "arc",         "x_m",         "y_m",
-                 "z_m",      "vx_mps",      "vy_mps",      "vz_mps",      "moon_x_m",
-                 "moon_y_m", "moon_z_m",    "moon_vx_mps", "moon_vy_mps", "moon_vz_mps"};
+  tab.columns = {"t_s",         "epoch_tdb_s", "arc",         "x_m",         "y_m",
+                 "z_m",         "vx_mps",      "vy_mps",      "vz_mps",      "moon_x_m",
+                 "moon_y_m",    "moon_z_m",    "moon_vx_mps", "moon_vy_mps", "moon_vz_mps",
+                 "mass_kg",     "thrusting"};
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    std::vector<std::pair<double, Vec6>> s;
+    std::vector<ArcSample> s;
     try {
-      s = pb.propagator->sample(pts[k].t, make_state(pts[k].r, pts[k].v_plus), pts[k + 1].t,
-                                std::max(2, samples_per_arc));
+      const auto& p = pts[k];
+      s = pb.propagator->sample_arc(p.t, make_state(p.r, p.burn ? p.v_minus : p.v_plus), p.mass,
+                                    p.burn ? &*p.burn : nullptr, pts[k + 1].t,
+                                    std::max(2, samples_per_arc));
     } catch (const Error&) {
       continue;
     }
     for (std::size_t i = (k == 0 ? 0 : 1); i < s.size(); ++i) {
-      const double t = s[i].first;
-      const Vec6 xe = s[i].second + pb.origin_wrt_earth.state_at(t);
-      const Vec6 xm = s[i].second - pb.moon.state_at(t);
+      const double t = s[i].t;
+      const Vec6 xe = s[i].x + pb.origin_wrt_earth.state_at(t);
+      const Vec6 xm = s[i].x - pb.moon.state_at(t);
       std::vector<double> row = {t - t0, t, static_cast<double>(k)};
       for (int c = 0; c < 6; ++c) row.push_back(xe[c]);
       for (int c = 0; c < 6; ++c) row.push_back(xm[c]);
+      row.push_back(s[i].mass);
+      row.push_back(s[i].thrusting ? 1.0 : 0.0);
       tab.rows.push_back(std::move(row));
     }
   }

@@ -6,13 +6,38 @@
 #include <vector>
 
 #include "targetkit/core/types.hpp"
+#include "targetkit/targeting/patch_point.hpp"
 
 namespace targetkit::targeting {
+
+/// Parameters of a burn in the order of ArcEnd::burn_partials: direction (3), duration.
+inline constexpr int kBurnParameters = 4;
 
 /// End of one propagated arc.
 struct ArcEnd {
   Vec6 x = Vec6::Zero();        ///< state [r; v] at t1 (propagator frame and units)
   Mat6 stm = Mat6::Identity();  ///< Phi(t1, t0) = dx(t1)/dx(t0) (identity when not requested)
+  // ---- arcs with a burn (propagate_burn); the augmented state is s = [r; v; m] ----------
+  bool burn = false;  ///< true when the arc starts with a thrust subarc
+  double mass = 0.0;  ///< mass at t1 (= mass at the end of the burn)
+  /// ds(t1)/ds(t0) (Scarritt, Marchand & Weeks eq. 1 then eq. 2: the [A B E; C D H; K L M]
+  /// blocks of the burn composed with the coast STM).
+  MatN<7, 7> stm7 = MatN<7, 7>::Identity();
+  /// ds(t1)/d(direction, duration): columns 0-2 the direction u (the G, J blocks of eq. 1
+  /// carried through the coast), column 3 the burn duration at fixed t0 and t1,
+  /// Phi_coast(t1, T) (f(T^-) - f(T^+)) (the B (a_T^- - a_T^+) term of eqs. 3-4, with the mass).
+  MatN<7, kBurnParameters> burn_partials = MatN<7, kBurnParameters>::Zero();
+  Vec7 start_derivative = Vec7::Zero();  ///< ds/dt at t0 with the engine on [v; a; -T/c]
+  double burn_end_time = 0.0;            ///< T = t0 + duration
+  Vec6 burn_end_state = Vec6::Zero();    ///< [r; v] at T
+};
+
+/// One trajectory sample of an arc.
+struct ArcSample {
+  double t = 0.0;
+  Vec6 x = Vec6::Zero();
+  double mass = 0.0;
+  bool thrusting = false;  ///< the engine is on in the interval ending at this sample
 };
 
 /// Propagates the 6-dimensional ballistic state of one arc.
@@ -23,12 +48,23 @@ class ArcPropagator {
   /// @throws NumericalError if the integrator fails (step-size underflow, collision, ...)
   [[nodiscard]] virtual ArcEnd propagate(double t0, const Vec6& x0, double t1,
                                          bool with_stm) const = 0;
+  /// Split arc: `burn` from t0 for burn.duration (mass m0 at t0), then coast to t1 >= t0 +
+  /// duration. With `with_stm` fills every field of ArcEnd (variational equations of the
+  /// augmented state [r v m u], Scarritt, Marchand & Weeks eq. 1, composed with eq. 2).
+  /// @throws InputError if the propagator has no finite-burn model or the burn does not fit
+  /// in [t0, t1]; NumericalError if the integrator fails.
+  [[nodiscard]] virtual ArcEnd propagate_burn(double t0, const Vec6& x0, double m0,
+                                              const Burn& burn, double t1, bool with_stm) const;
   /// Time derivative of the state f(t, x) = [v; a] (the accelerations a_k^± of Level II).
   [[nodiscard]] virtual Vec6 derivative(double t, const Vec6& x) const = 0;
   /// `count` >= 2 samples (t_i, x_i) from t0 to t1 inclusive, equally spaced in time.
   /// The default propagates segment by segment with propagate().
   [[nodiscard]] virtual std::vector<std::pair<double, Vec6>> sample(double t0, const Vec6& x0,
                                                                     double t1, int count) const;
+  /// Samples of a split arc (burn may be null: a coast arc): `count` >= 2 equally spaced
+  /// samples plus the end of the burn, with the mass and whether the engine is on.
+  [[nodiscard]] std::vector<ArcSample> sample_arc(double t0, const Vec6& x0, double m0,
+                                                  const Burn* burn, double t1, int count) const;
   /// Short description for result files, e.g. "ephemeris model, centre earth, sun moon".
   [[nodiscard]] virtual std::string description() const = 0;
 };

@@ -87,9 +87,12 @@ class EpochBounds final : public Constraint {
   double tolerance_;
 };
 
-/// Maneuver ΔV-sum limit (Scarritt, Marchand & Weeks sec. III.C, impulsive form):
-///   sum_k |v_k^+ - v_k^-| - dv_max + psi^2 = 0   over the maneuver points,
-/// dF/dv_k^+ = u_k^T, dF/dv_k^- = -u_k^T (u_k = ΔV_k/|ΔV_k|), dF/dpsi = 2 psi.
+/// Maneuver ΔV-sum limit (Scarritt, Marchand & Weeks sec. III.C):
+///   sum_k |v_k^+ - v_k^-| + sum_j ΔV_j - dv_max + psi^2 = 0
+/// over the impulsive maneuver points k and the burns j, ΔV_j = -c ln(1 - ṁ Δt_j / m_j^+)
+/// (eq. 22). Impulsive: dF/dv_k^+ = u_k^T, dF/dv_k^- = -u_k^T (u_k = ΔV_k/|ΔV_k|); burns:
+/// dF/dΔt_j (eq. 23) and dF/dm_j^+, chained by V through the mass coupling (eqs. 46-49);
+/// dF/dpsi = 2 psi.
 /// The slack starts at sqrt(max(dv_max - sum, 0.01 dv_max)) so that it can move.
 class DeltaVSumLimit final : public Constraint {
  public:
@@ -109,6 +112,32 @@ class DeltaVSumLimit final : public Constraint {
 
  private:
   double max_;
+  double tolerance_;
+};
+
+/// Propellant budget (mass units of the propagator, kg for the SI models) with a slack:
+///   (m_0 - m_{N-1}^-) - budget + psi^2 = 0,
+/// dF/dm_{N-1}^- = -1 (the initial mass is fixed), dF/dpsi = 2 psi. The mass chain of Level II
+/// (burn durations, impulsive propellant) carries it to the positions and epochs.
+class PropellantBudget final : public Constraint {
+ public:
+  /// @param budget > 0 [mass]; @param tolerance > 0 [mass]
+  PropellantBudget(double budget, double tolerance);
+  [[nodiscard]] std::string name() const override { return "propellant_budget"; }
+  [[nodiscard]] int rows() const override { return 1; }
+  [[nodiscard]] int slack_count() const override { return 1; }
+  void validate(const std::vector<PatchPoint>& points) const override;
+  void initialize_slacks(const ConstraintContext& c, VecX& slacks) const override;
+  void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
+  [[nodiscard]] VecX tolerances() const override;
+  [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
+  [[nodiscard]] VecX slack_scales() const override;
+  /// Propellant used: initial mass less the mass arriving at the last point.
+  [[nodiscard]] static double used(const std::vector<PatchPoint>& points);
+  [[nodiscard]] double budget() const { return budget_; }
+
+ private:
+  double budget_;
   double tolerance_;
 };
 

@@ -2,13 +2,35 @@
 /// @file Adapter from a dynamics model (static interface of include/targetkit/dynamics) to the
 /// type-erased ArcPropagator: DOP853 with the variational equations (propagation/propagator.hpp).
 /// One virtual call per arc; the integration loop is compiled for the concrete model.
+#include <fmt/format.h>
+
 #include <string>
 #include <utility>
 
+#include "targetkit/dynamics/finite_thrust.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
 
 namespace targetkit::targeting {
+
+/// A model with time counted from `epoch` (tau = t - epoch). Burn arcs are integrated in tau:
+/// near TDB 7.7e8 s a double resolves only ~1e-7 s, and a burn end quantized to that moves
+/// a 2 m/s^2 burn's arc by millimetres hours later, above the Level I tolerance.
+template <class Model>
+struct EpochOffsetModel {
+  static constexpr int kDim = Model::kDim;
+  using State = typename Model::State;
+  using Jacobian = typename Model::Jacobian;
+  static constexpr double kAxesRotationRate = Model::kAxesRotationRate;
+  const Model* model = nullptr;
+  double epoch = 0.0;
+  [[nodiscard]] State derivative(double tau, const State& x) const {
+    return model->derivative(epoch + tau, x);
+  }
+  void derivative_and_jacobian(double tau, const State& x, State& dxdt, Jacobian& a) const {
+    model->derivative_and_jacobian(epoch + tau, x, dxdt, a);
+  }
+};
 
 template <class Model>
 class ModelArcPropagator final : public ArcPropagator {
@@ -30,6 +52,61 @@ class ModelArcPropagator final : public ArcPropagator {
     const auto r = propagation::propagate(model_, t0, x0, t1, options_, with_stm);
     end.x = r.x;
     if (with_stm) end.stm = r.stm;
+    return end;
+  }
+  [[nodiscard]] ArcEnd propagate_burn(double t0, const Vec6& x0, double m0, const Burn& burn,
+                                      double t1, bool with_stm) const override {
+    using Shifted = EpochOffsetModel<Model>;
+    using Thrust = dynamics::FiniteThrustVector<Shifted>;
+    const double duration = burn.duration;
+    const double tb = t0 + duration;
+    if (!(duration > 0.0) || !std::isfinite(duration) || tb > t1) {
+      throw InputError(fmt::format(
+          "finite burn with engine '{}': the duration must be > 0 and end by the next patch "
+          "point ({} s available), got {} s",
+          burn.engine, t1 - t0, duration));
+    }
+    if (!(m0 > 0.0) || !std::isfinite(m0)) {
+      throw InputError(fmt::format("finite burn with engine '{}': the mass must be > 0, got {}",
+                                   burn.engine, m0));
+    }
+    const Shifted shifted{&model_, t0};
+    dynamics::ThrustAxesOptions axes = burn.axes;
+    axes.reference_time -= t0;
+    const Thrust thrust(shifted, burn.engine_parameters, axes);
+    typename Thrust::State y0;
+    y0 << x0, m0, burn.direction;
+    // Thrust subarc (augmented state [r v m u], eq. 1), then the coast subarc (eq. 2), both in
+    // tau = t - t0 so that the burn end is exactly `duration`.
+    const auto rb = propagation::propagate(thrust, 0.0, y0, duration, options_, with_stm);
+    ArcEnd end;
+    end.burn = true;
+    end.burn_end_time = tb;
+    end.burn_end_state = rb.x.template head<6>();
+    end.mass = rb.x[Thrust::kMass];
+    Mat6 phi_c = Mat6::Identity();
+    const double tau1 = t1 - t0;
+    if (tau1 > duration) {
+      const auto rc =
+          propagation::propagate(shifted, duration, end.burn_end_state, tau1, options_, with_stm);
+      end.x = rc.x;
+      if (with_stm) phi_c = rc.stm;
+    } else {
+      end.x = end.burn_end_state;
+    }
+    if (!with_stm) return end;
+    typename Thrust::Jacobian phi_c_aug = Thrust::Jacobian::Identity();
+    phi_c_aug.template topLeftCorner<6, 6>() = phi_c;
+    const typename Thrust::Jacobian phi = phi_c_aug * rb.stm;
+    end.stm = phi.template topLeftCorner<6, 6>();
+    end.stm7 = phi.template topLeftCorner<7, 7>();
+    end.burn_partials.template leftCols<3>() = phi.template block<7, 3>(0, Thrust::kDirection);
+    // Moving the burn end T by dT at fixed t1: the state at T jumps by (f(T^-) - f(T^+)) dT,
+    // carried to t1 by the coast STM.
+    typename Thrust::State jump = thrust.derivative(duration, rb.x);
+    jump.template head<6>() -= shifted.derivative(duration, end.burn_end_state);
+    end.burn_partials.col(3) = (phi_c_aug * jump).template head<7>();
+    end.start_derivative = thrust.derivative(0.0, y0).template head<7>();
     return end;
   }
   [[nodiscard]] Vec6 derivative(double t, const Vec6& x) const override {

@@ -3,19 +3,58 @@
 ///
 /// A trajectory is a sequence of patch points P_0 ... P_{N-1}; arc k runs from P_k to P_{k+1}.
 /// Every arc is a split arc (York & Howell, "Arc types", eq. 6): a thrust subarc from t_k to
-/// t_k + burn_duration, then a coast subarc to t_{k+1}. A coast arc is a split arc whose burn
-/// has zero duration. An impulsive maneuver is a velocity discontinuity v_k^+ - v_k^- allowed
-/// at a patch point marked `maneuver`.
+/// t_k + burn.duration, then a coast subarc to t_{k+1}. A coast arc is a split arc without a
+/// burn. An impulsive maneuver is a velocity discontinuity v_k^+ - v_k^- allowed at a patch
+/// point marked `maneuver`; a finite burn (Scarritt, Marchand & Weeks sec. III) starts at a
+/// patch point that carries a `Burn`, with v_k^+ = v_k^- (the burn, not an impulse, changes
+/// the velocity).
 ///
 /// Units and frame are those of the arc propagator that flies the arcs (SI and ICRF axes for
 /// the ephemeris and two-body models; nondimensional rotating frame for the CR3BP).
 #include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "targetkit/core/types.hpp"
+#include "targetkit/dynamics/finite_thrust.hpp"
 
 namespace targetkit::targeting {
+
+/// A finite burn at constant thrust and specific impulse on the first part of an arc
+/// (Scarritt, Marchand & Weeks, augmented state of eq. 1): thrust direction constant in
+/// `axes` over the burn, mass flow dm/dt = -T / c.
+struct Burn {
+  std::string engine;                  ///< engine name for reports, e.g. "main", "auxiliary"
+  dynamics::EngineParameters engine_parameters;  ///< thrust, exhaust velocity (propagator units)
+  /// Axes in which `direction` is constant: Model (inertial for the ephemeris model, the
+  /// paper's model) or Vnb (velocity-normal-binormal of the state relative to `axes.vnb_center`).
+  dynamics::ThrustAxesOptions axes;
+  Vec3 direction = Vec3::UnitX();  ///< thrust direction in `axes` (unit; the solver normalizes)
+  double duration = 0.0;           ///< burn duration [propagator time], > 0
+  /// Mass flow rate T / c (positive) [propagator mass / time].
+  [[nodiscard]] double mass_flow() const {
+    return engine_parameters.thrust / engine_parameters.exhaust_velocity;
+  }
+  /// Propellant ṁ Δt [propagator mass].
+  [[nodiscard]] double propellant() const { return mass_flow() * duration; }
+  /// Rocket-equation ΔV of the burn started with `mass` (Scarritt, Marchand & Weeks eq. 22):
+  /// ΔV = -c ln(1 - ṁ Δt / m). Infinite if the burn would use all the mass.
+  [[nodiscard]] double delta_v(double mass) const {
+    const double left = 1.0 - propellant() / mass;
+    return left > 0.0 ? -engine_parameters.exhaust_velocity * std::log(left)
+                      : std::numeric_limits<double>::infinity();
+  }
+  /// dΔV/dΔt = c ṁ / (m - ṁ Δt) (eq. 23) and dΔV/dm = -c ṁ Δt / (m (m - ṁ Δt)).
+  [[nodiscard]] double delta_v_per_duration(double mass) const {
+    return engine_parameters.exhaust_velocity * mass_flow() / (mass - propellant());
+  }
+  [[nodiscard]] double delta_v_per_mass(double mass) const {
+    return -engine_parameters.exhaust_velocity * propellant() / (mass * (mass - propellant()));
+  }
+};
 
 /// One node of the multiple-shooting discretization.
 struct PatchPoint {
@@ -25,19 +64,17 @@ struct PatchPoint {
   Vec3 v_minus = Vec3::Zero();  ///< incoming velocity (end of the previous arc)
   Vec3 v_plus = Vec3::Zero();   ///< outgoing velocity (start of the next arc; the Level I design)
   double mass = 0.0;            ///< mass at the start of the outgoing arc [kg]; 0 if not tracked
+  double mass_minus = 0.0;      ///< mass at the end of the incoming arc (Level I fills it)
   bool maneuver = false;        ///< an impulsive ΔV = v_plus - v_minus is allowed here
+  /// A finite burn starts here: the outgoing arc is a thrust subarc then a coast subarc, the
+  /// Level I design of that arc is the burn's direction and duration (eqs. 4-6) and v_plus is
+  /// overwritten by v_minus. Exclusive with `maneuver`.
+  std::optional<Burn> burn;
   /// Level II may change these position components (false: the component is held).
   std::array<bool, 3> free_position{true, true, true};
   bool free_epoch = true;  ///< Level II may change t
   /// Level I may change these components of v_plus to reach the next position.
   std::array<bool, 3> level1_free_velocity{true, true, true};
-};
-
-/// The arc from one patch point to the next (split arc, York & Howell).
-struct Arc {
-  /// Duration of the thrust subarc [propagator time]. 0 for a coast arc; finite burns are
-  /// a later extension (the solver rejects a non-zero value with InputError).
-  double burn_duration = 0.0;
 };
 
 /// Impulsive ΔV at patch point `point`: v_plus - v_minus.

@@ -152,6 +152,22 @@ struct Level1ArcReport {
 Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& from, Vec3& v_plus,
                             double t_target, const Vec3& r_target, const Level1Options& options);
 
+/// Level I on one burn arc (Scarritt, Marchand & Weeks eqs. 4-6): Newton on the burn's
+/// direction u and duration Δt so that the split arc from [r_k; v_k^-] (v_k^+ = v_k^-) with
+/// mass `from.mass` reaches `r_target` at `t_target`:
+///   [δu; δΔt] = W^-1 M^T (M W^-1 M^T)^-1 δr,   M = [dr/du, B_{k,T} (a_T^- - a_T^+)] (eq. 6),
+/// W from burn_parameter_weights() (the paper's plain minimum norm has W = I), u renormalized
+/// after each step, the duration kept inside (0, t_target - t_k), optional line search.
+Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoint& from,
+                                 Burn& burn, double t_target, const Vec3& r_target,
+                                 const Level1Options& options);
+
+/// Weights of the burn parameters (u, Δt) in the minimum-norm Level I step and its Level II
+/// linearization: u weighed by the burn's ideal ΔV (c ln(m / (m - ṁ Δt)), so that a turn of
+/// the direction counts as the velocity change it makes) and Δt by the thrust acceleration
+/// T / m, so that the minimum norm is taken in the impulsive Level I's velocity units.
+VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass);
+
 /// Weighted minimum-norm solution of DF dX = -F (York & Howell eq. 37):
 ///   dX = -W^{-1} DF^T (DF W^{-1} DF^T)^{-1} F,   W = diag(weights), weights > 0.
 /// Computed through a complete orthogonal decomposition of DF W^{-1/2}, which also gives the

@@ -4,11 +4,15 @@
 /// lunar-orbit state to entry-interface targets, with a ΔV-sum limit, in the Sun-Earth-Moon
 /// point-mass ephemeris model. This header holds the mission description, the patched-conic
 /// initial-guess generator, the problem builder and the report (burn table, trajectory).
+#include <array>
+#include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "targetkit/core/body.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/core/result.hpp"
 #include "targetkit/ephemeris/ephemeris.hpp"
@@ -17,6 +21,38 @@
 #include "targetkit/targeting/targeter.hpp"
 
 namespace targetkit::targeting {
+
+/// An engine of the finite-burn cases (Scarritt, Marchand & Weeks sec. IV).
+struct TeiEngine {
+  std::string name = "main";
+  double thrust_n = 33361.6621;
+  double isp_s = 326.0;
+  /// Standard gravity of c = Isp g0 [m/s^2] (the paper's tables use 9.81, see ERRATA.md).
+  double g0_mps2 = constants::kG0;
+};
+
+/// Finite burns for TEI-1, TEI-2, TEI-3, seeded from the converged impulsive solution
+/// (burn_seed.hpp) and solved by the same targeter with burn arcs.
+struct TeiFiniteBurns {
+  std::array<TeiEngine, 3> engines;
+  /// Axes in which each burn's direction is fixed: Model (inertial ICRF, the paper's model)
+  /// or Vnb (VNB of the state relative to the propagation centre).
+  dynamics::ThrustAxes axes = dynamics::ThrustAxes::Model;
+  double placement = 0.5;  ///< fraction of each burn before the impulsive epoch
+  double margin_s = 60.0;  ///< least time between a burn and a neighbouring patch point
+  /// Thrust continuation: solve first with every burn on `continuation_engine`, then step
+  /// thrust and Isp geometrically to each burn's own engine in this many steps, reseeding each
+  /// step from the last (0: seed the requested engines directly).
+  int continuation_steps = 0;
+  TeiEngine continuation_engine;
+};
+
+/// Engine-out re-plan: the finite plan is flown through TEI-1; the engine is then lost and
+/// TEI-2 and TEI-3 are re-targeted on `engine` from the first patch point after TEI-1, with
+/// the remaining propellant as the budget and the same entry targets.
+struct TeiEngineOut {
+  TeiEngine engine{"auxiliary", 4448.0, 309.0, constants::kG0};
+};
 
 /// Short mission description from which the whole problem is built.
 struct TeiMission {
@@ -38,6 +74,12 @@ struct TeiMission {
   // Targets.
   EntryTargets entry;
   double max_delta_v_sum_mps = 1400.0;
+  /// Propellant budget of the finite-burn stages [kg] (0: none; the paper's 8063.65 kg).
+  double propellant_budget_kg = 0.0;
+  std::optional<TeiFiniteBurns> finite;       ///< finite-burn stage after the impulsive one
+  std::optional<TeiEngineOut> engine_out;     ///< engine-out stage after the finite one
+  /// Re-fly every converged stage on the uncached ephemeris (reflight_tei) for the result.
+  bool reflight = true;
   // Model and solver.
   /// Propagation centre: Moon (default; keeps the integrator error control tight on the
   /// low lunar orbit and the flyby) or Earth.
@@ -81,7 +123,8 @@ TeiGuess generate_tei_guess(const TeiMission& mission, const Ephemeris& ephemeri
 /// Everything needed to solve the TEI case.
 struct TeiProblem {
   TeiMission mission;
-  std::shared_ptr<const Ephemeris> ephemeris;
+  std::shared_ptr<const Ephemeris> ephemeris;         ///< as propagated (the Hermite cache)
+  std::shared_ptr<const Ephemeris> source_ephemeris;  ///< the uncached ephemeris it samples
   std::shared_ptr<const ArcPropagator> propagator;
   std::shared_ptr<TwoLevelTargeter> targeter;
   std::shared_ptr<const EntryInterfaceConstraint> entry;
@@ -96,11 +139,57 @@ struct TeiProblem {
 /// sum, entry interface) and the guess. @throws InputError for an invalid mission.
 TeiProblem build_tei_problem(const TeiMission& mission, std::shared_ptr<const Ephemeris> ephemeris);
 
+/// Independent re-flight of a solution: one continuous propagation from the first patch
+/// point's state through every arc, burns included, on `ephemeris` (the caller passes the
+/// uncached one), to the last epoch. Returns the entry state reached and its errors.
+struct TeiReflight {
+  EntryState achieved;
+  double altitude_error_m = 0.0;
+  double longitude_error_deg = 0.0;
+  double azimuth_error_deg = 0.0;
+  double flight_path_angle_error_deg = 0.0;
+  double final_mass_kg = 0.0;
+};
+/// One targeter run of the TEI chain (impulsive, finite, engine-out).
+struct TeiStage {
+  std::string name;  ///< "impulsive", "finite", "continuation-k", "engine_out"
+  std::shared_ptr<TwoLevelTargeter> targeter;
+  std::shared_ptr<const EntryInterfaceConstraint> entry;
+  std::vector<PatchPoint> guess;
+  std::vector<std::string> removed_points;  ///< guess points dropped inside a seeded burn
+  double propellant_budget_kg = 0.0;        ///< 0: none
+  double delta_v_sum_limit_mps = 0.0;
+  TargeterResult solved;
+  std::optional<TeiReflight> reflight;  ///< when converged and mission.reflight
+  /// Patch points flown before this stage's first point (engine-out: the finite plan through
+  /// TEI-1); reports and the re-flight use prefix + solved.points.
+  std::vector<PatchPoint> prefix;
+  /// prefix followed by solved.points.
+  [[nodiscard]] std::vector<PatchPoint> flown_points() const;
+};
+
+/// The chain of stages one scenario asks for: impulsive, then (mission.finite) finite burns
+/// seeded from it, then (mission.engine_out) the engine-out re-plan. Stops after a stage that
+/// does not converge. `progress` (may be empty) receives one line per stage.
+/// @throws InputError for an impossible seed (a burn that does not fit, more propellant than
+/// the vehicle has).
+std::vector<TeiStage> solve_tei(const TeiProblem& problem,
+                                const std::function<void(const std::string&)>& progress = {});
+
+TeiReflight reflight_tei(const TeiProblem& problem, const TeiStage& stage,
+                         std::shared_ptr<const Ephemeris> ephemeris);
+
 /// The solve result with maneuvers (ignition epoch, ΔV in ICRF and in the Moon-relative VNB
 /// axes of the pre-burn state, magnitude, propellant), the constraint records and the
 /// trajectory table (`samples_per_arc` rows per arc; columns in docs/methods-targeting.md).
 SolveResult tei_report(const TeiProblem& problem, const TargeterResult& solved,
                        int samples_per_arc = 40);
+/// The same for any stage of the chain: one maneuver record per impulsive maneuver or burn
+/// (burns: duration, propellant ṁ Δt, rocket-equation ΔV, direction in ICRF and Moon VNB,
+/// engine), trajectory rows with `thrusting` and `mass_kg` columns. A stage whose propellant
+/// budget row is not met is reported `infeasible` with the budget and the shortfall.
+SolveResult tei_stage_report(const TeiProblem& problem, const TeiStage& stage,
+                             int samples_per_arc = 40);
 
 /// Copies patch points and shifts their free positions and epochs by seeded perturbations: a
 /// uniformly random direction (rejection-sampled in the unit ball) times a magnitude uniform in

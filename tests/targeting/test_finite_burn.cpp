@@ -1,0 +1,384 @@
+// Finite-burn arcs of the two-level targeter (Scarritt, Marchand & Weeks sec. III): the burn
+// arc's augmented STM and burn partials block by block against central differences, Level I on
+// a burn arc, the Level II chain DF = U V through burn arcs and the mass coupling against
+// differences through Level I, the burn seed, and the constraint row-count check.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "targetkit/core/constants.hpp"
+#include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/two_body.hpp"
+#include "targetkit/propagation/derivative_check.hpp"
+#include "targetkit/propagation/kepler.hpp"
+#include "targetkit/targeting/burn_seed.hpp"
+#include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/model_arc_propagator.hpp"
+#include "targetkit/targeting/targeter.hpp"
+
+namespace {
+
+using namespace targetkit;
+using namespace targetkit::targeting;
+using propagation::check_jacobian;
+using propagation::DerivativeCheckOptions;
+
+constexpr double kGm = constants::kGmMoon;
+
+Vec6 state(const Vec3& r, const Vec3& v) {
+  Vec6 x;
+  x << r, v;
+  return x;
+}
+
+std::shared_ptr<ModelArcPropagator<dynamics::TwoBody>> moon_propagator() {
+  propagation::IntegratorOptions o;
+  o.rel_tol = 1e-13;
+  o.abs_tol = 1e-9;
+  o.stm_error_control = false;
+  return std::make_shared<ModelArcPropagator<dynamics::TwoBody>>(dynamics::TwoBody(kGm), o,
+                                                                 "two-body Moon");
+}
+
+// The Orion initial lunar-orbit state of Scarritt, Marchand & Weeks sec. IV.
+Vec6 lunar_state() {
+  return state(Vec3(-1236.7970783385588e3, 1268.1142350088496e3, 468.38317094160635e3),
+               Vec3(0.0329108058365355e3, 0.589269803607714e3, -1.528058717568413e3));
+}
+
+Burn main_engine(dynamics::ThrustAxes axes = dynamics::ThrustAxes::Model) {
+  Burn b;
+  b.engine = "main";
+  b.engine_parameters = dynamics::EngineParameters::from_si(33361.6621, 326.0, 9.81);
+  b.axes.axes = axes;
+  b.direction = Vec3(0.3, 0.9, -0.2).normalized();
+  b.duration = 300.0;
+  return b;
+}
+
+// Output s(t1) = [r; v; m] of a burn arc as a function of (r0, v0, m0, u, duration, t0).
+VecX arc_output(const ArcPropagator& prop, const VecX& y, double t1) {
+  Burn b = main_engine(dynamics::ThrustAxes::Model);
+  b.direction = y.segment<3>(7);
+  b.duration = y[10];
+  const ArcEnd e = prop.propagate_burn(y[11], y.head<6>(), y[6], b, t1, false);
+  VecX s(7);
+  s << e.x, e.mass;
+  return s;
+}
+
+class BurnArc : public ::testing::TestWithParam<dynamics::ThrustAxes> {};
+
+TEST_P(BurnArc, AugmentedStmAndBurnPartialsMatchFiniteDifferencesBlockByBlock) {
+  const auto prop = moon_propagator();
+  const Burn b0 = main_engine(GetParam());
+  const double t0 = 1000.0, t1 = t0 + 3600.0;
+  const Vec6 x0 = lunar_state();
+  const double m0 = 20339.9;
+  const ArcEnd end = prop->propagate_burn(t0, x0, m0, b0, t1, true);
+  ASSERT_TRUE(end.burn);
+  EXPECT_NEAR(end.mass, m0 - b0.propellant(), 1e-9 * m0);  // dm/dt = -T/c exactly
+  auto fun = [&](const VecX& y) {
+    Burn b = b0;
+    b.direction = y.segment<3>(7);
+    b.duration = y[10];
+    const ArcEnd e = prop->propagate_burn(y[11], y.head<6>(), y[6], b, t1, false);
+    VecX s(7);
+    s << e.x, e.mass;
+    return s;
+  };
+  VecX y(12);
+  y << x0, m0, b0.direction, b0.duration, t0;
+  // Steps: 1 m, 1 mm/s, 1 kg, 1e-5 in u, 1e-2 s, 1e-2 s.
+  VecX steps(12);
+  steps << 1, 1, 1, 1e-3, 1e-3, 1e-3, 1.0, 1e-5, 1e-5, 1e-5, 1e-2, 1e-2;
+  // Analytic columns: stm7 for (r, v, m), burn partials for (u, duration), and for t0 with
+  // the burn moving along: -stm7 f0 + d/dduration.
+  MatX analytic(7, 12);
+  analytic.leftCols(7) = end.stm7;
+  analytic.middleCols(7, 4) = end.burn_partials;
+  analytic.col(11) = -end.stm7 * end.start_derivative + end.burn_partials.col(3);
+  struct Block {
+    const char* name;
+    int first, count;
+  };
+  for (const Block blk : {Block{"position", 0, 3}, Block{"velocity", 3, 3}, Block{"mass", 6, 1},
+                          Block{"direction", 7, 3}, Block{"duration", 10, 1},
+                          Block{"ignition epoch", 11, 1}}) {
+    auto part = [&](const VecX& z) {
+      VecX yy = y;
+      yy.segment(blk.first, blk.count) = z;
+      return fun(yy);
+    };
+    DerivativeCheckOptions opt;
+    opt.rel_tol = 2e-6;
+    // The mass row does not depend on u: its differences are rounding of m ~ 2e4 kg over a
+    // 1e-5 step, ~2e-7 kg.
+    opt.abs_tol = 1e-6;
+    opt.steps = steps.segment(blk.first, blk.count);
+    const auto rep = check_jacobian(part, y.segment(blk.first, blk.count),
+                                    analytic.middleCols(blk.first, blk.count), opt);
+    EXPECT_TRUE(rep.ok) << blk.name << ": " << rep.text;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Axes, BurnArc,
+                         ::testing::Values(dynamics::ThrustAxes::Model, dynamics::ThrustAxes::Vnb));
+
+TEST(BurnArc, RejectsABurnThatDoesNotFitAndAPropagatorWithoutBurns) {
+  const auto prop = moon_propagator();
+  Burn b = main_engine();
+  b.duration = 4000.0;
+  EXPECT_THROW(
+      {
+        try {
+          (void)prop->propagate_burn(0.0, lunar_state(), 20000.0, b, 3600.0, true);
+        } catch (const InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("end by the next patch point"), std::string::npos)
+              << e.what();
+          throw;
+        }
+      },
+      InputError);
+}
+
+// A burn problem on a lunar orbit: P0 held, a burn at P1 raising the orbit, coasts after.
+struct BurnProblem {
+  std::shared_ptr<ModelArcPropagator<dynamics::TwoBody>> prop = moon_propagator();
+  std::vector<PatchPoint> pts;
+  BurnProblem() {
+    const Vec6 x0 = lunar_state();
+    const double t0 = 0.0;
+    const double times[5] = {0.0, 1200.0, 4000.0, 8000.0, 12000.0};
+    // Reference: fly the burn once, then place the patch points on that trajectory.
+    Burn b = main_engine();
+    const Vec6 x1 = propagation::kepler_propagate(kGm, x0, times[1] - t0);
+    b.direction = x1.tail<3>().normalized();
+    b.duration = 150.0;
+    for (int i = 0; i < 5; ++i) {
+      PatchPoint p;
+      p.name = "P" + std::to_string(i);
+      p.t = times[i];
+      pts.push_back(p);
+    }
+    pts[0].r = x0.head<3>();
+    pts[0].v_plus = pts[0].v_minus = x0.tail<3>();
+    pts[0].mass = 20339.9;
+    pts[0].free_position = {false, false, false};
+    pts[0].free_epoch = false;
+    pts[1].r = x1.head<3>();
+    pts[1].v_plus = pts[1].v_minus = x1.tail<3>();
+    pts[1].burn = b;
+    ArcEnd e = prop->propagate_burn(times[1], x1, 20339.9, b, times[2], false);
+    Vec6 x = e.x;
+    for (int i = 2; i < 5; ++i) {
+      if (i > 2) x = prop->propagate(times[i - 1], x, times[i], false).x;
+      pts[static_cast<std::size_t>(i)].r = x.head<3>();
+      pts[static_cast<std::size_t>(i)].v_plus = pts[static_cast<std::size_t>(i)].v_minus =
+          x.tail<3>();
+    }
+    // Perturb the guess: a longer burn in another direction, moved interior positions.
+    pts[1].burn->duration = 170.0;
+    pts[1].burn->direction = (b.direction + Vec3(0.05, -0.03, 0.02)).normalized();
+    for (int i = 2; i < 5; ++i) pts[static_cast<std::size_t>(i)].r += Vec3(2e3 * i, -1e3, 5e2);
+  }
+};
+
+TEST(BurnLevelOne, ConvergesOnTheBurnDirectionAndDuration) {
+  BurnProblem pb;
+  TargeterOptions o;
+  o.level1.position_tolerance = 1e-6;
+  TwoLevelTargeter tlt(pb.prop, o);
+  auto pts = pb.pts;
+  const auto l1 = tlt.level1(pts);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  // Independent check: re-fly P0 -> P2 continuously and compare with P2's position.
+  const auto& p1 = pts[1];
+  EXPECT_NEAR((p1.v_plus - p1.v_minus).norm(), 0.0, 0.0);  // v^+ overwritten by v^-
+  const Vec6 a = pb.prop->propagate(pts[0].t, state(pts[0].r, pts[0].v_plus), p1.t, false).x;
+  const ArcEnd e = pb.prop->propagate_burn(p1.t, a, pts[0].mass, *p1.burn, pts[2].t, false);
+  EXPECT_LT((e.x.head<3>() - pts[2].r).norm(), 1e-5);
+  EXPECT_NEAR(pts[2].mass_minus, pts[0].mass - p1.burn->propellant(), 1e-9);
+}
+
+TEST(BurnLevelTwo, JacobianUVMatchesFiniteDifferencesThroughLevelOne) {
+  // Two burns (mass coupling of the second on the first, eqs. 46-49), continuity, ΔV sum,
+  // propellant budget.
+  BurnProblem pb;
+  auto pts = pb.pts;
+  Burn b2 = main_engine();
+  b2.duration = 60.0;
+  b2.direction = pts[3].v_plus.normalized();
+  pts[3].burn = b2;
+  TargeterOptions o;
+  o.level1.position_tolerance = 1e-7;
+  o.level1.max_iterations = 60;
+  TwoLevelTargeter tlt(pb.prop, o);
+  tlt.add_constraint(std::make_shared<DeltaVSumLimit>(900.0, 1e-3));
+  tlt.add_constraint(std::make_shared<PropellantBudget>(5000.0, 1e-3));
+  auto base = pts;
+  const auto l1 = tlt.level1(base);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  const VecX slacks = tlt.initial_slacks(base);
+  const Level2System sys = tlt.level2_system(base, l1.ends, slacks);
+  const auto& lay = sys.layout;
+  ASSERT_TRUE(lay.has_burn(1));
+  ASSERT_TRUE(lay.has_burn(3));
+  ASSERT_FALSE(lay.has_burn(2));
+  VecX x(lay.design_size()), scale = VecX::Ones(lay.design_size());
+  for (int i = 0; i < lay.point_count(); ++i) {
+    for (int c = 0; c < 3; ++c) {
+      if (lay.design_r(i, c) >= 0) {
+        x[lay.design_r(i, c)] = base[static_cast<std::size_t>(i)].r[c] / 1e3;
+        scale[lay.design_r(i, c)] = 1e3;
+      }
+    }
+    if (lay.design_t(i) >= 0) x[lay.design_t(i)] = base[static_cast<std::size_t>(i)].t;
+  }
+  for (int j = 0; j < lay.slack_count(); ++j) x[lay.design_slack(j)] = slacks[j];
+  auto fun = [&](const VecX& y) {
+    auto q = base;
+    VecX s = slacks;
+    for (int i = 0; i < lay.point_count(); ++i) {
+      for (int c = 0; c < 3; ++c) {
+        if (lay.design_r(i, c) >= 0) q[static_cast<std::size_t>(i)].r[c] = 1e3 * y[lay.design_r(i, c)];
+      }
+      if (lay.design_t(i) >= 0) q[static_cast<std::size_t>(i)].t = y[lay.design_t(i)];
+    }
+    for (int j = 0; j < lay.slack_count(); ++j) s[j] = y[lay.design_slack(j)];
+    const auto r = tlt.level1(q);
+    if (!r.converged) throw NumericalError(r.message);
+    return tlt.level2_system(q, r.ends, s).f;
+  };
+  DerivativeCheckOptions co;
+  co.rel_tol = 1e-4;
+  co.abs_tol = 1e-6;
+  VecX steps = VecX::Constant(x.size(), 1e-2);  // 10 m, 0.01 s
+  co.steps = steps;
+  const auto rep = check_jacobian(fun, x, sys.df * scale.asDiagonal(), co);
+  EXPECT_TRUE(rep.ok) << rep.text;
+  // Rows: continuity at P2 and P4... P4 is the last point: continuity at P2 only (P1, P3 burn).
+  EXPECT_EQ(sys.f.size(), 3 + 1 + 1);
+}
+
+TEST(BurnTargeter, SolvesTheTwoBurnProblemAndTheAnswerReflies) {
+  BurnProblem pb;
+  auto pts = pb.pts;
+  TargeterOptions o;
+  o.level1.position_tolerance = 1e-4;
+  o.velocity_tolerance = 1e-4;
+  TwoLevelTargeter tlt(pb.prop, o);
+  tlt.add_constraint(std::make_shared<FixedVelocity>(0, pts[0].v_plus, true, 1e-6));
+  const auto res = tlt.solve(pts);
+  ASSERT_EQ(res.result.status, SolveStatus::Converged) << res.result.message;
+  // Re-fly from P0 continuously and compare with every patch point.
+  const auto& q = res.points;
+  Vec6 x = state(q[0].r, q[0].v_plus);
+  double m = q[0].mass;
+  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
+    if (q[k].burn) {
+      const ArcEnd e = pb.prop->propagate_burn(q[k].t, x, m, *q[k].burn, q[k + 1].t, false);
+      x = e.x;
+      m = e.mass;
+    } else {
+      x = pb.prop->propagate(q[k].t, x, q[k + 1].t, false).x;
+    }
+    EXPECT_LT((x.head<3>() - q[k + 1].r).norm(), 1e-2) << "point " << k + 1;
+  }
+}
+
+TEST(BurnSeed, DurationFromTheRocketEquationAndDirectionAlongTheImpulse) {
+  const auto prop = moon_propagator();
+  std::vector<PatchPoint> pts(4);
+  const Vec6 x0 = lunar_state();
+  for (int i = 0; i < 4; ++i) {
+    auto& p = pts[static_cast<std::size_t>(i)];
+    p.name = "P" + std::to_string(i);
+    p.t = 3000.0 * i;
+    const Vec6 x = propagation::kepler_propagate(kGm, x0, p.t);
+    p.r = x.head<3>();
+    p.v_minus = p.v_plus = x.tail<3>();
+  }
+  pts[0].mass = 20000.0;
+  pts[0].free_position = {false, false, false};
+  pts[0].free_epoch = false;
+  pts[1].maneuver = true;
+  const Vec3 dv(100.0, -200.0, 50.0);
+  pts[1].v_plus += dv;
+  BurnSeedRequest rq{1, main_engine()};
+  const BurnSeed seed = seed_finite_burns(*prop, pts, {rq});
+  ASSERT_EQ(seed.burn_points.size(), 1u);
+  const PatchPoint& b = seed.points[static_cast<std::size_t>(seed.burn_points[0])];
+  ASSERT_TRUE(b.burn);
+  // Rocket equation by hand: m (1 - exp(-|dv| / c)) / mdot, c = 326 * 9.81.
+  const double c = 326.0 * 9.81;
+  const double mdot = 33361.6621 / c;
+  const double expected = 20000.0 * (1.0 - std::exp(-dv.norm() / c)) / mdot;
+  EXPECT_NEAR(b.burn->duration, expected, 1e-9 * expected);
+  EXPECT_NEAR(b.burn->delta_v(20000.0), dv.norm(), 1e-9 * dv.norm());
+  EXPECT_LT((b.burn->direction - dv.normalized()).norm(), 1e-12);
+  EXPECT_NEAR(b.t, 3000.0 - 0.5 * expected, 1e-9);  // centred on the impulse
+  EXPECT_FALSE(b.maneuver);
+  // The pre-burn state is the coast state at the ignition epoch.
+  const Vec6 xi = propagation::kepler_propagate(kGm, x0, b.t);
+  EXPECT_LT((b.r - xi.head<3>()).norm(), 1e-3);
+}
+
+TEST(BurnSeed, RefusesABurnThatOverrunsTheLastPatchPoint) {
+  const auto prop = moon_propagator();
+  std::vector<PatchPoint> pts(3);
+  for (int i = 0; i < 3; ++i) {
+    auto& p = pts[static_cast<std::size_t>(i)];
+    p.name = "P" + std::to_string(i);
+    p.t = 600.0 * i;
+    const Vec6 x = propagation::kepler_propagate(kGm, lunar_state(), p.t);
+    p.r = x.head<3>();
+    p.v_plus = p.v_minus = x.tail<3>();
+  }
+  pts[0].mass = 20000.0;
+  pts[0].free_position = {false, false, false};
+  pts[0].free_epoch = false;
+  pts[1].maneuver = true;
+  pts[1].v_plus += Vec3(0.0, 0.0, 5000.0);  // 5 km/s: a 1515 s burn, the points are 600 s apart
+  try {
+    (void)seed_finite_burns(*prop, pts, {{1, main_engine()}});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "burn seed: patch point 2 (P2) lies inside a seeded burn and cannot be removed "
+              "(held, first, last or a maneuver)");
+  }
+}
+
+// A constraint that declares two rows and writes one.
+class ShortConstraint final : public Constraint {
+ public:
+  [[nodiscard]] std::string name() const override { return "short"; }
+  [[nodiscard]] int rows() const override { return 2; }
+  void validate(const std::vector<PatchPoint>&) const override {}
+  void evaluate(const ConstraintContext&, Eigen::Ref<VecX> f, Eigen::Ref<MatX>) const override {
+    f[0] = 0.0;
+  }
+  [[nodiscard]] VecX tolerances() const override { return VecX::Ones(2); }
+  [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext&) const override {
+    return {};
+  }
+};
+
+TEST(LevelTwo, ConstraintThatWritesFewerRowsThanItDeclaresIsAnError) {
+  BurnProblem pb;
+  TwoLevelTargeter tlt(pb.prop);
+  tlt.add_constraint(std::make_shared<ShortConstraint>());
+  auto pts = pb.pts;
+  const auto l1 = tlt.level1(pts);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  try {
+    (void)tlt.level2_system(pts, l1.ends, VecX());
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "Level II: constraint 'short' declares 2 rows but did not write row 1");
+  }
+}
+
+}  // namespace
