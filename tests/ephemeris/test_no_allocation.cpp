@@ -1,4 +1,5 @@
-// AnalyticEphemeris::state, ChebyshevEphemeris::state and the precomputed frame transforms must not
+// AnalyticEphemeris::state, ChebyshevEphemeris::state, HermiteEphemerisCache::state (including
+// the first use of its lazily filled nodes) and the precomputed frame transforms must not
 // allocate (they run inside propagation steps). Global operator new is counted while a flag is set.
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 #include "targetkit/core/frames.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/ephemeris/chebyshev_ephemeris.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -34,6 +36,8 @@ TEST(NoAllocation, EphemerisAndFrames) {
   Vec6 x;
   x << 6.5e6, 1e5, 2e5, 100.0, 7.6e3, 1e3;
   const ChebyshevEphemeris fit(eph, t, t + 86400.0 * 3);
+  const HermiteEphemerisCache cache(std::make_shared<AnalyticEphemeris>(), t.tdb_seconds(),
+                                    t.tdb_seconds() + 86400.0 * 3);
   double sink = 0.0;
   g_allocations = 0;
   g_counting = true;
@@ -42,11 +46,13 @@ TEST(NoAllocation, EphemerisAndFrames) {
     sink += base.state(Body::Sun, Body::Moon, t + k)(1);
     sink += base.position(Body::Earth, Body::Sun, t + k)(2);
     sink += fit.state(Body::Sun, Body::Moon, t + 1000.0 * k)(4);
+    sink += cache.state(Body::Sun, Body::Moon, t + 1000.0 * k)(5);  // fills new nodes
     sink += icrf_to_itrf(x, rot)(3);
     sink += icrf_to_entry_jacobian(x, rot, EntryVelocity::EarthRelative)(0, 0);
     sink += earth_rotation(t + k).icrf_to_itrf(0, 0);
   }
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(cache.evaluated_nodes(), 100u);  // the loop did fill nodes
   EXPECT_TRUE(std::isfinite(sink));
 }
