@@ -1,5 +1,7 @@
 // Orion trans-Earth injection (Scarritt, Marchand & Weeks sec. IV.A) with the two-level
-// targeter: wall time of guess + solve and of the solve alone, with the iteration count.
+// targeter: the whole impulsive case end to end as `targetkit run` does it (problem build with
+// the ephemeris cache and the guess, solve, report), guess + solve, and the solve alone, with
+// the iteration count.
 // `bench_targeter --robustness=200` instead runs the seeded-perturbation study (patch-point
 // positions by up to 100 km, epochs by up to 10 min) and prints the convergence rate and every
 // failure. Run on one core: taskset -c 0 ./bench_targeter
@@ -46,6 +48,26 @@ void BM_OrionTeiGuessAndSolve(benchmark::State& state) {
   state.counters["delta_v_sum_mps"] = dv;
 }
 BENCHMARK(BM_OrionTeiGuessAndSolve)->Unit(benchmark::kMillisecond);
+
+// build_tei_problem (Hermite cache, guess) + solve + tei_report (40 samples per arc, as the
+// scenario orion-tei-impulsive.yaml); file writing is not included.
+void BM_OrionTeiEndToEnd(benchmark::State& state) {
+  int iterations = 0;
+  double dv = 0.0, altitude_km = 0.0;
+  for (auto _ : state) {
+    const TeiProblem pb = build_tei_problem(orion(), std::make_shared<AnalyticEphemeris>());
+    const auto solved = pb.targeter->solve(pb.guess.points);
+    const SolveResult report = tei_report(pb, solved, 40);
+    iterations = report.iterations;
+    dv = report.total_dv_mps();
+    altitude_km = pb.entry->achieved(solved.points.back()).altitude_m / 1000.0;
+    benchmark::DoNotOptimize(report);
+  }
+  state.counters["iterations"] = iterations;
+  state.counters["delta_v_sum_mps"] = dv;
+  state.counters["entry_altitude_km"] = altitude_km;
+}
+BENCHMARK(BM_OrionTeiEndToEnd)->Unit(benchmark::kMillisecond);
 
 void BM_OrionTeiSolve(benchmark::State& state) {
   const TeiProblem pb = build_tei_problem(orion(), std::make_shared<AnalyticEphemeris>());
