@@ -122,10 +122,16 @@ def main():
     if hist:
         it = [h["iteration"] for h in hist]
         fig, ax = plt.subplots(figsize=(7, 4))
-        c = [max(h["constraint_norm"] or 0.0, 1e-300) for h in hist]
-        s = [max(h["step_norm"] or 0.0, 1e-300) for h in hist]
-        ax.semilogy(it, c, "o-", label="constraint-error norm")
-        ax.semilogy(it, s, "s--", label="step norm")
+        # Zero or missing values (iteration 0 has no step) have no place on a log axis.
+        def positive(key):
+            pts = [(i, h.get(key)) for i, h in zip(it, hist)]
+            return [p for p in pts if p[1] is not None and p[1] > 0.0]
+        c = positive("constraint_norm")
+        s = positive("step_norm")
+        if c:
+            ax.semilogy([p[0] for p in c], [p[1] for p in c], "o-", label="constraint-error norm")
+        if s:
+            ax.semilogy([p[0] for p in s], [p[1] for p in s], "s--", label="step norm")
         ax.set_xlabel("iteration")
         ax.grid(True, which="both", lw=0.3)
         ax.legend()
