@@ -56,5 +56,6 @@ solver:
   position_scale_km: 1.0
   time_scale_s: 1.0
   weighting: local_lyapunov  # York & Howell eq. 40-41 (minimum_norm: plain eq. 37 with W = I)
+reflight: false               # true: re-fly the answer on the uncached ephemeris (+0.13 s)
 output:
   samples_per_arc: 40
