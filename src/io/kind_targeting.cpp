@@ -56,22 +56,16 @@ class TargeterRun final : public ProblemRun {
     nlohmann::json stage_list = nlohmann::json::array();
     for (const auto& st : stages) {
       const auto& r = st.solved.result;
-      double dv = 0.0;
-      for (const auto& p : st.solved.points) {
-        if (p.maneuver) dv += delta_v(p).norm();
-        if (p.burn) dv += p.burn->delta_v(p.mass);
-      }
-      nlohmann::json j = {{"name", st.name},
-                          {"status", std::string(to_string(r.status))},
-                          {"message", r.message},
-                          {"iterations", r.iterations},
-                          {"patch_points", st.guess.size()},
-                          {"removed_patch_points", st.removed_points},
-                          {"delta_v_sum_mps", dv},
-                          {"propellant_kg", st.solved.points.empty()
-                                                ? 0.0
-                                                : st.solved.points.front().mass -
-                                                      st.solved.points.back().mass_minus}};
+      nlohmann::json j = {
+          {"name", st.name},
+          {"status", std::string(to_string(r.status))},
+          {"message", r.message},
+          {"iterations", r.iterations},
+          {"patch_points", st.guess.size()},
+          {"removed_patch_points", st.removed_points},
+          {"delta_v_sum_mps", DeltaVSumLimit::delta_v_sum(st.solved.points)},
+          {"propellant_kg",
+           st.solved.points.empty() ? 0.0 : PropellantBudget::used(st.solved.points)}};
       if (st.propellant_budget_kg > 0.0) j["propellant_budget_kg"] = st.propellant_budget_kg;
       if (st.reflight) {
         const auto& f = *st.reflight;
@@ -133,10 +127,10 @@ class TargeterRun final : public ProblemRun {
                                           format_epoch(m.start_epoch, TimeScale::TDB, 3),
                                           m.dv_mps / 1000.0));
       } else {
-        out.summary.push_back(fmt::format(
-            "{}  {}  {} engine  {:.4f} s  propellant {:.3f} kg  ΔV {:.4f} km/s", m.name,
-            format_epoch(m.start_epoch, TimeScale::TDB, 3), m.engine, m.duration_s,
-            m.propellant_kg, m.dv_mps / 1000.0));
+        out.summary.push_back(
+            fmt::format("{}  {}  {} engine  {:.4f} s  propellant {:.3f} kg  ΔV {:.4f} km/s", m.name,
+                        format_epoch(m.start_epoch, TimeScale::TDB, 3), m.engine, m.duration_s,
+                        m.propellant_kg, m.dv_mps / 1000.0));
       }
     }
     if (mission_.propellant_budget_kg > 0.0) {

@@ -8,7 +8,6 @@
 
 #include "targetkit/core/error.hpp"
 
-
 namespace targetkit::io {
 
 namespace {

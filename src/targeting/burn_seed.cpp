@@ -11,12 +11,6 @@
 namespace targetkit::targeting {
 namespace {
 
-Vec6 make_state(const Vec3& r, const Vec3& v) {
-  Vec6 x;
-  x << r, v;
-  return x;
-}
-
 bool held(const PatchPoint& p) {
   return !p.free_epoch && !p.free_position[0] && !p.free_position[1] && !p.free_position[2];
 }
@@ -48,14 +42,14 @@ BurnSeed seed_finite_burns(const ArcPropagator& propagator, const std::vector<Pa
   }
   for (const auto& rq : requests) {
     if (rq.point <= 0 || rq.point >= n - 1) {
-      throw InputError(fmt::format("burn seed: maneuver index {} is not an interior patch point",
-                                   rq.point));
+      throw InputError(
+          fmt::format("burn seed: maneuver index {} is not an interior patch point", rq.point));
     }
     const PatchPoint& p = points[static_cast<std::size_t>(rq.point)];
     if (!p.maneuver && !p.burn) {
-      throw InputError(fmt::format(
-          "burn seed: patch point {} ({}) is neither an impulsive maneuver nor a burn", rq.point,
-          p.name));
+      throw InputError(
+          fmt::format("burn seed: patch point {} ({}) is neither an impulsive maneuver nor a burn",
+                      rq.point, p.name));
     }
     // Reference epoch, velocity change and the incoming state at a known epoch.
     double t_ref = p.t, dv = 0.0;
@@ -77,14 +71,14 @@ BurnSeed seed_finite_burns(const ArcPropagator& propagator, const std::vector<Pa
     Burn b = rq.burn;
     const double c = b.engine_parameters.exhaust_velocity;
     if (!(b.engine_parameters.thrust > 0.0) || !(c > 0.0)) {
-      throw InputError(fmt::format("burn seed: engine '{}' needs thrust > 0 and Isp > 0",
-                                   b.engine));
+      throw InputError(
+          fmt::format("burn seed: engine '{}' needs thrust > 0 and Isp > 0", b.engine));
     }
     const double propellant = mass * (1.0 - std::exp(-dv / c));
     b.duration = propellant / b.mass_flow();
     if (!(b.duration > 0.0)) {
-      throw InputError(fmt::format("burn seed: the maneuver at {} has no ΔV to turn into a burn",
-                                   p.name));
+      throw InputError(
+          fmt::format("burn seed: the maneuver at {} has no ΔV to turn into a burn", p.name));
     }
     // Earliest ignition: after the previous held point or the previous seeded burn.
     double earliest = points.front().t + options.margin;
@@ -93,8 +87,7 @@ BurnSeed seed_finite_burns(const ArcPropagator& propagator, const std::vector<Pa
         earliest = std::max(earliest, points[static_cast<std::size_t>(i)].t + options.margin);
     }
     if (!plan.empty()) {
-      earliest =
-          std::max(earliest, plan.back().t_ign + plan.back().burn.duration + options.margin);
+      earliest = std::max(earliest, plan.back().t_ign + plan.back().burn.duration + options.margin);
     }
     const double t_ign = std::max(t_ref - options.placement * b.duration, earliest);
     const double t_known = p.t;  // epoch of x_in

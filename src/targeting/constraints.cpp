@@ -175,8 +175,7 @@ void DeltaVSumLimit::validate(const std::vector<PatchPoint>& points) const {
   for (const auto& p : points) {
     if (p.maneuver || p.burn) return;
   }
-  throw InputError(
-      "delta-v sum: the problem has no maneuver or burn point (mark at least one)");
+  throw InputError("delta-v sum: the problem has no maneuver or burn point (mark at least one)");
 }
 VecX DeltaVSumLimit::slack_scales() const { return VecX::Constant(1, std::sqrt(max_)); }
 void DeltaVSumLimit::initialize_slacks(const ConstraintContext& c, VecX& slacks) const {
@@ -321,14 +320,14 @@ double PropellantBudget::used(const std::vector<PatchPoint>& points) {
 }
 void PropellantBudget::validate(const std::vector<PatchPoint>& points) const {
   if (!(points.front().mass > 0.0)) {
-    throw InputError(fmt::format(
-        "propellant budget: the initial mass (patch point 0) must be > 0, got {}",
-        points.front().mass));
+    throw InputError(
+        fmt::format("propellant budget: the initial mass (patch point 0) must be > 0, got {}",
+                    points.front().mass));
   }
   if (!(budget_ < points.front().mass)) {
-    throw InputError(fmt::format(
-        "propellant budget: the budget {} must be less than the initial mass {}", budget_,
-        points.front().mass));
+    throw InputError(
+        fmt::format("propellant budget: the budget {} must be less than the initial mass {}",
+                    budget_, points.front().mass));
   }
 }
 VecX PropellantBudget::slack_scales() const { return VecX::Constant(1, std::sqrt(budget_)); }

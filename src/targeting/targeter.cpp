@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
@@ -12,12 +13,6 @@
 
 namespace targetkit::targeting {
 namespace {
-
-Vec6 make_state(const Vec3& r, const Vec3& v) {
-  Vec6 x;
-  x << r, v;
-  return x;
-}
 
 double scaled_norm(const VecX& f, const VecX& tol) {
   double s = 0.0;
@@ -76,15 +71,20 @@ CoastArcPartials coast_arc_partials(const Mat6& stm, const Vec3& v_plus_start,
 }
 
 // ------------------------------------------------------------------ Level I
-Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& from, Vec3& v_plus,
-                            double t_target, const Vec3& r_target, const Level1Options& options) {
+namespace {
+
+// The Newton iteration of Level I shared by coast and burn arcs, on a design (v^+, or a Burn):
+//  - fly(design) propagates it to its ArcEnd (may throw Error);
+//  - step(design, end, err, s) gives the design change for the position error err and may lower
+//    the step fraction s (throws NumericalError when there is no step);
+//  - apply(design, delta, s) gives the trial design, or nothing if it is not valid.
+// Line search s = 0.8^j until the position error decreases (York & Howell).
+template <class Design, class Fly, class Step, class Apply>
+Level1ArcReport level1_newton(Design& design, const Vec3& r_target, const Level1Options& options,
+                              const Fly& fly, const Step& step, const Apply& apply) {
   Level1ArcReport rep;
-  std::vector<int> free;
-  for (int c = 0; c < 3; ++c) {
-    if (from.level1_free_velocity[static_cast<std::size_t>(c)]) free.push_back(c);
-  }
   try {
-    rep.end = propagator.propagate(from.t, make_state(from.r, v_plus), t_target, true);
+    rep.end = fly(design);
   } catch (const Error& e) {
     rep.message = std::string("propagation failed: ") + e.what();
     rep.initial_error = rep.final_error = std::numeric_limits<double>::infinity();
@@ -107,38 +107,33 @@ Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& f
                                 options.max_iterations, e);
       break;
     }
-    if (free.empty()) {
-      rep.message = "no free velocity component";
+    double s = 1.0;
+    decltype(step(design, rep.end, err, s)) delta;
+    try {
+      delta = step(design, rep.end, err, s);
+    } catch (const NumericalError& ex) {
+      rep.message = ex.what();
       break;
     }
-    // dr(t1) = B dv0 with the free columns of B = Phi_rv; minimum-norm / least-squares step.
-    MatX bf(3, static_cast<Eigen::Index>(free.size()));
-    for (std::size_t j = 0; j < free.size(); ++j)
-      bf.col(static_cast<Eigen::Index>(j)) = rep.end.stm.block<3, 1>(0, 3 + free[j]);
-    const VecX dvf = bf.completeOrthogonalDecomposition().solve(VecX(err));
-    Vec3 dv = Vec3::Zero();
-    for (std::size_t j = 0; j < free.size(); ++j) dv[free[j]] = dvf[static_cast<Eigen::Index>(j)];
-    if (options.max_velocity_step > 0.0 && dv.norm() > options.max_velocity_step) {
-      dv *= options.max_velocity_step / dv.norm();
-    }
-    double s = 1.0;
     bool accepted = false;
     for (int j = 0; j <= options.max_line_search_steps; ++j) {
-      const Vec3 v_try = v_plus + s * dv;
-      try {
-        ArcEnd trial = propagator.propagate(from.t, make_state(from.r, v_try), t_target, true);
-        const Vec3 err_try = r_target - trial.x.head<3>();
-        const double e_try = err_try.norm();
-        if (std::isfinite(e_try) && (!options.line_search || e_try < e)) {
-          v_plus = v_try;
-          rep.end = trial;
-          err = err_try;
-          e = e_try;
-          accepted = true;
-          break;
+      const std::optional<Design> trial = apply(design, delta, s);
+      if (trial) {
+        try {
+          ArcEnd end = fly(*trial);
+          const Vec3 err_try = r_target - end.x.head<3>();
+          const double e_try = err_try.norm();
+          if (std::isfinite(e_try) && (!options.line_search || e_try < e)) {
+            design = *trial;
+            rep.end = end;
+            err = err_try;
+            e = e_try;
+            accepted = true;
+            break;
+          }
+        } catch (const Error&) {
+          if (!options.line_search) break;
         }
-      } catch (const Error&) {
-        if (!options.line_search) break;
       }
       s *= 0.8;  // York & Howell line-search attenuation s = 0.8^j
     }
@@ -150,18 +145,6 @@ Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& f
   rep.final_error = e;
   return rep;
 }
-
-VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass) {
-  const double accel = burn.engine_parameters.thrust / mass;
-  // Ideal ΔV of the burn, floored at one second of thrust so that the weight stays positive.
-  const double ideal = burn.delta_v(mass);
-  const double dv = std::isfinite(ideal) ? std::max(ideal, accel) : accel;
-  VecN<kBurnParameters> w;
-  w << dv * dv, dv * dv, dv * dv, accel * accel;
-  return w;
-}
-
-namespace {
 
 // Weighted minimum-norm right inverse W^-1 M^T (M W^-1 M^T)^-1 of a 3 x 4 matrix of full row
 // rank (Scarritt, Marchand & Weeks eq. 5 and the Z^T (Z Z^T)^-1 of eq. 14, with weights).
@@ -186,14 +169,53 @@ bool burn_fits(const Burn& b, double available) {
 
 }  // namespace
 
+Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& from, Vec3& v_plus,
+                            double t_target, const Vec3& r_target, const Level1Options& options) {
+  std::vector<int> free;
+  for (int c = 0; c < 3; ++c) {
+    if (from.level1_free_velocity[static_cast<std::size_t>(c)]) free.push_back(c);
+  }
+  const auto fly = [&](const Vec3& v) {
+    return propagator.propagate(from.t, make_state(from.r, v), t_target, true);
+  };
+  const auto step = [&](const Vec3& /*v*/, const ArcEnd& end, const Vec3& err, double& /*s*/) {
+    if (free.empty()) throw NumericalError("no free velocity component");
+    // dr(t1) = B dv0 with the free columns of B = Phi_rv; minimum-norm / least-squares step.
+    MatX bf(3, static_cast<Eigen::Index>(free.size()));
+    for (std::size_t j = 0; j < free.size(); ++j)
+      bf.col(static_cast<Eigen::Index>(j)) = end.stm.block<3, 1>(0, 3 + free[j]);
+    const VecX dvf = bf.completeOrthogonalDecomposition().solve(VecX(err));
+    Vec3 dv = Vec3::Zero();
+    for (std::size_t j = 0; j < free.size(); ++j) dv[free[j]] = dvf[static_cast<Eigen::Index>(j)];
+    if (options.max_velocity_step > 0.0 && dv.norm() > options.max_velocity_step) {
+      dv *= options.max_velocity_step / dv.norm();
+    }
+    return dv;
+  };
+  const auto apply = [](const Vec3& v, const Vec3& dv, double s) {
+    return std::optional<Vec3>(v + s * dv);
+  };
+  return level1_newton(v_plus, r_target, options, fly, step, apply);
+}
+
+VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass) {
+  const double accel = burn.engine_parameters.thrust / mass;
+  // Ideal ΔV of the burn, floored at one second of thrust so that the weight stays positive.
+  const double ideal = burn.delta_v(mass);
+  const double dv = std::isfinite(ideal) ? std::max(ideal, accel) : accel;
+  VecN<kBurnParameters> w;
+  w << dv * dv, dv * dv, dv * dv, accel * accel;
+  return w;
+}
+
 Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoint& from,
                                  Burn& burn, double t_target, const Vec3& r_target,
                                  const Level1Options& options) {
-  Level1ArcReport rep;
   const double available = t_target - from.t;
   const Vec6 x0 = make_state(from.r, from.v_minus);
   const double m0 = from.mass;
   if (!burn_fits(burn, available)) {
+    Level1ArcReport rep;
     rep.message = fmt::format(
         "burn at {} does not fit its arc: duration {:.6g} s, {:.6g} s to the next patch point",
         from.name, burn.duration, available);
@@ -201,80 +223,30 @@ Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoi
     return rep;
   }
   burn.direction.normalize();
-  try {
-    rep.end = propagator.propagate_burn(from.t, x0, m0, burn, t_target, true);
-  } catch (const Error& e) {
-    rep.message = std::string("propagation failed: ") + e.what();
-    rep.initial_error = rep.final_error = std::numeric_limits<double>::infinity();
-    return rep;
-  }
-  Vec3 err = r_target - rep.end.x.head<3>();
-  double e = err.norm();
-  rep.initial_error = e;
-  for (rep.iterations = 0;; ++rep.iterations) {
-    if (!std::isfinite(e)) {
-      rep.message = "position error is not finite";
-      break;
-    }
-    if (e <= options.position_tolerance) {
-      rep.converged = true;
-      break;
-    }
-    if (rep.iterations >= options.max_iterations) {
-      rep.message = fmt::format("no convergence in {} Level I iterations (position error {:.6g})",
-                                options.max_iterations, e);
-      break;
-    }
+  const auto fly = [&](const Burn& b) {
+    return propagator.propagate_burn(from.t, x0, m0, b, t_target, true);
+  };
+  const auto step = [&](const Burn& b, const ArcEnd& end, const Vec3& err, double& s) {
     // eq. 4-5: dr_k = M [du; dΔt], weighted minimum-norm step.
-    VecN<kBurnParameters> dy;
-    try {
-      dy = weighted_right_inverse(rep.end.burn_partials.topRows<3>(),
-                                  burn_parameter_weights(burn, m0)) *
-           err;
-    } catch (const NumericalError& ex) {
-      rep.message = ex.what();
-      break;
-    }
+    const VecN<kBurnParameters> w = burn_parameter_weights(b, m0);
+    const VecN<kBurnParameters> dy =
+        weighted_right_inverse(end.burn_partials.topRows<3>(), w) * err;
     // Keep the duration inside (0, available): at most half-way to either bound per step.
-    double s = 1.0;
-    if (dy[3] < 0.0) s = std::min(s, 0.5 * burn.duration / -dy[3]);
-    if (dy[3] > 0.0) s = std::min(s, 0.5 * (available - burn.duration) / dy[3]);
+    if (dy[3] < 0.0) s = std::min(s, 0.5 * b.duration / -dy[3]);
+    if (dy[3] > 0.0) s = std::min(s, 0.5 * (available - b.duration) / dy[3]);
     if (options.max_velocity_step > 0.0) {
-      const VecN<kBurnParameters> w = burn_parameter_weights(burn, m0);
       const double dv = std::sqrt(dy.cwiseProduct(w.cwiseProduct(dy)).sum());
       if (dv > options.max_velocity_step) s = std::min(s, options.max_velocity_step / dv);
     }
-    bool accepted = false;
-    for (int j = 0; j <= options.max_line_search_steps; ++j) {
-      Burn trial = burn;
-      trial.direction = (burn.direction + s * dy.head<3>()).normalized();
-      trial.duration = burn.duration + s * dy[3];
-      if (burn_fits(trial, available)) {
-        try {
-          ArcEnd end = propagator.propagate_burn(from.t, x0, m0, trial, t_target, true);
-          const Vec3 err_try = r_target - end.x.head<3>();
-          const double e_try = err_try.norm();
-          if (std::isfinite(e_try) && (!options.line_search || e_try < e)) {
-            burn = trial;
-            rep.end = end;
-            err = err_try;
-            e = e_try;
-            accepted = true;
-            break;
-          }
-        } catch (const Error&) {
-          if (!options.line_search) break;
-        }
-      }
-      s *= 0.8;  // York & Howell line-search attenuation s = 0.8^j
-    }
-    if (!accepted) {
-      rep.message = fmt::format("line search found no decrease of the position error {:.6g}", e);
-      break;
-    }
-  }
-  rep.final_error = e;
-  return rep;
+    return dy;
+  };
+  const auto apply = [&](const Burn& b, const VecN<kBurnParameters>& dy, double s) {
+    Burn trial = b;
+    trial.direction = (b.direction + s * dy.head<3>()).normalized();
+    trial.duration = b.duration + s * dy[3];
+    return burn_fits(trial, available) ? std::optional<Burn>(trial) : std::nullopt;
+  };
+  return level1_newton(burn, r_target, options, fly, step, apply);
 }
 
 // ------------------------------------------------------------------ targeter
@@ -413,7 +385,8 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
       if (k > 0) {
         from.mass = from.mass_minus;
         if (from.maneuver && options_.impulsive_isp_s > 0.0) {
-          from.mass *= std::exp(-delta_v(from).norm() / (options_.impulsive_isp_s * constants::kG0));
+          from.mass *=
+              std::exp(-delta_v(from).norm() / (options_.impulsive_isp_s * constants::kG0));
         }
       }
       to.mass_minus = from.mass;
@@ -492,8 +465,9 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
     for (int i = 0; i < r; ++i) {
       if (sys.f[row + i] == kUnwritten) {
-        throw Error(fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
-                                c->name(), r, i));
+        throw Error(
+            fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
+                        c->name(), r, i));
       }
     }
     sys.tol.segment(row, r) = tol;
@@ -533,10 +507,12 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
       const MatX base = end.stm7 * d0 + end.burn_partials.col(3) * rt_p;
       // Level I keeps r(t_{k+1}) = r_{k+1}: solve for the burn parameters by the same
       // weighted minimum norm as Level I (eqs. 13-14).
-      const MatX rhs = rows(lay.r(k + 1), 3) - f_q.head<3>() * rows(lay.t(k + 1), 1) -
-                       base.topRows(3);
+      const MatX rhs =
+          rows(lay.r(k + 1), 3) - f_q.head<3>() * rows(lay.t(k + 1), 1) - base.topRows(3);
       const MatN<kBurnParameters, 3> z = weighted_right_inverse(
           end.burn_partials.topRows<3>(), burn_parameter_weights(*p.burn, p.mass));
+      // Rows of the burn parameters: the duration row is d Δt_burn / d(r, t) of the patch points
+      // (eqs. 44-45, here by the chain rule rather than eq. 45's closed form).
       const MatX ry = z * rhs;
       rows(lay.burn_direction(k), 3) = ry.topRows(3);
       rows(lay.burn_duration(k), 1) = ry.row(3);

@@ -26,12 +26,6 @@ using constants::kGmMoon;
 using constants::kPi;
 using constants::kTwoPi;
 
-Vec6 make_state(const Vec3& r, const Vec3& v) {
-  Vec6 x;
-  x << r, v;
-  return x;
-}
-
 // Time from periapsis to true anomaly nu on an ellipse (a, e), in [0, period).
 double time_since_periapsis(double gm, double a, double e, double nu) {
   nu = std::fmod(nu, kTwoPi);
@@ -456,6 +450,15 @@ BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Bod
 
 namespace {
 
+// The Sun-Earth-Moon model of the mission: its centre, the other of Earth and Moon, the Sun.
+dynamics::EphemerisModelOptions model_options(const TeiMission& mission) {
+  dynamics::EphemerisModelOptions mo;
+  mo.central = mission.central;
+  mo.third_bodies = {mission.central == Body::Earth ? Body::Moon : Body::Earth};
+  if (mission.sun) mo.third_bodies.push_back(Body::Sun);
+  return mo;
+}
+
 // Constraints of one stage: fixed initial state (position and epoch held by the freedom
 // flags, velocity by a constraint), ΔV-sum limit (0: none), propellant budget (0: none),
 // entry interface at the last point.
@@ -493,10 +496,7 @@ TeiProblem build_tei_problem(const TeiMission& mission,
         ephemeris, t0 - 2.0 * 86400.0, t0 + 20.0 * 86400.0, mission.ephemeris_cache_step_s);
   }
   pb.ephemeris = ephemeris;
-  dynamics::EphemerisModelOptions mo;
-  mo.central = mission.central;
-  mo.third_bodies = {mission.central == Body::Earth ? Body::Moon : Body::Earth};
-  if (mission.sun) mo.third_bodies.push_back(Body::Sun);
+  const dynamics::EphemerisModelOptions mo = model_options(mission);
   dynamics::EphemerisModel model(ephemeris.get(), mo);
   std::string desc =
       fmt::format("Sun-Earth-Moon point-mass ephemeris model, centre {}, third bodies {}{} ({})",
@@ -511,8 +511,8 @@ TeiProblem build_tei_problem(const TeiMission& mission,
   pb.origin_wrt_earth = ephemeris_track(ephemeris, mission.central, Body::Earth);
   pb.moon = ephemeris_track(ephemeris, Body::Moon, mission.central);
   pb.guess = generate_tei_guess(mission, *ephemeris);
-  pb.entry = add_stage_constraints(*pb.targeter, pb, pb.guess.points,
-                                   mission.max_delta_v_sum_mps, 0.0);
+  pb.entry =
+      add_stage_constraints(*pb.targeter, pb, pb.guess.points, mission.max_delta_v_sum_mps, 0.0);
   return pb;
 }
 
@@ -568,10 +568,9 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   const int steps = std::max(0, fb.continuation_steps);
   const TeiEngine& strongest = fb.continuation_engine;
   std::vector<PatchPoint> from = imp.solved.points;
-  std::array<int, 3> index = {pb.guess.tei_index[0], pb.guess.tei_index[1],
-                              pb.guess.tei_index[2]};
+  std::array<int, 3> index = {pb.guess.tei_index[0], pb.guess.tei_index[1], pb.guess.tei_index[2]};
   TeiStage fin;
-  for (int step = (steps > 0 ? 0 : steps); step <= steps; ++step) {
+  for (int step = 0; step <= steps; ++step) {
     std::vector<BurnSeedRequest> req;
     for (std::size_t k = 0; k < 3; ++k) {
       TeiEngine e = fb.engines[k];
@@ -617,7 +616,8 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   for (int i = 0; i < static_cast<int>(pts.size()); ++i) {
     if (pts[static_cast<std::size_t>(i)].burn) burns.push_back(i);
   }
-  if (burns.size() < 2) throw InputError("engine-out stage: the finite plan has fewer than two burns");
+  if (burns.size() < 2)
+    throw InputError("engine-out stage: the finite plan has fewer than two burns");
   std::vector<PatchPoint> rest(pts.begin() + burns[0] + 1, pts.end());
   auto& first = rest.front();
   first.free_position = {false, false, false};
@@ -651,12 +651,8 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
                          std::shared_ptr<const Ephemeris> ephemeris) {
   if (!ephemeris) throw InputError("TEI re-flight: ephemeris is null");
   const auto& m = pb.mission;
-  dynamics::EphemerisModelOptions mo;
-  mo.central = m.central;
-  mo.third_bodies = {m.central == Body::Earth ? Body::Moon : Body::Earth};
-  if (m.sun) mo.third_bodies.push_back(Body::Sun);
   const ModelArcPropagator<dynamics::EphemerisModel> prop(
-      dynamics::EphemerisModel(ephemeris.get(), mo), m.integrator, "re-flight");
+      dynamics::EphemerisModel(ephemeris.get(), model_options(m)), m.integrator, "re-flight");
   const auto pts = stage.flown_points();
   Vec6 x = make_state(pts.front().r, pts.front().v_plus);
   double mass = pts.front().mass;
@@ -684,7 +680,8 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
   out.altitude_error_m = e.altitude_m - m.entry.altitude_m;
   out.longitude_error_deg = wrap_angle(e.longitude_rad - m.entry.longitude_rad) / kDeg;
   out.azimuth_error_deg = wrap_angle(e.azimuth_rad - m.entry.azimuth_rad) / kDeg;
-  out.flight_path_angle_error_deg = (e.flight_path_angle_rad - m.entry.flight_path_angle_rad) / kDeg;
+  out.flight_path_angle_error_deg =
+      (e.flight_path_angle_rad - m.entry.flight_path_angle_rad) / kDeg;
   return out;
 }
 
@@ -747,10 +744,9 @@ SolveResult tei_stage_report(const TeiProblem& pb, const TeiStage& stage, int sa
   }
   // Trajectory: Earth-centred and Moon-centred ICRF columns, mass, engine on/off.
   auto& tab = r.trajectory;
-  tab.columns = {"t_s",         "epoch_tdb_s", "arc",         "x_m",         "y_m",
-                 "z_m",         "vx_mps",      "vy_mps",      "vz_mps",      "moon_x_m",
-                 "moon_y_m",    "moon_z_m",    "moon_vx_mps", "moon_vy_mps", "moon_vz_mps",
-                 "mass_kg",     "thrusting"};
+  tab.columns = {"t_s",         "epoch_tdb_s", "arc",         "x_m",      "y_m",      "z_m",
+                 "vx_mps",      "vy_mps",      "vz_mps",      "moon_x_m", "moon_y_m", "moon_z_m",
+                 "moon_vx_mps", "moon_vy_mps", "moon_vz_mps", "mass_kg",  "thrusting"};
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
     std::vector<ArcSample> s;
     try {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "design_vector.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/two_body.hpp"
@@ -102,9 +103,9 @@ TEST_P(BurnArc, AugmentedStmAndBurnPartialsMatchFiniteDifferencesBlockByBlock) {
     const char* name;
     int first, count;
   };
-  for (const Block blk : {Block{"position", 0, 3}, Block{"velocity", 3, 3}, Block{"mass", 6, 1},
-                          Block{"direction", 7, 3}, Block{"duration", 10, 1},
-                          Block{"ignition epoch", 11, 1}}) {
+  for (const Block blk :
+       {Block{"position", 0, 3}, Block{"velocity", 3, 3}, Block{"mass", 6, 1},
+        Block{"direction", 7, 3}, Block{"duration", 10, 1}, Block{"ignition epoch", 11, 1}}) {
     auto part = [&](const VecX& z) {
       VecX yy = y;
       yy.segment(blk.first, blk.count) = z;
@@ -225,27 +226,18 @@ TEST(BurnLevelTwo, JacobianUVMatchesFiniteDifferencesThroughLevelOne) {
   ASSERT_TRUE(lay.has_burn(1));
   ASSERT_TRUE(lay.has_burn(3));
   ASSERT_FALSE(lay.has_burn(2));
-  VecX x(lay.design_size()), scale = VecX::Ones(lay.design_size());
+  // Positions in km.
+  const VecX x = level2_fd::design_vector(lay, base, slacks, 1e3);
+  VecX scale = VecX::Ones(lay.design_size());
   for (int i = 0; i < lay.point_count(); ++i) {
     for (int c = 0; c < 3; ++c) {
-      if (lay.design_r(i, c) >= 0) {
-        x[lay.design_r(i, c)] = base[static_cast<std::size_t>(i)].r[c] / 1e3;
-        scale[lay.design_r(i, c)] = 1e3;
-      }
+      if (lay.design_r(i, c) >= 0) scale[lay.design_r(i, c)] = 1e3;
     }
-    if (lay.design_t(i) >= 0) x[lay.design_t(i)] = base[static_cast<std::size_t>(i)].t;
   }
-  for (int j = 0; j < lay.slack_count(); ++j) x[lay.design_slack(j)] = slacks[j];
   auto fun = [&](const VecX& y) {
     auto q = base;
     VecX s = slacks;
-    for (int i = 0; i < lay.point_count(); ++i) {
-      for (int c = 0; c < 3; ++c) {
-        if (lay.design_r(i, c) >= 0) q[static_cast<std::size_t>(i)].r[c] = 1e3 * y[lay.design_r(i, c)];
-      }
-      if (lay.design_t(i) >= 0) q[static_cast<std::size_t>(i)].t = y[lay.design_t(i)];
-    }
-    for (int j = 0; j < lay.slack_count(); ++j) s[j] = y[lay.design_slack(j)];
+    level2_fd::write_design(lay, y, 1e3, q, s);
     const auto r = tlt.level1(q);
     if (!r.converged) throw NumericalError(r.message);
     return tlt.level2_system(q, r.ends, s).f;

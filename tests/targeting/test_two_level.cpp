@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "design_vector.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/propagation/derivative_check.hpp"
@@ -289,24 +290,11 @@ TEST(LevelTwo, JacobianUVMatchesFiniteDifferencesThroughLevelOne) {
   const VecX slacks = tlt.initial_slacks(base);
   const Level2System sys = tlt.level2_system(base, l1.ends, slacks);
   const auto& lay = sys.layout;
-  VecX x(lay.design_size());
-  for (int i = 0; i < lay.point_count(); ++i) {
-    for (int c = 0; c < 3; ++c) {
-      if (lay.design_r(i, c) >= 0) x[lay.design_r(i, c)] = base[static_cast<std::size_t>(i)].r[c];
-    }
-    if (lay.design_t(i) >= 0) x[lay.design_t(i)] = base[static_cast<std::size_t>(i)].t;
-  }
-  for (int j = 0; j < lay.slack_count(); ++j) x[lay.design_slack(j)] = slacks[j];
+  const VecX x = level2_fd::design_vector(lay, base, slacks, 1.0);
   auto fun = [&](const VecX& y) {
     auto q = base;
     VecX s = slacks;
-    for (int i = 0; i < lay.point_count(); ++i) {
-      for (int c = 0; c < 3; ++c) {
-        if (lay.design_r(i, c) >= 0) q[static_cast<std::size_t>(i)].r[c] = y[lay.design_r(i, c)];
-      }
-      if (lay.design_t(i) >= 0) q[static_cast<std::size_t>(i)].t = y[lay.design_t(i)];
-    }
-    for (int j = 0; j < lay.slack_count(); ++j) s[j] = y[lay.design_slack(j)];
+    level2_fd::write_design(lay, y, 1.0, q, s);
     const auto r = tlt.level1(q);
     if (!r.converged) throw NumericalError(r.message);
     return tlt.level2_system(q, r.ends, s).f;

@@ -36,9 +36,9 @@ struct ManeuverRecord {
   std::string dv_frame = "ICRF";
   std::optional<Vec3> dv_vector_vnb;  ///< the same ΔV in VNB axes, when known
   double propellant_kg = 0.0;
-  std::string engine;                ///< engine name for finite burns (empty: impulsive)
-  std::optional<Vec3> direction;     ///< unit thrust direction at ignition in `dv_frame`
-  std::optional<Vec3> direction_vnb; ///< the same in VNB axes, when known
+  std::string engine;                 ///< engine name for finite burns (empty: impulsive)
+  std::optional<Vec3> direction;      ///< unit thrust direction at ignition in `dv_frame`
+  std::optional<Vec3> direction_vnb;  ///< the same in VNB axes, when known
 };
 
 /// One constraint's final state.

@@ -28,8 +28,6 @@ struct ArcEnd {
   /// Phi_coast(t1, T) (f(T^-) - f(T^+)) (the B (a_T^- - a_T^+) term of eqs. 3-4, with the mass).
   MatN<7, kBurnParameters> burn_partials = MatN<7, kBurnParameters>::Zero();
   Vec7 start_derivative = Vec7::Zero();  ///< ds/dt at t0 with the engine on [v; a; -T/c]
-  double burn_end_time = 0.0;            ///< T = t0 + duration
-  Vec6 burn_end_state = Vec6::Zero();    ///< [r; v] at T
 };
 
 /// One trajectory sample of an arc.

@@ -28,7 +28,7 @@ struct BurnSeedOptions {
 
 struct BurnSeed {
   std::vector<PatchPoint> points;
-  std::vector<int> burn_points;  ///< index in `points` of each request's burn, in request order
+  std::vector<int> burn_points;      ///< index in `points` of each request's burn, in request order
   std::vector<std::string> removed;  ///< names of the patch points removed (inside a burn)
 };
 
@@ -44,6 +44,7 @@ struct BurnSeed {
 /// @throws InputError for a request that is not a maneuver, a burn that uses more than the
 /// available mass, or one that cannot fit between held patch points.
 BurnSeed seed_finite_burns(const ArcPropagator& propagator, const std::vector<PatchPoint>& points,
-                           std::vector<BurnSeedRequest> requests, const BurnSeedOptions& options = {});
+                           std::vector<BurnSeedRequest> requests,
+                           const BurnSeedOptions& options = {});
 
 }  // namespace targetkit::targeting

@@ -34,9 +34,7 @@ class Level2Layout {
   [[nodiscard]] int m_minus(int i) const { return start(i) + 10; }
   [[nodiscard]] int m_plus(int i) const { return start(i) + 11; }
   /// True if a burn starts at P_i (its entries exist).
-  [[nodiscard]] bool has_burn(int i) const {
-    return start(i + 1) - start(i) == kBurnBlock;
-  }
+  [[nodiscard]] bool has_burn(int i) const { return start(i + 1) - start(i) == kBurnBlock; }
   /// First index of the burn direction u_i (3 entries) and index of the duration, or -1.
   [[nodiscard]] int burn_direction(int i) const { return has_burn(i) ? start(i) + 12 : -1; }
   [[nodiscard]] int burn_duration(int i) const { return has_burn(i) ? start(i) + 15 : -1; }

@@ -4,6 +4,7 @@
 /// One virtual call per arc; the integration loop is compiled for the concrete model.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -81,18 +82,17 @@ class ModelArcPropagator final : public ArcPropagator {
     const auto rb = propagation::propagate(thrust, 0.0, y0, duration, options_, with_stm);
     ArcEnd end;
     end.burn = true;
-    end.burn_end_time = tb;
-    end.burn_end_state = rb.x.template head<6>();
+    const Vec6 x_burn_end = rb.x.template head<6>();
     end.mass = rb.x[Thrust::kMass];
     Mat6 phi_c = Mat6::Identity();
     const double tau1 = t1 - t0;
     if (tau1 > duration) {
       const auto rc =
-          propagation::propagate(shifted, duration, end.burn_end_state, tau1, options_, with_stm);
+          propagation::propagate(shifted, duration, x_burn_end, tau1, options_, with_stm);
       end.x = rc.x;
       if (with_stm) phi_c = rc.stm;
     } else {
-      end.x = end.burn_end_state;
+      end.x = x_burn_end;
     }
     if (!with_stm) return end;
     typename Thrust::Jacobian phi_c_aug = Thrust::Jacobian::Identity();
@@ -104,7 +104,7 @@ class ModelArcPropagator final : public ArcPropagator {
     // Moving the burn end T by dT at fixed t1: the state at T jumps by (f(T^-) - f(T^+)) dT,
     // carried to t1 by the coast STM.
     typename Thrust::State jump = thrust.derivative(duration, rb.x);
-    jump.template head<6>() -= shifted.derivative(duration, end.burn_end_state);
+    jump.template head<6>() -= shifted.derivative(duration, x_burn_end);
     end.burn_partials.col(3) = (phi_c_aug * jump).template head<7>();
     end.start_derivative = thrust.derivative(0.0, y0).template head<7>();
     return end;

@@ -27,7 +27,7 @@ namespace targetkit::targeting {
 /// (Scarritt, Marchand & Weeks, augmented state of eq. 1): thrust direction constant in
 /// `axes` over the burn, mass flow dm/dt = -T / c.
 struct Burn {
-  std::string engine;                  ///< engine name for reports, e.g. "main", "auxiliary"
+  std::string engine;  ///< engine name for reports, e.g. "main", "auxiliary"
   dynamics::EngineParameters engine_parameters;  ///< thrust, exhaust velocity (propagator units)
   /// Axes in which `direction` is constant: Model (inertial for the ephemeris model, the
   /// paper's model) or Vnb (velocity-normal-binormal of the state relative to `axes.vnb_center`).
@@ -76,6 +76,13 @@ struct PatchPoint {
   /// Level I may change these components of v_plus to reach the next position.
   std::array<bool, 3> level1_free_velocity{true, true, true};
 };
+
+/// The state [r; v].
+[[nodiscard]] inline Vec6 make_state(const Vec3& r, const Vec3& v) {
+  Vec6 x;
+  x << r, v;
+  return x;
+}
 
 /// Impulsive ΔV at patch point `point`: v_plus - v_minus.
 [[nodiscard]] inline Vec3 delta_v(const PatchPoint& point) { return point.v_plus - point.v_minus; }

@@ -76,8 +76,8 @@ struct TeiMission {
   double max_delta_v_sum_mps = 1400.0;
   /// Propellant budget of the finite-burn stages [kg] (0: none; the paper's 8063.65 kg).
   double propellant_budget_kg = 0.0;
-  std::optional<TeiFiniteBurns> finite;       ///< finite-burn stage after the impulsive one
-  std::optional<TeiEngineOut> engine_out;     ///< engine-out stage after the finite one
+  std::optional<TeiFiniteBurns> finite;    ///< finite-burn stage after the impulsive one
+  std::optional<TeiEngineOut> engine_out;  ///< engine-out stage after the finite one
   /// Re-fly every converged stage on the uncached ephemeris (reflight_tei) for the result.
   bool reflight = true;
   // Model and solver.
