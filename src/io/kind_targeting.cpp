@@ -67,6 +67,9 @@ class TargeterRun final : public ProblemRun {
           {"propellant_kg",
            st.solved.points.empty() ? 0.0 : PropellantBudget::used(st.solved.points)}};
       if (st.propellant_budget_kg > 0.0) j["propellant_budget_kg"] = st.propellant_budget_kg;
+      if (st.name.rfind("continuation-", 0) == 0)
+        j["continuation_fraction"] = st.continuation_fraction;
+      if (!st.retried.empty()) j["retried_steps"] = st.retried;
       if (st.reflight) {
         const auto& f = *st.reflight;
         j["reflight"] = {{"altitude_error_m", f.altitude_error_m},

@@ -552,7 +552,8 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   imp.guess = pb.guess.points;
   imp.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
   imp.solved = imp.targeter->solve(imp.guess);
-  if (m.reflight && imp.solved.result.status == SolveStatus::Converged) {
+  // The impulsive stage is re-flown when it is the answer; in a finite chain it is the seed.
+  if (m.reflight && !m.finite && imp.solved.result.status == SolveStatus::Converged) {
     imp.reflight = reflight_tei(pb, imp, pb.source_ephemeris);
   }
   if (progress) progress(stage_line(imp));
@@ -567,45 +568,99 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   so.margin = fb.margin_s;
   const int steps = std::max(0, fb.continuation_steps);
   const TeiEngine& strongest = fb.continuation_engine;
+  // The engine of burn k at continuation fraction f: thrust and Isp stepped geometrically from
+  // the strongest engine (f = 0) to the burn's own engine (f = 1).
+  const auto engine_at = [&](std::size_t k, double f) {
+    TeiEngine e = fb.engines[k];
+    if (f < 1.0) {
+      e.thrust_n = strongest.thrust_n * std::pow(e.thrust_n / strongest.thrust_n, f);
+      e.isp_s = strongest.isp_s * std::pow(e.isp_s / strongest.isp_s, f);
+      e.g0_mps2 = strongest.g0_mps2;
+    }
+    return e;
+  };
   std::vector<PatchPoint> from = imp.solved.points;
   std::array<int, 3> index = {pb.guess.tei_index[0], pb.guess.tei_index[1], pb.guess.tei_index[2]};
-  TeiStage fin;
-  for (int step = 0; step <= steps; ++step) {
+  int counter = 0;
+  // Seeds burns at fraction f from `from` and solves; the ΔV-sum and propellant limits only on
+  // the last step (intermediate steps only move the trajectory). An impossible seed is a failed
+  // attempt with the seed's message.
+  const auto attempt = [&](double f, std::array<int, 3>& burn_points) {
+    const bool last_step = f >= 1.0;
+    TeiStage st;
+    st.name = last_step ? "finite" : fmt::format("continuation-{}", counter);
+    st.continuation_fraction = f;
+    st.propellant_budget_kg = m.propellant_budget_kg;
+    st.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
     std::vector<BurnSeedRequest> req;
-    for (std::size_t k = 0; k < 3; ++k) {
-      TeiEngine e = fb.engines[k];
-      if (steps > 0 && step < steps) {
-        // Geometric steps in thrust and Isp from the strongest engine to this burn's engine.
-        const double f = static_cast<double>(step) / steps;
-        e.thrust_n = strongest.thrust_n * std::pow(e.thrust_n / strongest.thrust_n, f);
-        e.isp_s = strongest.isp_s * std::pow(e.isp_s / strongest.isp_s, f);
-        e.g0_mps2 = strongest.g0_mps2;
-        e.name = fb.engines[k].name;
-      }
-      req.push_back({index[k], make_burn(e, fb.axes)});
-    }
+    for (std::size_t k = 0; k < 3; ++k)
+      req.push_back({index[k], make_burn(engine_at(k, f), fb.axes)});
     const BurnSeed seed = seed_finite_burns(*pb.propagator, from, req, so);
-    fin = TeiStage{};
-    fin.name = step < steps ? fmt::format("continuation-{}", step) : "finite";
-    fin.guess = seed.points;
-    fin.removed_points = seed.removed;
-    fin.propellant_budget_kg = m.propellant_budget_kg;
-    fin.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
-    fin.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
-    // Intermediate steps carry no ΔV or propellant limits: they only move the trajectory.
-    const bool last_step = step == steps;
-    fin.entry = add_stage_constraints(*fin.targeter, pb, fin.guess,
-                                      last_step ? fin.delta_v_sum_limit_mps : 0.0,
-                                      last_step ? fin.propellant_budget_kg : 0.0);
-    fin.solved = fin.targeter->solve(fin.guess);
-    if (m.reflight && last_step && fin.solved.result.status == SolveStatus::Converged) {
-      fin.reflight = reflight_tei(pb, fin, pb.source_ephemeris);
+    for (std::size_t k = 0; k < 3; ++k) burn_points[k] = seed.burn_points[k];
+    st.guess = seed.points;
+    st.removed_points = seed.removed;
+    st.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
+    st.entry = add_stage_constraints(*st.targeter, pb, st.guess,
+                                     last_step ? st.delta_v_sum_limit_mps : 0.0,
+                                     last_step ? st.propellant_budget_kg : 0.0);
+    st.solved = st.targeter->solve(st.guess);
+    return st;
+  };
+  // Thrust continuation with step control: a step that does not converge is retried from the
+  // last converged one with half the step in f, up to kMaxHalvings times in all; the step is
+  // doubled again (up to 1/steps) after each success. The failed attempts are kept in the next
+  // converged stage's `retried` list.
+  constexpr int kMaxHalvings = 6;
+  const double full_step = steps > 0 ? 1.0 / steps : 1.0;
+  double f = steps > 0 ? -full_step : 0.0;  // the first attempt is f = 0 (or 1 without steps)
+  double df = steps > 0 ? full_step : 1.0;
+  int halvings = 0;
+  std::vector<std::string> retried;
+  TeiStage fin;
+  while (true) {
+    double f_try = std::min(1.0, f + df);
+    if (1.0 - f_try < 1e-9) f_try = 1.0;
+    std::array<int, 3> burn_points{};
+    bool ok = false;
+    std::string failure;
+    try {
+      fin = attempt(f_try, burn_points);
+      ok = fin.solved.result.status == SolveStatus::Converged;
+      failure = fin.solved.result.message;
+    } catch (const InputError& e) {
+      // Only the very first seed, or one that cannot be halved further, reports its error.
+      if (f < 0.0 || steps == 0 || halvings >= kMaxHalvings) throw;
+      failure = e.what();
     }
-    if (progress) progress(stage_line(fin));
-    if (fin.solved.result.status != SolveStatus::Converged || last_step) break;
-    stages.push_back(fin);
-    from = fin.solved.points;
-    for (std::size_t k = 0; k < 3; ++k) index[k] = seed.burn_points[k];
+    const bool last_step = f_try >= 1.0;
+    if (ok) {
+      fin.retried = retried;
+      retried.clear();
+      if (m.reflight && last_step) fin.reflight = reflight_tei(pb, fin, pb.source_ephemeris);
+      if (progress) progress(stage_line(fin));
+      if (last_step) break;
+      stages.push_back(fin);
+      ++counter;
+      from = fin.solved.points;
+      index = burn_points;
+      f = f_try;
+      df = std::min(full_step, 2.0 * df);
+      continue;
+    }
+    // A failed step: halve it, unless this was the first solve (f = 0 or the direct seed).
+    if (f < 0.0 || steps == 0 || halvings >= kMaxHalvings) {
+      if (progress && fin.targeter) progress(stage_line(fin));
+      break;
+    }
+    ++halvings;
+    retried.push_back(fmt::format("f = {:.4f}: {}", f_try, failure));
+    if (progress) {
+      progress(
+          fmt::format("continuation step to f = {:.4f} failed ({}); retrying with half the "
+                      "step",
+                      f_try, failure));
+    }
+    df *= 0.5;
   }
   stages.push_back(fin);
   if (!m.engine_out || fin.solved.result.status != SolveStatus::Converged) return stages;

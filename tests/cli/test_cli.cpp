@@ -1,6 +1,7 @@
 // The targetkit command end to end: exit codes, messages, written files (issue 2, section 2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 
@@ -288,4 +290,100 @@ TEST_F(CliTest, GeoTransferBurnPlanIsSelectedBySet) {
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("burn_plan"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("two_burn, three_burn"), std::string::npos) << bad.out;
+}
+
+// Finite-burn TEI on the main engine through the command (issue 11): in result.json each burn's
+// propellant is ṁ Δt = T Δt / (Isp g0) and its ΔV the rocket equation on the mass left by the
+// burns before it, both to 1e-9 relative; the sums and the margin agree with the per-burn
+// values; trajectory.csv marks the thrusting rows, and they span the burn durations.
+TEST_F(CliTest, FiniteBurnResultIsConsistent) {
+  const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-main.yaml";
+  const auto out = dir_ / "fm";
+  const auto o =
+      run_cli("run '" + scenario + "' --set reflight=false --out '" + out.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("status"), "converged");
+  const auto& t = j.at("two_level_targeter");
+  const double thrust = 33361.6621, c = 326.0 * 9.81;  // the scenario's main engine
+  double mass = 20339.9, dv_sum = 0.0, prop_sum = 0.0, burn_time = 0.0;
+  ASSERT_EQ(t.at("maneuvers").size(), 3u);
+  for (const auto& m : t.at("maneuvers")) {
+    const double dt = m.at("duration_s").get<double>();
+    const double prop = m.at("propellant_kg").get<double>();
+    const double dv = m.at("delta_v_mps").get<double>();
+    EXPECT_EQ(m.at("engine"), "main");
+    EXPECT_GT(dt, 60.0);
+    EXPECT_NEAR(prop, thrust / c * dt, 1e-9 * prop) << m.at("name");
+    EXPECT_NEAR(dv, c * std::log(mass / (mass - prop)), 1e-9 * dv) << m.at("name");
+    double norm = 0.0;
+    for (const auto& x : m.at("thrust_direction_icrf")) norm += x.get<double>() * x.get<double>();
+    EXPECT_NEAR(norm, 1.0, 1e-12);
+    mass -= prop;
+    dv_sum += dv;
+    prop_sum += prop;
+    burn_time += dt;
+  }
+  EXPECT_NEAR(t.at("delta_v_sum_mps").get<double>(), dv_sum, 1e-9 * dv_sum);
+  EXPECT_NEAR(j.at("total_dv_mps").get<double>(), dv_sum, 1e-9 * dv_sum);
+  EXPECT_NEAR(t.at("propellant_kg").get<double>(), prop_sum, 1e-9 * prop_sum);
+  EXPECT_NEAR(t.at("propellant_margin_kg").get<double>(), 8063.65 - prop_sum, 1e-9 * prop_sum);
+  // trajectory.csv: the mass falls only on thrusting rows, by ṁ per second of burn.
+  std::ifstream csv(out / "trajectory.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> cols;
+  for (std::stringstream ss(line); std::getline(ss, line, ',');) cols.push_back(line);
+  const auto col = [&](const std::string& name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    return static_cast<std::size_t>(it - cols.begin());
+  };
+  const std::size_t ct = col("t_s"), cm = col("mass_kg"), cf = col("thrusting");
+  ASSERT_LT(cf, cols.size());
+  ASSERT_LT(cm, cols.size());
+  std::vector<double> prev;
+  double thrust_time = 0.0;
+  while (std::getline(csv, line)) {
+    std::vector<double> row;
+    for (std::stringstream ss(line); std::getline(ss, line, ',');) row.push_back(std::stod(line));
+    if (!prev.empty() && row[ct] > prev[ct]) {
+      const double dm = prev[cm] - row[cm];
+      if (row[cf] > 0.5 && prev[cf] > 0.5) {
+        thrust_time += row[ct] - prev[ct];
+        EXPECT_NEAR(dm, thrust / c * (row[ct] - prev[ct]), 1e-6 * thrust / c);
+      } else if (row[cf] < 0.5) {
+        EXPECT_NEAR(dm, 0.0, 1e-9);
+      }
+    }
+    prev = row;
+  }
+  // Sampled rows reach into each burn from its start to its end; the spans between the first
+  // and last thrusting row of each burn cover at least 90 % of the burn time.
+  EXPECT_GT(thrust_time, 0.9 * burn_time);
+  EXPECT_LE(thrust_time, burn_time * (1.0 + 1e-9));
+}
+
+// A propellant budget below what the plan needs: `infeasible`, exit 1, and the message names the
+// budget and the shortfall (issue 11, build item 4).
+TEST_F(CliTest, PropellantBudgetShortfallIsInfeasible) {
+  const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-main.yaml";
+  const auto out = dir_ / "fi";
+  const auto o = run_cli("run '" + scenario +
+                         "' --set reflight=false --set constraints.propellant_budget_kg=6000 "
+                         "--out '" +
+                         out.string() + "'");
+  EXPECT_EQ(o.code, 1) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("status"), "infeasible");
+  const double used = j.at("two_level_targeter").at("propellant_kg").get<double>();
+  EXPECT_GT(used, 6000.0);
+  char expected[200];
+  std::snprintf(expected, sizeof expected,
+                "the plan needs %.1f kg of propellant, the budget is 6000.0 kg (shortfall %.1f kg)",
+                used, used - 6000.0);
+  EXPECT_NE(j.at("message").get<std::string>().find(expected), std::string::npos)
+      << j.at("message");
+  EXPECT_NE(o.out.find(expected), std::string::npos) << o.out;
 }

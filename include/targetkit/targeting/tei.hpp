@@ -42,7 +42,8 @@ struct TeiFiniteBurns {
   double margin_s = 60.0;  ///< least time between a burn and a neighbouring patch point
   /// Thrust continuation: solve first with every burn on `continuation_engine`, then step
   /// thrust and Isp geometrically to each burn's own engine in this many steps, reseeding each
-  /// step from the last (0: seed the requested engines directly).
+  /// step from the last (0: seed the requested engines directly). A step that fails is retried
+  /// with half the step (at most 6 halvings in all), and the step grows back after a success.
   int continuation_steps = 0;
   TeiEngine continuation_engine;
 };
@@ -78,7 +79,9 @@ struct TeiMission {
   double propellant_budget_kg = 0.0;
   std::optional<TeiFiniteBurns> finite;    ///< finite-burn stage after the impulsive one
   std::optional<TeiEngineOut> engine_out;  ///< engine-out stage after the finite one
-  /// Re-fly every converged stage on the uncached ephemeris (reflight_tei) for the result.
+  /// Re-fly the converged plans on the uncached ephemeris (reflight_tei) for the result: the
+  /// last stage of the chain, and in an engine-out chain also the finite plan before the loss
+  /// (the impulsive seed and the continuation steps of a finite chain are not re-flown).
   bool reflight = true;
   // Model and solver.
   /// Propagation centre: Moon (default; keeps the integrator error control tight on the
@@ -157,7 +160,12 @@ struct TeiStage {
   std::shared_ptr<const EntryInterfaceConstraint> entry;
   std::vector<PatchPoint> guess;
   std::vector<std::string> removed_points;  ///< guess points dropped inside a seeded burn
-  double propellant_budget_kg = 0.0;        ///< 0: none
+  /// Thrust-continuation fraction of the engines (0: every burn on the continuation engine,
+  /// 1: the requested engines).
+  double continuation_fraction = 1.0;
+  /// Continuation steps that failed before this stage and were retried with a shorter step.
+  std::vector<std::string> retried;
+  double propellant_budget_kg = 0.0;  ///< 0: none
   double delta_v_sum_limit_mps = 0.0;
   TargeterResult solved;
   std::optional<TeiReflight> reflight;  ///< when converged and mission.reflight
