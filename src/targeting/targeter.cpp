@@ -512,7 +512,7 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
       const MatN<kBurnParameters, 3> z = weighted_right_inverse(
           end.burn_partials.topRows<3>(), burn_parameter_weights(*p.burn, p.mass));
       // Rows of the burn parameters: the duration row is d Δt_burn / d(r, t) of the patch points
-      // (eqs. 44-45, here by the chain rule rather than eq. 45's closed form).
+      // (eq 44, eq 45: here by the chain rule rather than eq 45's closed form).
       const MatX ry = z * rhs;
       rows(lay.burn_direction(k), 3) = ry.topRows(3);
       rows(lay.burn_duration(k), 1) = ry.row(3);
