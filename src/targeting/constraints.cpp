@@ -194,6 +194,9 @@ void DeltaVSumLimit::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
       sum += p.burn->delta_v(p.mass);
       u(0, c.layout.burn_duration(k)) = p.burn->delta_v_per_duration(p.mass);
       u(0, c.layout.m_plus(k)) = p.burn->delta_v_per_mass(p.mass);
+      // Throttle angles: the mass flow depends on γ (T = T_max sin²γ).
+      u.block<1, 3>(0, c.layout.burn_direction(k)) =
+          p.burn->delta_v_per_control(p.mass).transpose();
       continue;
     }
     if (!p.maneuver) continue;

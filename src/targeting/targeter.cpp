@@ -146,25 +146,27 @@ Level1ArcReport level1_newton(Design& design, const Vec3& r_target, const Level1
   return rep;
 }
 
-// Weighted minimum-norm right inverse W^-1 M^T (M W^-1 M^T)^-1 of a 3 x 4 matrix of full row
+// Weighted minimum-norm right inverse W^-1 M^T (M W^-1 M^T)^-1 of a 3 x n matrix of full row
 // rank (Scarritt, Marchand & Weeks eq. 5 and the Z^T (Z Z^T)^-1 of eq. 14, with weights).
-MatN<kBurnParameters, 3> weighted_right_inverse(const MatN<3, kBurnParameters>& m,
-                                                const VecN<kBurnParameters>& w) {
-  const VecN<kBurnParameters> w_inv = w.cwiseInverse();
-  const MatN<kBurnParameters, 3> wm = w_inv.asDiagonal() * m.transpose();
+BurnDesignInverse weighted_right_inverse(const BurnDesignRows& m, const BurnDesignVector& w) {
+  const BurnDesignVector w_inv = w.cwiseInverse();
+  const BurnDesignInverse wm = w_inv.asDiagonal() * m.transpose();
   const Mat3 g = m * wm;
   Eigen::FullPivLU<Mat3> lu(g);
   if (!lu.isInvertible()) {
     throw NumericalError(
-        "burn arc: the position partials with respect to the burn direction and duration are "
-        "rank deficient (eq. 6)");
+        "burn arc: the position partials with respect to the burn design (velocity, controls, "
+        "duration) are rank deficient (eq. 6)");
   }
   return wm * lu.inverse();
 }
 
 bool burn_fits(const Burn& b, double available) {
-  return b.duration > 0.0 && std::isfinite(b.duration) && b.duration < available &&
-         b.direction.allFinite() && b.direction.norm() > 0.0;
+  const bool controls_ok = b.controls == BurnControls::Direction
+                               ? b.direction.allFinite() && b.direction.norm() > 0.0
+                               : b.angles.allFinite();
+  return b.duration > 0.0 && std::isfinite(b.duration) &&
+         (b.whole_arc ? b.duration <= available : b.duration < available) && controls_ok;
 }
 
 }  // namespace
@@ -198,22 +200,48 @@ Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& f
   return level1_newton(v_plus, r_target, options, fly, step, apply);
 }
 
-VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass) {
-  const double accel = burn.engine_parameters.thrust / mass;
+int burn_design_size(const Burn& burn) {
+  return (burn.velocity_design ? 3 : 0) + 3 + (burn.whole_arc ? 0 : 1);
+}
+
+BurnDesignVector burn_design_weights(const Burn& burn, double mass) {
+  BurnDesignVector w(burn_design_size(burn));
+  int j = 0;
+  if (burn.velocity_design) {
+    w.head<3>().setOnes();
+    j = 3;
+  }
+  if (burn.controls == BurnControls::ThrottleAngles) {
+    w.tail(w.size() - j).setOnes();  // York & Howell: plain minimum norm, nondimensional
+    return w;
+  }
+  const double accel = burn.thrust() / mass;
   // Ideal ΔV of the burn, floored at one second of thrust so that the weight stays positive.
   const double ideal = burn.delta_v(mass);
   const double dv = std::isfinite(ideal) ? std::max(ideal, accel) : accel;
-  VecN<kBurnParameters> w;
-  w << dv * dv, dv * dv, dv * dv, accel * accel;
+  w.segment<3>(j).setConstant(dv * dv);
+  if (!burn.whole_arc) w[j + 3] = accel * accel;
   return w;
 }
 
+BurnDesignColumns burn_design_columns(const Burn& burn, const ArcEnd& end) {
+  BurnDesignColumns m(7, burn_design_size(burn));
+  int j = 0;
+  if (burn.velocity_design) {
+    m.leftCols<3>() = end.stm7.block<7, 3>(0, 3);
+    j = 3;
+  }
+  m.middleCols<3>(j) = end.burn_partials.leftCols<3>();
+  if (!burn.whole_arc) m.col(j + 3) = end.burn_partials.col(3);
+  return m;
+}
+
 Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoint& from,
-                                 Burn& burn, double t_target, const Vec3& r_target,
+                                 Vec3& v_plus, Burn& burn, double t_target, const Vec3& r_target,
                                  const Level1Options& options) {
   const double available = t_target - from.t;
-  const Vec6 x0 = make_state(from.r, from.v_minus);
   const double m0 = from.mass;
+  if (burn.whole_arc) burn.duration = available;
   if (!burn_fits(burn, available)) {
     Level1ArcReport rep;
     rep.message = fmt::format(
@@ -222,31 +250,48 @@ Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoi
     rep.initial_error = rep.final_error = std::numeric_limits<double>::infinity();
     return rep;
   }
-  burn.direction.normalize();
-  const auto fly = [&](const Burn& b) {
-    return propagator.propagate_burn(from.t, x0, m0, b, t_target, true);
+  if (burn.controls == BurnControls::Direction) burn.direction.normalize();
+  struct Design {
+    Vec3 v;
+    Burn b;
   };
-  const auto step = [&](const Burn& b, const ArcEnd& end, const Vec3& err, double& s) {
-    // eq. 4-5: dr_k = M [du; dΔt], weighted minimum-norm step.
-    const VecN<kBurnParameters> w = burn_parameter_weights(b, m0);
-    const VecN<kBurnParameters> dy =
-        weighted_right_inverse(end.burn_partials.topRows<3>(), w) * err;
-    // Keep the duration inside (0, available): at most half-way to either bound per step.
-    if (dy[3] < 0.0) s = std::min(s, 0.5 * b.duration / -dy[3]);
-    if (dy[3] > 0.0) s = std::min(s, 0.5 * (available - b.duration) / dy[3]);
+  Design design{v_plus, burn};
+  const auto fly = [&](const Design& d) {
+    return propagator.propagate_burn(from.t, make_state(from.r, d.v), m0, d.b, t_target, true);
+  };
+  const auto step = [&](const Design& d, const ArcEnd& end, const Vec3& err, double& s) {
+    // eq. 4-5 (York & Howell eq. 8 with v^+): dr_k = M [dv; dc; dΔt], weighted minimum norm.
+    const BurnDesignVector w = burn_design_weights(d.b, m0);
+    const BurnDesignRows m = burn_design_columns(d.b, end).topRows<3>();
+    const BurnDesignVector dy = weighted_right_inverse(m, w) * err;
+    if (!d.b.whole_arc) {
+      // Keep the duration inside (0, available): at most half-way to either bound per step.
+      const double dd = dy[dy.size() - 1];
+      if (dd < 0.0) s = std::min(s, 0.5 * d.b.duration / -dd);
+      if (dd > 0.0) s = std::min(s, 0.5 * (available - d.b.duration) / dd);
+    }
     if (options.max_velocity_step > 0.0) {
       const double dv = std::sqrt(dy.cwiseProduct(w.cwiseProduct(dy)).sum());
       if (dv > options.max_velocity_step) s = std::min(s, options.max_velocity_step / dv);
     }
     return dy;
   };
-  const auto apply = [&](const Burn& b, const VecN<kBurnParameters>& dy, double s) {
-    Burn trial = b;
-    trial.direction = (b.direction + s * dy.head<3>()).normalized();
-    trial.duration = b.duration + s * dy[3];
-    return burn_fits(trial, available) ? std::optional<Burn>(trial) : std::nullopt;
+  const auto apply = [&](const Design& d, const BurnDesignVector& dy, double s) {
+    Design trial = d;
+    int j = 0;
+    if (d.b.velocity_design) {
+      trial.v += s * dy.head<3>();
+      j = 3;
+    }
+    trial.b.control() += s * dy.segment<3>(j);
+    if (trial.b.controls == BurnControls::Direction) trial.b.direction.normalize();
+    if (!d.b.whole_arc) trial.b.duration += s * dy[j + 3];
+    return burn_fits(trial.b, available) ? std::optional<Design>(trial) : std::nullopt;
   };
-  return level1_newton(burn, r_target, options, fly, step, apply);
+  Level1ArcReport rep = level1_newton(design, r_target, options, fly, step, apply);
+  v_plus = design.v;
+  burn = design.b;
+  return rep;
 }
 
 // ------------------------------------------------------------------ targeter
@@ -311,14 +356,14 @@ void TwoLevelTargeter::validate(const std::vector<PatchPoint>& points) const {
     }
     if (p.burn) {
       const auto& b = *p.burn;
-      if (i == 0 || i == n - 1 || p.maneuver) {
+      if (i == n - 1 || p.maneuver) {
         throw InputError(fmt::format(
-            "two-level targeter: a burn needs an interior patch point (in [1, {}]) that is not "
-            "an impulsive maneuver, got point {} ({})",
+            "two-level targeter: a burn needs a patch point before the last (in [0, {}]) that is "
+            "not an impulsive maneuver, got point {} ({})",
             n - 2, i, p.name));
       }
       const double available = points[static_cast<std::size_t>(i + 1)].t - p.t;
-      if (!(b.duration > 0.0) || !(b.duration < available)) {
+      if (!b.whole_arc && (!(b.duration > 0.0) || !(b.duration < available))) {
         throw InputError(fmt::format(
             "two-level targeter: the burn at point {} ({}) must last > 0 s and end before the "
             "next patch point ({:.6g} s later), got {:.6g} s",
@@ -332,9 +377,15 @@ void TwoLevelTargeter::validate(const std::vector<PatchPoint>& points) const {
             "exhaust velocity > 0, got {} and {}",
             b.engine, i, b.engine_parameters.thrust, b.engine_parameters.exhaust_velocity));
       }
-      if (!b.direction.allFinite() || !(b.direction.norm() > 0.0)) {
+      if (b.controls == BurnControls::Direction &&
+          (!b.direction.allFinite() || !(b.direction.norm() > 0.0))) {
         throw InputError(fmt::format(
             "two-level targeter: the burn direction at point {} must be finite and non-zero", i));
+      }
+      if (b.controls == BurnControls::ThrottleAngles && !b.angles.allFinite()) {
+        throw InputError(fmt::format(
+            "two-level targeter: the burn angles (gamma, alpha, beta) at point {} must be finite",
+            i));
       }
     }
   }
@@ -352,9 +403,9 @@ std::vector<std::shared_ptr<const Constraint>> TwoLevelTargeter::all_constraints
     const std::vector<PatchPoint>& points) const {
   std::vector<std::shared_ptr<const Constraint>> all;
   for (int i = 1; i + 1 < static_cast<int>(points.size()); ++i) {
-    // v^+ = v^- holds by construction where a burn starts (no row for it).
+    // v^+ = v^- holds by construction where a burn starts without a velocity design (no row).
     const auto& p = points[static_cast<std::size_t>(i)];
-    if (!p.maneuver && !p.burn) {
+    if (!p.maneuver && !(p.burn && !p.burn->velocity_design)) {
       all.push_back(std::make_shared<VelocityContinuity>(i, options_.velocity_tolerance));
     }
   }
@@ -372,11 +423,13 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
     auto& to = points[static_cast<std::size_t>(k + 1)];
     Level1ArcReport arc;
     if (from.burn) {
-      // At the start of every burn v^+ is overwritten by v^- (no impulse is counted twice) and
-      // the mass fed forward from the previous arc is the mass the burn starts with.
-      from.v_plus = from.v_minus;
+      // At the start of every burn without a velocity design v^+ is overwritten by v^- (no
+      // impulse is counted twice; at P_0 v^+ is held as given), and the mass fed forward from
+      // the previous arc is the mass the burn starts with.
+      if (k > 0 && !from.burn->velocity_design) from.v_plus = from.v_minus;
       from.mass = from.mass_minus;
-      arc = correct_burn_arc(*propagator_, from, *from.burn, to.t, to.r, options_.level1);
+      arc = correct_burn_arc(*propagator_, from, from.v_plus, *from.burn, to.t, to.r,
+                             options_.level1);
       to.mass_minus = arc.end.mass;
     } else {
       arc = correct_arc(*propagator_, from, from.v_plus, to.t, to.r, options_.level1);
@@ -492,32 +545,48 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     const ArcEnd& end = ends[static_cast<std::size_t>(k)];
     const Vec6 f_q = propagator_->derivative(q.t, end.x);  // the burn ends before t_q
     if (p.burn) {
-      // Burn arc (Scarritt, Marchand & Weeks eqs. 7-19, with v_k^+ = v_k^- and the mass).
-      // The burn starts with the state the previous arc delivers.
-      rows(lay.v_plus(k), 3) = rows(lay.v_minus(k), 3);
+      // Burn arc (Scarritt, Marchand & Weeks eqs. 7-19 with the mass; York & Howell eqs. 26, 30
+      // when v_k^+ is designed). The burn starts with the mass the previous arc delivers and,
+      // without a velocity design, with v_k^+ = v_k^- (held at P_0).
+      const Burn& b = *p.burn;
+      if (!b.velocity_design && k > 0) rows(lay.v_plus(k), 3) = rows(lay.v_minus(k), 3);
       rows(lay.m_plus(k), 1) = rows(lay.m_minus(k), 1);
       const Vec7& f0 = end.start_derivative;
       const MatX rt_p = rows(lay.t(k), 1);
-      // Contemporaneous start perturbation [δr - v δt; δv - a δt; δm + ṁ δt] (eq. 9).
+      // Contemporaneous start perturbation [δr - v δt; δv - a δt; δm + ṁ δt] (eq. 9); a
+      // designed δv^+ enters through the minimum-norm solve below.
       MatX d0(7, ndes);
       d0.topRows(3) = rows(lay.r(k), 3) - f0.head<3>() * rt_p;
-      d0.middleRows(3, 3) = rows(lay.v_plus(k), 3) - f0.segment<3>(3) * rt_p;
+      d0.middleRows(3, 3) = -f0.segment<3>(3) * rt_p;
+      if (!b.velocity_design) d0.middleRows(3, 3) += rows(lay.v_plus(k), 3);
       d0.row(6) = rows(lay.m_plus(k), 1) - f0[6] * rt_p;
       // The burn moves with t_k (fixed duration): its end T shifts too (the Δa_T δt_T term).
-      const MatX base = end.stm7 * d0 + end.burn_partials.col(3) * rt_p;
-      // Level I keeps r(t_{k+1}) = r_{k+1}: solve for the burn parameters by the same
-      // weighted minimum norm as Level I (eqs. 13-14).
+      MatX base = end.stm7 * d0 + end.burn_partials.col(3) * rt_p;
+      if (b.whole_arc) {
+        // Thrust arc: Δt = t_{k+1} - t_k, not a design variable.
+        const MatX rd = rows(lay.t(k + 1), 1) - rt_p;
+        rows(lay.burn_duration(k), 1) = rd;
+        base += end.burn_partials.col(3) * rd;
+      }
+      // Level I keeps r(t_{k+1}) = r_{k+1}: solve for the burn design by the same weighted
+      // minimum norm as Level I (eqs. 13-14).
       const MatX rhs =
           rows(lay.r(k + 1), 3) - f_q.head<3>() * rows(lay.t(k + 1), 1) - base.topRows(3);
-      const MatN<kBurnParameters, 3> z = weighted_right_inverse(
-          end.burn_partials.topRows<3>(), burn_parameter_weights(*p.burn, p.mass));
-      // Rows of the burn parameters: the duration row is d Δt_burn / d(r, t) of the patch points
+      const BurnDesignColumns m_full = burn_design_columns(b, end);
+      const BurnDesignInverse z =
+          weighted_right_inverse(m_full.topRows<3>(), burn_design_weights(b, p.mass));
+      // Rows of the burn design: the duration row is d Δt_burn / d(r, t) of the patch points
       // (eq 44, eq 45: here by the chain rule rather than eq 45's closed form).
       const MatX ry = z * rhs;
-      rows(lay.burn_direction(k), 3) = ry.topRows(3);
-      rows(lay.burn_duration(k), 1) = ry.row(3);
+      int j = 0;
+      if (b.velocity_design) {
+        rows(lay.v_plus(k), 3) = ry.topRows(3);
+        j = 3;
+      }
+      rows(lay.burn_direction(k), 3) = ry.middleRows(j, 3);
+      if (!b.whole_arc) rows(lay.burn_duration(k), 1) = ry.row(j + 3);
       // eqs. 15-19: v_{k+1}^- and the mass at the end of the arc.
-      const MatX e = base + end.burn_partials * ry;
+      const MatX e = base + m_full * ry;
       rows(lay.v_minus(k + 1), 3) = e.middleRows(3, 3) + f_q.tail<3>() * rows(lay.t(k + 1), 1);
       rows(lay.m_minus(k + 1), 1) = e.row(6);
     } else {
@@ -715,11 +784,15 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
         }
         if (lay.design_t(i) >= 0) p.t += s * dx[lay.design_t(i)];
         if (p.burn) {
-          // Warm start of Level I with the predicted burn parameters, kept valid.
-          const Vec3 u = p.burn->direction + s * dvars.segment<3>(lay.burn_direction(i));
-          if (u.allFinite() && u.norm() > 0.0) p.burn->direction = u.normalized();
-          const double d = p.burn->duration + s * dvars[lay.burn_duration(i)];
-          if (d > 0.0 && std::isfinite(d)) p.burn->duration = d;
+          // Warm start of Level I with the predicted burn design, kept valid.
+          Burn& bn = *p.burn;
+          const Vec3 c = bn.control() + s * dvars.segment<3>(lay.burn_direction(i));
+          if (bn.controls == BurnControls::ThrottleAngles && c.allFinite()) bn.angles = c;
+          if (bn.controls == BurnControls::Direction && c.allFinite() && c.norm() > 0.0)
+            bn.direction = c.normalized();
+          const double d = bn.duration + s * dvars[lay.burn_duration(i)];
+          if (d > 0.0 && std::isfinite(d)) bn.duration = d;
+          if (bn.velocity_design) p.v_plus += s * dvars.segment<3>(lay.v_plus(i));
         } else if (i + 1 < lay.point_count()) {
           p.v_plus += s * dvars.segment<3>(lay.v_plus(i));
         }
@@ -727,7 +800,8 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
       }
       for (int i = 1; i < lay.point_count() && ordered; ++i) {
         const auto& prev = trial[static_cast<std::size_t>(i - 1)];
-        if (prev.burn && !(prev.t + prev.burn->duration < trial[static_cast<std::size_t>(i)].t)) {
+        if (prev.burn && !prev.burn->whole_arc &&
+            !(prev.t + prev.burn->duration < trial[static_cast<std::size_t>(i)].t)) {
           failure = fmt::format("the update moves patch point {} into the burn that starts at {}",
                                 trial[static_cast<std::size_t>(i)].name, prev.name);
           ordered = false;

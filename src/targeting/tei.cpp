@@ -806,7 +806,7 @@ SolveResult tei_stage_report(const TeiProblem& pb, const TeiStage& stage, int sa
     std::vector<ArcSample> s;
     try {
       const auto& p = pts[k];
-      s = pb.propagator->sample_arc(p.t, make_state(p.r, p.burn ? p.v_minus : p.v_plus), p.mass,
+      s = pb.propagator->sample_arc(p.t, make_state(p.r, p.v_plus), p.mass,
                                     p.burn ? &*p.burn : nullptr, pts[k + 1].t,
                                     std::max(2, samples_per_arc));
     } catch (const Error&) {

@@ -1,9 +1,17 @@
 #pragma once
-// The Level II design vector X_II of a problem as a plain vector for the finite-difference checks
-// of DF = U V: free positions divided by `position_unit`, free epochs, then the slacks.
+// Helpers of the finite-difference checks of the targeter's partials: the Level II design vector
+// X_II as a plain vector (free positions divided by `position_unit`, free epochs, then the
+// slacks), the constraint errors F(X_II) through Level I, and a column-block comparison.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <initializer_list>
 #include <vector>
 
+#include "targetkit/core/error.hpp"
+#include "targetkit/propagation/derivative_check.hpp"
 #include "targetkit/targeting/level2_layout.hpp"
+#include "targetkit/targeting/targeter.hpp"
 
 namespace targetkit::targeting::level2_fd {
 
@@ -32,6 +40,76 @@ inline void write_design(const Level2Layout& lay, const VecX& y, double position
     if (lay.design_t(i) >= 0) p.t = y[lay.design_t(i)];
   }
   for (int j = 0; j < lay.slack_count(); ++j) slacks[j] = y[lay.design_slack(j)];
+}
+
+// F(X_II): writes y into a copy of `base`, re-runs Level I and returns the constraint errors
+// (what DF = U V linearizes). Throws NumericalError if Level I fails.
+inline std::function<VecX(const VecX&)> errors_through_level1(const TwoLevelTargeter& tlt,
+                                                              const std::vector<PatchPoint>& base,
+                                                              const VecX& slacks,
+                                                              const Level2Layout& lay,
+                                                              double position_unit) {
+  return [&tlt, base, slacks, lay, position_unit](const VecX& y) {
+    auto q = base;
+    VecX s = slacks;
+    write_design(lay, y, position_unit, q, s);
+    const auto r = tlt.level1(q);
+    if (!r.converged) throw NumericalError(r.message);
+    return tlt.level2_system(q, r.ends, s).f;
+  };
+}
+
+// An independent re-flight: one continuous propagation from P0's [r; v^+] and mass through every
+// arc, burns included (no velocity is pasted at a patch point). Returns the state reached at each
+// patch point (entry 0 is P0's) and the final mass.
+struct Reflight {
+  std::vector<Vec6> states;
+  double mass = 0.0;
+};
+inline Reflight refly(const ArcPropagator& prop, const std::vector<PatchPoint>& q) {
+  Reflight out;
+  Vec6 x = make_state(q[0].r, q[0].v_plus);
+  double m = q[0].mass;
+  out.states.push_back(x);
+  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
+    if (q[k].burn) {
+      const ArcEnd e = prop.propagate_burn(q[k].t, x, m, *q[k].burn, q[k + 1].t, false);
+      x = e.x;
+      m = e.mass;
+    } else {
+      x = prop.propagate(q[k].t, x, q[k + 1].t, false).x;
+    }
+    out.states.push_back(x);
+  }
+  out.mass = m;
+  return out;
+}
+
+// A named range of columns of a Jacobian.
+struct ColumnBlock {
+  const char* name;
+  int first, count;
+};
+
+// Checks each block of columns of `analytic` (d fun / d y) against central differences of `fun`
+// in those entries of y, with the matching entries of `steps`.
+inline void expect_column_blocks(const std::function<VecX(const VecX&)>& fun, const VecX& y,
+                                 const MatX& analytic, std::initializer_list<ColumnBlock> blocks,
+                                 const VecX& steps, double rel_tol, double abs_tol) {
+  for (const ColumnBlock& blk : blocks) {
+    auto part = [&](const VecX& z) {
+      VecX yy = y;
+      yy.segment(blk.first, blk.count) = z;
+      return fun(yy);
+    };
+    propagation::DerivativeCheckOptions opt;
+    opt.rel_tol = rel_tol;
+    opt.abs_tol = abs_tol;
+    opt.steps = steps.segment(blk.first, blk.count);
+    const auto rep = propagation::check_jacobian(part, y.segment(blk.first, blk.count),
+                                                 analytic.middleCols(blk.first, blk.count), opt);
+    EXPECT_TRUE(rep.ok) << blk.name << ": " << rep.text;
+  }
 }
 
 }  // namespace targetkit::targeting::level2_fd

@@ -99,28 +99,16 @@ TEST_P(BurnArc, AugmentedStmAndBurnPartialsMatchFiniteDifferencesBlockByBlock) {
   analytic.leftCols(7) = end.stm7;
   analytic.middleCols(7, 4) = end.burn_partials;
   analytic.col(11) = -end.stm7 * end.start_derivative + end.burn_partials.col(3);
-  struct Block {
-    const char* name;
-    int first, count;
-  };
-  for (const Block blk :
-       {Block{"position", 0, 3}, Block{"velocity", 3, 3}, Block{"mass", 6, 1},
-        Block{"direction", 7, 3}, Block{"duration", 10, 1}, Block{"ignition epoch", 11, 1}}) {
-    auto part = [&](const VecX& z) {
-      VecX yy = y;
-      yy.segment(blk.first, blk.count) = z;
-      return fun(yy);
-    };
-    DerivativeCheckOptions opt;
-    opt.rel_tol = 2e-6;
-    // The mass row does not depend on u: its differences are rounding of m ~ 2e4 kg over a
-    // 1e-5 step, ~2e-7 kg.
-    opt.abs_tol = 1e-6;
-    opt.steps = steps.segment(blk.first, blk.count);
-    const auto rep = check_jacobian(part, y.segment(blk.first, blk.count),
-                                    analytic.middleCols(blk.first, blk.count), opt);
-    EXPECT_TRUE(rep.ok) << blk.name << ": " << rep.text;
-  }
+  // The mass row does not depend on u: its differences are rounding of m ~ 2e4 kg over a 1e-5
+  // step, ~2e-7 kg (absolute tolerance 1e-6).
+  level2_fd::expect_column_blocks(fun, y, analytic,
+                                  {{"position", 0, 3},
+                                   {"velocity", 3, 3},
+                                   {"mass", 6, 1},
+                                   {"direction", 7, 3},
+                                   {"duration", 10, 1},
+                                   {"ignition epoch", 11, 1}},
+                                  steps, 2e-6, 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Axes, BurnArc,
@@ -234,14 +222,7 @@ TEST(BurnLevelTwo, JacobianUVMatchesFiniteDifferencesThroughLevelOne) {
       if (lay.design_r(i, c) >= 0) scale[lay.design_r(i, c)] = 1e3;
     }
   }
-  auto fun = [&](const VecX& y) {
-    auto q = base;
-    VecX s = slacks;
-    level2_fd::write_design(lay, y, 1e3, q, s);
-    const auto r = tlt.level1(q);
-    if (!r.converged) throw NumericalError(r.message);
-    return tlt.level2_system(q, r.ends, s).f;
-  };
+  const auto fun = level2_fd::errors_through_level1(tlt, base, slacks, lay, 1e3);
   DerivativeCheckOptions co;
   co.rel_tol = 1e-4;
   co.abs_tol = 1e-6;
@@ -265,17 +246,9 @@ TEST(BurnTargeter, SolvesTheTwoBurnProblemAndTheAnswerReflies) {
   ASSERT_EQ(res.result.status, SolveStatus::Converged) << res.result.message;
   // Re-fly from P0 continuously and compare with every patch point.
   const auto& q = res.points;
-  Vec6 x = state(q[0].r, q[0].v_plus);
-  double m = q[0].mass;
-  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
-    if (q[k].burn) {
-      const ArcEnd e = pb.prop->propagate_burn(q[k].t, x, m, *q[k].burn, q[k + 1].t, false);
-      x = e.x;
-      m = e.mass;
-    } else {
-      x = pb.prop->propagate(q[k].t, x, q[k + 1].t, false).x;
-    }
-    EXPECT_LT((x.head<3>() - q[k + 1].r).norm(), 1e-2) << "point " << k + 1;
+  const auto fly = level2_fd::refly(*pb.prop, q);
+  for (std::size_t k = 1; k < q.size(); ++k) {
+    EXPECT_LT((fly.states[k].head<3>() - q[k].r).norm(), 1e-2) << "point " << k;
   }
 }
 

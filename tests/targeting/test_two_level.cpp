@@ -291,14 +291,7 @@ TEST(LevelTwo, JacobianUVMatchesFiniteDifferencesThroughLevelOne) {
   const Level2System sys = tlt.level2_system(base, l1.ends, slacks);
   const auto& lay = sys.layout;
   const VecX x = level2_fd::design_vector(lay, base, slacks, 1.0);
-  auto fun = [&](const VecX& y) {
-    auto q = base;
-    VecX s = slacks;
-    level2_fd::write_design(lay, y, 1.0, q, s);
-    const auto r = tlt.level1(q);
-    if (!r.converged) throw NumericalError(r.message);
-    return tlt.level2_system(q, r.ends, s).f;
-  };
+  const auto fun = level2_fd::errors_through_level1(tlt, base, slacks, lay, 1.0);
   DerivativeCheckOptions co;
   co.rel_tol = 2e-5;
   co.abs_tol = 1e-9;

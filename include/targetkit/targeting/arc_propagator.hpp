@@ -10,7 +10,8 @@
 
 namespace targetkit::targeting {
 
-/// Parameters of a burn in the order of ArcEnd::burn_partials: direction (3), duration.
+/// Parameters of a burn in the order of ArcEnd::burn_partials: the three controls
+/// (Burn::control(): direction u, or γ, α, β), duration.
 inline constexpr int kBurnParameters = 4;
 
 /// End of one propagated arc.
@@ -23,8 +24,8 @@ struct ArcEnd {
   /// ds(t1)/ds(t0) (Scarritt, Marchand & Weeks eq. 1 then eq. 2: the [A B E; C D H; K L M]
   /// blocks of the burn composed with the coast STM).
   MatN<7, 7> stm7 = MatN<7, 7>::Identity();
-  /// ds(t1)/d(direction, duration): columns 0-2 the direction u (the G, J blocks of eq. 1
-  /// carried through the coast), column 3 the burn duration at fixed t0 and t1,
+  /// ds(t1)/d(controls, duration): columns 0-2 the controls (direction u, the G, J blocks of
+  /// eq. 1 carried through the coast; or γ, α, β), column 3 the burn duration at fixed t0 and t1,
   /// Phi_coast(t1, T) (f(T^-) - f(T^+)) (the B (a_T^- - a_T^+) term of eqs. 3-4, with the mass).
   MatN<7, kBurnParameters> burn_partials = MatN<7, kBurnParameters>::Zero();
   Vec7 start_derivative = Vec7::Zero();  ///< ds/dt at t0 with the engine on [v; a; -T/c]
@@ -48,7 +49,8 @@ class ArcPropagator {
                                          bool with_stm) const = 0;
   /// Split arc: `burn` from t0 for burn.duration (mass m0 at t0), then coast to t1 >= t0 +
   /// duration. With `with_stm` fills every field of ArcEnd (variational equations of the
-  /// augmented state [r v m u], Scarritt, Marchand & Weeks eq. 1, composed with eq. 2).
+  /// augmented state [r v m u], Scarritt, Marchand & Weeks eq. 1, or [r v m γ α β], York &
+  /// Howell eqs. 2-3, composed with the coast, eq. 2). t1 = t0 + duration: a thrust arc.
   /// @throws InputError if the propagator has no finite-burn model or the burn does not fit
   /// in [t0, t1]; NumericalError if the integrator fails.
   [[nodiscard]] virtual ArcEnd propagate_burn(double t0, const Vec6& x0, double m0,

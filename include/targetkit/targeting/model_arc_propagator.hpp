@@ -58,7 +58,25 @@ class ModelArcPropagator final : public ArcPropagator {
   [[nodiscard]] ArcEnd propagate_burn(double t0, const Vec6& x0, double m0, const Burn& burn,
                                       double t1, bool with_stm) const override {
     using Shifted = EpochOffsetModel<Model>;
-    using Thrust = dynamics::FiniteThrustVector<Shifted>;
+    if (burn.controls == BurnControls::ThrottleAngles) {
+      return fly_burn<dynamics::FiniteThrustAngles<Shifted>>(t0, x0, m0, burn, t1, with_stm);
+    }
+    return fly_burn<dynamics::FiniteThrustVector<Shifted>>(t0, x0, m0, burn, t1, with_stm);
+  }
+  [[nodiscard]] Vec6 derivative(double t, const Vec6& x) const override {
+    return model_.derivative(t, x);
+  }
+  [[nodiscard]] std::string description() const override { return description_; }
+  [[nodiscard]] const Model& model() const { return model_; }
+
+ private:
+  /// The split arc with Thrust = FiniteThrustVector (controls u) or FiniteThrustAngles
+  /// (controls γ, α, β): both carry [r v m] then the three controls at index 7.
+  template <class Thrust>
+  [[nodiscard]] ArcEnd fly_burn(double t0, const Vec6& x0, double m0, const Burn& burn, double t1,
+                                bool with_stm) const {
+    using Shifted = EpochOffsetModel<Model>;
+    static_assert(Thrust::kDim == 10 && Thrust::kMass == 6, "burn state [r v m c(3)]");
     const double duration = burn.duration;
     const double tb = t0 + duration;
     if (!(duration > 0.0) || !std::isfinite(duration) || tb > t1) {
@@ -76,8 +94,8 @@ class ModelArcPropagator final : public ArcPropagator {
     axes.reference_time -= t0;
     const Thrust thrust(shifted, burn.engine_parameters, axes);
     typename Thrust::State y0;
-    y0 << x0, m0, burn.direction;
-    // Thrust subarc (augmented state [r v m u], eq. 1), then the coast subarc (eq. 2), both in
+    y0 << x0, m0, burn.control();
+    // Thrust subarc (augmented state [r v m c], eq. 1), then the coast subarc (eq. 2), both in
     // tau = t - t0 so that the burn end is exactly `duration`.
     const auto rb = propagation::propagate(thrust, 0.0, y0, duration, options_, with_stm);
     ArcEnd end;
@@ -100,7 +118,7 @@ class ModelArcPropagator final : public ArcPropagator {
     const typename Thrust::Jacobian phi = phi_c_aug * rb.stm;
     end.stm = phi.template topLeftCorner<6, 6>();
     end.stm7 = phi.template topLeftCorner<7, 7>();
-    end.burn_partials.template leftCols<3>() = phi.template block<7, 3>(0, Thrust::kDirection);
+    end.burn_partials.template leftCols<3>() = phi.template block<7, 3>(0, 7);
     // Moving the burn end T by dT at fixed t1: the state at T jumps by (f(T^-) - f(T^+)) dT,
     // carried to t1 by the coast STM.
     typename Thrust::State jump = thrust.derivative(duration, rb.x);
@@ -109,13 +127,7 @@ class ModelArcPropagator final : public ArcPropagator {
     end.start_derivative = thrust.derivative(0.0, y0).template head<7>();
     return end;
   }
-  [[nodiscard]] Vec6 derivative(double t, const Vec6& x) const override {
-    return model_.derivative(t, x);
-  }
-  [[nodiscard]] std::string description() const override { return description_; }
-  [[nodiscard]] const Model& model() const { return model_; }
 
- private:
   Model model_;
   propagation::IntegratorOptions options_;
   std::string description_;

@@ -2,12 +2,12 @@
 /// @file Patch points and arcs of the two-level targeter (TLT).
 ///
 /// A trajectory is a sequence of patch points P_0 ... P_{N-1}; arc k runs from P_k to P_{k+1}.
-/// Every arc is a split arc (York & Howell, "Arc types", eq. 6): a thrust subarc from t_k to
-/// t_k + burn.duration, then a coast subarc to t_{k+1}. A coast arc is a split arc without a
-/// burn. An impulsive maneuver is a velocity discontinuity v_k^+ - v_k^- allowed at a patch
-/// point marked `maneuver`; a finite burn (Scarritt, Marchand & Weeks sec. III) starts at a
-/// patch point that carries a `Burn`, with v_k^+ = v_k^- (the burn, not an impulse, changes
-/// the velocity).
+/// Arc types (York & Howell, "Arc types", eq. 6): a split arc is a thrust subarc from t_k to
+/// t_k + burn.duration, then a coast subarc to t_{k+1}; a thrust arc thrusts from t_k to
+/// t_{k+1} (`Burn::whole_arc`); a coast arc has no burn. An impulsive maneuver is a velocity
+/// discontinuity v_k^+ - v_k^- allowed at a patch point marked `maneuver`; a finite burn (Scarritt,
+/// Marchand & Weeks sec. III) starts at a patch point that carries a `Burn`, with v_k^+ = v_k^-
+/// (the burn, not an impulse, changes the velocity).
 ///
 /// Units and frame are those of the arc propagator that flies the arcs (SI and ICRF axes for
 /// the ephemeris and two-body models; nondimensional rotating frame for the CR3BP).
@@ -23,21 +23,52 @@
 
 namespace targetkit::targeting {
 
-/// A finite burn at constant thrust and specific impulse on the first part of an arc
-/// (Scarritt, Marchand & Weeks, augmented state of eq. 1): thrust direction constant in
-/// `axes` over the burn, mass flow dm/dt = -T / c.
+/// How a burn's three controls are read (`Burn::control()`).
+enum class BurnControls {
+  /// u: thrust direction, a vector normalized by the solver, constant thrust T
+  /// (Scarritt, Marchand & Weeks, augmented state of eq. 1; dynamics::FiniteThrustVector).
+  Direction,
+  /// (γ, α, β): thrust T = T_max sin²γ along [cos α cos β, sin α cos β, sin β]
+  /// (York & Howell eqs. 2-3; dynamics::FiniteThrustAngles).
+  ThrottleAngles
+};
+
+/// A finite burn on the first part of an arc (a split arc), or on the whole arc (a thrust arc,
+/// York & Howell "Arc types"): thrust and direction constant in `axes` over the burn, mass flow
+/// dm/dt = -T / c.
 struct Burn {
   std::string engine;  ///< engine name for reports, e.g. "main", "auxiliary"
-  dynamics::EngineParameters engine_parameters;  ///< thrust, exhaust velocity (propagator units)
-  /// Axes in which `direction` is constant: Model (inertial for the ephemeris model, the
-  /// paper's model) or Vnb (velocity-normal-binormal of the state relative to `axes.vnb_center`).
+  /// Thrust (T_max for ThrottleAngles) and exhaust velocity (propagator units).
+  dynamics::EngineParameters engine_parameters;
+  /// Axes in which the direction is constant: Model (inertial for the ephemeris model, the
+  /// paper's model; rotating for the CR3BP), Inertial (for rotating models), or Vnb
+  /// (velocity-normal-binormal of the state relative to `axes.vnb_center`).
   dynamics::ThrustAxesOptions axes;
-  Vec3 direction = Vec3::UnitX();  ///< thrust direction in `axes` (unit; the solver normalizes)
+  BurnControls controls = BurnControls::Direction;
+  Vec3 direction = Vec3::UnitX();  ///< Direction: thrust direction in `axes` (normalized)
+  Vec3 angles = Vec3::Zero();      ///< ThrottleAngles: (γ, α, β) [rad]
   double duration = 0.0;           ///< burn duration [propagator time], > 0
-  /// Mass flow rate T / c (positive) [propagator mass / time].
-  [[nodiscard]] double mass_flow() const {
-    return engine_parameters.thrust / engine_parameters.exhaust_velocity;
+  /// Thrust arc: the burn lasts the whole arc (duration = t_{k+1} - t_k, set by the targeter
+  /// and not a design variable); otherwise a split arc (thrust, then coast).
+  bool whole_arc = false;
+  /// Level I also varies v^+ at the burn start (York & Howell eq. 8); otherwise v^+ is
+  /// overwritten by v^- (Scarritt, Marchand & Weeks; York & Howell's fixed-velocity option;
+  /// at the first patch point v^+ is then held as given).
+  bool velocity_design = false;
+
+  /// The three controls the targeter varies: `direction` or `angles`.
+  [[nodiscard]] Vec3& control() { return controls == BurnControls::Direction ? direction : angles; }
+  [[nodiscard]] const Vec3& control() const {
+    return controls == BurnControls::Direction ? direction : angles;
   }
+  /// Thrust magnitude: T, or T_max sin²γ.
+  [[nodiscard]] double thrust() const {
+    if (controls == BurnControls::Direction) return engine_parameters.thrust;
+    const double s = std::sin(angles[0]);
+    return engine_parameters.thrust * s * s;
+  }
+  /// Mass flow rate T / c (positive) [propagator mass / time].
+  [[nodiscard]] double mass_flow() const { return thrust() / engine_parameters.exhaust_velocity; }
   /// Propellant ṁ Δt [propagator mass].
   [[nodiscard]] double propellant() const { return mass_flow() * duration; }
   /// Rocket-equation ΔV of the burn started with `mass` (Scarritt, Marchand & Weeks eq. 22):
@@ -54,6 +85,15 @@ struct Burn {
   [[nodiscard]] double delta_v_per_mass(double mass) const {
     return -engine_parameters.exhaust_velocity * propellant() / (mass * (mass - propellant()));
   }
+  /// dΔV/d(control): zero for Direction; for ThrottleAngles only γ acts, through
+  /// ṁ = T_max sin²γ / c: dΔV/dγ = c Δt (dṁ/dγ) / (m - ṁ Δt), dṁ/dγ = T_max sin 2γ / c.
+  [[nodiscard]] Vec3 delta_v_per_control(double mass) const {
+    if (controls == BurnControls::Direction) return Vec3::Zero();
+    const double dmdot =
+        engine_parameters.thrust * std::sin(2.0 * angles[0]) / engine_parameters.exhaust_velocity;
+    return Vec3(engine_parameters.exhaust_velocity * duration * dmdot / (mass - propellant()), 0.0,
+                0.0);
+  }
 };
 
 /// One node of the multiple-shooting discretization.
@@ -66,9 +106,9 @@ struct PatchPoint {
   double mass = 0.0;            ///< mass at the start of the outgoing arc [kg]; 0 if not tracked
   double mass_minus = 0.0;      ///< mass at the end of the incoming arc (Level I fills it)
   bool maneuver = false;        ///< an impulsive ΔV = v_plus - v_minus is allowed here
-  /// A finite burn starts here: the outgoing arc is a thrust subarc then a coast subarc, the
-  /// Level I design of that arc is the burn's direction and duration (eqs. 4-6) and v_plus is
-  /// overwritten by v_minus. Exclusive with `maneuver`.
+  /// A finite burn starts here: the outgoing arc is a split or a thrust arc; the Level I design
+  /// of that arc is the burn's controls and duration (eqs. 4-6), with v_plus too if
+  /// `Burn::velocity_design` (else v_plus is overwritten by v_minus). Exclusive with `maneuver`.
   std::optional<Burn> burn;
   /// Level II may change these position components (false: the component is held).
   std::array<bool, 3> free_position{true, true, true};

@@ -152,21 +152,38 @@ struct Level1ArcReport {
 Level1ArcReport correct_arc(const ArcPropagator& propagator, const PatchPoint& from, Vec3& v_plus,
                             double t_target, const Vec3& r_target, const Level1Options& options);
 
-/// Level I on one burn arc (Scarritt, Marchand & Weeks eqs. 4-6): Newton on the burn's
-/// direction u and duration Δt so that the split arc from [r_k; v_k^-] (v_k^+ = v_k^-) with
-/// mass `from.mass` reaches `r_target` at `t_target`:
-///   [δu; δΔt] = W^-1 M^T (M W^-1 M^T)^-1 δr,   M = [dr/du, B_{k,T} (a_T^- - a_T^+)] (eq. 6),
-/// W from burn_parameter_weights() (the paper's plain minimum norm has W = I), u renormalized
-/// after each step, the duration kept inside (0, t_target - t_k), optional line search.
+/// The Level I design of a burn arc, in this order: v^+ (3, if Burn::velocity_design), the
+/// controls (3, Burn::control()), the duration (1, unless Burn::whole_arc): 3 to 7 entries,
+/// fixed-capacity (no heap allocation).
+using BurnDesignVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 7, 1>;
+using BurnDesignRows = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 7>;
+using BurnDesignColumns = Eigen::Matrix<double, 7, Eigen::Dynamic, 0, 7, 7>;
+using BurnDesignInverse = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 7, 3>;
+
+/// Number of Level I design entries of a burn arc.
+int burn_design_size(const Burn& burn);
+/// d[r v m](t_{k+1}) / d(design) of a burn arc from its ArcEnd: the v^+ columns of the 7x7 STM,
+/// the control columns and the duration column of ArcEnd::burn_partials.
+BurnDesignColumns burn_design_columns(const Burn& burn, const ArcEnd& end);
+
+/// Level I on one burn arc (Scarritt, Marchand & Weeks eqs. 4-6; York & Howell eq. 8): Newton
+/// on the burn design so that the arc from [r_k; v_plus] with mass `from.mass` reaches
+/// `r_target` at `t_target`:
+///   δy = W^-1 M^T (M W^-1 M^T)^-1 δr,   M = [B_k (if v^+ is designed), dr/dc, B_{k,T} (a_T^- -
+///   a_T^+) (split arcs)] (eq. 6),
+/// W from burn_design_weights(), a direction renormalized after each step, a split arc's
+/// duration kept inside (0, t_target - t_k), a thrust arc's duration set to t_target - t_k,
+/// optional line search. `v_plus` is updated only with Burn::velocity_design.
 Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoint& from,
-                                 Burn& burn, double t_target, const Vec3& r_target,
+                                 Vec3& v_plus, Burn& burn, double t_target, const Vec3& r_target,
                                  const Level1Options& options);
 
-/// Weights of the burn parameters (u, Δt) in the minimum-norm Level I step and its Level II
-/// linearization: u weighed by the burn's ideal ΔV (c ln(m / (m - ṁ Δt)), so that a turn of
-/// the direction counts as the velocity change it makes) and Δt by the thrust acceleration
-/// T / m, so that the minimum norm is taken in the impulsive Level I's velocity units.
-VecN<kBurnParameters> burn_parameter_weights(const Burn& burn, double mass);
+/// Weights of the burn design in the minimum-norm Level I step and its Level II linearization.
+/// Direction controls: v^+ by 1, u by the burn's ideal ΔV squared (c ln(m / (m - ṁ Δt)), so that
+/// a turn of the direction counts as the velocity change it makes) and Δt by the thrust
+/// acceleration (T / m)², so that the minimum norm is taken in velocity units. Throttle angles:
+/// every entry 1 (York & Howell's plain minimum norm in nondimensional units).
+BurnDesignVector burn_design_weights(const Burn& burn, double mass);
 
 /// Weighted minimum-norm solution of DF dX = -F (York & Howell eq. 37):
 ///   dX = -W^{-1} DF^T (DF W^{-1} DF^T)^{-1} F,   W = diag(weights), weights > 0.
