@@ -79,4 +79,56 @@ std::vector<ArcSample> ArcPropagator::sample_arc(double t0, const Vec6& x0, doub
   return out;
 }
 
+std::vector<PatchSample> sample_patch_points(const ArcPropagator& propagator,
+                                             const std::vector<PatchPoint>& points,
+                                             int samples_per_arc) {
+  std::vector<PatchSample> out;
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const auto& p = points[k];
+    std::vector<ArcSample> s;
+    try {
+      s = propagator.sample_arc(p.t, make_state(p.r, p.v_plus), p.mass, p.burn ? &*p.burn : nullptr,
+                                points[k + 1].t, std::max(2, samples_per_arc));
+    } catch (const Error&) {
+      continue;
+    }
+    for (std::size_t i = (k == 0 ? 0 : 1); i < s.size(); ++i)
+      out.push_back({static_cast<int>(k), s[i]});
+  }
+  return out;
+}
+
+ContinuousFlight fly_continuously(const ArcPropagator& propagator,
+                                  const std::vector<PatchPoint>& points) {
+  ContinuousFlight out;
+  if (points.empty()) return out;
+  Vec6 x = make_state(points.front().r, points.front().v_plus);
+  double m = points.front().mass;
+  out.states.push_back(x);
+  out.masses.push_back(m);
+  for (std::size_t k = 0; k + 1 < points.size(); ++k) {
+    const auto& p = points[k];
+    const auto& q = points[k + 1];
+    if (k > 0 && p.maneuver) x.tail<3>() += delta_v(p);
+    if (p.burn) {
+      Burn b = *p.burn;
+      if (b.whole_arc) b.duration = q.t - p.t;
+      const ArcEnd e = propagator.propagate_burn(p.t, x, m, b, q.t, false);
+      x = e.x;
+      m = e.mass;
+    } else {
+      x = propagator.propagate(p.t, x, q.t, false).x;
+    }
+    out.states.push_back(x);
+    out.masses.push_back(m);
+    out.max_position_gap = std::max(out.max_position_gap, (x.head<3>() - q.r).norm());
+    const bool last = k + 2 == points.size();
+    if (last || !q.maneuver) {
+      const Vec3 v_ref = last ? q.v_minus : q.v_plus;
+      out.max_velocity_gap = std::max(out.max_velocity_gap, (x.tail<3>() - v_ref).norm());
+    }
+  }
+  return out;
+}
+
 }  // namespace targetkit::targeting

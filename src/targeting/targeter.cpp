@@ -618,32 +618,41 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   return sys;
 }
 
+VecX local_lyapunov_weights(const std::vector<PatchPoint>& points,
+                            const std::vector<ArcEnd>& ends) {
+  const int n = static_cast<int>(points.size());
+  if (static_cast<int>(ends.size()) != n - 1) {
+    throw InputError(fmt::format("local Lyapunov weights: {} patch points need {} arc ends, got {}",
+                                 n, n - 1, ends.size()));
+  }
+  // York & Howell eq. 41: Lambda_i = ln ||Phi(t_i+1, t_i) Phi(t_i, t_i-1)|| / |t_i+1 - t_i-1|,
+  // one arc at the ends; normalized by the smallest value (their Figure 8).
+  VecX point_weight(n);
+  for (int i = 0; i < n; ++i) {
+    Mat6 phi = Mat6::Identity();
+    double t0 = points[static_cast<std::size_t>(i)].t, t1 = t0;
+    if (i > 0) {
+      phi = ends[static_cast<std::size_t>(i - 1)].stm;
+      t0 = points[static_cast<std::size_t>(i - 1)].t;
+    }
+    if (i + 1 < n) {
+      phi = ends[static_cast<std::size_t>(i)].stm * phi;
+      t1 = points[static_cast<std::size_t>(i + 1)].t;
+    }
+    Eigen::JacobiSVD<Mat6> svd(phi);
+    const double norm = svd.singularValues()[0];  // eq. 39
+    point_weight[i] = std::max(std::log(std::max(norm, 1.0)) / std::abs(t1 - t0), 1e-300);
+  }
+  return point_weight / point_weight.minCoeff();
+}
+
 VecX TwoLevelTargeter::level2_weights(const std::vector<PatchPoint>& points,
                                       const std::vector<ArcEnd>& ends,
                                       const Level2Layout& layout) const {
   const int n = layout.point_count();
-  VecX point_weight = VecX::Ones(n);
-  if (options_.weighting == Level2Weighting::LocalLyapunov) {
-    // York & Howell eq. 41: Lambda_i = ln ||Phi(t_i+1, t_i) Phi(t_i, t_i-1)|| / |t_i+1 - t_i-1|,
-    // one arc at the ends; normalized by the smallest value (their Figure 8).
-    for (int i = 0; i < n; ++i) {
-      Mat6 phi = Mat6::Identity();
-      double t0 = points[static_cast<std::size_t>(i)].t, t1 = t0;
-      if (i > 0) {
-        phi = ends[static_cast<std::size_t>(i - 1)].stm;
-        t0 = points[static_cast<std::size_t>(i - 1)].t;
-      }
-      if (i + 1 < n) {
-        phi = ends[static_cast<std::size_t>(i)].stm * phi;
-        t1 = points[static_cast<std::size_t>(i + 1)].t;
-      }
-      Eigen::JacobiSVD<Mat6> svd(phi);
-      const double norm = svd.singularValues()[0];  // eq. 39
-      point_weight[i] = std::max(std::log(std::max(norm, 1.0)) / std::abs(t1 - t0), 1e-300);
-    }
-    const double mn = point_weight.minCoeff();
-    point_weight /= mn;
-  }
+  const VecX point_weight = options_.weighting == Level2Weighting::LocalLyapunov
+                                ? local_lyapunov_weights(points, ends)
+                                : VecX::Ones(n);
   VecX w = VecX::Ones(layout.design_size());
   const double wr = 1.0 / (options_.position_scale * options_.position_scale);
   const double wt = 1.0 / (options_.time_scale * options_.time_scale);
@@ -855,8 +864,9 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
   }
   double worst_dv = 0.0;
   for (std::size_t i = 1; i + 1 < points.size(); ++i) {
-    if (!points[i].maneuver && !points[i].burn)
-      worst_dv = std::max(worst_dv, (points[i].v_plus - points[i].v_minus).norm());
+    const auto& p = points[i];
+    if (!p.maneuver && !(p.burn && !p.burn->velocity_design))
+      worst_dv = std::max(worst_dv, (p.v_plus - p.v_minus).norm());
   }
   res.constraints.push_back({"velocity_discontinuity_max_mps", worst_dv, 0.0,
                              options_.velocity_tolerance,

@@ -709,19 +709,9 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
   const ModelArcPropagator<dynamics::EphemerisModel> prop(
       dynamics::EphemerisModel(ephemeris.get(), model_options(m)), m.integrator, "re-flight");
   const auto pts = stage.flown_points();
-  Vec6 x = make_state(pts.front().r, pts.front().v_plus);
-  double mass = pts.front().mass;
-  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    const auto& p = pts[k];
-    if (k > 0 && p.maneuver) x.tail<3>() += delta_v(p);
-    if (p.burn) {
-      const ArcEnd e = prop.propagate_burn(p.t, x, mass, *p.burn, pts[k + 1].t, false);
-      x = e.x;
-      mass = e.mass;
-    } else {
-      x = prop.propagate(p.t, x, pts[k + 1].t, false).x;
-    }
-  }
+  const ContinuousFlight flight = fly_continuously(prop, pts);
+  const Vec6 x = flight.states.back();
+  const double mass = flight.masses.back();
   PatchPoint last = pts.back();
   last.r = x.head<3>();
   last.v_minus = x.tail<3>();
@@ -802,27 +792,16 @@ SolveResult tei_stage_report(const TeiProblem& pb, const TeiStage& stage, int sa
   tab.columns = {"t_s",         "epoch_tdb_s", "arc",         "x_m",      "y_m",      "z_m",
                  "vx_mps",      "vy_mps",      "vz_mps",      "moon_x_m", "moon_y_m", "moon_z_m",
                  "moon_vx_mps", "moon_vy_mps", "moon_vz_mps", "mass_kg",  "thrusting"};
-  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    std::vector<ArcSample> s;
-    try {
-      const auto& p = pts[k];
-      s = pb.propagator->sample_arc(p.t, make_state(p.r, p.v_plus), p.mass,
-                                    p.burn ? &*p.burn : nullptr, pts[k + 1].t,
-                                    std::max(2, samples_per_arc));
-    } catch (const Error&) {
-      continue;
-    }
-    for (std::size_t i = (k == 0 ? 0 : 1); i < s.size(); ++i) {
-      const double t = s[i].t;
-      const Vec6 xe = s[i].x + pb.origin_wrt_earth.state_at(t);
-      const Vec6 xm = s[i].x - pb.moon.state_at(t);
-      std::vector<double> row = {t - t0, t, static_cast<double>(k)};
-      for (int c = 0; c < 6; ++c) row.push_back(xe[c]);
-      for (int c = 0; c < 6; ++c) row.push_back(xm[c]);
-      row.push_back(s[i].mass);
-      row.push_back(s[i].thrusting ? 1.0 : 0.0);
-      tab.rows.push_back(std::move(row));
-    }
+  for (const PatchSample& ps : sample_patch_points(*pb.propagator, pts, samples_per_arc)) {
+    const double t = ps.sample.t;
+    const Vec6 xe = ps.sample.x + pb.origin_wrt_earth.state_at(t);
+    const Vec6 xm = ps.sample.x - pb.moon.state_at(t);
+    std::vector<double> row = {t - t0, t, static_cast<double>(ps.arc)};
+    for (int c = 0; c < 6; ++c) row.push_back(xe[c]);
+    for (int c = 0; c < 6; ++c) row.push_back(xm[c]);
+    row.push_back(ps.sample.mass);
+    row.push_back(ps.sample.thrusting ? 1.0 : 0.0);
+    tab.rows.push_back(std::move(row));
   }
   return r;
 }

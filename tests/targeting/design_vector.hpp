@@ -59,32 +59,6 @@ inline std::function<VecX(const VecX&)> errors_through_level1(const TwoLevelTarg
   };
 }
 
-// An independent re-flight: one continuous propagation from P0's [r; v^+] and mass through every
-// arc, burns included (no velocity is pasted at a patch point). Returns the state reached at each
-// patch point (entry 0 is P0's) and the final mass.
-struct Reflight {
-  std::vector<Vec6> states;
-  double mass = 0.0;
-};
-inline Reflight refly(const ArcPropagator& prop, const std::vector<PatchPoint>& q) {
-  Reflight out;
-  Vec6 x = make_state(q[0].r, q[0].v_plus);
-  double m = q[0].mass;
-  out.states.push_back(x);
-  for (std::size_t k = 0; k + 1 < q.size(); ++k) {
-    if (q[k].burn) {
-      const ArcEnd e = prop.propagate_burn(q[k].t, x, m, *q[k].burn, q[k + 1].t, false);
-      x = e.x;
-      m = e.mass;
-    } else {
-      x = prop.propagate(q[k].t, x, q[k + 1].t, false).x;
-    }
-    out.states.push_back(x);
-  }
-  out.mass = m;
-  return out;
-}
-
 // A named range of columns of a Jacobian.
 struct ColumnBlock {
   const char* name;

@@ -246,7 +246,7 @@ TEST(BurnTargeter, SolvesTheTwoBurnProblemAndTheAnswerReflies) {
   ASSERT_EQ(res.result.status, SolveStatus::Converged) << res.result.message;
   // Re-fly from P0 continuously and compare with every patch point.
   const auto& q = res.points;
-  const auto fly = level2_fd::refly(*pb.prop, q);
+  const auto fly = fly_continuously(*pb.prop, q);
   for (std::size_t k = 1; k < q.size(); ++k) {
     EXPECT_LT((fly.states[k].head<3>() - q[k].r).norm(), 1e-2) << "point " << k;
   }

@@ -257,11 +257,11 @@ TEST(LowThrustTargeter, RestoresContinuityFromThePerturbedGuessAndTheAnswerRefli
   EXPECT_LE(res.result.iterations, 10);
   // One continuous propagation from P0 through every arc meets every patch point.
   const auto& q = res.points;
-  const auto fly = level2_fd::refly(*pb.prop, q);
+  const auto fly = fly_continuously(*pb.prop, q);
   for (std::size_t k = 1; k < q.size(); ++k) {
     EXPECT_LT((fly.states[k].head<3>() - q[k].r).norm(), 1e-8) << "point " << k;
   }
-  EXPECT_NEAR(fly.mass, q.back().mass_minus, 1e-12);
+  EXPECT_NEAR(fly.masses.back(), q.back().mass_minus, 1e-12);
 }
 
 }  // namespace

@@ -69,4 +69,31 @@ class ArcPropagator {
   [[nodiscard]] virtual std::string description() const = 0;
 };
 
+/// A trajectory sample of a patch-point sequence, with the index of its arc.
+struct PatchSample {
+  int arc = 0;
+  ArcSample sample;
+};
+/// Samples every arc from its own patch point (ArcPropagator::sample_arc, `samples_per_arc` >= 2
+/// per arc, the shared end of two arcs once); an arc whose propagation fails is left out.
+std::vector<PatchSample> sample_patch_points(const ArcPropagator& propagator,
+                                             const std::vector<PatchPoint>& points,
+                                             int samples_per_arc);
+
+/// One continuous propagation through a patch-point sequence (an independent re-flight): from
+/// P0's [r; v⁺] and mass, every arc flown in turn with its burn (a thrust arc for its whole
+/// length), an impulsive maneuver's ΔV = v⁺ - v⁻ added at its point, and nothing else pasted at
+/// a patch point (no position or velocity reset).
+struct ContinuousFlight {
+  std::vector<Vec6> states;       ///< the state reached at each patch point (entry 0: P0's)
+  std::vector<double> masses;     ///< the mass reached at each patch point
+  double max_position_gap = 0.0;  ///< max |r reached - r_k| over the patch points
+  /// max |v reached - v⁺_k| over the interior points without a maneuver, and |v - v⁻| at the
+  /// last point
+  double max_velocity_gap = 0.0;
+};
+/// @throws NumericalError if a propagation fails, InputError for a burn that does not fit.
+ContinuousFlight fly_continuously(const ArcPropagator& propagator,
+                                  const std::vector<PatchPoint>& points);
+
 }  // namespace targetkit::targeting

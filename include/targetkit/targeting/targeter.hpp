@@ -185,6 +185,12 @@ Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoi
 /// every entry 1 (York & Howell's plain minimum norm in nondimensional units).
 BurnDesignVector burn_design_weights(const Burn& burn, double mass);
 
+/// Local-Lyapunov-exponent weight of every patch point (York & Howell eqs. 39-41):
+/// Λ_i = ln ||Φ(t_{i+1}, t_i) Φ(t_i, t_{i-1})||₂ / |t_{i+1} - t_{i-1}| (one arc at the ends),
+/// normalized by the smallest (their Figure 8). `ends` are the arc ends of Level I.
+/// @throws InputError if there is not one arc end per arc.
+VecX local_lyapunov_weights(const std::vector<PatchPoint>& points, const std::vector<ArcEnd>& ends);
+
 /// Weighted minimum-norm solution of DF dX = -F (York & Howell eq. 37):
 ///   dX = -W^{-1} DF^T (DF W^{-1} DF^T)^{-1} F,   W = diag(weights), weights > 0.
 /// Computed through a complete orthogonal decomposition of DF W^{-1/2}, which also gives the
