@@ -21,6 +21,14 @@ void check_mu(double mu, const char* who) {
   }
 }
 
+void check_occurrence(int occurrence, const char* who) {
+  if (occurrence < 1) {
+    throw InputError(fmt::format(
+        "{}: occurrence must be >= 1 (the n-th passage of the value along the family), got {}", who,
+        occurrence));
+  }
+}
+
 double libration_x(double mu, LibrationPoint point) {
   return Cr3bp(mu).libration_point(static_cast<int>(point)).x();
 }
@@ -69,11 +77,13 @@ PeriodicOrbitGuess lyapunov_linear_guess(double mu, LibrationPoint point, double
 
 PeriodicOrbit correct_lyapunov(double mu, LibrationPoint point, FixedQuantity fixed, double value,
                                const std::optional<PeriodicOrbitGuess>& guess,
-                               const CorrectorOptions& options) {
+                               const CorrectorOptions& options, int occurrence) {
   constexpr const char* who = "correct_lyapunov";
   check_mu(mu, who);
+  check_occurrence(occurrence, who);
   if (fixed == FixedQuantity::Z0) {
-    throw InputError(fmt::format("{}: fixed must be X0 or Jacobi for a planar orbit, got Z0", who));
+    throw InputError(
+        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", who));
   }
   const double xl = libration_x(mu, point);
   if (fixed == FixedQuantity::X0 && value == xl) {
@@ -86,11 +96,12 @@ PeriodicOrbit correct_lyapunov(double mu, LibrationPoint point, FixedQuantity fi
   const double x_small = xl + side * 1e-3;
   const PeriodicOrbit small = correct_symmetric_orbit(mu, lyapunov_linear_guess(mu, point, x_small),
                                                       FixedQuantity::X0, x_small, true, options);
-  if (fixed == FixedQuantity::X0 && std::abs(value - xl) <= 1e-3) {
+  if (fixed == FixedQuantity::X0 && std::abs(value - xl) <= 1e-3 && occurrence == 1) {
     return correct_symmetric_orbit(mu, lyapunov_linear_guess(mu, point, value), fixed, value, true,
                                    options);
   }
-  return continue_to(mu, small, true, fixed, value, walk_options(options));
+  return continue_to(mu, small, true, MemberTarget{fixed, value, occurrence},
+                     walk_options(options));
 }
 
 PeriodicOrbit halo_bifurcation(double mu, LibrationPoint point, const CorrectorOptions& options) {
@@ -142,9 +153,10 @@ PeriodicOrbit halo_bifurcation(double mu, LibrationPoint point, const CorrectorO
 
 PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, FixedQuantity fixed,
                            double value, const std::optional<PeriodicOrbitGuess>& guess,
-                           const CorrectorOptions& options) {
+                           const CorrectorOptions& options, int occurrence) {
   constexpr const char* who = "correct_halo";
   check_mu(mu, who);
+  check_occurrence(occurrence, who);
   const double zsign = branch == HaloBranch::Northern ? 1.0 : -1.0;
   if (fixed == FixedQuantity::Z0 && !(value * zsign > 0.0)) {
     throw InputError(fmt::format("{}: z0 must be {} 0 on the {} branch, got {}", who,
@@ -159,7 +171,8 @@ PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, F
   CorrectorOptions copt = options;
   copt.compute_monodromy = false;
   const double z_target_natural = 0.02;
-  const bool natural_only = fixed == FixedQuantity::Z0 && std::abs(value) <= z_target_natural;
+  const bool natural_only =
+      fixed == FixedQuantity::Z0 && std::abs(value) <= z_target_natural && occurrence == 1;
   const double z_end = natural_only ? value : zsign * z_target_natural;
   PeriodicOrbitGuess g{bif.x0, bif.period};
   PeriodicOrbit a{}, b{};
@@ -190,16 +203,18 @@ PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, F
     return correct_symmetric_orbit(mu, {b.x0, b.period}, fixed, value, false, options);
   }
   ContinuationOptions cont = walk_options(options);
-  return continue_to(mu, b, false, fixed, value, cont);
+  return continue_to(mu, b, false, MemberTarget{fixed, value, occurrence}, cont);
 }
 
 PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
                           const std::optional<PeriodicOrbitGuess>& guess,
-                          const CorrectorOptions& options) {
+                          const CorrectorOptions& options, int occurrence) {
   constexpr const char* who = "correct_dro";
   check_mu(mu, who);
+  check_occurrence(occurrence, who);
   if (fixed == FixedQuantity::Z0) {
-    throw InputError(fmt::format("{}: fixed must be X0 or Jacobi for a planar orbit, got Z0", who));
+    throw InputError(
+        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", who));
   }
   if (fixed == FixedQuantity::X0 && !(value > 1.0 - mu)) {
     throw InputError(
@@ -215,8 +230,9 @@ PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
   g.period = constants::kTwoPi / (std::sqrt(mu / (d * d * d)) + 1.0);
   const PeriodicOrbit start =
       correct_symmetric_orbit(mu, g, FixedQuantity::X0, g.x0[0], true, options);
-  if (fixed == FixedQuantity::X0 && value == start.x0[0]) return start;
-  return continue_to(mu, start, true, fixed, value, walk_options(options));
+  if (fixed == FixedQuantity::X0 && value == start.x0[0] && occurrence == 1) return start;
+  return continue_to(mu, start, true, MemberTarget{fixed, value, occurrence},
+                     walk_options(options));
 }
 
 }  // namespace targetkit::propagation

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
@@ -26,41 +27,42 @@ using SmallMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMax, 
 // Residual rows of the perpendicular crossing: y, vx, vz.
 constexpr int kRows[3] = {1, 3, 5};
 
-/// Layout of one corrector problem: which state components are free, and whether the Jacobi
-/// condition is appended.
+/// Layout of one corrector problem: which state components are free, whether tau is free and
+/// whether the Jacobi condition is appended.
 struct Layout {
   int free_idx[3] = {0, 0, 0};
   int n_free = 0;   // free state components
   int n_cross = 0;  // crossing conditions (2 planar, 3 spatial)
   bool jacobi = false;
-  [[nodiscard]] int n() const { return n_free + 1; }  // unknowns incl. tau
+  bool tau_free = true;
+  [[nodiscard]] int n() const { return n_free + (tau_free ? 1 : 0); }  // unknowns
 };
 
 Layout make_layout(bool planar, FixedQuantity fixed) {
   Layout l;
   l.n_cross = planar ? 2 : 3;
   auto add = [&](int i) { l.free_idx[l.n_free++] = i; };
-  if (planar) {
-    if (fixed == FixedQuantity::X0) {
+  switch (fixed) {
+    case FixedQuantity::X0:
+      if (!planar) add(2);
       add(4);
-    } else {  // Jacobi
+      break;
+    case FixedQuantity::Z0:
       add(0);
+      add(4);
+      break;
+    case FixedQuantity::Jacobi:
+      add(0);
+      if (!planar) add(2);
       add(4);
       l.jacobi = true;
-    }
-  } else {
-    if (fixed == FixedQuantity::X0) {
-      add(2);
-      add(4);
-    } else if (fixed == FixedQuantity::Z0) {
+      break;
+    case FixedQuantity::Period:
       add(0);
+      if (!planar) add(2);
       add(4);
-    } else {
-      add(0);
-      add(2);
-      add(4);
-      l.jacobi = true;
-    }
+      l.tau_free = false;
+      break;
   }
   return l;
 }
@@ -115,9 +117,41 @@ void crossing(const HalfArc& h, int n_cross, SmallVec& g, Eigen::Matrix<double, 
   }
 }
 
-double max_abs(const SmallVec& v) { return v.size() ? v.cwiseAbs().maxCoeff() : 0.0; }
+/// Scale of the velocity rows of the crossing residual: max(1, |v(tau)|).
+double velocity_scale(const HalfArc& h) { return std::max(1.0, h.xf.tail<3>().norm()); }
+
+/// Max of the scaled residual: crossing rows y as they are, vx and vz divided by vscale; rows
+/// beyond the crossing conditions (Jacobi, arclength) as they are.
+double scaled_max(const SmallVec& r, int n_cross, double vscale) {
+  double m = 0.0;
+  for (int i = 0; i < r.size(); ++i) {
+    const bool velocity = i < n_cross && kRows[i] != 1;
+    m = std::max(m, std::abs(r[i]) / (velocity ? vscale : 1.0));
+  }
+  return m;
+}
+
+/// Newton convergence test with the noise-floor rule of CorrectorOptions.
+bool converged_now(double scaled, double scaled_prev, const CorrectorOptions& o) {
+  if (scaled <= o.tolerance) return true;
+  return scaled <= o.noise_factor * o.tolerance && scaled > 0.5 * scaled_prev;
+}
 
 }  // namespace
+
+const char* to_string(FixedQuantity fixed) {
+  switch (fixed) {
+    case FixedQuantity::X0:
+      return "x0";
+    case FixedQuantity::Z0:
+      return "z0";
+    case FixedQuantity::Jacobi:
+      return "jacobi";
+    case FixedQuantity::Period:
+      return "period";
+  }
+  return "?";
+}
 
 double stability_index(const Mat6& monodromy) {
   Eigen::EigenSolver<Mat6> es(monodromy, false);
@@ -156,32 +190,38 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
   if (planar && fixed == FixedQuantity::Z0) {
     throw InputError(fmt::format("{}: fixed = Z0 needs a spatial orbit (planar = false)", who));
   }
-  if (!(options.tolerance > 0.0) || options.max_iterations < 1 || !(options.max_step > 0.0)) {
+  if (fixed == FixedQuantity::Period && !(value > 0.0)) {
+    throw InputError(fmt::format("{}: a fixed period must be > 0, got {}", who, value));
+  }
+  if (!(options.tolerance > 0.0) || options.max_iterations < 1 || !(options.max_step > 0.0) ||
+      !(options.noise_factor >= 1.0)) {
     throw InputError(fmt::format(
-        "{}: options need tolerance > 0, max_iterations >= 1, max_step > 0; got {}, {}, {}", who,
-        options.tolerance, options.max_iterations, options.max_step));
+        "{}: options need tolerance > 0, max_iterations >= 1, max_step > 0, noise_factor >= 1; "
+        "got {}, {}, {}, {}",
+        who, options.tolerance, options.max_iterations, options.max_step, options.noise_factor));
   }
   const Cr3bp model(mu);
   const Layout lay = make_layout(planar, fixed);
   Vec6 x0 = on_plane(guess.x0, planar);
   if (fixed == FixedQuantity::X0) x0[0] = value;
   if (fixed == FixedQuantity::Z0) x0[2] = value;
-  double tau = 0.5 * guess.period;
+  double tau = fixed == FixedQuantity::Period ? 0.5 * value : 0.5 * guess.period;
 
   const int n = lay.n();
   SmallVec g, res(n), step(n);
   Eigen::Matrix<double, 3, 4> dg;
   SmallMat jac(n, n);
   PeriodicOrbit out;
-  // Residual and Jacobian at (x0, tau); false if the propagation itself fails (e.g. a
-  // trial point whose arc runs into a primary).
-  auto evaluate = [&](const Vec6& xs, double ts, SmallVec& r, SmallMat& jm) {
+  // Residual, Jacobian and velocity scale at (x0, tau); false if the propagation itself fails
+  // (e.g. a trial point whose arc runs into a primary).
+  auto evaluate = [&](const Vec6& xs, double ts, SmallVec& r, SmallMat& jm, double& vscale) {
     HalfArc h;
     try {
       h = half_arc(model, xs, ts, options.integrator);
     } catch (const NumericalError&) {
       return false;
     }
+    vscale = velocity_scale(h);
     crossing(h, lay.n_cross, g, dg);
     r.head(lay.n_cross) = g;
     if (lay.jacobi) r[lay.n_cross] = model.jacobi_constant(xs) - value;
@@ -190,7 +230,7 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
         const int idx = lay.free_idx[c];
         jm(row, c) = dg(row, idx == 0 ? 0 : (idx == 2 ? 1 : 2));
       }
-      jm(row, lay.n_free) = dg(row, 3);
+      if (lay.tau_free) jm(row, lay.n_free) = dg(row, 3);
     }
     if (lay.jacobi) {
       const Vec6 dc = jacobi_gradient(model, xs);
@@ -199,19 +239,21 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     }
     return r.allFinite() && jm.allFinite();
   };
-  if (!evaluate(x0, tau, res, jac)) {
+  double vscale = 1.0;
+  if (!evaluate(x0, tau, res, jac, vscale)) {
     throw NumericalError(fmt::format(
         "{}: the initial guess cannot be propagated over its half period (x0 = {}, z0 = {}, "
         "vy0 = {}, period = {})",
         who, x0[0], x0[2], x0[4], 2.0 * tau));
   }
   bool converged = false;
-  double norm_res = max_abs(res);
+  double norm_res = scaled_max(res, lay.n_cross, vscale);
+  double norm_prev = std::numeric_limits<double>::infinity();
   int it = 0;
   SmallVec res_try(n);
   SmallMat jac_try(n, n);
   for (; it <= options.max_iterations; ++it) {
-    if (norm_res <= options.tolerance) {
+    if (converged_now(norm_res, norm_prev, options)) {
       converged = true;
       break;
     }
@@ -220,8 +262,9 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     if (lu.rank() < n) {
       throw NumericalError(fmt::format(
           "{}: singular correction Jacobian at iteration {} (x0 = {}, z0 = {}, vy0 = {}, "
-          "tau = {}); a bifurcation or fold of the family, or a poor guess",
-          who, it, x0[0], x0[2], x0[4], tau));
+          "tau = {}); a bifurcation or fold of the family in the fixed quantity ({}), or a poor "
+          "guess",
+          who, it, x0[0], x0[2], x0[4], tau, to_string(fixed)));
     }
     step = -lu.solve(res);
     const double big = step.cwiseAbs().maxCoeff();
@@ -230,14 +273,14 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     // halvings; the last trial is accepted if it can be propagated).
     bool accepted = false;
     Vec6 x_try = x0;
-    double tau_try = tau;
+    double tau_try = tau, vscale_try = vscale;
     for (int k = 0; k <= 10 && !accepted; ++k) {
       const double lambda = std::ldexp(1.0, -k);
       x_try = x0;
       for (int c = 0; c < lay.n_free; ++c) x_try[lay.free_idx[c]] += lambda * step[c];
-      tau_try = tau + lambda * step[lay.n_free];
+      if (lay.tau_free) tau_try = tau + lambda * step[lay.n_free];
       if (!(tau_try > 0.0) || !x_try.allFinite()) continue;
-      if (!evaluate(x_try, tau_try, res_try, jac_try)) continue;
+      if (!evaluate(x_try, tau_try, res_try, jac_try, vscale_try)) continue;
       accepted = res_try.norm() < res.norm() || k == 10;
     }
     if (!accepted) {
@@ -250,12 +293,14 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     tau = tau_try;
     res = res_try;
     jac = jac_try;
-    norm_res = max_abs(res);
+    vscale = vscale_try;
+    norm_prev = norm_res;
+    norm_res = scaled_max(res, lay.n_cross, vscale);
   }
   if (!converged) {
     throw NumericalError(fmt::format(
-        "{}: no convergence in {} iterations (max |residual| {}, tolerance {}; x0 = {}, z0 = {}, "
-        "vy0 = {}, period = {})",
+        "{}: no convergence in {} iterations (max scaled |residual| {}, tolerance {}; x0 = {}, "
+        "z0 = {}, vy0 = {}, period = {})",
         who, options.max_iterations, norm_res, options.tolerance, x0[0], x0[2], x0[4], 2.0 * tau));
   }
   out.x0 = x0;
@@ -298,9 +343,9 @@ void unpack(const SmallVec& v, bool planar, Vec6& x0, double& tau) {
   }
 }
 
-/// G(X) and DG(X) ((n-1) x n).
-void family_equations(const Cr3bp& model, const SmallVec& v, bool planar,
-                      const IntegratorOptions& opt, SmallVec& g, SmallMat& dg) {
+/// G(X) and DG(X) ((n-1) x n); returns the velocity scale max(1, |v(tau)|).
+double family_equations_impl(const Cr3bp& model, const SmallVec& v, bool planar,
+                             const IntegratorOptions& opt, SmallVec& g, SmallMat& dg) {
   Vec6 x0;
   double tau;
   unpack(v, planar, x0, tau);
@@ -318,6 +363,7 @@ void family_equations(const Cr3bp& model, const SmallVec& v, bool planar,
       dg.row(r) = full.row(r);
     }
   }
+  return velocity_scale(h);
 }
 
 SmallVec null_vector(const SmallMat& dg) {
@@ -329,38 +375,50 @@ SmallVec null_vector(const SmallMat& dg) {
   return t / t.norm();
 }
 
-/// One pseudo-arclength member after (v_k, t_k) with step ds; returns false on failure.
-bool arclength_step(const Cr3bp& model, bool planar, const SmallVec& vk, const SmallVec& tk,
-                    double ds, const CorrectorOptions& copt, SmallVec& v, int& iterations) {
+/// One pseudo-arclength member after (v_k, t_k) with step ds. Returns an empty string on
+/// success, otherwise why the corrector failed.
+std::string arclength_step(const Cr3bp& model, bool planar, const SmallVec& vk, const SmallVec& tk,
+                           double ds, const CorrectorOptions& copt, SmallVec& v, int& iterations,
+                           double& residual) {
   const int n = static_cast<int>(vk.size());
   v = vk + ds * tk;
   SmallVec g, r(n);
   SmallMat dg, jac(n, n);
+  double prev = std::numeric_limits<double>::infinity();
   for (int it = 0; it <= copt.max_iterations; ++it) {
+    double vscale = 1.0;
     try {
-      family_equations(model, v, planar, copt.integrator, g, dg);
+      vscale = family_equations_impl(model, v, planar, copt.integrator, g, dg);
     } catch (const NumericalError&) {
-      return false;
+      return "a trial orbit could not be propagated";
     }
     r.head(n - 1) = g;
     r[n - 1] = (v - vk).dot(tk) - ds;
-    if (max_abs(r) <= copt.tolerance) {
+    const double scaled = scaled_max(r, n - 1, vscale);
+    if (converged_now(scaled, prev, copt)) {
       iterations = it;
-      return true;
+      residual = scaled;
+      return {};
     }
-    if (it == copt.max_iterations) return false;
+    if (it == copt.max_iterations) {
+      return fmt::format("no convergence in {} iterations (max scaled |residual| {})", it, scaled);
+    }
+    if (it >= 12 && scaled > 1e-3) {
+      return fmt::format("diverging corrector (max scaled |residual| {} after {} iterations)",
+                         scaled, it);
+    }
+    prev = scaled;
     jac.topRows(n - 1) = dg;
     jac.row(n - 1) = tk.transpose();
     Eigen::FullPivLU<SmallMat> lu(jac);
-    if (lu.rank() < n) return false;
+    if (lu.rank() < n) return "singular arclength Jacobian";
     SmallVec step = -lu.solve(r);
     const double big = step.cwiseAbs().maxCoeff();
     if (big > copt.max_step) step *= copt.max_step / big;
     v += step;
-    if (!v.allFinite() || !(v[n - 1] > 0.0)) return false;
-    if (it >= 12 && max_abs(r) > 1e-3) return false;  // diverging: retry with a smaller step
+    if (!v.allFinite() || !(v[n - 1] > 0.0)) return "the corrector left the admissible region";
   }
-  return false;
+  return "no convergence";
 }
 
 PeriodicOrbit finish(const Cr3bp& model, const SmallVec& v, bool planar, int iterations,
@@ -381,17 +439,18 @@ PeriodicOrbit finish(const Cr3bp& model, const SmallVec& v, bool planar, int ite
 
 void validate_continuation(const ContinuationOptions& o, const char* who) {
   if (!(o.step > 0.0) || !(o.max_step >= o.step) || !(o.min_step > 0.0) || o.members < 0 ||
-      (o.direction != 1 && o.direction != -1)) {
+      (o.direction != 1 && o.direction != -1) || !(o.grow > 1.0) || !(o.max_turn_deg > 0.0)) {
     throw InputError(fmt::format(
-        "{}: options need step > 0, max_step >= step, min_step > 0, members >= 0 and "
-        "direction +1 or -1; got step {}, max_step {}, min_step {}, members {}, direction {}",
-        who, o.step, o.max_step, o.min_step, o.members, o.direction));
+        "{}: options need step > 0, max_step >= step, min_step > 0, members >= 0, direction +1 "
+        "or -1, grow > 1 and max_turn_deg > 0; got step {}, max_step {}, min_step {}, members {}, "
+        "direction {}, grow {}, max_turn_deg {}",
+        who, o.step, o.max_step, o.min_step, o.members, o.direction, o.grow, o.max_turn_deg));
   }
 }
 
-/// Walks the family; calls visit(member, v, t) after each new member; stops when visit
-/// returns false or `count` members were made. `sign` orients the first tangent by its
-/// x component (or by dot with `first_dir` when that is non-empty).
+/// Walks the family; calls visit(member) after each new member; stops when visit returns false
+/// or `count` members were made. The first tangent is oriented by its x component and
+/// opt.direction, or by its dot product with `first_dir` when that is non-empty.
 template <class Visit>
 void walk(const Cr3bp& model, const PeriodicOrbit& start, bool planar,
           const ContinuationOptions& opt, const SmallVec& first_dir, int count, Visit&& visit,
@@ -399,41 +458,86 @@ void walk(const Cr3bp& model, const PeriodicOrbit& start, bool planar,
   SmallVec vk = pack(on_plane(start.x0, planar), 0.5 * start.period, planar);
   SmallVec g;
   SmallMat dg;
-  family_equations(model, vk, planar, opt.corrector.integrator, g, dg);
+  family_equations_impl(model, vk, planar, opt.corrector.integrator, g, dg);
   SmallVec tk = null_vector(dg);
   if (first_dir.size() == tk.size()) {
     if (tk.dot(first_dir) < 0.0) tk = -tk;
   } else if ((tk[0] < 0.0) != (opt.direction < 0)) {
     tk = -tk;
   }
+  const double cos_max = std::cos(opt.max_turn_deg * std::acos(-1.0) / 180.0);
   double ds = opt.step;
+  Vec6 xk = on_plane(start.x0, planar);
+  double period_k = start.period, jacobi_k = model.jacobi_constant(xk);
   for (int k = 0; k < count; ++k) {
-    SmallVec v;
+    SmallVec v, tn;
     int iters = 0;
-    bool ok = false;
-    while (!ok) {
-      ok = arclength_step(model, planar, vk, tk, ds, opt.corrector, v, iters);
-      if (!ok) {
-        ds *= 0.5;
-        if (ds < opt.min_step) {
-          throw NumericalError(
-              fmt::format("{}: continuation failed after member {} (arclength step below {})", who,
-                          k, opt.min_step));
+    double residual = 0.0;
+    std::string why;
+    while (true) {
+      why = arclength_step(model, planar, vk, tk, ds, opt.corrector, v, iters, residual);
+      if (why.empty()) {
+        try {
+          family_equations_impl(model, v, planar, opt.corrector.integrator, g, dg);
+          tn = null_vector(dg);
+          if (tn.dot(tk) < 0.0) tn = -tn;
+          if (tn.dot(tk) >= cos_max) break;
+          why = fmt::format("the family tangent turned by {:.3g} deg (more than max_turn_deg {})",
+                            std::acos(std::clamp(tn.dot(tk), -1.0, 1.0)) * 180.0 / std::acos(-1.0),
+                            opt.max_turn_deg);
+        } catch (const NumericalError&) {
+          why = "the new member could not be propagated";
         }
       }
+      ds *= 0.5;
+      if (ds < opt.min_step) {
+        throw NumericalError(fmt::format(
+            "{}: continuation failed after member {} (x0 = {}, z0 = {}, vy0 = {}, period = {}, "
+            "C = {}): arclength step below {}; last failure: {}",
+            who, k, xk[0], xk[2], xk[4], period_k, jacobi_k, opt.min_step, why));
+      }
     }
-    family_equations(model, v, planar, opt.corrector.integrator, g, dg);
-    SmallVec tn = null_vector(dg);
-    if (tn.dot(tk) < 0.0) tn = -tn;
-    const PeriodicOrbit member = finish(model, v, planar, iters, max_abs(g), opt.corrector);
+    const PeriodicOrbit member = finish(model, v, planar, iters, residual, opt.corrector);
     vk = v;
     tk = tn;
-    if (iters <= 3) ds = std::min(opt.max_step, 1.5 * ds);
-    if (!visit(member, vk, tk)) return;
+    xk = member.x0;
+    period_k = member.period;
+    jacobi_k = member.jacobi;
+    if (iters <= 3) {
+      ds = std::min(opt.max_step, opt.grow * ds);
+    } else if (iters > 8) {
+      ds = std::max(opt.min_step, 0.7 * ds);
+    }
+    if (!visit(member)) return;
   }
 }
 
 }  // namespace
+
+FamilyEquations family_equations(double mu, const Eigen::VectorXd& X, bool planar,
+                                 const IntegratorOptions& options) {
+  constexpr const char* who = "family_equations";
+  check_mu(mu, who);
+  const int n = planar ? 3 : 4;
+  if (X.size() != n) {
+    throw InputError(fmt::format("{}: X must have {} entries (x, {}vy, tau), got {}", who, n,
+                                 planar ? "" : "z, ", X.size()));
+  }
+  if (!X.allFinite() || !(X[n - 1] > 0.0)) {
+    throw InputError(fmt::format("{}: X must be finite with tau > 0, got tau = {}", who, X[n - 1]));
+  }
+  const Cr3bp model(mu);
+  SmallVec g;
+  SmallMat dg;
+  family_equations_impl(model, SmallVec(X), planar, options, g, dg);
+  FamilyEquations out;
+  out.g = g;
+  out.dg = dg;
+  SmallVec t = null_vector(dg);
+  if (t[0] < 0.0) t = -t;
+  out.tangent = t;
+  return out;
+}
 
 std::vector<PeriodicOrbit> continue_family(double mu, const PeriodicOrbit& start, bool planar,
                                            const ContinuationOptions& options) {
@@ -446,7 +550,7 @@ std::vector<PeriodicOrbit> continue_family(double mu, const PeriodicOrbit& start
   out.push_back(start);
   walk(
       model, start, planar, options, SmallVec(), options.members,
-      [&](const PeriodicOrbit& m, const SmallVec&, const SmallVec&) {
+      [&](const PeriodicOrbit& m) {
         out.push_back(m);
         return true;
       },
@@ -456,26 +560,43 @@ std::vector<PeriodicOrbit> continue_family(double mu, const PeriodicOrbit& start
 
 PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar, FixedQuantity fixed,
                           double value, const ContinuationOptions& options, int max_members) {
+  return continue_to(mu, start, planar, MemberTarget{fixed, value, 1}, options, max_members);
+}
+
+PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar,
+                          const MemberTarget& target, const ContinuationOptions& options,
+                          int max_members) {
   constexpr const char* who = "continue_to";
   check_mu(mu, who);
   validate_continuation(options, who);
+  const FixedQuantity fixed = target.fixed;
+  const double value = target.value;
   if (planar && fixed == FixedQuantity::Z0) {
     throw InputError(fmt::format("{}: fixed = Z0 needs a spatial family (planar = false)", who));
   }
+  if (target.occurrence < 1) {
+    throw InputError(
+        fmt::format("{}: occurrence must be >= 1 (the n-th passage of the value along the "
+                    "family), got {}",
+                    who, target.occurrence));
+  }
+  if (!std::isfinite(value)) throw InputError(fmt::format("{}: value must be finite", who));
   const Cr3bp model(mu);
-  auto quantity = [&](const Vec6& x0) {
+  auto quantity = [&](const Vec6& x0, double period) {
     switch (fixed) {
       case FixedQuantity::X0:
         return x0[0];
       case FixedQuantity::Z0:
         return x0[2];
+      case FixedQuantity::Period:
+        return period;
       default:
         return model.jacobi_constant(x0);
     }
   };
   const Vec6 xs = on_plane(start.x0, planar);
-  const double q0 = quantity(xs);
-  if (q0 == value) {
+  const double q0 = quantity(xs, start.period);
+  if (q0 == value && target.occurrence == 1) {
     return correct_symmetric_orbit(mu, {xs, start.period}, fixed, value, planar, options.corrector);
   }
   // Direction: the gradient of the quantity in the unknowns, times the sign that approaches
@@ -486,6 +607,8 @@ PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar, Fi
     grad[0] = 1.0;
   } else if (fixed == FixedQuantity::Z0) {
     grad[1] = 1.0;
+  } else if (fixed == FixedQuantity::Period) {
+    grad[n - 1] = 1.0;
   } else {
     const Vec6 dc = jacobi_gradient(model, xs);
     grad[0] = dc[0];
@@ -501,29 +624,35 @@ PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar, Fi
   double q_prev = q0;
   Vec6 x_prev = xs;
   double t_prev = start.period;
-  bool found = false;
+  int passages = 0;
   PeriodicOrbitGuess bracket_guess;
-  walk(
-      model, start, planar, options, grad, max_members,
-      [&](const PeriodicOrbit& m, const SmallVec&, const SmallVec&) {
-        const double q = quantity(m.x0);
-        if ((q - value) * (q_prev - value) <= 0.0) {
-          const double w = (value - q_prev) / (q - q_prev);
-          bracket_guess.x0 = x_prev + w * (m.x0 - x_prev);
-          bracket_guess.period = t_prev + w * (m.period - t_prev);
-          found = true;
-          return false;
-        }
-        q_prev = q;
-        x_prev = m.x0;
-        t_prev = m.period;
-        return true;
-      },
-      who);
-  if (!found) {
+  try {
+    walk(
+        model, start, planar, options, grad, max_members,
+        [&](const PeriodicOrbit& m) {
+          const double q = quantity(m.x0, m.period);
+          const bool passed =
+              (q - value) * (q_prev - value) < 0.0 || (q == value && q_prev != value);
+          if (passed && ++passages == target.occurrence) {
+            const double w = (value - q_prev) / (q - q_prev);
+            bracket_guess.x0 = x_prev + w * (m.x0 - x_prev);
+            bracket_guess.period = t_prev + w * (m.period - t_prev);
+            return false;
+          }
+          q_prev = q;
+          x_prev = m.x0;
+          t_prev = m.period;
+          return true;
+        },
+        who);
+  } catch (const NumericalError& e) {
+    throw NumericalError(fmt::format("{} ({} = {} passed {} of {} times requested)", e.what(),
+                                     to_string(fixed), value, passages, target.occurrence));
+  }
+  if (passages < target.occurrence) {
     throw NumericalError(fmt::format(
-        "{}: the target value {} was not reached within {} continuation steps (last value {})", who,
-        value, max_members, q_prev));
+        "{}: {} = {} passed {} of {} times requested within {} continuation steps (last value {})",
+        who, to_string(fixed), value, passages, target.occurrence, max_members, q_prev));
   }
   return correct_symmetric_orbit(mu, bracket_guess, fixed, value, planar, options.corrector);
 }

@@ -7,6 +7,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
+#include "targetkit/propagation/derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/propagation/propagator.hpp"
@@ -55,6 +56,33 @@ constexpr CatalogEntry kL1Lyapunov{0.8032276696449842, 0.0,
 constexpr CatalogEntry kDro{0.7506486942139464, 0.0,
                             0.5992937561364515, 2.8968341125205,
                             4.186111121593711,  1.00000000003112};
+
+// Near-rectilinear members of the same L2 southern family (same response as kL2SouthHalo; rows
+// ordered by period, 0-based index in brackets):
+// [13] x0 = 0.98942177550159893, the member the halo scenario steered by x0 could not reach: its
+// perilune passes 37 km from the Moon's centre at |v| = 16 (a near-collision member of the
+// point-mass CR3BP, inside the lunar radius of 1737.1 km) ...
+constexpr CatalogEntry kL2SouthNrhoDeep{9.8942177550159893e-01,  -1.1462606895482699e-01,
+                                        -1.4487728067196635e-02, 3.15053376489887,
+                                        7.5306922593183889e-01,  1.00000614255396};
+// [296] ... and the row nearest the 9:2 synodic resonance (2/9 of the mean synodic month
+// 29.530588861 d, Meeus, Astronomical Algorithms 2nd ed., ch. 49: 6.5624 d = 1.48046 T* with the
+// catalog's tunit = 382981.289129055 s), perilune 2931 km from the Moon's centre.
+constexpr CatalogEntry kL2SouthNrho92{1.0196625817475922e+00,  -1.8041918731575562e-01,
+                                      -9.8059824670690757e-02, 3.04890858931598,
+                                      1.4799795545729917e+00,  1.25535328218046};
+// Rows of the unstable side that bracket kL2SouthNrho92's z0 ([901], [902]) and its Jacobi
+// constant ([949], [950]): the same values occur there a first time along the family from the
+// bifurcation (the family's |z0| has its maximum near T = 2.346, C its minimum near T = 2.381).
+struct CatalogZT {
+  double z, jacobi, period;
+};
+constexpr CatalogZT kRow901{-1.8042194582578136e-01, 3.03875678178333, 2.9740615934428276};
+constexpr CatalogZT kRow902{-1.8023736163547716e-01, 3.03895222753055, 2.9759544710569101};
+constexpr CatalogZT kRow949{-1.7080600723552816e-01, 3.04879109601425, 3.0581004568359700};
+constexpr CatalogZT kRow950{-1.7059045118240915e-01, 3.049012595736, 3.0597046940557475};
+// The response's family limit "jacobi":[3.01517767456737, ...] (the fold of C).
+constexpr double kL2HaloMinJacobi = 3.01517767456737;
 
 Vec6 plane_state(double x, double z, double vy) {
   Vec6 s = Vec6::Zero();
@@ -258,4 +286,214 @@ TEST(PeriodicOrbit, RejectsBadInput) {
   tp::PeriodicOrbitGuess bad{plane_state(0.5, 0.0, 0.0), 1.0};
   EXPECT_THROW(tp::correct_symmetric_orbit(kMu, bad, tp::FixedQuantity::X0, 0.5, true, few),
                tk::NumericalError);
+}
+
+// ---- families through their folds; selection of repeated values ------------------------------
+
+// The member the halo scenario steered by x0 stopped short of ("continuation failed after member
+// 169"): with no guess, from the bifurcation, through the C and z0 folds, to the catalog row's
+// x0. Its perilune crossing is 37 km from the Moon's centre at |v| = 16; the velocity residual
+// there has an integration noise floor above 1e-11 unless it is scaled by the speed.
+TEST(PeriodicOrbit, CatalogL2SouthernNearCollisionNrhoFromBifurcationByX0) {
+  const auto& e = kL2SouthNrhoDeep;
+  const auto o = tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern,
+                                  tp::FixedQuantity::X0, e.x);
+  EXPECT_EQ(o.x0[0], e.x);
+  EXPECT_NEAR(o.period, e.period, 1e-9);
+  EXPECT_NEAR(o.jacobi, e.jacobi, 1e-9);
+  EXPECT_NEAR(o.x0[2], e.z, 1e-9);
+  // The catalog's own vy0 is good to ~1e-10 here (its state re-integrated misses the
+  // perpendicular perilune crossing by vz = 1e-5).
+  EXPECT_NEAR(o.x0[4], e.vy, 1e-9);
+  EXPECT_NEAR(o.stability_index, e.stability, 1e-5);
+  EXPECT_LT(o.residual, 1e-9);
+}
+
+// The 9:2-region NRHO steered by z0 and by C: both values occur twice along the family (see
+// kRow901...). occurrence 2 is the catalog's near-rectilinear row; occurrence 1 the unstable
+// member whose period the catalog rows bracketing the value give by linear interpolation.
+TEST(PeriodicOrbit, CatalogL2SouthernNrhoSelectedByRepeatedZ0AndJacobi) {
+  const auto& e = kL2SouthNrho92;
+  for (auto fixed : {tp::FixedQuantity::Z0, tp::FixedQuantity::Jacobi}) {
+    const double value = fixed == tp::FixedQuantity::Z0 ? e.z : e.jacobi;
+    const auto o = tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern, fixed,
+                                    value, std::nullopt, {}, 2);
+    EXPECT_NEAR(o.period, e.period, 1e-9) << tp::to_string(fixed);
+    EXPECT_NEAR(o.x0[0], e.x, 1e-9) << tp::to_string(fixed);
+    EXPECT_NEAR(o.x0[2], e.z, 1e-9) << tp::to_string(fixed);
+    EXPECT_NEAR(o.x0[4], e.vy, 1e-9) << tp::to_string(fixed);
+    EXPECT_NEAR(o.jacobi, e.jacobi, 1e-9) << tp::to_string(fixed);
+    EXPECT_NEAR(o.stability_index, e.stability, 1e-8 * e.stability) << tp::to_string(fixed);
+    EXPECT_LT(closure_error(o), 1e-9);
+    const auto first = tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern,
+                                        fixed, value, std::nullopt, {}, 1);
+    const CatalogZT& a = fixed == tp::FixedQuantity::Z0 ? kRow901 : kRow949;
+    const CatalogZT& b = fixed == tp::FixedQuantity::Z0 ? kRow902 : kRow950;
+    const double qa = fixed == tp::FixedQuantity::Z0 ? a.z : a.jacobi;
+    const double qb = fixed == tp::FixedQuantity::Z0 ? b.z : b.jacobi;
+    const double w = (value - qa) / (qb - qa);
+    ASSERT_GE(w, 0.0);
+    ASSERT_LE(w, 1.0);
+    EXPECT_NEAR(first.period, a.period + w * (b.period - a.period), 1e-4) << tp::to_string(fixed);
+    EXPECT_GT(first.stability_index, 30.0);
+  }
+}
+
+// Steering by the period (monotone along the L1 Lyapunov, L2 halo and DRO families, so every
+// member is reachable without an occurrence): the catalog rows' periods give back their x0, vy0
+// and Jacobi constants.
+TEST(PeriodicOrbit, CatalogMembersSelectedByPeriod) {
+  {
+    const auto& e = kL1Lyapunov;
+    const auto o =
+        tp::correct_lyapunov(kMu, tp::LibrationPoint::L1, tp::FixedQuantity::Period, e.period);
+    EXPECT_EQ(o.period, e.period);
+    EXPECT_NEAR(o.x0[0], e.x, 1e-9);
+    EXPECT_NEAR(o.x0[4], e.vy, 1e-9);
+    EXPECT_NEAR(o.jacobi, e.jacobi, 1e-9);
+    EXPECT_NEAR(o.stability_index, e.stability, 1e-6 * e.stability);
+  }
+  {
+    const auto& e = kL2SouthNrho92;
+    const auto o = tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern,
+                                    tp::FixedQuantity::Period, e.period);
+    EXPECT_NEAR(o.x0[0], e.x, 1e-9);
+    EXPECT_NEAR(o.x0[2], e.z, 1e-9);
+    EXPECT_NEAR(o.x0[4], e.vy, 1e-9);
+    EXPECT_NEAR(o.jacobi, e.jacobi, 1e-9);
+  }
+  {
+    // The walk reports the DRO's crossing beyond the Moon; the catalog's is on the Earth side.
+    const auto& e = kDro;
+    const auto o = tp::correct_dro(kMu, tp::FixedQuantity::Period, e.period);
+    EXPECT_GT(o.x0[0], 1.0 - kMu);
+    EXPECT_NEAR(o.jacobi, e.jacobi, 1e-9);
+    EXPECT_NEAR(o.stability_index, 1.0, 1e-6);
+    expect_symplectic_monodromy(o, 1e-9);
+  }
+}
+
+// The L2 southern halo family from its bifurcation to the NRHOs by pseudo-arclength
+// continuation: it passes the fold of C (the catalog's family minimum) and the extremum of z0
+// without stalling; the period decreases monotonically and continuously (no jump to another
+// family); every sampled member is periodic with a symplectic monodromy and a conserved C.
+TEST(PeriodicOrbit, L2HaloFamilyPassesItsFoldsToTheNrhos) {
+  const auto start = tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern,
+                                      tp::FixedQuantity::Z0, -0.02);
+  tp::ContinuationOptions opt;
+  opt.step = 2e-3;
+  opt.max_step = 1e-2;
+  opt.members = 125;
+  opt.direction = -1;  // towards the Moon
+  const auto fam = tp::continue_family(kMu, start, false, opt);
+  ASSERT_EQ(fam.size(), 126u);
+  double c_min = 10.0, z_max = 0.0;
+  std::size_t k_cmin = 0;
+  const tk::dynamics::Cr3bp model(kMu);
+  for (std::size_t k = 0; k < fam.size(); ++k) {
+    const auto& m = fam[k];
+    if (m.jacobi < c_min) {
+      c_min = m.jacobi;
+      k_cmin = k;
+    }
+    z_max = std::max(z_max, -m.x0[2]);
+    if (k > 0) {
+      EXPECT_LT(m.period, fam[k - 1].period) << "member " << k;
+      EXPECT_LT(fam[k - 1].period - m.period, 0.05) << "member " << k;
+    }
+    if (k % 25 == 0) {
+      EXPECT_LT(closure_error(m), 1e-9) << "member " << k;
+      expect_symplectic_monodromy(m, 1e-8);
+      const auto res =
+          tp::propagate(model, 0.0, m.x0, 0.37 * m.period, tp::tight_integrator_options(), false);
+      EXPECT_NEAR(model.jacobi_constant(res.x), m.jacobi, 1e-11) << "member " << k;
+    }
+  }
+  // The fold of C is interior to the walk and matches the catalog's family minimum (both are
+  // minima over discrete members).
+  EXPECT_GT(k_cmin, 0u);
+  EXPECT_LT(k_cmin, fam.size() - 1);
+  EXPECT_NEAR(c_min, kL2HaloMinJacobi, 1e-5);
+  EXPECT_GT(fam.back().jacobi, fam[k_cmin].jacobi + 0.03);
+  EXPECT_GT(z_max, 0.2);
+  EXPECT_LT(-fam.back().x0[2], z_max - 0.01);
+  EXPECT_LT(fam.back().period, 1.35);  // reaches the near-rectilinear (stable) part
+}
+
+// The family equations' analytic Jacobian DG = [Phi columns, f] against central differences of
+// G, at the 9:2-region NRHO and at a planar Lyapunov orbit, and the tangent: unit, DG t = 0, and
+// G(X + h t) - G(X - h t) = O(h^2) (a central difference along t).
+TEST(PeriodicOrbit, FamilyEquationsJacobianAndTangent) {
+  struct Case {
+    Eigen::VectorXd x;
+    bool planar;
+  };
+  Eigen::VectorXd nrho(4), lyap(3);
+  nrho << kL2SouthNrho92.x, kL2SouthNrho92.z, kL2SouthNrho92.vy, 0.5 * kL2SouthNrho92.period;
+  lyap << kL1Lyapunov.x, kL1Lyapunov.vy, 0.5 * kL1Lyapunov.period;
+  for (const Case& c : {Case{nrho, false}, Case{lyap, true}}) {
+    const auto fe = tp::family_equations(kMu, c.x, c.planar);
+    auto g = [&](const Eigen::VectorXd& x) { return tp::family_equations(kMu, x, c.planar).g; };
+    tp::DerivativeCheckOptions dopt;
+    dopt.rel_tol = 1e-6;
+    dopt.abs_tol = 1e-7;
+    dopt.steps = Eigen::VectorXd::Constant(c.x.size(), 1e-6);
+    const auto rep = tp::check_jacobian(g, c.x, fe.dg, dopt);
+    EXPECT_TRUE(rep.ok) << rep.text;
+    EXPECT_NEAR(fe.tangent.norm(), 1.0, 1e-12);
+    EXPECT_LT((fe.dg * fe.tangent).cwiseAbs().maxCoeff(), 1e-10 * fe.dg.cwiseAbs().maxCoeff());
+    const double h = 1e-5;
+    const Eigen::VectorXd along = (g(c.x + h * fe.tangent) - g(c.x - h * fe.tangent)) / (2.0 * h);
+    EXPECT_LT(along.cwiseAbs().maxCoeff(), 1e-6);
+  }
+}
+
+TEST(PeriodicOrbit, SelectionAndContinuationErrorsSayWhatAndWhere) {
+  try {
+    tp::correct_halo(kMu, tp::LibrationPoint::L2, tp::HaloBranch::Southern, tp::FixedQuantity::Z0,
+                     -0.1, std::nullopt, {}, 0);
+    FAIL() << "expected InputError";
+  } catch (const tk::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "correct_halo: occurrence must be >= 1 (the n-th passage of the value along the "
+                 "family), got 0");
+  }
+  tp::PeriodicOrbitGuess g{plane_state(0.8, 0.0, 0.3), 2.7};
+  try {
+    tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::Period, -1.0, true);
+    FAIL() << "expected InputError";
+  } catch (const tk::InputError& e) {
+    EXPECT_STREQ(e.what(), "correct_symmetric_orbit: a fixed period must be > 0, got -1");
+  }
+  // A value the family passes once, asked for the second time, within 20 members.
+  const auto start = tp::correct_lyapunov(kMu, tp::LibrationPoint::L1, tp::FixedQuantity::X0, 0.83);
+  tp::ContinuationOptions opt;
+  opt.step = 5e-3;
+  try {
+    tp::continue_to(kMu, start, true, tp::MemberTarget{tp::FixedQuantity::X0, 0.82, 2}, opt, 20);
+    FAIL() << "expected NumericalError";
+  } catch (const tk::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("continue_to: x0 = 0.82 passed 1 of 2 times requested within 20 "
+                     "continuation steps (last value "),
+              std::string::npos)
+        << m;
+  }
+  // Continuation that cannot make a step says after which member, where, and why.
+  opt.min_step = 1e-3;
+  opt.max_turn_deg = 1e-6;
+  try {
+    tp::continue_family(kMu, start, true, opt);
+    FAIL() << "expected NumericalError";
+  } catch (const tk::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.find("continue_family: continuation failed after member 0 (x0 = 0.83, z0 = 0, "),
+              0u)
+        << m;
+    EXPECT_NE(m.find("arclength step below 0.001; last failure: the family tangent turned by"),
+              std::string::npos)
+        << m;
+  }
+  opt.grow = 1.0;
+  EXPECT_THROW(tp::continue_family(kMu, start, true, opt), tk::InputError);
 }

@@ -13,7 +13,11 @@
 ///  - DRO: a retrograde circular orbit about P2 in the rotating frame,
 ///    vy0 = -(sqrt(mu/d) + d) at x0 = 1 - mu + d (Hill-type approximation for small d), then
 ///    continuation to the target.
-/// Nondimensional CR3BP units throughout (see periodic_orbit.hpp).
+/// The member is the `occurrence`-th passage of the fixed quantity (x0, z0, C or period) through
+/// `value` along the family walked from the built-in start (small Lyapunov orbit, halo next to
+/// the bifurcation, DRO close to P2): values that repeat along a family (C and z0 of the L2 halos
+/// on both sides of their extrema) select each member that has them. Nondimensional CR3BP units
+/// throughout (see periodic_orbit.hpp).
 #include <optional>
 
 #include "targetkit/propagation/periodic_orbit.hpp"
@@ -28,31 +32,39 @@ enum class LibrationPoint { L1 = 1, L2 = 2 };
 enum class HaloBranch { Northern, Southern };
 
 /// Planar Lyapunov orbit about L1 or L2.
-/// @param fixed X0 (value = x of the crossing, != x of the libration point) or Jacobi
+/// @param fixed X0 (value = x of the crossing, != x of the libration point), Jacobi or Period
 /// @param guess optional starting guess; without it, the linear solution at amplitude 1e-3 on
-///        the side of the target (x0 below the point for a Jacobi target) and continuation
-/// @throws InputError for mu out of range, fixed = Z0, or x0 equal to the libration point
+///        the side of the target (x0 below the point for a Jacobi or period target) and
+///        continuation
+/// @param occurrence which passage of `value` along the family (>= 1; ignored with a guess)
+/// @throws InputError for mu out of range, fixed = Z0, x0 equal to the libration point, or
+///         occurrence < 1
 /// @throws NumericalError if correction or continuation fails
 PeriodicOrbit correct_lyapunov(double mu, LibrationPoint point, FixedQuantity fixed, double value,
                                const std::optional<PeriodicOrbitGuess>& guess = std::nullopt,
-                               const CorrectorOptions& options = {});
+                               const CorrectorOptions& options = {}, int occurrence = 1);
 
 /// Three-dimensional halo orbit about L1 or L2 on the given branch.
-/// @param fixed X0, Z0 (value must have the branch's sign) or Jacobi
-/// @throws InputError for mu out of range or a Z0 value of the wrong sign
+/// @param fixed X0, Z0 (value must have the branch's sign), Jacobi or Period
+/// @param occurrence which passage of `value` along the family from the bifurcation (>= 1;
+///        ignored with a guess): e.g. the L2 family's C has a minimum near T = 2.38 and |z0| a
+///        maximum near T = 2.35, so C = 3.05 or z0 = -0.18 (southern) occur twice, the second time
+///        on the near-rectilinear side
+/// @throws InputError for mu out of range, a Z0 value of the wrong sign or occurrence < 1
 /// @throws NumericalError if correction, bifurcation search or continuation fails
 PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, FixedQuantity fixed,
                            double value,
                            const std::optional<PeriodicOrbitGuess>& guess = std::nullopt,
-                           const CorrectorOptions& options = {});
+                           const CorrectorOptions& options = {}, int occurrence = 1);
 
 /// Planar distant retrograde orbit about P2 (the Moon in Earth-Moon).
-/// @param fixed X0 (value > 1 - mu: the crossing beyond P2) or Jacobi
-/// @throws InputError for mu out of range, fixed = Z0, or X0 <= 1 - mu
+/// @param fixed X0 (value > 1 - mu: the crossing beyond P2), Jacobi or Period
+/// @param occurrence which passage of `value` along the family (>= 1; ignored with a guess)
+/// @throws InputError for mu out of range, fixed = Z0, X0 <= 1 - mu or occurrence < 1
 /// @throws NumericalError if correction or continuation fails
 PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
                           const std::optional<PeriodicOrbitGuess>& guess = std::nullopt,
-                          const CorrectorOptions& options = {});
+                          const CorrectorOptions& options = {}, int occurrence = 1);
 
 /// Linear-theory guess of the planar Lyapunov orbit crossing the x axis at x0 (see file
 /// comment). @throws InputError for mu out of range
