@@ -27,6 +27,7 @@ struct OrbitSpec {
   FixedQuantity fixed = FixedQuantity::X0;
   double value = 0.0;
   std::string fixed_key;
+  int occurrence = 1;
   int samples = 400;
   double tolerance = 1e-11;
 };
@@ -43,15 +44,17 @@ class PeriodicOrbitRun final : public ProblemRun {
     propagation::PeriodicOrbit orbit;
     const double mu = s_.system.mu;
     if (ctx.progress)
-      ctx.progress(fmt::format("correcting {} orbit ({} = {})", s_.family, s_.fixed_key, s_.value));
+      ctx.progress(fmt::format("correcting {} orbit ({} = {}, occurrence {})", s_.family,
+                               s_.fixed_key, s_.value, s_.occurrence));
     try {
       if (s_.family == "lyapunov") {
-        orbit = propagation::correct_lyapunov(mu, s_.point, s_.fixed, s_.value, std::nullopt, opt);
+        orbit = propagation::correct_lyapunov(mu, s_.point, s_.fixed, s_.value, std::nullopt, opt,
+                                              s_.occurrence);
       } else if (s_.family == "halo") {
         orbit = propagation::correct_halo(mu, s_.point, s_.branch, s_.fixed, s_.value, std::nullopt,
-                                          opt);
+                                          opt, s_.occurrence);
       } else {
-        orbit = propagation::correct_dro(mu, s_.fixed, s_.value, std::nullopt, opt);
+        orbit = propagation::correct_dro(mu, s_.fixed, s_.value, std::nullopt, opt, s_.occurrence);
       }
     } catch (const NumericalError& e) {
       r.status = SolveStatus::NotConverged;
@@ -77,14 +80,21 @@ class PeriodicOrbitRun final : public ProblemRun {
       traj.rows.push_back({tt * T, xx[0] * L, xx[1] * L, xx[2] * L, xx[3] * V, xx[4] * V, xx[5] * V,
                            xx[0], xx[1], xx[2], tt, model.jacobi_constant(xx)});
     };
+    const Vec3 p2(1.0 - mu, 0.0, 0.0);
+    double r2_min = (orbit.x0.head<3>() - p2).norm();
     push(0.0, x);
     for (int i = 1; i <= s_.samples; ++i) {
       const double t1 = orbit.period * i / s_.samples;
       x = propagation::propagate(model, t, x, t1, io, false).x;
       t = t1;
       push(t, x);
+      r2_min = std::min(r2_min, (x.head<3>() - p2).norm());
     }
     const double closure = (x - orbit.x0).norm();
+    // The other x-z plane crossing (half period): the perilune of a halo started at apolune.
+    const Vec6 x_half =
+        propagation::propagate(model, 0.0, orbit.x0, 0.5 * orbit.period, io, false).x;
+    r2_min = std::min(r2_min, (x_half.head<3>() - p2).norm());
 
     auto vec = [](const Vec6& v) {
       return nlohmann::json::array({v[0], v[1], v[2], v[3], v[4], v[5]});
@@ -97,7 +107,10 @@ class PeriodicOrbitRun final : public ProblemRun {
     if (s_.family == "halo")
       out.block["branch"] =
           s_.branch == propagation::HaloBranch::Northern ? "northern" : "southern";
-    out.block["fixed"] = {{"key", s_.fixed_key}, {"value", s_.value}};
+    out.block["fixed"] = {
+        {"key", s_.fixed_key}, {"value", s_.value}, {"occurrence", s_.occurrence}};
+    out.block["half_period_state_nd"] = vec(x_half);
+    out.block["min_secondary_distance_km"] = r2_min * L / 1000.0;
     out.block["initial_state_nd"] = vec(orbit.x0);
     Vec6 dim;
     dim << orbit.x0.head<3>() * L, orbit.x0.tail<3>() * V;
@@ -120,6 +133,8 @@ class PeriodicOrbitRun final : public ProblemRun {
     out.summary.push_back(fmt::format(
         "period {:.12f} T* = {:.6f} days; Jacobi constant {:.12f}; stability index {:.6g}",
         orbit.period, orbit.period * T / 86400.0, orbit.jacobi, orbit.stability_index));
+    out.summary.push_back(
+        fmt::format("closest approach to the second primary {:.1f} km", r2_min * L / 1000.0));
     return out;
   }
 
@@ -142,10 +157,12 @@ std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const 
                    : propagation::HaloBranch::Southern;
   }
   int given = 0;
-  for (const char* k : {"x0_nd", "z0_nd", "jacobi_constant"}) given += root.has(k) ? 1 : 0;
+  for (const char* k : {"x0_nd", "z0_nd", "jacobi_constant", "period_nd"}) {
+    given += root.has(k) ? 1 : 0;
+  }
   if (given != 1) {
-    root.fail("", fmt::format("give exactly one of x0_nd, z0_nd (halo only) or jacobi_constant "
-                              "to select the family member ({} given)",
+    root.fail("", fmt::format("give exactly one of x0_nd, z0_nd (halo only), jacobi_constant or "
+                              "period_nd to select the family member ({} given)",
                               given));
   }
   if (root.has("x0_nd")) {
@@ -157,11 +174,16 @@ std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const 
     s.fixed = FixedQuantity::Z0;
     s.fixed_key = "z0_nd";
     s.value = root.number("z0_nd", Range{-1.0, 1.0, false, false});
+  } else if (root.has("period_nd")) {
+    s.fixed = FixedQuantity::Period;
+    s.fixed_key = "period_nd";
+    s.value = root.number("period_nd", Range{0.0, 100.0, true, false});
   } else {
     s.fixed = FixedQuantity::Jacobi;
     s.fixed_key = "jacobi_constant";
     s.value = root.number("jacobi_constant", Range{0.0, 10.0, true, false});
   }
+  s.occurrence = root.integer_or("occurrence", 1, 1, 1000);
   s.samples = root.integer_or("samples", 400, 10, 100000);
   s.tolerance = root.number_or("tolerance_nd", 1e-11, Range{1e-14, 1e-4, false, false});
   return std::make_unique<PeriodicOrbitRun>(s);
