@@ -1,6 +1,14 @@
-"""Close-ups of each finite burn of a two_level_targeter result (Scarritt, Marchand & Weeks
-Figs 4-6 and 8-10): the Moon-centred trajectory around each burn, thrusting samples in red.
-Writes burn_<name>.png per burn; nothing for an impulsive plan."""
+"""Figures of a two_level_targeter result beyond the generic ones.
+
+Trans-Earth injection: close-ups of each finite burn (Scarritt, Marchand & Weeks Figs 4-6 and
+8-10), the Moon-centred trajectory around each burn with thrusting samples in red; writes
+burn_<name>.png per burn, nothing for an impulsive plan.
+
+L1-to-L2 low-thrust transfer (York & Howell): transfer.png, the minimum-norm and the LLE-weighted
+answers in the rotating frame with thrust arcs in red, the thrust direction at the start of each
+thrust arc as an arrow (length by throttle), the two Lyapunov orbits, the Moon and L1/L2
+(their Fig 9); lle_weights.png, the normalized local-Lyapunov-exponent weight of every patch
+point (their Fig 8); history.png, the constraint norm per iteration of both re-targetings."""
 import os
 
 import matplotlib
@@ -9,8 +17,87 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def runs_of(flags):
+    """Index runs where flags[i] is set."""
+    runs, cur = [], []
+    for i, f in enumerate(flags):
+        if f:
+            if cur and i != cur[-1] + 1:
+                runs.append(cur)
+                cur = []
+            cur.append(i)
+    if cur:
+        runs.append(cur)
+    return runs
+
+
+def plot_low_thrust(d, res, block):
+    name = res.get("scenario", {}).get("name", "")
+    stages = {s["name"]: s for s in block.get("stages", [])}
+    shown = [s for s in ("rotating-minimum-norm", "rotating-lle") if s in stages]
+    if not shown:
+        return []
+    written = []
+    sysb = block.get("system", {})
+    l_km, mu = sysb.get("length_km", 1.0), sysb.get("mu", 0.0)
+    fig, axes = plt.subplots(1, len(shown), figsize=(7 * len(shown), 6), squeeze=False)
+    for ax, key in zip(axes[0], shown):
+        st = stages[key]
+        for orb, col in (("l1", "tab:green"), ("l2", "tab:purple")):
+            path = block.get("orbits", {}).get(orb, {}).get("path")
+            if path:
+                ax.plot(path["x_km"], path["y_km"], lw=1.0, color=col, label=f"{orb.upper()} Lyapunov")
+        p = st["path"]
+        x, y, on = p["x_km"], p["y_km"], p["thrusting"]
+        ax.plot(x, y, lw=0.8, color="tab:blue", label="coast")
+        for k, r in enumerate(runs_of([f > 0 for f in on])):
+            lo = max(r[0] - 1, 0)
+            ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=1.6, color="tab:red",
+                    label="thrust" if k == 0 else None)
+        pp = st.get("patch_points_km", [])
+        ax.plot([q[0] for q in pp], [q[1] for q in pp], ".", ms=3, color="k", label="patch points")
+        arrows = st.get("thrust_arrows", [])
+        if arrows:
+            span = max(max(x) - min(x), max(y) - min(y))
+            sc = 0.06 * span
+            ax.quiver([a[0] for a in arrows], [a[1] for a in arrows],
+                      [a[2] * a[4] * sc for a in arrows], [a[3] * a[4] * sc for a in arrows],
+                      angles="xy", scale_units="xy", scale=1, color="tab:red", width=0.003)
+        ax.plot([(1 - mu) * l_km], [0.0], "o", color="0.4", ms=6, label="Moon")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.set_xlabel("x [km] (rotating)")
+        ax.set_ylabel("y [km]")
+        ax.grid(True, lw=0.3)
+        ax.set_title(f"{key}: {st['iterations']} iterations, {st['propellant_kg']:.3f} kg "
+                     f"({st['status']})", fontsize=10)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"{name}: transfer, thrust direction arc-constant in the rotating frame "
+                 "(arrows: direction at each thrust arc's start, length by throttle)", fontsize=10)
+    fig.tight_layout()
+    out = os.path.join(d, "transfer.png")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    written.append(out)
+    lle = stages.get("rotating-lle", {}).get("lle_weights", [])
+    if lle:
+        fig, ax = plt.subplots(figsize=(8, 3.5))
+        ax.bar(range(len(lle)), lle, color="tab:blue")
+        ax.set_xlabel("patch point")
+        ax.set_ylabel("Λ_i / Λ_min")
+        ax.set_title(f"{name}: normalized local-Lyapunov-exponent weights (LLE answer)")
+        ax.grid(True, axis="y", lw=0.3)
+        fig.tight_layout()
+        out = os.path.join(d, "lle_weights.png")
+        fig.savefig(out, dpi=110)
+        plt.close(fig)
+        written.append(out)
+    return written
+
+
 def plot(d, res, cols):
     block = res.get("two_level_targeter", {})
+    if block.get("case") == "l1_l2_low_thrust":
+        return plot_low_thrust(d, res, block)
     burns = [m for m in block.get("maneuvers", []) if m.get("duration_s", 0.0) > 0.0]
     if not burns or "moon_x_m" not in cols or "epoch_tdb_s" not in cols:
         return []
@@ -29,17 +116,8 @@ def plot(d, res, cols):
             x = [cols[a][i] / 1e3 for i in idx]
             y = [cols[c][i] / 1e3 for i in idx]
             ax.plot(x, y, lw=0.8, color="tab:blue", label="coast")
-            th = [k for k, i in enumerate(idx) if on[i] > 0.5]
             # Thrusting stretches as solid red segments.
-            runs, cur = [], []
-            for k in th:
-                if cur and k != cur[-1] + 1:
-                    runs.append(cur)
-                    cur = []
-                cur.append(k)
-            if cur:
-                runs.append(cur)
-            for n, r in enumerate(runs):
+            for n, r in enumerate(runs_of([on[i] > 0.5 for i in idx])):
                 rr = [r[0] - 1] + r if r[0] > 0 else r
                 ax.plot([x[k] for k in rr], [y[k] for k in rr], lw=2.5, color="tab:red",
                         label="burn" if n == 0 else None)

@@ -11,6 +11,7 @@
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/low_thrust_transfer.hpp"
 #include "targetkit/targeting/tei.hpp"
 
 namespace targetkit::io {
@@ -166,11 +167,171 @@ class TargeterRun final : public ProblemRun {
 
 Vec3 vec_km(const ScenarioNode& n, std::string_view key) { return n.vec3(key) * 1000.0; }
 
+// ------------------------------------------------------------ case: l1_l2_low_thrust
+class LowThrustRun final : public ProblemRun {
+ public:
+  LowThrustRun(LowThrustTransferOptions options, int samples)
+      : options_(std::move(options)), samples_(samples) {}
+
+  RunOutput solve(const RunContext& ctx) override {
+    RunOutput out;
+    const auto& o = options_;
+    const LowThrustTransferProblem pb = build_l1_l2_transfer(o);
+    const auto& g = pb.guess;
+    const double l_km = o.system.length_m / 1000.0, v_mps = o.system.velocity_mps();
+    const double days = o.system.time_s / 86400.0;
+    if (ctx.progress) {
+      ctx.progress(fmt::format(
+          "guess: L1 Lyapunov C = {:.6f} (period {:.3f} d), L2 Lyapunov C = {:.6f} (period "
+          "{:.3f} d); manifold cuts {:.1f} km, {:.3f} m/s apart; bridge of {} thrust arcs closed "
+          "in {} Newton iterations",
+          g.l1.jacobi, g.l1.period * days, g.l2.jacobi, g.l2.period * days,
+          g.cut_position_gap * l_km, g.cut_velocity_gap * v_mps, o.bridge_arcs,
+          g.bridge_iterations));
+    }
+    const auto stages = solve_l1_l2_transfer(pb, ctx.progress);
+    const LowThrustStage& last = stages.back();
+    out.result = low_thrust_stage_report(pb, last, samples_);
+    auto& b = out.block;
+    b["case"] = "l1_l2_low_thrust";
+    b["model"] = pb.propagator->description();
+    b["system"] = {
+        {"length_km", l_km}, {"time_days", days}, {"mu", o.system.mu}, {"velocity_mps", v_mps}};
+    b["stage"] = last.name;
+    b["patch_points"] = g.points.size();
+    b["orbits"] = {{"l1",
+                    {{"jacobi", g.l1.jacobi},
+                     {"period_days", g.l1.period * days},
+                     {"x0_km", g.l1.x0[0] * l_km},
+                     {"phase", g.phase_l1}}},
+                   {"l2",
+                    {{"jacobi", g.l2.jacobi},
+                     {"period_days", g.l2.period * days},
+                     {"x0_km", g.l2.x0[0] * l_km},
+                     {"phase", g.phase_l2}}}};
+    b["guess"] = {{"cut_position_gap_km", g.cut_position_gap * l_km},
+                  {"cut_velocity_gap_mps", g.cut_velocity_gap * v_mps},
+                  {"manifold_time_l1_days", g.manifold_time_l1 * days},
+                  {"manifold_time_l2_days", g.manifold_time_l2 * days},
+                  {"bridge_arcs", o.bridge_arcs},
+                  {"bridge_iterations", g.bridge_iterations},
+                  {"bridge_residual_nd", g.bridge_residual}};
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& st : stages) {
+      const auto& r = st.solved.result;
+      nlohmann::json j = {
+          {"name", st.name},
+          {"thrust_axes", st.axes == dynamics::ThrustAxes::Inertial ? "inertial" : "rotating"},
+          {"weighting",
+           st.weighting == Level2Weighting::LocalLyapunov ? "local_lyapunov" : "minimum_norm"},
+          {"status", std::string(to_string(r.status))},
+          {"message", r.message},
+          {"iterations", r.iterations},
+          {"guess_position_discontinuity_km", st.guess_discontinuity.position * l_km},
+          {"guess_velocity_discontinuity_mps", st.guess_discontinuity.velocity * v_mps},
+          {"propellant_kg", st.propellant_kg},
+          {"reflight_position_gap_km", st.reflight_position_gap * l_km},
+          {"reflight_velocity_gap_mps", st.reflight_velocity_gap * v_mps},
+          {"lle_weights", st.lle_weights}};
+      // The path for the plots (rotating frame), the patch points and the thrust direction at
+      // the start of each thrust arc.
+      const LowThrustPath lp = low_thrust_stage_path(pb, st, samples_);
+      const nlohmann::json path = {
+          {"x_km", lp.x_km}, {"y_km", lp.y_km}, {"thrusting", lp.thrusting}};
+      nlohmann::json arrows = nlohmann::json::array();
+      nlohmann::json points = nlohmann::json::array();
+      for (const auto& p : st.solved.points) {
+        points.push_back({p.r[0] * l_km, p.r[1] * l_km});
+        if (!p.burn) continue;
+        const Vec3 d = dynamics::FiniteThrustAngles<dynamics::Cr3bp>::direction_in_axes(
+            p.burn->angles[1], p.burn->angles[2]);
+        arrows.push_back({p.r[0] * l_km, p.r[1] * l_km, d[0], d[1],
+                          p.burn->thrust() / p.burn->engine_parameters.thrust});
+      }
+      j["path"] = path;
+      j["patch_points_km"] = points;
+      j["thrust_arrows"] = arrows;  // [x_km, y_km, dir_x, dir_y, throttle T/T_max]
+      list.push_back(j);
+    }
+    b["stages"] = list;
+    for (const bool l2 : {false, true}) {
+      const LowThrustPath op = low_thrust_orbit_path(pb, l2);
+      b["orbits"][l2 ? "l2" : "l1"]["path"] = {{"x_km", op.x_km}, {"y_km", op.y_km}};
+    }
+    b["propellant_kg"] = last.propellant_kg;
+    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
+                                      out.result.iterations, out.result.message));
+    for (const auto& st : stages) {
+      out.summary.push_back(fmt::format(
+          "{:<22} {:<14} {:>2} iterations  propellant {:.6f} kg  guess gaps {:.3f} km {:.4f} m/s  "
+          "re-flight gaps {:.3g} km {:.3g} m/s",
+          st.name, to_string(st.solved.result.status), st.solved.result.iterations,
+          st.propellant_kg, st.guess_discontinuity.position * l_km,
+          st.guess_discontinuity.velocity * v_mps, st.reflight_position_gap * l_km,
+          st.reflight_velocity_gap * v_mps));
+    }
+    return out;
+  }
+
+ private:
+  LowThrustTransferOptions options_;
+  int samples_;
+};
+
+std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoch) {
+  LowThrustTransferOptions o;
+  // t = 0 of the reports: the scenario's epoch if it gives one, else J2000.
+  if (root.has("epoch")) o.epoch_tdb_s = epoch.tdb_seconds();
+  if (auto sys = root.child_opt("system")) {
+    o.system.length_m =
+        1000.0 * sys->number_or("length_km", o.system.length_m / 1000.0, Range::positive());
+    o.system.time_s =
+        86400.0 * sys->number_or("time_days", o.system.time_s / 86400.0, Range::positive());
+    o.system.mu = sys->number_or("mu", o.system.mu, Range{0.0, 0.5, true, false});
+  }
+  if (auto v = root.child_opt("vehicle")) {
+    o.mass_kg = v->number_or("mass_kg", o.mass_kg, Range::positive());
+    o.isp_s = v->number_or("isp_s", o.isp_s, Range::positive());
+    o.thrust_n = v->number_or("thrust_N", o.thrust_n, Range::positive());
+    o.g0_mps2 = v->number_or("g0_mps2", o.g0_mps2, Range::closed(9.0, 10.0));
+  }
+  if (auto orb = root.child_opt("orbits")) {
+    o.jacobi_l1 = orb->number_or("l1_jacobi", o.jacobi_l1, Range::closed(2.9, 3.2));
+    o.jacobi_l2 = orb->number_or("l2_jacobi", o.jacobi_l2, Range::closed(2.9, 3.2));
+  }
+  if (auto gs = root.child_opt("guess")) {
+    o.patch_points = gs->integer_or("patch_points", o.patch_points, 10, 1000);
+    o.phases = gs->integer_or("phases", o.phases, 8, 10000);
+    o.manifold_offset =
+        gs->number_or("manifold_offset_nd", o.manifold_offset, Range{0.0, 1e-2, true, true});
+    o.max_manifold_time =
+        gs->number_or("max_manifold_time_nd", o.max_manifold_time, Range::positive());
+    o.bridge_arcs = gs->integer_or("bridge_arcs", o.bridge_arcs, 1, 1000);
+    o.bridge_time = gs->number_or("bridge_time_nd", o.bridge_time, Range::positive());
+    o.initial_gamma =
+        gs->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
+  }
+  if (auto s = root.child_opt("solver")) {
+    auto& t = o.targeter;
+    t.max_iterations = s->integer_or("max_iterations", t.max_iterations, 0, 10000);
+    t.velocity_tolerance =
+        s->number_or("velocity_tolerance_nd", t.velocity_tolerance, Range::positive());
+    t.level1.position_tolerance = s->number_or("level1_position_tolerance_nd",
+                                               t.level1.position_tolerance, Range::positive());
+  }
+  int samples = 20;
+  if (auto out = root.child_opt("output"))
+    samples = out->integer_or("samples_per_arc", samples, 2, 10000);
+  return std::make_unique<LowThrustRun>(o, samples);
+}
+
+// ------------------------------------------------------------ case: trans_earth_injection
 std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch& epoch) {
+  const std::string which = root.string("case", {"trans_earth_injection", "l1_l2_low_thrust"});
+  if (which == "l1_l2_low_thrust") return load_l1_l2_low_thrust(root, epoch);
   TeiMission m;
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");
   m.epoch = epoch;
-  (void)root.string("case", {"trans_earth_injection"});  // validated: the only case
   // Model.
   if (auto model = root.child_opt("model")) {
     m.central = parse_body(model->string_or("central_body", "moon", {"moon", "earth"}));
@@ -301,7 +462,8 @@ KindHandler kind_two_level_targeter() {
   return {"two_level_targeter",
           "two-level targeter: three-burn trans-Earth injection from lunar orbit to "
           "entry-interface targets with a ΔV-sum limit, impulsive then (burns) finite burns and "
-          "(engine_out) an engine-out re-plan",
+          "(engine_out) an engine-out re-plan; or (case l1_l2_low_thrust) the CR3BP low-thrust "
+          "transfer between L1 and L2 Lyapunov orbits on thrust and coast arcs",
           &load_targeter};
 }
 

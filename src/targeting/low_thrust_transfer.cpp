@@ -436,7 +436,7 @@ SolveResult low_thrust_stage_report(const LowThrustTransferProblem& pb, const Lo
     const Burn& b = *p.burn;
     ManeuverRecord mr;
     mr.name = fmt::format("thrust-{}", ++index);
-    mr.start_epoch = Epoch::from_tdb_seconds(p.t * t_star);
+    mr.start_epoch = Epoch::from_tdb_seconds(o.epoch_tdb_s + p.t * t_star);
     mr.start_s = p.t * t_star;
     mr.duration_s = b.duration * t_star;
     mr.dv_mps = b.delta_v(p.mass) * v_star;
@@ -464,6 +464,32 @@ SolveResult low_thrust_stage_report(const LowThrustTransferProblem& pb, const Lo
     tab.rows.push_back(std::move(row));
   }
   return r;
+}
+
+LowThrustPath low_thrust_stage_path(const LowThrustTransferProblem& pb, const LowThrustStage& st,
+                                    int samples_per_arc) {
+  const double l_km = pb.options.system.length_m / 1000.0;
+  LowThrustPath out;
+  for (const auto& ps : sample_patch_points(*pb.propagator, st.solved.points, samples_per_arc)) {
+    out.x_km.push_back(ps.sample.x[0] * l_km);
+    out.y_km.push_back(ps.sample.x[1] * l_km);
+    out.thrusting.push_back(ps.sample.thrusting ? 1 : 0);
+  }
+  return out;
+}
+
+LowThrustPath low_thrust_orbit_path(const LowThrustTransferProblem& pb, bool l2, int samples) {
+  const auto& orbit = l2 ? pb.guess.l2 : pb.guess.l1;
+  const double l_km = pb.options.system.length_m / 1000.0;
+  LowThrustPath out;
+  for (const auto& [t, x] :
+       pb.propagator->sample(0.0, orbit.x0, orbit.period, std::max(2, samples))) {
+    (void)t;
+    out.x_km.push_back(x[0] * l_km);
+    out.y_km.push_back(x[1] * l_km);
+    out.thrusting.push_back(0);
+  }
+  return out;
 }
 
 }  // namespace targetkit::targeting

@@ -387,3 +387,40 @@ TEST_F(CliTest, PropellantBudgetShortfallIsInfeasible) {
       << j.at("message");
   EXPECT_NE(o.out.find(expected), std::string::npos) << o.out;
 }
+
+// The L1-to-L2 low-thrust transfer through the command (issue 12): both rotating-frame
+// re-targetings converge, the stages and the plot data are in result.json, trajectory.csv marks
+// the thrust arcs, and `check` accepts the scenario.
+TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/earth-moon-l1-l2-low-thrust.yaml";
+  EXPECT_EQ(run_cli("check '" + scenario + "'").code, 0);
+  const auto out = dir_ / "ll";
+  const auto o = run_cli("run '" + scenario + "' --out '" + out.string() + "'");
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j.at("status"), "converged");
+  const auto& b = j.at("two_level_targeter");
+  EXPECT_EQ(b.at("case"), "l1_l2_low_thrust");
+  ASSERT_EQ(b.at("stages").size(), 3u);
+  for (const auto& st : b.at("stages")) {
+    EXPECT_EQ(st.at("status"), "converged") << st.at("name");
+    EXPECT_EQ(st.at("lle_weights").size(), 53u);
+    EXPECT_EQ(st.at("path").at("x_km").size(), st.at("path").at("thrusting").size());
+  }
+  EXPECT_EQ(b.at("stages")[2].at("weighting"), "local_lyapunov");
+  EXPECT_NEAR(b.at("propellant_kg").get<double>(),
+              b.at("stages")[2].at("propellant_kg").get<double>(), 1e-12);
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("mass_kg,thrusting"), std::string::npos) << header;
+  int thrusting = 0;
+  for (std::string line; std::getline(csv, line);) thrusting += line.back() == '1';
+  EXPECT_GT(thrusting, 100);
+  // A misspelled key of this case is named.
+  const auto bad = run_cli("check '" + scenario + "' --set guess.bridge_arcs=0");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("bridge_arcs"), std::string::npos) << bad.out;
+}

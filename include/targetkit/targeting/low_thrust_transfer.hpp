@@ -38,6 +38,8 @@ struct LowThrustTransferOptions {
   double isp_s = 2000.0;
   double thrust_n = 0.2;  ///< T_max
   double g0_mps2 = constants::kG0;
+  /// Epoch of t = 0 in the reports [TDB s since J2000] (the CR3BP itself has none).
+  double epoch_tdb_s = 0.0;
   double jacobi_l1 = 3.15;         ///< Jacobi constant of the departure L1 Lyapunov orbit
   double jacobi_l2 = 3.10;         ///< Jacobi constant of the arrival L2 Lyapunov orbit
   int phases = 120;                ///< orbit phases sampled on each orbit for the manifold cuts
@@ -127,5 +129,17 @@ std::vector<LowThrustStage> solve_l1_l2_transfer(
 /// (rotating-frame km and km/s, mass, thrusting flag, samples per arc).
 SolveResult low_thrust_stage_report(const LowThrustTransferProblem& problem,
                                     const LowThrustStage& stage, int samples_per_arc = 20);
+
+/// A rotating-frame path for plots [km]: samples of every arc and whether the engine is on.
+struct LowThrustPath {
+  std::vector<double> x_km, y_km;
+  std::vector<int> thrusting;
+};
+/// The answer of a stage, `samples_per_arc` samples per arc.
+LowThrustPath low_thrust_stage_path(const LowThrustTransferProblem& problem,
+                                    const LowThrustStage& stage, int samples_per_arc = 20);
+/// One period of the departure (`l2` false) or the arrival (`l2` true) orbit.
+LowThrustPath low_thrust_orbit_path(const LowThrustTransferProblem& problem, bool l2,
+                                    int samples = 200);
 
 }  // namespace targetkit::targeting
