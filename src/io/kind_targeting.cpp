@@ -11,6 +11,7 @@
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/custom_problem.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
 #include "targetkit/targeting/tei.hpp"
 
@@ -325,10 +326,195 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   return std::make_unique<LowThrustRun>(o, samples);
 }
 
+// ------------------------------------------------------------ case: custom
+class CustomRun final : public ProblemRun {
+ public:
+  CustomRun(CustomProblemSpec spec, double epoch_tdb_s, int samples)
+      : spec_(std::move(spec)), epoch_(epoch_tdb_s), samples_(samples) {}
+
+  RunOutput solve(const RunContext& ctx) override {
+    RunOutput out;
+    const CustomSolution sol = solve_custom_problem(spec_);
+    out.result = custom_problem_report(spec_, sol, epoch_, samples_);
+    const bool cr3bp = spec_.model.type == CustomModelSpec::Type::Cr3bp;
+    const double l = cr3bp ? spec_.model.system.length_m : 1.0;
+    const double v = cr3bp ? spec_.model.system.velocity_mps() : 1.0;
+    auto& b = out.block;
+    b["case"] = "custom";
+    b["model"] = sol.model_description;
+    b["patch_points"] = sol.solved.points.size();
+    b["iterations"] = out.result.iterations;
+    b["delta_v_sum_mps"] = out.result.total_dv_mps();
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : sol.solved.points) {
+      pts.push_back({{"name", p.name},
+                     {"t_s", p.t * (cr3bp ? spec_.model.system.time_s : 1.0)},
+                     {"position_km", {p.r[0] * l / 1e3, p.r[1] * l / 1e3, p.r[2] * l / 1e3}},
+                     {"velocity_in_kmps",
+                      {p.v_minus[0] * v / 1e3, p.v_minus[1] * v / 1e3, p.v_minus[2] * v / 1e3}},
+                     {"velocity_out_kmps",
+                      {p.v_plus[0] * v / 1e3, p.v_plus[1] * v / 1e3, p.v_plus[2] * v / 1e3}},
+                     {"maneuver", p.maneuver}});
+    }
+    b["points"] = pts;
+    if (sol.solved.result.status == SolveStatus::Converged) {
+      b["reflight"] = {{"max_position_gap_km", sol.reflight.max_position_gap * l / 1e3},
+                       {"max_velocity_gap_mps", sol.reflight.max_velocity_gap * v}};
+      out.summary.push_back(
+          fmt::format("re-flight (one continuous propagation): largest gaps {:.3g} km, {:.3g} m/s",
+                      sol.reflight.max_position_gap * l / 1e3, sol.reflight.max_velocity_gap * v));
+    }
+    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
+                                      out.result.iterations, out.result.message));
+    (void)ctx;
+    return out;
+  }
+
+ private:
+  CustomProblemSpec spec_;
+  double epoch_;
+  int samples_;
+};
+
+std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& epoch) {
+  CustomProblemSpec spec;
+  auto& m = spec.model;
+  const auto model = root.child("model");
+  const std::string type = model.string("type", {"two_body", "two_body_j2", "cr3bp"});
+  m.type = type == "cr3bp"         ? CustomModelSpec::Type::Cr3bp
+           : type == "two_body_j2" ? CustomModelSpec::Type::TwoBodyJ2
+                                   : CustomModelSpec::Type::TwoBody;
+  const bool cr3bp = m.type == CustomModelSpec::Type::Cr3bp;
+  if (cr3bp) {
+    m.system = dynamics::cr3bp_system(model.string_or("system", "earth-moon", {"earth-moon"}));
+    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    m.integrator.abs_tol = model.number_or("abs_tol_nd", 1e-12, Range::positive());
+    model.accept({"central_body", "abs_tol_m"});
+  } else {
+    m.central = parse_body(model.string_or("central_body", "earth", {"earth", "moon"}));
+    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    m.integrator.abs_tol = model.number_or("abs_tol_m", 1e-6, Range::positive());
+    model.accept({"system", "abs_tol_nd"});
+  }
+  // Units of the file: km, km/s and s (two-body), or nondimensional (CR3BP).
+  const char* pos_key = cr3bp ? "position_nd" : "position_km";
+  const char* vel_key = cr3bp ? "velocity_nd" : "velocity_kmps";
+  const char* t_key = cr3bp ? "t_nd" : "t_s";
+  const double k = cr3bp ? 1.0 : 1000.0;
+  double mass = 0.0;
+  if (auto veh = root.child_opt("vehicle")) {
+    mass = veh->number_or("mass_kg", 0.0, Range::non_negative());
+    spec.targeter.impulsive_isp_s = veh->number_or("isp_s", 0.0, Range::non_negative());
+  }
+  const auto nodes = root.children("patch_points");
+  if (nodes.size() < 2) root.fail("patch_points", "give at least two patch points");
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    const auto& n = nodes[i];
+    PatchPoint p;
+    p.name = n.string_or("name", fmt::format("P{}", i));
+    p.t = n.number(t_key);
+    p.r = n.vec3(pos_key) * k;
+    p.v_minus = p.v_plus = n.vec3(vel_key) * k;
+    p.maneuver = n.boolean_or("maneuver", false);
+    // A maneuver point may give the outgoing velocity of its guess separately.
+    const char* vout_key = cr3bp ? "velocity_out_nd" : "velocity_out_kmps";
+    if (n.has(vout_key)) {
+      if (!p.maneuver) n.fail(vout_key, "only a maneuver point has a separate outgoing velocity");
+      p.v_plus = n.vec3(vout_key) * k;
+    }
+    const auto holds = n.has("hold") ? n.strings("hold", {"position", "x", "y", "z", "epoch"})
+                                     : std::vector<std::string>{};
+    for (const auto& h : holds) {
+      if (h == "position") p.free_position = {false, false, false};
+      if (h == "x") p.free_position[0] = false;
+      if (h == "y") p.free_position[1] = false;
+      if (h == "z") p.free_position[2] = false;
+      if (h == "epoch") p.free_epoch = false;
+    }
+    if (n.has("level1_free_velocity")) {
+      const auto fv = n.strings("level1_free_velocity", {"x", "y", "z"});
+      p.level1_free_velocity = {false, false, false};
+      for (const auto& c : fv) p.level1_free_velocity[static_cast<std::size_t>(c[0] - 'x')] = true;
+    }
+    spec.points.push_back(p);
+  }
+  spec.points.front().mass = mass;
+  const int np = static_cast<int>(spec.points.size());
+  const double vtol_default = cr3bp ? 1e-6 : 1e-3;
+  if (auto cons = root.children("constraints"); !cons.empty()) {
+    for (const auto& c : cons) {
+      CustomConstraintSpec cs;
+      const std::string t = c.string("type", {"fixed_velocity", "apse", "minimum_altitude",
+                                              "delta_v_sum", "propellant", "epoch_bounds"});
+      const bool pointwise = t != "delta_v_sum" && t != "propellant";
+      if (pointwise) cs.point = c.integer("point", 0, np - 1);
+      if (t == "fixed_velocity") {
+        cs.type = CustomConstraintSpec::Type::FixedVelocity;
+        cs.outgoing = c.string_or("which", "outgoing", {"outgoing", "incoming"}) == "outgoing";
+        const auto& p = spec.points[static_cast<std::size_t>(cs.point)];
+        cs.velocity =
+            c.has(vel_key) ? Vec3(c.vec3(vel_key) * k) : (cs.outgoing ? p.v_plus : p.v_minus);
+        cs.tolerance =
+            c.number_or(cr3bp ? "tolerance_nd" : "tolerance_mps", vtol_default, Range::positive());
+      } else if (t == "apse") {
+        cs.type = CustomConstraintSpec::Type::Apse;
+        cs.tolerance = c.number_or("tolerance", cr3bp ? 1e-9 : 1e-3, Range::positive());
+      } else if (t == "minimum_altitude") {
+        cs.type = CustomConstraintSpec::Type::MinimumAltitude;
+        cs.value = c.number(cr3bp ? "altitude_nd" : "altitude_km", Range::non_negative()) * k;
+        cs.tolerance = c.number_or(cr3bp ? "tolerance_nd" : "tolerance_m", cr3bp ? 1e-9 : 1.0,
+                                   Range::positive());
+      } else if (t == "delta_v_sum") {
+        cs.type = CustomConstraintSpec::Type::DeltaVSum;
+        cs.value = c.number(cr3bp ? "max_nd" : "max_kmps", Range::positive()) * k;
+        cs.tolerance =
+            c.number_or(cr3bp ? "tolerance_nd" : "tolerance_mps", vtol_default, Range::positive());
+      } else if (t == "propellant") {
+        cs.type = CustomConstraintSpec::Type::Propellant;
+        cs.value = c.number("max_kg", Range::positive());
+        cs.tolerance = c.number_or("tolerance_kg", 1e-3, Range::positive());
+      } else {
+        cs.type = CustomConstraintSpec::Type::EpochBounds;
+        if (c.has(cr3bp ? "min_nd" : "min_s")) cs.lower = c.number(cr3bp ? "min_nd" : "min_s");
+        if (c.has(cr3bp ? "max_nd" : "max_s")) cs.upper = c.number(cr3bp ? "max_nd" : "max_s");
+        if (!cs.lower && !cs.upper) c.fail("type", "epoch_bounds needs min_s or max_s (or both)");
+        cs.tolerance = c.number_or("tolerance", 1e-3, Range::positive());
+      }
+      spec.constraints.push_back(cs);
+    }
+  }
+  auto& o = spec.targeter;
+  o.velocity_tolerance = vtol_default;
+  o.level1.position_tolerance = cr3bp ? 1e-8 : 1e-3;
+  if (cr3bp) o.position_scale = 1.0;
+  if (auto s = root.child_opt("solver")) {
+    o.max_iterations = s->integer_or("max_iterations", 40, 0, 10000);
+    o.velocity_tolerance = s->number_or(cr3bp ? "velocity_tolerance_nd" : "velocity_tolerance_mps",
+                                        o.velocity_tolerance, Range::positive());
+    o.level1.position_tolerance =
+        s->number_or(cr3bp ? "level1_position_tolerance_nd" : "level1_position_tolerance_m",
+                     o.level1.position_tolerance, Range::positive());
+    o.weighting = s->string_or("weighting", "minimum_norm", {"minimum_norm", "local_lyapunov"}) ==
+                          "local_lyapunov"
+                      ? Level2Weighting::LocalLyapunov
+                      : Level2Weighting::MinimumNorm;
+    if (!cr3bp)
+      o.position_scale = 1000.0 * s->number_or("position_scale_km", 1.0, Range::positive());
+    o.time_scale = s->number_or(cr3bp ? "time_scale_nd" : "time_scale_s", 1.0, Range::positive());
+  }
+  int samples = 40;
+  if (auto out = root.child_opt("output"))
+    samples = out->integer_or("samples_per_arc", 40, 2, 10000);
+  const double epoch_s = root.has("epoch") ? epoch.tdb_seconds() : 0.0;
+  return std::make_unique<CustomRun>(std::move(spec), epoch_s, samples);
+}
+
 // ------------------------------------------------------------ case: trans_earth_injection
 std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch& epoch) {
-  const std::string which = root.string("case", {"trans_earth_injection", "l1_l2_low_thrust"});
+  const std::string which =
+      root.string("case", {"trans_earth_injection", "l1_l2_low_thrust", "custom"});
   if (which == "l1_l2_low_thrust") return load_l1_l2_low_thrust(root, epoch);
+  if (which == "custom") return load_custom(root, epoch);
   TeiMission m;
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");
   m.epoch = epoch;
@@ -463,7 +649,8 @@ KindHandler kind_two_level_targeter() {
           "two-level targeter: three-burn trans-Earth injection from lunar orbit to "
           "entry-interface targets with a ΔV-sum limit, impulsive then (burns) finite burns and "
           "(engine_out) an engine-out re-plan; or (case l1_l2_low_thrust) the CR3BP low-thrust "
-          "transfer between L1 and L2 Lyapunov orbits on thrust and coast arcs",
+          "transfer between L1 and L2 Lyapunov orbits on thrust and coast arcs; or (case custom) a "
+          "problem of your own: model, patch points, maneuvers and constraints by name",
           &load_targeter};
 }
 

@@ -282,7 +282,11 @@ void MinimumAltitude::initialize_slacks(const ConstraintContext& c, VecX& slacks
   const auto& p = at(c, point_);
   const double d2 = (p.r - body_.state_at(p.t).head<3>()).squaredNorm();
   const double rmin = radius_ + altitude_;
-  slacks[c.slack_offset] = std::sqrt(std::max(d2 - rmin * rmin, 1e-4 * rmin * rmin));
+  // Met: the slack that makes the row exact. Violated or active: zero, so that the row acts as
+  // the equality |r - r_b| = r_min and Level II moves the point (a floor of 1e-2 r_min, as
+  // before, made the row -ψ²/2 with ψ halving per iteration and large ψ steps overshoot when
+  // r_min is large, e.g. at GEO radius).
+  slacks[c.slack_offset] = std::sqrt(std::max(d2 - rmin * rmin, 0.0));
 }
 void MinimumAltitude::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
                                Eigen::Ref<MatX> u) const {

@@ -42,6 +42,13 @@ class CliTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
+  // Runs scenarios/<file> into `out` (exit code checked by the caller) and parses result.json.
+  nlohmann::json run_scenario(const std::string& file, const fs::path& out, Outcome& o) {
+    const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/" + file;
+    o = run_cli("run '" + scenario + "' --out '" + out.string() + "'");
+    std::ifstream in(out / "result.json");
+    return in ? nlohmann::json::parse(in) : nlohmann::json::object();
+  }
   std::string write(const std::string& name, const std::string& text) {
     const auto p = dir_ / name;
     std::ofstream(p, std::ios::binary) << text;
@@ -396,10 +403,9 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
       std::string(TK_SOURCE_DIR) + "/scenarios/earth-moon-l1-l2-low-thrust.yaml";
   EXPECT_EQ(run_cli("check '" + scenario + "'").code, 0);
   const auto out = dir_ / "ll";
-  const auto o = run_cli("run '" + scenario + "' --out '" + out.string() + "'");
+  Outcome o;
+  const auto j = run_scenario("earth-moon-l1-l2-low-thrust.yaml", out, o);
   ASSERT_EQ(o.code, 0) << o.out;
-  std::ifstream in(out / "result.json");
-  const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j.at("status"), "converged");
   const auto& b = j.at("two_level_targeter");
   EXPECT_EQ(b.at("case"), "l1_l2_low_thrust");
@@ -423,4 +429,23 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
   const auto bad = run_cli("check '" + scenario + "' --set guess.bridge_arcs=0");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("bridge_arcs"), std::string::npos) << bad.out;
+}
+
+// A problem written from scratch (issue 12): the LEO-to-GEO walk-through scenario converges with
+// every constraint met, and a misspelled constraint type is named with the ones there are.
+TEST_F(CliTest, UserWrittenTargetingProblemRuns) {
+  const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/leo-geo-two-burn-j2.yaml";
+  Outcome o;
+  const auto j = run_scenario("leo-geo-two-burn-j2.yaml", dir_ / "lg", o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(j.at("status"), "converged");
+  const auto& b = j.at("two_level_targeter");
+  EXPECT_EQ(b.at("case"), "custom");
+  EXPECT_LT(b.at("reflight").at("max_position_gap_km").get<double>(), 1e-3);
+  for (const auto& c : j.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+  ASSERT_EQ(j.at("maneuvers").size(), 2u);
+  const auto bad = run_cli("check '" + scenario + "' --set constraints[1].type=apsis");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("apsis"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("apse"), std::string::npos) << bad.out;
 }

@@ -1,0 +1,88 @@
+#pragma once
+/// @file A targeting problem written by the user rather than a named case: the model, the
+/// patch points with their freedoms and maneuvers, and constraints by name from the library
+/// (what GMAT's Target/Vary/Achieve or an Astrogator sequence says, in patch-point form).
+/// The scenario keys are in docs/methods-targeting.md, "Targeting problems of your own"; the
+/// io layer parses them into a CustomProblemSpec, solve_custom_problem() runs the two-level
+/// targeter and re-flies the answer, custom_problem_report() builds the result.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "targetkit/core/body.hpp"
+#include "targetkit/core/result.hpp"
+#include "targetkit/dynamics/cr3bp.hpp"
+#include "targetkit/propagation/integrator.hpp"
+#include "targetkit/targeting/arc_propagator.hpp"
+#include "targetkit/targeting/targeter.hpp"
+
+namespace targetkit::targeting {
+
+/// The dynamical model of a user-posed problem.
+struct CustomModelSpec {
+  enum class Type {
+    TwoBody,    ///< point mass of `central` (SI, inertial axes)
+    TwoBodyJ2,  ///< point mass + J2 of `central` about the ICRF z axis
+    Cr3bp       ///< circular restricted three-body problem `system` (nondimensional, rotating)
+  };
+  Type type = Type::TwoBody;
+  Body central = Body::Earth;
+  dynamics::Cr3bpSystem system = dynamics::earth_moon();
+  propagation::IntegratorOptions integrator = {1e-12, 1e-6, 0.0, 0.0, 1000000, false};
+};
+
+/// One constraint by name, in the propagator's units (SI for two-body; nondimensional for the
+/// CR3BP).
+struct CustomConstraintSpec {
+  enum class Type {
+    FixedVelocity,    ///< v⁺ (or v⁻) of `point` equals `velocity`
+    Apse,             ///< `point` is an apse with respect to the central body (P2 for the CR3BP)
+    MinimumAltitude,  ///< |r - r_body| >= body radius + `value` at `point` (with a slack)
+    DeltaVSum,        ///< ΣΔV <= `value`
+    Propellant,       ///< propellant <= `value` (finite burns)
+    EpochBounds       ///< `lower` <= t_point <= `upper`
+  };
+  Type type = Type::DeltaVSum;
+  int point = 0;
+  Vec3 velocity = Vec3::Zero();
+  bool outgoing = true;
+  double value = 0.0;
+  std::optional<double> lower, upper;
+  /// In the row's own units; for MinimumAltitude a distance (converted to the row's units).
+  double tolerance = 0.0;
+};
+
+/// The whole problem.
+struct CustomProblemSpec {
+  CustomModelSpec model;
+  /// Patch points in the propagator's frame and units; their freedom flags, maneuvers and burns
+  /// as the targeter reads them. mass (P0) > 0 when a burn is present or isp_s > 0.
+  std::vector<PatchPoint> points;
+  std::vector<CustomConstraintSpec> constraints;
+  TargeterOptions targeter;
+};
+
+/// The answer and its independent check.
+struct CustomSolution {
+  TargeterResult solved;
+  ContinuousFlight reflight;  ///< one continuous propagation through the answer
+  std::string model_description;
+};
+
+/// The targeter of a problem: its propagator and every constraint (`description` receives the
+/// model's description). @throws InputError for an invalid constraint.
+TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec,
+                                      std::string* description = nullptr);
+
+/// Builds the propagator and the constraints, solves, re-flies.
+/// @throws InputError for an invalid problem (naming the point or the constraint).
+CustomSolution solve_custom_problem(const CustomProblemSpec& spec);
+
+/// Status, history, constraint records, one maneuver record per impulsive maneuver (ΔV in the
+/// model axes, propellant from the targeter's impulsive Isp) and the trajectory table
+/// (`t_s, arc, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps, mass_kg, thrusting`; nondimensional
+/// columns `*_nd` for the CR3BP).
+SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSolution& solution,
+                                  double epoch_tdb_s, int samples_per_arc);
+
+}  // namespace targetkit::targeting

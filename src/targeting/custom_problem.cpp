@@ -1,0 +1,146 @@
+#include "targetkit/targeting/custom_problem.hpp"
+
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/two_body.hpp"
+#include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/model_arc_propagator.hpp"
+
+namespace targetkit::targeting {
+namespace {
+
+std::shared_ptr<const ArcPropagator> make_propagator(const CustomModelSpec& m,
+                                                     std::string& description) {
+  using Type = CustomModelSpec::Type;
+  if (m.type == Type::Cr3bp) {
+    description = fmt::format("CR3BP {} (mu = {}), rotating frame, nondimensional", m.system.name,
+                              m.system.mu);
+    return std::make_shared<ModelArcPropagator<dynamics::Cr3bp>>(dynamics::Cr3bp(m.system.mu),
+                                                                 m.integrator, description);
+  }
+  const BodyData& b = body_data(m.central);
+  if (m.type == Type::TwoBodyJ2) {
+    description = fmt::format("two-body {} + J2 ({:.8e}), inertial", b.name, b.j2);
+    return std::make_shared<ModelArcPropagator<dynamics::TwoBody>>(
+        dynamics::TwoBody(b.gm, b.j2, b.radius), m.integrator, description);
+  }
+  description = fmt::format("two-body {}, inertial", b.name);
+  return std::make_shared<ModelArcPropagator<dynamics::TwoBody>>(dynamics::TwoBody(b.gm),
+                                                                 m.integrator, description);
+}
+
+// The central body of apse and altitude constraints: the origin for two-body models, P2 (at
+// rest in the rotating frame) for the CR3BP; its radius in the model's units.
+BodyTrack central_track(const CustomModelSpec& m, double& radius, std::string& name) {
+  BodyTrack t;
+  if (m.type == CustomModelSpec::Type::Cr3bp) {
+    const double x2 = 1.0 - m.system.mu;
+    t.state = [x2](double) {
+      Vec6 s = Vec6::Zero();
+      s[0] = x2;
+      return s;
+    };
+    radius = body_data(Body::Moon).radius / m.system.length_m;
+    name = "p2";
+    return t;
+  }
+  radius = body_data(m.central).radius;
+  name = std::string(to_string(m.central));
+  return t;
+}
+
+}  // namespace
+
+TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec, std::string* description) {
+  std::string desc;
+  const auto prop = make_propagator(spec.model, desc);
+  if (description) *description = desc;
+  TwoLevelTargeter tlt(prop, spec.targeter);
+  double radius = 0.0;
+  std::string body;
+  const BodyTrack track = central_track(spec.model, radius, body);
+  // Row scale of the altitude constraint: 1000 km, or 0.01 l* in the CR3BP.
+  const double scale = spec.model.type == CustomModelSpec::Type::Cr3bp ? 1e-2 : 1e6;
+  using Type = CustomConstraintSpec::Type;
+  for (const auto& c : spec.constraints) {
+    switch (c.type) {
+      case Type::FixedVelocity:
+        tlt.add_constraint(
+            std::make_shared<FixedVelocity>(c.point, c.velocity, c.outgoing, c.tolerance));
+        break;
+      case Type::Apse:
+        tlt.add_constraint(std::make_shared<ApseConstraint>(c.point, track, body, c.tolerance));
+        break;
+      case Type::MinimumAltitude:
+        // The row is F = (|r|² - r_min² - ψ²) / (2 scale²): a distance tolerance δ becomes
+        // r_min δ / scale².
+        tlt.add_constraint(
+            std::make_shared<MinimumAltitude>(c.point, track, body, radius, c.value, scale,
+                                              (radius + c.value) * c.tolerance / (scale * scale)));
+        break;
+      case Type::DeltaVSum:
+        tlt.add_constraint(std::make_shared<DeltaVSumLimit>(c.value, c.tolerance));
+        break;
+      case Type::Propellant:
+        tlt.add_constraint(std::make_shared<PropellantBudget>(c.value, c.tolerance));
+        break;
+      case Type::EpochBounds:
+        tlt.add_constraint(std::make_shared<EpochBounds>(c.point, c.lower, c.upper, c.tolerance));
+        break;
+    }
+  }
+  return tlt;
+}
+
+CustomSolution solve_custom_problem(const CustomProblemSpec& spec) {
+  CustomSolution out;
+  const TwoLevelTargeter tlt = make_custom_targeter(spec, &out.model_description);
+  out.solved = tlt.solve(spec.points);
+  if (out.solved.result.status == SolveStatus::Converged)
+    out.reflight = fly_continuously(tlt.propagator(), out.solved.points);
+  return out;
+}
+
+SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSolution& sol,
+                                  double epoch_tdb_s, int samples_per_arc) {
+  SolveResult r = sol.solved.result;
+  std::string description;
+  const auto prop = make_propagator(spec.model, description);
+  const bool cr3bp = spec.model.type == CustomModelSpec::Type::Cr3bp;
+  const double l = cr3bp ? spec.model.system.length_m : 1.0;
+  const double ts = cr3bp ? spec.model.system.time_s : 1.0;
+  const double v = l / ts;
+  const auto& pts = sol.solved.points;
+  const double c = spec.targeter.impulsive_isp_s * constants::kG0;
+  for (const auto& p : pts) {
+    if (!p.maneuver) continue;
+    ManeuverRecord m;
+    m.name = p.name;
+    m.start_epoch = Epoch::from_tdb_seconds(epoch_tdb_s + p.t * ts);
+    m.start_s = p.t * ts;
+    const Vec3 dv = delta_v(p) * v;
+    m.dv_vector = dv;
+    m.dv_mps = dv.norm();
+    m.dv_frame = cr3bp ? "rotating" : "ICRF";
+    if (c > 0.0 && p.mass_minus > 0.0)
+      m.propellant_kg = p.mass_minus * (1.0 - std::exp(-m.dv_mps / c));
+    r.maneuvers.push_back(m);
+  }
+  auto& tab = r.trajectory;
+  tab.columns = {"t_s",    "arc",    "x_m",    "y_m",     "z_m",
+                 "vx_mps", "vy_mps", "vz_mps", "mass_kg", "thrusting"};
+  for (const PatchSample& ps : sample_patch_points(*prop, pts, samples_per_arc)) {
+    std::vector<double> row = {ps.sample.t * ts, static_cast<double>(ps.arc)};
+    for (int k = 0; k < 3; ++k) row.push_back(ps.sample.x[k] * l);
+    for (int k = 3; k < 6; ++k) row.push_back(ps.sample.x[k] * v);
+    row.push_back(ps.sample.mass);
+    row.push_back(ps.sample.thrusting ? 1.0 : 0.0);
+    tab.rows.push_back(std::move(row));
+  }
+  return r;
+}
+
+}  // namespace targetkit::targeting
