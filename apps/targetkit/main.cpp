@@ -2,11 +2,15 @@
 // result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged or
 // infeasible, 2 bad input, 3 internal error.
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <string>
@@ -16,6 +20,8 @@
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/io/result_writer.hpp"
 #include "targetkit/io/scenario.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -115,11 +121,26 @@ int cmd_plot(const std::string& dir) {
     throw InputError(
         fmt::format("plot: '{}/result.json' not found (run 'targetkit run' first)", dir));
   }
+  // Debian's interpreter has python3-matplotlib; another python3 on PATH may not. The plotter
+  // is started with an argument vector (no shell): the directory name is passed as it is.
   const std::string py =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = fmt::format("'{}' '{}' '{}'", py, plot_script(), dir);
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) throw Error(fmt::format("plot: '{}' failed with status {}", cmd, rc));
+  const std::string script = plot_script();
+  std::vector<char*> args = {const_cast<char*>(py.c_str()), const_cast<char*>(script.c_str()),
+                             const_cast<char*>(dir.c_str()), nullptr};
+  pid_t pid = 0;
+  const int err = posix_spawnp(&pid, py.c_str(), nullptr, nullptr, args.data(), environ);
+  if (err != 0) {
+    throw Error(fmt::format("plot: cannot start '{}': {}", py, std::strerror(err)));
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) {
+    throw Error(fmt::format("plot: waiting for '{}' failed: {}", py, std::strerror(errno)));
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw Error(fmt::format("plot: '{} {} {}' failed with status {}", py, script, dir,
+                            WIFEXITED(status) ? WEXITSTATUS(status) : -1));
+  }
   return kExitSolved;
 }
 

@@ -449,3 +449,24 @@ TEST_F(CliTest, UserWrittenTargetingProblemRuns) {
   EXPECT_NE(bad.out.find("apsis"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("apse"), std::string::npos) << bad.out;
 }
+
+// `plot` starts the plotter with an argument vector, not through a shell (issue 17): a result
+// directory whose name holds a quote and a command is plotted, and the command does not run.
+TEST_F(CliTest, PlotDirectoryNameIsNotAShellCommand) {
+  Outcome o;
+  const auto src = dir_ / "lg";
+  (void)run_scenario("leo-geo-two-burn-j2.yaml", src, o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  const fs::path evil = dir_ / "x';touch PWNED;'";
+  fs::create_directories(evil);
+  fs::copy_file(src / "result.json", evil / "result.json");
+  fs::copy_file(src / "trajectory.csv", evil / "trajectory.csv");
+  const fs::path here = fs::current_path();
+  fs::current_path(dir_);
+  const auto p = run_cli("plot \"" + evil.string() + "\"");
+  fs::current_path(here);
+  EXPECT_EQ(p.code, 0) << p.out;
+  EXPECT_FALSE(fs::exists(dir_ / "PWNED"));
+  EXPECT_FALSE(fs::exists(here / "PWNED"));
+  EXPECT_TRUE(fs::exists(evil / "trajectory.png")) << p.out;
+}
