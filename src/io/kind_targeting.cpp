@@ -376,6 +376,51 @@ class CustomRun final : public ProblemRun {
   int samples_;
 };
 
+// A finite burn of a custom patch point on an engine of the `engines` block: a split arc
+// (`duration_s` / `duration_nd`) or a thrust arc (`whole_arc: true`), direction u
+// (`direction`, with `axes` inertial / vnb for two-body models; model / inertial for the CR3BP)
+// or throttle angles (`angles_rad`: γ, α, β with T = T_max sin²γ), and whether Level I also
+// varies v⁺ (`velocity_design`).
+Burn read_custom_burn(const ScenarioNode& root, const ScenarioNode& bn, bool cr3bp,
+                      const CustomProblemSpec& spec, double mass_kg) {
+  const auto eng = root.child("engines");
+  Burn b;
+  b.engine = bn.string("engine", eng.keys());
+  const auto e = eng.child(b.engine);
+  const double thrust = e.number("thrust_N", Range::positive());
+  const double isp = e.number("isp_s", Range::positive());
+  const double g0 = e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
+  if (cr3bp) {
+    if (!(mass_kg > 0.0))
+      bn.fail("engine", "a burn in the CR3BP needs vehicle.mass_kg > 0 (the mass unit)");
+    b.engine_parameters = dynamics::cr3bp_engine(spec.model.system, thrust, isp, mass_kg, g0);
+  } else {
+    b.engine_parameters = dynamics::EngineParameters::from_si(thrust, isp, g0);
+  }
+  b.whole_arc = bn.boolean_or("whole_arc", false);
+  const char* dur_key = cr3bp ? "duration_nd" : "duration_s";
+  if (b.whole_arc) {
+    bn.accept({dur_key});
+  } else {
+    b.duration = bn.number(dur_key, Range::positive());
+  }
+  b.velocity_design = bn.boolean_or("velocity_design", false);
+  if (bn.has("angles_rad")) {
+    b.controls = BurnControls::ThrottleAngles;
+    b.angles = bn.vec3("angles_rad");
+    bn.accept({"direction"});
+  } else {
+    b.direction = bn.vec3("direction");
+    if (!(b.direction.norm() > 0.0)) bn.fail("direction", "the burn direction must be non-zero");
+  }
+  const std::string axes = cr3bp ? bn.string_or("axes", "model", {"model", "inertial", "vnb"})
+                                 : bn.string_or("axes", "inertial", {"inertial", "vnb"});
+  b.axes.axes = axes == "vnb"                   ? dynamics::ThrustAxes::Vnb
+                : (cr3bp && axes == "inertial") ? dynamics::ThrustAxes::Inertial
+                                                : dynamics::ThrustAxes::Model;
+  return b;
+}
+
 std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& epoch) {
   CustomProblemSpec spec;
   auto& m = spec.model;
@@ -436,9 +481,28 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       p.level1_free_velocity = {false, false, false};
       for (const auto& c : fv) p.level1_free_velocity[static_cast<std::size_t>(c[0] - 'x')] = true;
     }
+    if (auto bn = n.child_opt("burn")) {
+      p.burn = read_custom_burn(root, *bn, cr3bp, spec, mass);
+      p.burn->axes.reference_time = p.t;  // inertial axes coincide with the model's at ignition
+    }
     spec.points.push_back(p);
   }
-  spec.points.front().mass = mass;
+  if (root.has("engines")) {
+    // Every engine is validated, used or not.
+    const auto eng = root.child("engines");
+    for (const auto& name : eng.keys()) {
+      const auto e = eng.child(name);
+      (void)e.number("thrust_N", Range::positive());
+      (void)e.number("isp_s", Range::positive());
+      (void)e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
+    }
+  }
+  // The CR3BP's mass unit is the initial mass (cr3bp_engine): the mass state starts at 1.
+  spec.mass_unit_kg = cr3bp && mass > 0.0 ? mass : 1.0;
+  // The targeter's impulsive exhaust velocity Isp g0 is in model units: scale by 1/v* in the
+  // CR3BP.
+  if (cr3bp) spec.targeter.impulsive_isp_s /= spec.model.system.velocity_mps();
+  spec.points.front().mass = cr3bp && mass > 0.0 ? 1.0 : mass;
   const int np = static_cast<int>(spec.points.size());
   const double vtol_default = cr3bp ? 1e-6 : 1e-3;
   if (auto cons = root.children("constraints"); !cons.empty()) {

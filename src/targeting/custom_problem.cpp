@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/frames.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
@@ -114,19 +115,38 @@ SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSol
   const double ts = cr3bp ? spec.model.system.time_s : 1.0;
   const double v = l / ts;
   const auto& pts = sol.solved.points;
-  const double c = spec.targeter.impulsive_isp_s * constants::kG0;
+  // Exhaust velocity of the impulsive bookkeeping in m/s (the targeter's is in model units).
+  const double c = spec.targeter.impulsive_isp_s * constants::kG0 * v;
+  const double mu_kg = spec.mass_unit_kg;
   for (const auto& p : pts) {
-    if (!p.maneuver) continue;
+    if (!p.maneuver && !p.burn) continue;
     ManeuverRecord m;
     m.name = p.name;
     m.start_epoch = Epoch::from_tdb_seconds(epoch_tdb_s + p.t * ts);
     m.start_s = p.t * ts;
-    const Vec3 dv = delta_v(p) * v;
-    m.dv_vector = dv;
-    m.dv_mps = dv.norm();
     m.dv_frame = cr3bp ? "rotating" : "ICRF";
-    if (c > 0.0 && p.mass_minus > 0.0)
-      m.propellant_kg = p.mass_minus * (1.0 - std::exp(-m.dv_mps / c));
+    if (p.burn) {
+      const Burn& b = *p.burn;
+      Vec3 dir = b.controls == BurnControls::Direction
+                     ? Vec3(b.direction.normalized())
+                     : dynamics::FiniteThrustAngles<dynamics::Cr3bp>::direction_in_axes(
+                           b.angles[1], b.angles[2]);
+      if (b.axes.axes == dynamics::ThrustAxes::Vnb) {
+        dir = vnb_to_icrf_matrix(make_state(p.r - b.axes.vnb_center, p.v_plus)) * dir;
+      }
+      m.duration_s = b.duration * ts;
+      m.propellant_kg = b.propellant() * mu_kg;
+      m.dv_mps = b.delta_v(p.mass) * v;
+      m.direction = dir;
+      m.dv_vector = m.dv_mps * dir;
+      m.engine = b.engine;
+    } else {
+      const Vec3 dv = delta_v(p) * v;
+      m.dv_vector = dv;
+      m.dv_mps = dv.norm();
+      if (c > 0.0 && p.mass_minus > 0.0)
+        m.propellant_kg = p.mass_minus * mu_kg * (1.0 - std::exp(-m.dv_mps / c));
+    }
     r.maneuvers.push_back(m);
   }
   auto& tab = r.trajectory;
@@ -136,7 +156,7 @@ SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSol
     std::vector<double> row = {ps.sample.t * ts, static_cast<double>(ps.arc)};
     for (int k = 0; k < 3; ++k) row.push_back(ps.sample.x[k] * l);
     for (int k = 3; k < 6; ++k) row.push_back(ps.sample.x[k] * v);
-    row.push_back(ps.sample.mass);
+    row.push_back(ps.sample.mass * mu_kg);
     row.push_back(ps.sample.thrusting ? 1.0 : 0.0);
     tab.rows.push_back(std::move(row));
   }

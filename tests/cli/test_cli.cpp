@@ -470,3 +470,25 @@ TEST_F(CliTest, PlotDirectoryNameIsNotAShellCommand) {
   EXPECT_FALSE(fs::exists(here / "PWNED"));
   EXPECT_TRUE(fs::exists(evil / "trajectory.png")) << p.out;
 }
+
+// The same walk-through with finite burns on a named engine: converged, and each burn's
+// propellant is ṁΔt and its ΔV the rocket equation on the mass left by the burn before it.
+TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
+  Outcome o;
+  const auto j = run_scenario("leo-geo-finite-j2.yaml", dir_ / "lf", o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(j.at("status"), "converged");
+  const double mdot = 10000.0 / (320.0 * 9.80665), c = 320.0 * 9.80665;
+  double mass = 2000.0;
+  ASSERT_EQ(j.at("maneuvers").size(), 2u);
+  for (const auto& m : j.at("maneuvers")) {
+    const double dt = m.at("duration_s").get<double>();
+    const double prop = m.at("propellant_kg").get<double>();
+    EXPECT_GT(dt, 50.0);
+    EXPECT_NEAR(prop, mdot * dt, 1e-9 * prop);
+    EXPECT_NEAR(m.at("dv_mps").get<double>(), c * std::log(mass / (mass - prop)), 1e-6);
+    mass -= prop;
+  }
+  // Finite burns cost more than the impulses of the impulsive walk-through (gravity losses).
+  EXPECT_GT(j.at("total_dv_mps").get<double>(), 3893.0);
+}

@@ -60,6 +60,8 @@ struct CustomProblemSpec {
   std::vector<PatchPoint> points;
   std::vector<CustomConstraintSpec> constraints;
   TargeterOptions targeter;
+  /// Kilograms per unit of the propagator's mass (the initial mass in the CR3BP, 1 otherwise).
+  double mass_unit_kg = 1.0;
 };
 
 /// The answer and its independent check.
@@ -79,7 +81,8 @@ TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec,
 CustomSolution solve_custom_problem(const CustomProblemSpec& spec);
 
 /// Status, history, constraint records, one maneuver record per impulsive maneuver (ΔV in the
-/// model axes, propellant from the targeter's impulsive Isp) and the trajectory table
+/// model axes, propellant from the targeter's impulsive Isp) or finite burn (duration, ṁΔt,
+/// rocket-equation ΔV, engine, direction at ignition in the model axes) and the trajectory table
 /// (`t_s, arc, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps, mass_kg, thrusting`; nondimensional
 /// columns `*_nd` for the CR3BP).
 SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSolution& solution,
