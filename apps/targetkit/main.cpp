@@ -61,6 +61,7 @@ std::string plot_script() {
 int cmd_run(const std::string& path, const std::string& out_dir,
             const std::vector<std::string>& overrides, bool quiet, bool verbose) {
   auto l = load(path, overrides);
+  io::check_output_dir(out_dir);  // an unwritable --out is bad input, found before the solve
   io::RunContext ctx;
   ctx.verbose = verbose;
   ctx.output_dir = out_dir;

@@ -97,6 +97,21 @@ nlohmann::json result_to_json(const SolveResult& r, const ResultMeta& meta,
   return doc;
 }
 
+void check_output_dir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) {
+    throw InputError(
+        fmt::format("--out '{}': cannot create the output directory: {}", dir, ec.message()));
+  }
+  const std::string probe = dir + "/.targetkit-write-check";
+  {
+    std::ofstream out(probe);
+    if (!out) throw InputError(fmt::format("--out '{}': the directory is not writable", dir));
+  }
+  std::filesystem::remove(probe, ec);
+}
+
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,
                                             const TrajectoryTable& traj) {
   std::vector<std::string> warnings;

@@ -492,3 +492,12 @@ TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
   // Finite burns cost more than the impulses of the impulsive walk-through (gravity losses).
   EXPECT_GT(j.at("total_dv_mps").get<double>(), 3893.0);
 }
+
+// An unwritable --out is bad input found before the solve (issue 17): exit 2, named.
+TEST_F(CliTest, UnwritableOutputDirectoryIsBadInputBeforeSolving) {
+  const auto p = write("leo.yaml", kLeo);
+  const auto o = run_cli("run " + p + " --out /proc/targetkit-out");
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("--out '/proc/targetkit-out'"), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("converged"), std::string::npos) << o.out;  // nothing was solved
+}

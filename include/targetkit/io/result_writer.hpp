@@ -27,6 +27,10 @@ std::vector<std::string> sanitize_non_finite(nlohmann::json& doc);
 /// Writes DIR/result.json and DIR/trajectory.csv (creating DIR).
 /// A non-finite trajectory value is written as an empty field and reported in the returned
 /// warnings. @throws Error if the files cannot be written.
+/// Creates `dir` and checks that a file can be written there, before any solve.
+/// @throws InputError naming the directory and the reason.
+void check_output_dir(const std::string& dir);
+
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,
                                             const TrajectoryTable& trajectory);
 
