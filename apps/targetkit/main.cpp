@@ -68,6 +68,7 @@ int cmd_run(const std::string& path, const std::string& out_dir,
   if (!quiet) ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   const auto t0 = std::chrono::steady_clock::now();
   io::RunOutput out = l.run->solve(ctx);
+  flag_unmet_constraints(out.result);  // a reported constraint not met is not a success
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   io::ResultMeta meta{l.name, path, l.kind, l.epoch, wall};
   auto doc = io::result_to_json(out.result, meta, out.block);

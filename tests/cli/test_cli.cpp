@@ -501,3 +501,15 @@ TEST_F(CliTest, UnwritableOutputDirectoryIsBadInputBeforeSolving) {
   EXPECT_NE(o.out.find("--out '/proc/targetkit-out'"), std::string::npos) << o.out;
   EXPECT_EQ(o.out.find("converged"), std::string::npos) << o.out;  // nothing was solved
 }
+
+// The exit code tells the truth (issue 17): a landing flown to touchdown outside its acceptance
+// tolerance (final position error 1.17 m against 1 m) is not a success: exit 1, status
+// constraints_not_met, the message naming the constraint.
+TEST_F(CliTest, UnmetReportedConstraintExitsOne) {
+  Outcome o;
+  const auto j = run_scenario("lunar-landing-divert-corrected.yaml", dir_ / "ldc", o);
+  EXPECT_EQ(o.code, 1) << o.out;
+  EXPECT_EQ(j.at("status"), "constraints_not_met");
+  EXPECT_NE(j.at("message").get<std::string>().find("final_position_error_m"), std::string::npos)
+      << j.at("message");
+}

@@ -12,8 +12,10 @@
 
 namespace targetkit {
 
-enum class SolveStatus { Converged, NotConverged, Infeasible };
-/// "converged", "not_converged", "infeasible".
+/// ConstraintsNotMet: the solver finished, but a constraint it reports is not satisfied (e.g. a
+/// landing flown to touchdown outside its acceptance tolerance); see flag_unmet_constraints().
+enum class SolveStatus { Converged, NotConverged, Infeasible, ConstraintsNotMet };
+/// "converged", "not_converged", "infeasible", "constraints_not_met".
 std::string_view to_string(SolveStatus status);
 
 /// One iteration of a solver.
@@ -72,5 +74,10 @@ struct SolveResult {
     return s;
   }
 };
+
+/// The exit code tells the truth: a Converged result whose constraint records include one that
+/// is not satisfied becomes ConstraintsNotMet, its message naming each such constraint with the
+/// value achieved and the target. Other statuses are left as they are.
+void flag_unmet_constraints(SolveResult& result);
 
 }  // namespace targetkit

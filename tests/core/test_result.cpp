@@ -1,0 +1,31 @@
+// flag_unmet_constraints: a converged result with an unsatisfied constraint record becomes
+// constraints_not_met with the constraint named; satisfied or already failed results are kept.
+#include <gtest/gtest.h>
+
+#include "targetkit/core/result.hpp"
+
+namespace {
+using namespace targetkit;
+
+TEST(Result, UnmetConstraintTurnsConvergedIntoConstraintsNotMet) {
+  SolveResult r;
+  r.status = SolveStatus::Converged;
+  r.message = "done";
+  r.constraints.push_back({"a_m", 0.5, 0.0, 1.0, true, "upper_bound"});
+  flag_unmet_constraints(r);
+  EXPECT_EQ(r.status, SolveStatus::Converged);
+  EXPECT_EQ(r.message, "done");
+  r.constraints.push_back({"final_error_m", 1.17, 0.0, 1.0, false, "upper_bound"});
+  flag_unmet_constraints(r);
+  EXPECT_EQ(r.status, SolveStatus::ConstraintsNotMet);
+  EXPECT_EQ(to_string(r.status), "constraints_not_met");
+  EXPECT_EQ(r.message,
+            "constraints not met: final_error_m = 1.17 (at most 0, tolerance 1); solver: done");
+  SolveResult f;
+  f.status = SolveStatus::NotConverged;
+  f.constraints.push_back({"x", 1.0, 0.0, 0.1, false, "equality"});
+  flag_unmet_constraints(f);
+  EXPECT_EQ(f.status, SolveStatus::NotConverged);
+}
+
+}  // namespace
