@@ -49,7 +49,10 @@ class FixedVelocity final : public Constraint {
  public:
   /// @param outgoing true: v_k^+, false: v_k^-; @param tolerance > 0
   FixedVelocity(int point, const Vec3& velocity, bool outgoing, double tolerance);
-  [[nodiscard]] std::string name() const override { return "fixed_velocity"; }
+  /// Names carry the point ("fixed_velocity@0"), so that two of a kind are told apart.
+  [[nodiscard]] std::string name() const override {
+    return "fixed_velocity@" + std::to_string(point_);
+  }
   [[nodiscard]] int rows() const override { return 3; }
   void validate(const std::vector<PatchPoint>& points) const override;
   void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
@@ -71,7 +74,9 @@ class EpochBounds final : public Constraint {
   /// @throws InputError if both bounds are absent or lo > hi.
   EpochBounds(int point, std::optional<double> lower, std::optional<double> upper,
               double tolerance);
-  [[nodiscard]] std::string name() const override { return "epoch_bounds"; }
+  [[nodiscard]] std::string name() const override {
+    return "epoch_bounds@" + std::to_string(point_);
+  }
   [[nodiscard]] VecX slack_scales() const override;
   [[nodiscard]] int rows() const override;
   [[nodiscard]] int slack_count() const override { return rows(); }
@@ -147,7 +152,9 @@ class PropellantBudget final : public Constraint {
 class ApseConstraint final : public Constraint {
  public:
   ApseConstraint(int point, BodyTrack body, std::string body_name, double tolerance);
-  [[nodiscard]] std::string name() const override { return "apse_" + body_name_; }
+  [[nodiscard]] std::string name() const override {
+    return "apse_" + body_name_ + "@" + std::to_string(point_);
+  }
   [[nodiscard]] int rows() const override { return 1; }
   void validate(const std::vector<PatchPoint>& points) const override;
   void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
@@ -168,7 +175,9 @@ class MinimumAltitude final : public Constraint {
  public:
   MinimumAltitude(int point, BodyTrack body, std::string body_name, double body_radius,
                   double min_altitude, double scale, double tolerance);
-  [[nodiscard]] std::string name() const override { return "min_altitude_" + body_name_; }
+  [[nodiscard]] std::string name() const override {
+    return "min_altitude_" + body_name_ + "@" + std::to_string(point_);
+  }
   [[nodiscard]] VecX slack_scales() const override;
   [[nodiscard]] int rows() const override { return 1; }
   [[nodiscard]] int slack_count() const override { return 1; }
