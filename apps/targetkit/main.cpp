@@ -2,6 +2,7 @@
 // result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged or
 // infeasible, 2 bad input, 3 internal error.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -62,6 +63,11 @@ int cmd_run(const std::string& path, const std::string& out_dir,
             const std::vector<std::string>& overrides, bool quiet, bool verbose) {
   auto l = load(path, overrides);
   io::check_output_dir(out_dir);  // an unwritable --out is bad input, found before the solve
+  // A reused --out keeps no other run's files (a Shuttle result beside last week's runs.csv).
+  if (const auto removed = io::remove_previous_results(out_dir); !removed.empty() && !quiet) {
+    fmt::print(stderr, "removed the previous run's files from {}: {}\n", out_dir,
+               fmt::join(removed, ", "));
+  }
   io::RunContext ctx;
   ctx.verbose = verbose;
   ctx.output_dir = out_dir;

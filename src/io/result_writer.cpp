@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -110,6 +111,21 @@ void check_output_dir(const std::string& dir) {
     if (!out) throw InputError(fmt::format("--out '{}': the directory is not writable", dir));
   }
   std::filesystem::remove(probe, ec);
+}
+
+std::vector<std::string> remove_previous_results(const std::string& dir) {
+  // What a run or `targetkit plot` writes: the result files, the Monte Carlo table, figures.
+  std::vector<std::string> removed;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    const bool ours = name == "result.json" || name == "trajectory.csv" || name == "runs.csv" ||
+                      entry.path().extension() == ".png";
+    if (ours && std::filesystem::remove(entry.path(), ec)) removed.push_back(name);
+  }
+  std::sort(removed.begin(), removed.end());
+  return removed;
 }
 
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,

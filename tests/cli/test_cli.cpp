@@ -513,3 +513,21 @@ TEST_F(CliTest, UnmetReportedConstraintExitsOne) {
   EXPECT_NE(j.at("message").get<std::string>().find("final_position_error_m"), std::string::npos)
       << j.at("message");
 }
+
+// A reused --out keeps no other run's files (issue 17): runs.csv and a figure of an earlier run
+// are removed, files that are not Targetkit's are kept.
+TEST_F(CliTest, ReusedOutputDirectoryKeepsOnlyThisRunsFiles) {
+  const auto p = write("leo.yaml", kLeo);
+  const auto out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "runs.csv") << "old\n";
+  std::ofstream(out / "figure1.png") << "old";
+  std::ofstream(out / "notes.txt") << "mine";
+  const auto o = run_cli("run " + p + " --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_FALSE(fs::exists(out / "runs.csv"));
+  EXPECT_FALSE(fs::exists(out / "figure1.png"));
+  EXPECT_TRUE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "result.json"));
+  EXPECT_NE(o.out.find("removed the previous run's files"), std::string::npos) << o.out;
+}
