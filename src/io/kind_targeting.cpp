@@ -323,6 +323,11 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   int samples = 20;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", samples, 2, 10000);
+  try {
+    validate(o);  // check finds what run would reject before solving
+  } catch (const InputError& e) {
+    root.fail("guess", e.what());
+  }
   return std::make_unique<LowThrustRun>(o, samples);
 }
 

@@ -116,7 +116,7 @@ TargeterOptions LowThrustTransferOptions::default_targeter_options() {
   return o;
 }
 
-LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& o) {
+void validate(const LowThrustTransferOptions& o) {
   require(o.mass_kg > 0.0 && std::isfinite(o.mass_kg), "mass_kg",
           fmt::format("must be > 0, got {}", o.mass_kg));
   require(o.thrust_n > 0.0 && std::isfinite(o.thrust_n), "thrust_n",
@@ -135,6 +135,10 @@ LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& o)
           fmt::format("must be > 0, got {}", o.bridge_time));
   require(o.initial_gamma > 0.0 && o.initial_gamma < M_PI, "initial_gamma",
           fmt::format("must be in (0, pi), got {}", o.initial_gamma));
+}
+
+LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& o) {
+  validate(o);
   LowThrustTransferProblem pb;
   pb.options = o;
   const Cr3bp model(o.system.mu);

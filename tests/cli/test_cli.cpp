@@ -425,10 +425,16 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
   int thrusting = 0;
   for (std::string line; std::getline(csv, line);) thrusting += line.back() == '1';
   EXPECT_GT(thrusting, 100);
-  // A misspelled key of this case is named.
+  // An option out of range is named, and so is one that only the problem builder can judge
+  // (more bridge arcs than the patch points hold): `check` finds what `run` would reject.
   const auto bad = run_cli("check '" + scenario + "' --set guess.bridge_arcs=0");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("bridge_arcs"), std::string::npos) << bad.out;
+  const auto many = run_cli("check '" + scenario + "' --set guess.bridge_arcs=60");
+  EXPECT_EQ(many.code, 2) << many.out;
+  EXPECT_NE(many.out.find("bridge_arcs must be in [1, patch_points - 3 = 50], got 60"),
+            std::string::npos)
+      << many.out;
 }
 
 // A problem written from scratch (issue 12): the LEO-to-GEO walk-through scenario converges with

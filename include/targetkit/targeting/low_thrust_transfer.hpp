@@ -110,6 +110,10 @@ struct LowThrustTransferProblem {
   LowThrustTransferGuess guess;
 };
 
+/// Checks the options (what `targetkit check` can know without solving).
+/// @throws InputError naming the option.
+void validate(const LowThrustTransferOptions& options);
+
 /// Builds the orbits, the manifold cuts and the guess. @throws InputError for invalid options
 /// (naming the option); NumericalError if an orbit or the cut search fails.
 LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& options);
