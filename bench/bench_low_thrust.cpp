@@ -13,7 +13,6 @@
 #include <string>
 
 #include "targetkit/core/error.hpp"
-#include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
 
 namespace {
@@ -50,14 +49,7 @@ void retarget(benchmark::State& state, bool lle) {
   const auto pb = build_l1_l2_transfer(LowThrustTransferOptions{});
   const auto stages = solve_l1_l2_transfer(pb);
   const auto& st = stages.at(lle ? 2 : 1);
-  TargeterOptions to = pb.options.targeter;
-  to.weighting = st.weighting;
-  TwoLevelTargeter tlt(pb.propagator, to);
-  const int n = static_cast<int>(st.guess.size());
-  tlt.add_constraint(std::make_shared<FixedVelocity>(0, Vec3(pb.guess.departure.tail<3>()), true,
-                                                     to.velocity_tolerance));
-  tlt.add_constraint(std::make_shared<FixedVelocity>(n - 1, Vec3(pb.guess.arrival.tail<3>()), false,
-                                                     to.velocity_tolerance));
+  const TwoLevelTargeter tlt = make_l1_l2_targeter(pb, st.weighting, st.guess);
   int iterations = 0;
   for (auto _ : state) {
     const auto r = tlt.solve(st.guess);
@@ -98,14 +90,8 @@ int robustness(int n) {
     }
     std::string line;
     for (int w = 0; w < 2; ++w) {
-      TargeterOptions to = pb.options.targeter;
-      to.weighting = w == 0 ? Level2Weighting::MinimumNorm : Level2Weighting::LocalLyapunov;
-      TwoLevelTargeter tlt(pb.propagator, to);
-      const int np = static_cast<int>(pts.size());
-      tlt.add_constraint(std::make_shared<FixedVelocity>(0, Vec3(pb.guess.departure.tail<3>()),
-                                                         true, to.velocity_tolerance));
-      tlt.add_constraint(std::make_shared<FixedVelocity>(np - 1, Vec3(pb.guess.arrival.tail<3>()),
-                                                         false, to.velocity_tolerance));
+      const TwoLevelTargeter tlt = make_l1_l2_targeter(
+          pb, w == 0 ? Level2Weighting::MinimumNorm : Level2Weighting::LocalLyapunov, pts);
       std::string what;
       bool good = false;
       try {

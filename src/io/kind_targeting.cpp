@@ -337,7 +337,7 @@ class CustomRun final : public ProblemRun {
   CustomRun(CustomProblemSpec spec, double epoch_tdb_s, int samples)
       : spec_(std::move(spec)), epoch_(epoch_tdb_s), samples_(samples) {}
 
-  RunOutput solve(const RunContext& ctx) override {
+  RunOutput solve(const RunContext& /*ctx*/) override {
     RunOutput out;
     const CustomSolution sol = solve_custom_problem(spec_);
     out.result = custom_problem_report(spec_, sol, epoch_, samples_);
@@ -371,7 +371,6 @@ class CustomRun final : public ProblemRun {
     }
     out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
                                       out.result.iterations, out.result.message));
-    (void)ctx;
     return out;
   }
 

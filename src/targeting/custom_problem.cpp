@@ -99,17 +99,18 @@ TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec, std::string
 CustomSolution solve_custom_problem(const CustomProblemSpec& spec) {
   CustomSolution out;
   const TwoLevelTargeter tlt = make_custom_targeter(spec, &out.model_description);
+  out.propagator = tlt.propagator_ptr();
   out.solved = tlt.solve(spec.points);
   if (out.solved.result.status == SolveStatus::Converged)
-    out.reflight = fly_continuously(tlt.propagator(), out.solved.points);
+    out.reflight = fly_continuously(*out.propagator, out.solved.points);
   return out;
 }
 
 SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSolution& sol,
                                   double epoch_tdb_s, int samples_per_arc) {
   SolveResult r = sol.solved.result;
-  std::string description;
-  const auto prop = make_propagator(spec.model, description);
+  const auto& prop = sol.propagator;
+  if (!prop) throw InputError("custom problem report: the solution has no propagator (not solved)");
   const bool cr3bp = spec.model.type == CustomModelSpec::Type::Cr3bp;
   const double l = cr3bp ? spec.model.system.length_m : 1.0;
   const double ts = cr3bp ? spec.model.system.time_s : 1.0;

@@ -346,11 +346,29 @@ Discontinuity patch_point_discontinuity(const ArcPropagator& propagator,
   return d;
 }
 
+TwoLevelTargeter make_l1_l2_targeter(const LowThrustTransferProblem& pb, Level2Weighting weighting,
+                                     const std::vector<PatchPoint>& guess) {
+  TargeterOptions to = pb.options.targeter;
+  to.weighting = weighting;
+  TwoLevelTargeter tlt(pb.propagator, to);
+  // Boundary velocities (York & Howell: v_1,d^- - v_1^+ = 0, v_k^- - v_k,d^+ = 0); the
+  // boundary positions are held by the points' freedom flags. Where P0 starts a burn without a
+  // velocity design, v⁺ is held at the departure velocity by construction (no row).
+  const auto& p0 = guess.front();
+  if (!(p0.burn && !p0.burn->velocity_design)) {
+    tlt.add_constraint(std::make_shared<FixedVelocity>(0, Vec3(pb.guess.departure.tail<3>()), true,
+                                                       to.velocity_tolerance));
+  }
+  tlt.add_constraint(std::make_shared<FixedVelocity>(static_cast<int>(guess.size()) - 1,
+                                                     Vec3(pb.guess.arrival.tail<3>()), false,
+                                                     to.velocity_tolerance));
+  return tlt;
+}
+
 std::vector<LowThrustStage> solve_l1_l2_transfer(
     const LowThrustTransferProblem& pb, const std::function<void(const std::string&)>& progress) {
   const auto& o = pb.options;
   const auto& g = pb.guess;
-  const int n = static_cast<int>(g.points.size());
   const double v_star = o.system.velocity_mps();
   const double l_star_km = o.system.length_m / 1000.0;
   std::vector<LowThrustStage> stages;
@@ -365,20 +383,7 @@ std::vector<LowThrustStage> solve_l1_l2_transfer(
     }
     st.guess = guess;
     st.guess_discontinuity = patch_point_discontinuity(*pb.propagator, guess);
-    TargeterOptions to = o.targeter;
-    to.weighting = w;
-    TwoLevelTargeter tlt(pb.propagator, to);
-    // Boundary velocities (York & Howell: v_1,d^- - v_1^+ = 0, v_k^- - v_k,d^+ = 0); the
-    // boundary positions are held by the points' freedom flags.
-    // Where P0 starts a burn without a velocity design, v⁺ is held at the departure velocity
-    // by construction (no row).
-    const auto& p0 = st.guess.front();
-    if (!(p0.burn && !p0.burn->velocity_design)) {
-      tlt.add_constraint(std::make_shared<FixedVelocity>(0, Vec3(g.departure.tail<3>()), true,
-                                                         to.velocity_tolerance));
-    }
-    tlt.add_constraint(std::make_shared<FixedVelocity>(n - 1, Vec3(g.arrival.tail<3>()), false,
-                                                       to.velocity_tolerance));
+    const TwoLevelTargeter tlt = make_l1_l2_targeter(pb, w, st.guess);
     st.solved = tlt.solve(st.guess);
     if (!st.solved.points.empty())
       st.propellant_kg = (1.0 - st.solved.points.back().mass_minus) * o.mass_kg;

@@ -5,6 +5,7 @@
 /// The scenario keys are in docs/methods-targeting.md, "Targeting problems of your own"; the
 /// io layer parses them into a CustomProblemSpec, solve_custom_problem() runs the two-level
 /// targeter and re-flies the answer, custom_problem_report() builds the result.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -69,6 +70,7 @@ struct CustomSolution {
   TargeterResult solved;
   ContinuousFlight reflight;  ///< one continuous propagation through the answer
   std::string model_description;
+  std::shared_ptr<const ArcPropagator> propagator;  ///< the model that flew it
 };
 
 /// The targeter of a problem: its propagator and every constraint (`description` receives the

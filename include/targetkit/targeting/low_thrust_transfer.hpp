@@ -122,6 +122,12 @@ LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& op
 Discontinuity patch_point_discontinuity(const ArcPropagator& propagator,
                                         const std::vector<PatchPoint>& points);
 
+/// The targeter of one stage: the problem's options with `weighting`, and the boundary-velocity
+/// constraints at the first and last points of `guess`.
+TwoLevelTargeter make_l1_l2_targeter(const LowThrustTransferProblem& problem,
+                                     Level2Weighting weighting,
+                                     const std::vector<PatchPoint>& guess);
+
 /// The inertial stage, then the two rotating stages from its answer. Stops after a stage that
 /// does not converge. `progress` (may be empty) receives one line per stage.
 std::vector<LowThrustStage> solve_l1_l2_transfer(

@@ -105,6 +105,9 @@ class TwoLevelTargeter {
   }
   [[nodiscard]] const TargeterOptions& options() const { return options_; }
   [[nodiscard]] const ArcPropagator& propagator() const { return *propagator_; }
+  [[nodiscard]] const std::shared_ptr<const ArcPropagator>& propagator_ptr() const {
+    return propagator_;
+  }
 
   /// Runs global iterations from `guess` until every constraint row is within tolerance.
   /// Never throws for a numerical failure: stall, divergence, Level I failure or an integrator
