@@ -3,12 +3,14 @@
 // docs/methods-targeting.md, "Scenario keys".
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
+#include "targetkit/io/patch_point_file.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/custom_problem.hpp"
@@ -24,6 +26,24 @@ namespace {
 using namespace targetkit::targeting;
 constexpr double kDeg = constants::kDegToRad;
 
+// Patch points as rows of the patch-point file (io/patch_point_file.hpp): time from `t0`,
+// positions and velocities divided by the file's units (km and km/s; 1 for nondimensional).
+std::vector<PatchPointRow> patch_point_rows(const std::vector<PatchPoint>& pts, double t0,
+                                            double length_unit, double velocity_unit) {
+  std::vector<PatchPointRow> rows;
+  for (const auto& p : pts) {
+    PatchPointRow r;
+    r.name = p.name;
+    r.t = p.t - t0;
+    r.position = p.r / length_unit;
+    r.velocity = p.v_minus / velocity_unit;
+    r.maneuver = p.maneuver;
+    if (p.maneuver) r.velocity_out = Vec3(p.v_plus / velocity_unit);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 class TargeterRun final : public ProblemRun {
  public:
   TargeterRun(TeiMission mission, int samples) : mission_(std::move(mission)), samples_(samples) {}
@@ -38,6 +58,25 @@ class TargeterRun final : public ProblemRun {
     }
     const std::vector<TeiStage> stages = solve_tei(pb, ctx.progress);
     const TeiStage& last = stages.back();
+    if (!ctx.output_dir.empty()) {
+      // The generator's guess and the answer's states, in the file form `case: custom` reads.
+      const double t0 = mission_.epoch.tdb_seconds();
+      const std::string frame = fmt::format("{}-centred ICRF", to_string(mission_.central));
+      const std::string epoch = format_epoch(mission_.epoch, TimeScale::TDB);
+      write_patch_point_csv(
+          ctx.output_dir + "/guess_points.csv", patch_point_rows(pb.guess.points, t0, 1e3, 1e3),
+          false,
+          {fmt::format("Initial guess of the TEI generator (patched conics), {} axes, t_s from "
+                       "{} (the scenario's epoch)",
+                       frame, epoch),
+           "Patch-point file of docs/methods-targeting.md: `patch_points: {file: ...}` reads it"});
+      write_patch_point_csv(
+          ctx.output_dir + "/patch_points.csv", patch_point_rows(last.flown_points(), t0, 1e3, 1e3),
+          false,
+          {fmt::format("Patch points of the {} stage's answer ({}), {} axes, t_s from {}",
+                       last.name, to_string(last.solved.result.status), frame, epoch),
+           "States only: finite burns are in result.json's maneuvers, not in this file"});
+    }
     out.result = tei_stage_report(pb, last, samples_);
     const auto solved_points = last.flown_points();
     auto& b = out.block;
@@ -193,6 +232,14 @@ class LowThrustRun final : public ProblemRun {
     const auto stages = solve_l1_l2_transfer(pb, ctx.progress);
     const LowThrustStage& last = stages.back();
     out.result = low_thrust_stage_report(pb, last, samples_);
+    if (!ctx.output_dir.empty()) {
+      write_patch_point_csv(
+          ctx.output_dir + "/patch_points.csv", patch_point_rows(last.solved.points, 0.0, 1.0, 1.0),
+          true,
+          {fmt::format("Patch points of the {} stage's answer ({}), {}, nondimensional", last.name,
+                       to_string(last.solved.result.status), pb.propagator->description()),
+           "States only: the thrust arcs are in result.json, not in this file"});
+    }
     auto& b = out.block;
     b["case"] = "l1_l2_low_thrust";
     b["model"] = pb.propagator->description();
@@ -331,19 +378,46 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   return std::make_unique<LowThrustRun>(o, samples);
 }
 
+// Entry-interface targets (TEI case and the custom entry_interface constraint): geodetic
+// altitude, east longitude, azimuth and flight-path angle, the velocity they refer to, and the
+// tolerances.
+EntryTargets read_entry_targets(const ScenarioNode& ei) {
+  EntryTargets e;
+  e.altitude_m = 1000.0 * ei.number("altitude_km", Range::closed(0.0, 1000.0));
+  e.longitude_rad = kDeg * ei.number("longitude_deg", Range::closed(-360.0, 360.0));
+  e.azimuth_rad = kDeg * ei.number("azimuth_deg", Range::closed(-360.0, 360.0));
+  e.flight_path_angle_rad = kDeg * ei.number("flight_path_angle_deg", Range::closed(-90.0, 90.0));
+  e.velocity = ei.string_or("velocity", "inertial", {"inertial", "earth_relative"}) == "inertial"
+                   ? EntryVelocity::Inertial
+                   : EntryVelocity::EarthRelative;
+  e.altitude_tolerance_m = ei.number_or("altitude_tolerance_m", 1.0, Range::positive());
+  e.angle_tolerance_rad = kDeg * ei.number_or("angle_tolerance_deg", 1e-5, Range::positive());
+  return e;
+}
+
 // ------------------------------------------------------------ case: custom
 class CustomRun final : public ProblemRun {
  public:
   CustomRun(CustomProblemSpec spec, double epoch_tdb_s, int samples)
       : spec_(std::move(spec)), epoch_(epoch_tdb_s), samples_(samples) {}
 
-  RunOutput solve(const RunContext& /*ctx*/) override {
+  RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
     const CustomSolution sol = solve_custom_problem(spec_);
     out.result = custom_problem_report(spec_, sol, epoch_, samples_);
     const bool cr3bp = spec_.model.type == CustomModelSpec::Type::Cr3bp;
     const double l = cr3bp ? spec_.model.system.length_m : 1.0;
     const double v = cr3bp ? spec_.model.system.velocity_mps() : 1.0;
+    if (!ctx.output_dir.empty()) {
+      write_patch_point_csv(
+          ctx.output_dir + "/patch_points.csv",
+          patch_point_rows(sol.solved.points, spec_.model.time_origin, cr3bp ? 1.0 : 1e3,
+                           cr3bp ? 1.0 : 1e3),
+          cr3bp,
+          {fmt::format("Patch points of the answer ({}), {}", to_string(sol.solved.result.status),
+                       sol.model_description),
+           "States only: finite burns are in result.json's maneuvers, not in this file"});
+    }
     auto& b = out.block;
     b["case"] = "custom";
     b["model"] = sol.model_description;
@@ -352,14 +426,15 @@ class CustomRun final : public ProblemRun {
     b["delta_v_sum_mps"] = out.result.total_dv_mps();
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : sol.solved.points) {
-      pts.push_back({{"name", p.name},
-                     {"t_s", p.t * (cr3bp ? spec_.model.system.time_s : 1.0)},
-                     {"position_km", {p.r[0] * l / 1e3, p.r[1] * l / 1e3, p.r[2] * l / 1e3}},
-                     {"velocity_in_kmps",
-                      {p.v_minus[0] * v / 1e3, p.v_minus[1] * v / 1e3, p.v_minus[2] * v / 1e3}},
-                     {"velocity_out_kmps",
-                      {p.v_plus[0] * v / 1e3, p.v_plus[1] * v / 1e3, p.v_plus[2] * v / 1e3}},
-                     {"maneuver", p.maneuver}});
+      pts.push_back(
+          {{"name", p.name},
+           {"t_s", (p.t - spec_.model.time_origin) * (cr3bp ? spec_.model.system.time_s : 1.0)},
+           {"position_km", {p.r[0] * l / 1e3, p.r[1] * l / 1e3, p.r[2] * l / 1e3}},
+           {"velocity_in_kmps",
+            {p.v_minus[0] * v / 1e3, p.v_minus[1] * v / 1e3, p.v_minus[2] * v / 1e3}},
+           {"velocity_out_kmps",
+            {p.v_plus[0] * v / 1e3, p.v_plus[1] * v / 1e3, p.v_plus[2] * v / 1e3}},
+           {"maneuver", p.maneuver}});
     }
     b["points"] = pts;
     if (sol.solved.result.status == SolveStatus::Converged) {
@@ -369,8 +444,6 @@ class CustomRun final : public ProblemRun {
           fmt::format("re-flight (one continuous propagation): largest gaps {:.3g} km, {:.3g} m/s",
                       sol.reflight.max_position_gap * l / 1e3, sol.reflight.max_velocity_gap * v));
     }
-    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
-                                      out.result.iterations, out.result.message));
     return out;
   }
 
@@ -429,12 +502,27 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   CustomProblemSpec spec;
   auto& m = spec.model;
   const auto model = root.child("model");
-  const std::string type = model.string("type", {"two_body", "two_body_j2", "cr3bp"});
+  const std::string type = model.string("type", {"two_body", "two_body_j2", "cr3bp", "ephemeris"});
   m.type = type == "cr3bp"         ? CustomModelSpec::Type::Cr3bp
            : type == "two_body_j2" ? CustomModelSpec::Type::TwoBodyJ2
+           : type == "ephemeris"   ? CustomModelSpec::Type::Ephemeris
                                    : CustomModelSpec::Type::TwoBody;
   const bool cr3bp = m.type == CustomModelSpec::Type::Cr3bp;
-  if (cr3bp) {
+  if (m.type == CustomModelSpec::Type::Ephemeris) {
+    // Sun-Earth-Moon point masses on the analytic ephemeris; patch-point epochs in TDB seconds
+    // since J2000 inside (t = epoch + t_s).
+    if (!root.has("epoch")) root.fail("epoch", "the ephemeris model needs an epoch");
+    m.central = parse_body(model.string_or("central_body", "earth", {"earth", "moon"}));
+    m.sun = model.boolean_or("sun", true);
+    (void)model.string_or("ephemeris", "analytic", {"analytic"});
+    m.ephemeris = std::make_shared<AnalyticEphemeris>();
+    m.ephemeris_cache_step_s =
+        model.number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
+    m.time_origin = epoch.tdb_seconds();
+    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    m.integrator.abs_tol = model.number_or("abs_tol_m", 1e-7, Range::positive());
+    model.accept({"system", "abs_tol_nd"});
+  } else if (cr3bp) {
     m.system = dynamics::cr3bp_system(model.string_or("system", "earth-moon", {"earth-moon"}));
     m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
     m.integrator.abs_tol = model.number_or("abs_tol_nd", 1e-12, Range::positive());
@@ -455,18 +543,13 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     mass = veh->number_or("mass_kg", 0.0, Range::non_negative());
     spec.targeter.impulsive_isp_s = veh->number_or("isp_s", 0.0, Range::non_negative());
   }
-  const auto nodes = root.children("patch_points");
-  if (nodes.size() < 2) root.fail("patch_points", "give at least two patch points");
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    const auto& n = nodes[i];
-    PatchPoint p;
-    p.name = n.string_or("name", fmt::format("P{}", i));
-    p.t = n.number(t_key);
-    p.r = n.vec3(pos_key) * k;
-    p.v_minus = p.v_plus = n.vec3(vel_key) * k;
-    p.maneuver = n.boolean_or("maneuver", false);
+  // The keys a patch point may carry beyond its state: maneuver, outgoing velocity, holds,
+  // Level I freedoms, a burn. The inline form gives them with the state; the file form in
+  // `patch_points.settings`, by point name.
+  const char* vout_key = cr3bp ? "velocity_out_nd" : "velocity_out_kmps";
+  auto apply_point_keys = [&](const ScenarioNode& n, PatchPoint& p) {
+    p.maneuver = n.boolean_or("maneuver", p.maneuver);
     // A maneuver point may give the outgoing velocity of its guess separately.
-    const char* vout_key = cr3bp ? "velocity_out_nd" : "velocity_out_kmps";
     if (n.has(vout_key)) {
       if (!p.maneuver) n.fail(vout_key, "only a maneuver point has a separate outgoing velocity");
       p.v_plus = n.vec3(vout_key) * k;
@@ -489,7 +572,58 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       p.burn = read_custom_burn(root, *bn, cr3bp, spec, mass);
       p.burn->axes.reference_time = p.t;  // inertial axes coincide with the model's at ignition
     }
-    spec.points.push_back(p);
+  };
+  if (root.is_sequence("patch_points")) {
+    const auto nodes = root.children("patch_points");
+    if (nodes.size() < 2) root.fail("patch_points", "give at least two patch points");
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const auto& n = nodes[i];
+      PatchPoint p;
+      p.name = n.string_or("name", fmt::format("P{}", i));
+      p.t = n.number(t_key) + m.time_origin;
+      p.r = n.vec3(pos_key) * k;
+      p.v_minus = p.v_plus = n.vec3(vel_key) * k;
+      apply_point_keys(n, p);
+      spec.points.push_back(p);
+    }
+  } else {
+    // Patch points from a CSV file (io/patch_point_file.hpp), settings by point name.
+    const auto pp = root.child("patch_points");
+    const std::string file = pp.file_path("file");
+    std::vector<PatchPointRow> rows;
+    try {
+      rows = read_patch_point_csv(file, cr3bp);
+    } catch (const InputError& e) {
+      pp.fail("file", e.what());
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto& row = rows[i];
+      PatchPoint p;
+      p.name = row.name.empty() ? fmt::format("P{}", i) : row.name;
+      for (const auto& q : spec.points)
+        if (q.name == p.name)
+          pp.fail("file",
+                  fmt::format("{}:{}: the point name '{}' repeats", file, row.line, p.name));
+      p.t = row.t + m.time_origin;
+      p.r = row.position * k;
+      p.v_minus = p.v_plus = row.velocity * k;
+      p.maneuver = row.maneuver;
+      if (row.velocity_out) p.v_plus = *row.velocity_out * k;
+      spec.points.push_back(p);
+    }
+    if (auto set = pp.child_opt("settings")) {
+      for (const auto& name : set->keys()) {
+        auto it = std::find_if(spec.points.begin(), spec.points.end(),
+                               [&](const PatchPoint& q) { return q.name == name; });
+        if (it == spec.points.end()) {
+          std::string names;
+          for (const auto& q : spec.points) names += (names.empty() ? "" : ", ") + q.name;
+          set->fail(name,
+                    fmt::format("no patch point of that name in {} (its points: {})", file, names));
+        }
+        apply_point_keys(set->child(name), *it);
+      }
+    }
   }
   if (root.has("engines")) {
     // Every engine is validated, used or not.
@@ -512,10 +646,26 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   if (auto cons = root.children("constraints"); !cons.empty()) {
     for (const auto& c : cons) {
       CustomConstraintSpec cs;
-      const std::string t = c.string("type", {"fixed_velocity", "apse", "minimum_altitude",
-                                              "delta_v_sum", "propellant", "epoch_bounds"});
+      const std::string t =
+          c.string("type", {"fixed_velocity", "apse", "minimum_altitude", "delta_v_sum",
+                            "propellant", "epoch_bounds", "entry_interface"});
       const bool pointwise = t != "delta_v_sum" && t != "propellant";
-      if (pointwise) cs.point = c.integer("point", 0, np - 1);
+      if (pointwise) {
+        // By index or by name.
+        const std::string ps = c.string("point");
+        const bool index = !ps.empty() && ps.find_first_not_of("0123456789") == std::string::npos;
+        if (index) {
+          cs.point = c.integer("point", 0, np - 1);
+        } else {
+          auto it = std::find_if(spec.points.begin(), spec.points.end(),
+                                 [&](const PatchPoint& q) { return q.name == ps; });
+          if (it == spec.points.end())
+            c.fail("point", fmt::format("no patch point is named '{}' (give an index 0..{} or a "
+                                        "point's name)",
+                                        ps, np - 1));
+          cs.point = static_cast<int>(it - spec.points.begin());
+        }
+      }
       if (t == "fixed_velocity") {
         cs.type = CustomConstraintSpec::Type::FixedVelocity;
         cs.outgoing = c.string_or("which", "outgoing", {"outgoing", "incoming"}) == "outgoing";
@@ -541,6 +691,11 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
         cs.type = CustomConstraintSpec::Type::Propellant;
         cs.value = c.number("max_kg", Range::positive());
         cs.tolerance = c.number_or("tolerance_kg", 1e-3, Range::positive());
+      } else if (t == "entry_interface") {
+        if (m.type != CustomModelSpec::Type::Ephemeris)
+          c.fail("type", "the entry_interface constraint needs model.type: ephemeris");
+        cs.type = CustomConstraintSpec::Type::EntryInterface;
+        cs.entry = read_entry_targets(c);
       } else {
         cs.type = CustomConstraintSpec::Type::EpochBounds;
         if (c.has(cr3bp ? "min_nd" : "min_s")) cs.lower = c.number(cr3bp ? "min_nd" : "min_s");
@@ -569,6 +724,13 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     if (!cr3bp)
       o.position_scale = 1000.0 * s->number_or("position_scale_km", 1.0, Range::positive());
     o.time_scale = s->number_or(cr3bp ? "time_scale_nd" : "time_scale_s", 1.0, Range::positive());
+    // Defaults: the library's TargeterOptions.
+    o.level1.max_iterations =
+        s->integer_or("level1_max_iterations", o.level1.max_iterations, 1, 1000);
+    o.level1.line_search = s->boolean_or("level1_line_search", o.level1.line_search);
+    o.level2_line_search = s->boolean_or("level2_line_search", o.level2_line_search);
+    o.max_backtracks = s->integer_or("max_backtracks", o.max_backtracks, 0, 100);
+    o.stall_iterations = s->integer_or("stall_iterations", o.stall_iterations, 1, 1000);
   }
   int samples = 40;
   if (auto out = root.child_opt("output"))
@@ -670,18 +832,7 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   // Constraints.
   const auto con = root.child("constraints");
   m.propellant_budget_kg = con.number_or("propellant_budget_kg", 0.0, Range::non_negative());
-  const auto ei = con.child("entry_interface");
-  m.entry.altitude_m = 1000.0 * ei.number("altitude_km", Range::closed(0.0, 1000.0));
-  m.entry.longitude_rad = kDeg * ei.number("longitude_deg", Range::closed(-360.0, 360.0));
-  m.entry.azimuth_rad = kDeg * ei.number("azimuth_deg", Range::closed(-360.0, 360.0));
-  m.entry.flight_path_angle_rad =
-      kDeg * ei.number("flight_path_angle_deg", Range::closed(-90.0, 90.0));
-  m.entry.velocity =
-      ei.string_or("velocity", "inertial", {"inertial", "earth_relative"}) == "inertial"
-          ? EntryVelocity::Inertial
-          : EntryVelocity::EarthRelative;
-  m.entry.altitude_tolerance_m = ei.number_or("altitude_tolerance_m", 1.0, Range::positive());
-  m.entry.angle_tolerance_rad = kDeg * ei.number_or("angle_tolerance_deg", 1e-5, Range::positive());
+  m.entry = read_entry_targets(con.child("entry_interface"));
   m.max_delta_v_sum_mps = 1000.0 * con.number_or("delta_v_sum_max_kmps", 1.40, Range::positive());
   // Solver.
   auto& o = m.targeter;

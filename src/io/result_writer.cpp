@@ -121,6 +121,7 @@ std::vector<std::string> remove_previous_results(const std::string& dir) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
     const bool ours = name == "result.json" || name == "trajectory.csv" || name == "runs.csv" ||
+                      name == "patch_points.csv" || name == "guess_points.csv" ||
                       entry.path().extension() == ".png";
     if (ours && std::filesystem::remove(entry.path(), ec)) removed.push_back(name);
   }

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -560,5 +561,24 @@ ScenarioDocument ScenarioDocument::load(const std::string& path,
 }
 
 ScenarioNode ScenarioDocument::root() const { return ScenarioNode(root_); }
+
+bool ScenarioNode::is_sequence(std::string_view key) const {
+  impl_->requested.insert(std::string(key));
+  return impl_->node[std::string(key)].IsSequence();
+}
+
+std::string ScenarioNode::file_path(std::string_view key) const {
+  const std::string value = string(key);
+  if (value.empty()) fail(key, "expected a file name, found an empty string");
+  namespace fs = std::filesystem;
+  fs::path p(value);
+  if (p.is_relative()) p = fs::path(impl_->file).parent_path() / p;
+  std::error_code ec;
+  if (!fs::exists(p, ec))
+    fail(key, fmt::format("the file '{}' does not exist (relative paths start at the scenario "
+                          "file's directory)",
+                          p.string()));
+  return p.string();
+}
 
 }  // namespace targetkit::io

@@ -355,4 +355,19 @@ std::vector<ConstraintRecord> PropellantBudget::records(const ConstraintContext&
   return {{"propellant_kg", s, budget_, tolerance_, s <= budget_ + tolerance_, "upper_bound"}};
 }
 
+BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Body center) {
+  BodyTrack b;
+  if (target == center) return b;
+  b.state = [eph, target, center](double t) {
+    return eph->state(target, center, Epoch::from_tdb_seconds(t));
+  };
+  b.acceleration = [eph, target, center](double t) {
+    const double h = 10.0;
+    const Vec3 vp = eph->state(target, center, Epoch::from_tdb_seconds(t + h)).tail<3>();
+    const Vec3 vm = eph->state(target, center, Epoch::from_tdb_seconds(t - h)).tail<3>();
+    return Vec3((vp - vm) / (2 * h));
+  };
+  return b;
+}
+
 }  // namespace targetkit::targeting

@@ -7,15 +7,30 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/dynamics/two_body.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/ephemeris_arc_propagator.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
 namespace targetkit::targeting {
 namespace {
 
-std::shared_ptr<const ArcPropagator> make_propagator(const CustomModelSpec& m,
+std::shared_ptr<const ArcPropagator> make_propagator(const CustomProblemSpec& spec,
                                                      std::string& description) {
   using Type = CustomModelSpec::Type;
+  const CustomModelSpec& m = spec.model;
+  if (m.type == Type::Ephemeris) {
+    if (!m.ephemeris) throw InputError("custom problem: the ephemeris model has no ephemeris");
+    std::shared_ptr<const Ephemeris> eph = m.ephemeris;
+    if (m.ephemeris_cache_step_s > 0.0 && !spec.points.empty()) {
+      eph = std::make_shared<HermiteEphemerisCache>(eph, spec.points.front().t - 2.0 * 86400.0,
+                                                    spec.points.back().t + 2.0 * 86400.0,
+                                                    m.ephemeris_cache_step_s);
+    }
+    auto prop = make_ephemeris_propagator(eph, m.central, m.sun, m.integrator);
+    description = prop->description();
+    return prop;
+  }
   if (m.type == Type::Cr3bp) {
     description = fmt::format("CR3BP {} (mu = {}), rotating frame, nondimensional", m.system.name,
                               m.system.mu);
@@ -57,7 +72,7 @@ BodyTrack central_track(const CustomModelSpec& m, double& radius, std::string& n
 
 TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec, std::string* description) {
   std::string desc;
-  const auto prop = make_propagator(spec.model, desc);
+  const auto prop = make_propagator(spec, desc);
   if (description) *description = desc;
   TwoLevelTargeter tlt(prop, spec.targeter);
   double radius = 0.0;
@@ -89,8 +104,22 @@ TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec, std::string
         tlt.add_constraint(std::make_shared<PropellantBudget>(c.value, c.tolerance));
         break;
       case Type::EpochBounds:
-        tlt.add_constraint(std::make_shared<EpochBounds>(c.point, c.lower, c.upper, c.tolerance));
+        tlt.add_constraint(std::make_shared<EpochBounds>(
+            c.point, c.lower ? std::optional<double>(*c.lower + spec.model.time_origin) : c.lower,
+            c.upper ? std::optional<double>(*c.upper + spec.model.time_origin) : c.upper,
+            c.tolerance));
         break;
+      case Type::EntryInterface: {
+        if (spec.model.type != CustomModelSpec::Type::Ephemeris)
+          throw InputError(
+              "custom problem: the entry_interface constraint needs the ephemeris model (the "
+              "Earth's rotation is read at the patch point's TDB epoch)");
+        // The Earth's state relative to the propagation origin, on the model's ephemeris.
+        tlt.add_constraint(std::make_shared<EntryInterfaceConstraint>(
+            c.point, c.entry,
+            ephemeris_track(spec.model.ephemeris, spec.model.central, Body::Earth)));
+        break;
+      }
     }
   }
   return tlt;
@@ -116,6 +145,7 @@ SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSol
   const double ts = cr3bp ? spec.model.system.time_s : 1.0;
   const double v = l / ts;
   const auto& pts = sol.solved.points;
+  const double t0 = spec.model.time_origin;
   // Exhaust velocity of the impulsive bookkeeping in m/s (the targeter's is in model units).
   const double c = spec.targeter.impulsive_isp_s * constants::kG0 * v;
   const double mu_kg = spec.mass_unit_kg;
@@ -123,8 +153,8 @@ SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSol
     if (!p.maneuver && !p.burn) continue;
     ManeuverRecord m;
     m.name = p.name;
-    m.start_epoch = Epoch::from_tdb_seconds(epoch_tdb_s + p.t * ts);
-    m.start_s = p.t * ts;
+    m.start_epoch = Epoch::from_tdb_seconds(epoch_tdb_s + (p.t - t0) * ts);
+    m.start_s = (p.t - t0) * ts;
     m.dv_frame = cr3bp ? "rotating" : "ICRF";
     if (p.burn) {
       const Burn& b = *p.burn;
@@ -154,7 +184,7 @@ SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSol
   tab.columns = {"t_s",    "arc",    "x_m",    "y_m",     "z_m",
                  "vx_mps", "vy_mps", "vz_mps", "mass_kg", "thrusting"};
   for (const PatchSample& ps : sample_patch_points(*prop, pts, samples_per_arc)) {
-    std::vector<double> row = {ps.sample.t * ts, static_cast<double>(ps.arc)};
+    std::vector<double> row = {(ps.sample.t - t0) * ts, static_cast<double>(ps.arc)};
     for (int k = 0; k < 3; ++k) row.push_back(ps.sample.x[k] * l);
     for (int k = 3; k < 6; ++k) row.push_back(ps.sample.x[k] * v);
     row.push_back(ps.sample.mass * mu_kg);

@@ -16,6 +16,7 @@
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/burn_seed.hpp"
 #include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/ephemeris_arc_propagator.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
 namespace targetkit::targeting {
@@ -429,34 +430,9 @@ TeiGuess generate_tei_guess(const TeiMission& m, const Ephemeris& eph) {
 
 namespace {
 
-// Body state relative to the propagation origin, with the acceleration by central differences
-// of the ephemeris velocity (10 s steps; used only in the epoch partials).
-BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Body center) {
-  BodyTrack b;
-  if (target == center) return b;
-  b.state = [eph, target, center](double t) {
-    return eph->state(target, center, Epoch::from_tdb_seconds(t));
-  };
-  b.acceleration = [eph, target, center](double t) {
-    const double h = 10.0;
-    const Vec3 vp = eph->state(target, center, Epoch::from_tdb_seconds(t + h)).tail<3>();
-    const Vec3 vm = eph->state(target, center, Epoch::from_tdb_seconds(t - h)).tail<3>();
-    return Vec3((vp - vm) / (2 * h));
-  };
-  return b;
-}
-
-}  // namespace
-
-namespace {
-
 // The Sun-Earth-Moon model of the mission: its centre, the other of Earth and Moon, the Sun.
 dynamics::EphemerisModelOptions model_options(const TeiMission& mission) {
-  dynamics::EphemerisModelOptions mo;
-  mo.central = mission.central;
-  mo.third_bodies = {mission.central == Body::Earth ? Body::Moon : Body::Earth};
-  if (mission.sun) mo.third_bodies.push_back(Body::Sun);
-  return mo;
+  return sun_earth_moon_options(mission.central, mission.sun);
 }
 
 // Constraints of one stage: fixed initial state (position and epoch held by the freedom
@@ -496,15 +472,8 @@ TeiProblem build_tei_problem(const TeiMission& mission,
         ephemeris, t0 - 2.0 * 86400.0, t0 + 20.0 * 86400.0, mission.ephemeris_cache_step_s);
   }
   pb.ephemeris = ephemeris;
-  const dynamics::EphemerisModelOptions mo = model_options(mission);
-  dynamics::EphemerisModel model(ephemeris.get(), mo);
-  std::string desc =
-      fmt::format("Sun-Earth-Moon point-mass ephemeris model, centre {}, third bodies {}{} ({})",
-                  to_string(mission.central), to_string(mo.third_bodies[0]),
-                  mission.sun ? " sun" : "", ephemeris->name());
-  // The model keeps a raw pointer to the ephemeris; the shared_ptr in the problem keeps it alive.
-  pb.propagator = std::make_shared<ModelArcPropagator<dynamics::EphemerisModel>>(
-      model, mission.integrator, desc);
+  pb.propagator =
+      make_ephemeris_propagator(ephemeris, mission.central, mission.sun, mission.integrator);
   auto opts = mission.targeter;
   opts.impulsive_isp_s = mission.isp_s;
   pb.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, opts);

@@ -456,6 +456,132 @@ TEST_F(CliTest, UserWrittenTargetingProblemRuns) {
   EXPECT_NE(bad.out.find("apse"), std::string::npos) << bad.out;
 }
 
+// Patch points read from a CSV file (issue 12): the same problem as the inline walk-through,
+// its point-wise constraints named by point, gives the same answer; a bad file, a setting for
+// a point the file does not have and a constraint on an unknown point name are input errors.
+TEST_F(CliTest, PatchPointsFromAFileGiveTheInlineAnswer) {
+  Outcome a, b;
+  const auto inline_j = run_scenario("leo-geo-two-burn-j2.yaml", dir_ / "inline", a);
+  const auto file_j = run_scenario("leo-geo-two-burn-j2-from-file.yaml", dir_ / "file", b);
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(b.code, 0) << b.out;
+  const auto& pa = inline_j.at("two_level_targeter").at("points");
+  const auto& pb = file_j.at("two_level_targeter").at("points");
+  ASSERT_EQ(pa.size(), pb.size());
+  for (std::size_t i = 0; i < pa.size(); ++i) {
+    EXPECT_EQ(pa[i].at("name"), pb[i].at("name"));
+    EXPECT_EQ(pa[i].at("maneuver"), pb[i].at("maneuver"));
+    for (int c = 0; c < 3; ++c)
+      EXPECT_DOUBLE_EQ(pa[i].at("velocity_out_kmps")[c].get<double>(),
+                       pb[i].at("velocity_out_kmps")[c].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(inline_j.at("two_level_targeter").at("delta_v_sum_mps").get<double>(),
+                   file_j.at("two_level_targeter").at("delta_v_sum_mps").get<double>());
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/leo-geo-two-burn-j2-from-file.yaml";
+  // A setting for a point the file does not have (a misspelled name).
+  const fs::path misspelled = dir_ / "misspelled.yaml";
+  {
+    std::ifstream in(scenario);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("    LEO: {hold"), 14, "    LOE: {hold");
+    text.replace(text.find("file: data/"), 11,
+                 "file: " + std::string(TK_SOURCE_DIR) + "/scenarios/data/");
+    std::ofstream(misspelled) << text;
+  }
+  const auto unknown = run_cli("check '" + misspelled.string() + "'");
+  EXPECT_EQ(unknown.code, 2) << unknown.out;
+  EXPECT_NE(unknown.out.find("LOE"), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("no patch point of that name"), std::string::npos) << unknown.out;
+  const auto bad_point = run_cli("check '" + scenario + "' --set constraints[1].point=burn-3");
+  EXPECT_EQ(bad_point.code, 2) << bad_point.out;
+  EXPECT_NE(bad_point.out.find("no patch point is named 'burn-3'"), std::string::npos)
+      << bad_point.out;
+  // A file with a cell that is not a number: named with its line and column.
+  const fs::path csv = dir_ / "bad.csv";
+  {
+    std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/data/leo-geo-hohmann-sketch.csv");
+    std::ofstream out(csv);
+    std::string line;
+    int n = 0;
+    while (std::getline(in, line)) {
+      if (++n == 6) line.replace(line.find(",1200.000,"), 10, ",12OO.000,");
+      out << line << "\n";
+    }
+  }
+  const auto bad_file = run_cli("check '" + scenario + "' --set patch_points.file=" + csv.string());
+  EXPECT_EQ(bad_file.code, 2) << bad_file.out;
+  EXPECT_NE(
+      bad_file.out.find("bad.csv:6: column 't_s': expected a finite number, found '12OO.000'"),
+      std::string::npos)
+      << bad_file.out;
+}
+
+// The Orion impulsive case written as a custom problem (issue 12): the shipped guess file is
+// what the named case's generator writes (guess_points.csv), and the custom problem built from
+// it with the constraints by name converges to the named case's answer.
+TEST_F(CliTest, OrionCaseWrittenAsACustomProblem) {
+  Outcome a, b;
+  const auto named = run_scenario("orion-tei-impulsive.yaml", dir_ / "named", a);
+  ASSERT_EQ(a.code, 0) << a.out;
+  auto read_rows = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::vector<std::vector<std::string>> rows;
+    std::string line;
+    while (std::getline(in, line)) {
+      if (line.empty() || line[0] == '#') continue;
+      std::vector<std::string> cells;
+      std::stringstream ss(line);
+      std::string c;
+      while (std::getline(ss, c, ',')) cells.push_back(c);
+      rows.push_back(cells);
+    }
+    return rows;
+  };
+  const auto fresh = read_rows(dir_ / "named" / "guess_points.csv");
+  const auto shipped =
+      read_rows(fs::path(TK_SOURCE_DIR) / "scenarios" / "data" / "orion-tei-guess.csv");
+  ASSERT_EQ(fresh.size(), shipped.size());
+  ASSERT_GT(fresh.size(), 10u);
+  for (std::size_t i = 0; i < fresh.size(); ++i) {
+    ASSERT_EQ(fresh[i].size(), shipped[i].size()) << i;
+    for (std::size_t k = 0; k < fresh[i].size(); ++k) {
+      if (i == 0 || k == 0 || fresh[i][k].empty() || k + 1 == fresh[i].size()) {
+        EXPECT_EQ(fresh[i][k], shipped[i][k]) << "row " << i << " cell " << k;
+      } else {
+        const double x = std::stod(fresh[i][k]), y = std::stod(shipped[i][k]);
+        EXPECT_NEAR(x, y, 1e-9 * std::max(1.0, std::abs(y))) << "row " << i << " cell " << k;
+      }
+    }
+  }
+  const auto custom = run_scenario("orion-tei-impulsive-custom.yaml", dir_ / "custom", b);
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_EQ(custom.at("status"), "converged");
+  EXPECT_EQ(custom.at("two_level_targeter").at("case"), "custom");
+  const double dv_named = named.at("two_level_targeter").at("delta_v_sum_mps").get<double>();
+  const double dv_custom = custom.at("two_level_targeter").at("delta_v_sum_mps").get<double>();
+  EXPECT_NEAR(dv_custom, dv_named, 1e-2);
+  ASSERT_EQ(custom.at("maneuvers").size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k)
+    EXPECT_NEAR(custom.at("maneuvers")[k].at("dv_mps").get<double>(),
+                named.at("maneuvers")[k].at("dv_mps").get<double>(), 1e-2)
+        << k;
+  bool entry = false;
+  for (const auto& c : custom.at("constraints")) {
+    EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+    if (c.at("name").get<std::string>().rfind("entry", 0) == 0) entry = true;
+  }
+  EXPECT_TRUE(entry) << custom.at("constraints");
+  EXPECT_TRUE(fs::exists(dir_ / "custom" / "patch_points.csv"));
+  // The entry constraint needs the ephemeris model.
+  const std::string lg = std::string(TK_SOURCE_DIR) + "/scenarios/leo-geo-two-burn-j2.yaml";
+  const auto bad = run_cli("check '" + lg + "' --set constraints[0].type=entry_interface");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("needs model.type: ephemeris"), std::string::npos) << bad.out;
+}
+
 // `plot` starts the plotter with an argument vector, not through a shell (issue 17): a result
 // directory whose name holds a quote and a command is plotted, and the command does not run.
 TEST_F(CliTest, PlotDirectoryNameIsNotAShellCommand) {

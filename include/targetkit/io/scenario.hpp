@@ -70,6 +70,11 @@ class ScenarioNode {
   [[nodiscard]] std::optional<ScenarioNode> child_opt(std::string_view key) const;
   /// A sequence of mappings.
   [[nodiscard]] std::vector<ScenarioNode> children(std::string_view key) const;
+  /// Whether `key` holds a sequence (lets a key take either a list or a mapping form).
+  [[nodiscard]] bool is_sequence(std::string_view key) const;
+  /// A file named by a string value, relative to the scenario file's directory (absolute paths
+  /// as given). @throws InputError if missing, empty, or the file does not exist.
+  [[nodiscard]] std::string file_path(std::string_view key) const;
   /// Keys present in this mapping (in file order).
   [[nodiscard]] std::vector<std::string> keys() const;
 

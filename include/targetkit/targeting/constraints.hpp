@@ -4,9 +4,11 @@
 /// apse and minimum altitude (York & Howell eqs. 33-36). The entry-interface constraint is in
 /// entry_interface_constraint.hpp.
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 
+#include "targetkit/ephemeris/ephemeris.hpp"
 #include "targetkit/targeting/constraint.hpp"
 
 namespace targetkit::targeting {
@@ -22,6 +24,11 @@ struct BodyTrack {
     return acceleration ? acceleration(t) : Vec3::Zero();
   }
 };
+
+/// The state of `target` relative to `center` on an ephemeris, as a function of TDB seconds
+/// since J2000, with the acceleration by central differences of the ephemeris velocity (10 s
+/// steps; used only in the epoch partials). Empty (the origin) when target == center.
+BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Body center);
 
 /// v_k^- - v_k^+ = 0 at an interior patch point that is not a maneuver
 /// (Level II constraint of the TLT; York & Howell eq. 18). The targeter adds these itself.

@@ -13,8 +13,10 @@
 #include "targetkit/core/body.hpp"
 #include "targetkit/core/result.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
+#include "targetkit/ephemeris/ephemeris.hpp"
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
+#include "targetkit/targeting/entry_interface_constraint.hpp"
 #include "targetkit/targeting/targeter.hpp"
 
 namespace targetkit::targeting {
@@ -24,11 +26,20 @@ struct CustomModelSpec {
   enum class Type {
     TwoBody,    ///< point mass of `central` (SI, inertial axes)
     TwoBodyJ2,  ///< point mass + J2 of `central` about the ICRF z axis
-    Cr3bp       ///< circular restricted three-body problem `system` (nondimensional, rotating)
+    Cr3bp,      ///< circular restricted three-body problem `system` (nondimensional, rotating)
+    Ephemeris   ///< Sun-Earth-Moon point masses on `ephemeris`, centred on `central` (SI, ICRF)
   };
   Type type = Type::TwoBody;
   Body central = Body::Earth;
   dynamics::Cr3bpSystem system = dynamics::earth_moon();
+  /// Ephemeris type: the source ephemeris, the Sun as a third body, and the node spacing of the
+  /// Hermite cache over the patch points' span +- 2 days (0: the source directly).
+  std::shared_ptr<const Ephemeris> ephemeris;
+  bool sun = true;
+  double ephemeris_cache_step_s = 900.0;
+  /// Patch-point time at the scenario's epoch: 0, except for the Ephemeris type, whose
+  /// patch-point epochs are TDB seconds since J2000 (the epoch's TDB seconds).
+  double time_origin = 0.0;
   propagation::IntegratorOptions integrator = {1e-12, 1e-6, 0.0, 0.0, 1000000, false};
 };
 
@@ -41,7 +52,8 @@ struct CustomConstraintSpec {
     MinimumAltitude,  ///< |r - r_body| >= body radius + `value` at `point` (with a slack)
     DeltaVSum,        ///< ΣΔV <= `value`
     Propellant,       ///< propellant <= `value` (finite burns)
-    EpochBounds       ///< `lower` <= t_point <= `upper`
+    EpochBounds,      ///< `lower` <= t_point <= `upper`
+    EntryInterface    ///< `entry` targets at `point` (Ephemeris model)
   };
   Type type = Type::DeltaVSum;
   int point = 0;
@@ -51,6 +63,7 @@ struct CustomConstraintSpec {
   std::optional<double> lower, upper;
   /// In the row's own units; for MinimumAltitude a distance (converted to the row's units).
   double tolerance = 0.0;
+  EntryTargets entry;  ///< EntryInterface (with its own tolerances)
 };
 
 /// The whole problem.

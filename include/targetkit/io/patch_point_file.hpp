@@ -1,0 +1,53 @@
+#pragma once
+/// @file Patch points read from (and written to) a CSV file (a guess exported by another tool or
+/// written by hand), for the targeter's user-posed problems (`case: custom`, `patch_points.file`).
+/// The format is in docs/methods-targeting.md, "Patch points from a file":
+///
+///     # comment lines start with '#'; blank lines are skipped
+///     name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps[,vx_out_kmps,vy_out_kmps,vz_out_kmps][,maneuver]
+///
+/// or, for nondimensional models (the CR3BP), the same columns with the suffix `_nd`
+/// (`t_nd`, `x_nd`, ..., `vx_out_nd`). Columns may come in any order; `name`, the outgoing
+/// velocity and `maneuver` (0/1, true/false) are optional; a row that is not a maneuver leaves
+/// its outgoing-velocity cells empty. Every value is checked: a missing
+/// or unknown column, a cell that is not a finite number, a row with the wrong number of
+/// cells or times that do not increase are errors naming the file, the line and the column.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "targetkit/core/types.hpp"
+
+namespace targetkit::io {
+
+/// One row of the file, in the file's units (km, km/s, s; or nondimensional).
+struct PatchPointRow {
+  int line = 0;      ///< line number in the file (1-based)
+  std::string name;  ///< empty when the file has no `name` column
+  double t = 0.0;
+  Vec3 position = Vec3::Zero();
+  Vec3 velocity = Vec3::Zero();      ///< incoming velocity v⁻ (and v⁺ unless given)
+  std::optional<Vec3> velocity_out;  ///< v⁺ of a maneuver point
+  bool maneuver = false;
+};
+
+/// Reads the file (a regular file of at most 64 MiB). `nondimensional` selects the `_nd`
+/// column names. @throws InputError naming the file, line and column of what is wrong.
+std::vector<PatchPointRow> read_patch_point_csv(const std::string& path, bool nondimensional);
+
+/// The same from text already in memory (`display_name` stands for the file in messages).
+std::vector<PatchPointRow> parse_patch_point_csv(const std::string& text,
+                                                 const std::string& display_name,
+                                                 bool nondimensional);
+
+/// The file's text for `rows`: every column (name, time, position, incoming velocity, outgoing
+/// velocity, maneuver; `_nd` names when `nondimensional`) with 17 significant digits, so that
+/// reading it back gives the same doubles; `comments` first, each as a `#` line.
+std::string format_patch_point_csv(const std::vector<PatchPointRow>& rows, bool nondimensional,
+                                   const std::vector<std::string>& comments = {});
+
+/// Writes that text to `path`. @throws Error if the file cannot be written.
+void write_patch_point_csv(const std::string& path, const std::vector<PatchPointRow>& rows,
+                           bool nondimensional, const std::vector<std::string>& comments = {});
+
+}  // namespace targetkit::io

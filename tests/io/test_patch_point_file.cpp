@@ -1,0 +1,152 @@
+// Patch points from a CSV file (io/patch_point_file.hpp): the rows as written, and an error
+// naming the line and the column for each way a file can be wrong.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "targetkit/core/error.hpp"
+#include "targetkit/io/patch_point_file.hpp"
+
+using targetkit::InputError;
+using targetkit::io::parse_patch_point_csv;
+using targetkit::io::read_patch_point_csv;
+
+namespace {
+
+std::string error_of(const std::string& text, bool nd = false) {
+  try {
+    (void)parse_patch_point_csv(text, "g.csv", nd);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "<no error>";
+}
+
+const char* kHeader = "name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n";
+
+}  // namespace
+
+TEST(PatchPointFile, ReadsRowsInAnyColumnOrder) {
+  const std::string text =
+      "# a comment\n"
+      "\n"
+      "t_s, name, x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps,maneuver,vx_out_kmps,vy_out_kmps,"
+      "vz_out_kmps\n"
+      "0, A, 7000, 0, 0, 0, 7.5, 0, 0, , , \n"
+      "1200.5, B, 1.5e3, -2, 3, -7.25, 1, 0.5, 1, -9, 1.5, 0.25\n";
+  const auto rows = parse_patch_point_csv(text, "g.csv", false);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].name, "A");
+  EXPECT_EQ(rows[0].line, 4);
+  EXPECT_FALSE(rows[0].maneuver);
+  EXPECT_FALSE(rows[0].velocity_out.has_value());
+  EXPECT_EQ(rows[1].name, "B");
+  EXPECT_DOUBLE_EQ(rows[1].t, 1200.5);
+  EXPECT_DOUBLE_EQ(rows[1].position[0], 1500.0);
+  EXPECT_DOUBLE_EQ(rows[1].position[1], -2.0);
+  EXPECT_DOUBLE_EQ(rows[1].velocity[2], 0.5);
+  EXPECT_TRUE(rows[1].maneuver);
+  ASSERT_TRUE(rows[1].velocity_out.has_value());
+  EXPECT_DOUBLE_EQ((*rows[1].velocity_out)[0], -9.0);
+  EXPECT_DOUBLE_EQ((*rows[1].velocity_out)[2], 0.25);
+}
+
+TEST(PatchPointFile, NondimensionalColumns) {
+  const auto rows = parse_patch_point_csv(
+      "t_nd,x_nd,y_nd,z_nd,vx_nd,vy_nd,vz_nd\n0,0.8,0,0,0,0.1,0\n0.5,0.81,0.02,0,0.01,0.1,0\n",
+      "g.csv", true);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_TRUE(rows[0].name.empty());
+  EXPECT_DOUBLE_EQ(rows[1].position[1], 0.02);
+  EXPECT_EQ(error_of(kHeader, true).substr(0, 33), "g.csv:1: unknown column 't_s' (th")
+      << "name is a column of both forms; t_s is not one of the nondimensional form";
+  EXPECT_NE(error_of("t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n", true)
+                .find("g.csv:1: unknown column 't_s'"),
+            std::string::npos);
+}
+
+TEST(PatchPointFile, ErrorsNameTheLineAndTheColumn) {
+  const std::string ok = "A,0,1,2,3,4,5,6\n";
+  const std::string h = kHeader;
+  EXPECT_EQ(error_of(h + "P,0,1,2,3,4,5,x6\n" + ok),
+            "g.csv:2: column 'vz_kmps': expected a finite number, found 'x6'");
+  EXPECT_EQ(error_of(h + "P,0,1,2,3,4,5,nan\n" + ok),
+            "g.csv:2: column 'vz_kmps': expected a finite number, found 'nan'");
+  EXPECT_EQ(error_of(h + "P,0,1,2,3,4,5,\n" + ok),
+            "g.csv:2: column 'vz_kmps': expected a finite number, found ''");
+  EXPECT_EQ(error_of(h + "P,0,1,2,3,4,5\n"), "g.csv:2: 7 cells where the header has 8");
+  EXPECT_EQ(error_of(h + "P,10,1,2,3,4,5,6\nQ,10,1,2,3,4,5,6\n"),
+            "g.csv:3: time 10 does not increase (the previous row, line 2, is at 10)");
+  EXPECT_EQ(error_of("name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps\nP,0,1,2,3,4,5\n"),
+            "g.csv:1: column 'vz_kmps' is missing");
+  EXPECT_EQ(error_of("name,t_s,x_km,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n"),
+            "g.csv:1: column 'x_km' appears twice");
+  EXPECT_EQ(error_of("t_s,x_m,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n").substr(0, 33),
+            "g.csv:1: unknown column 'x_m' (th");
+  EXPECT_EQ(error_of(h.substr(0, h.size() - 1) + ",vx_out_kmps\n"),
+            "g.csv:1: give all three outgoing-velocity columns or none");
+  EXPECT_EQ(
+      error_of("name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps,maneuver\nP,0,1,2,3,4,5,6,yes\n"),
+      "g.csv:2: column 'maneuver': expected 0/1 or true/false, found 'yes'");
+  EXPECT_EQ(error_of("name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps,vx_out_kmps,vy_out_kmps,"
+                     "vz_out_kmps\nP,0,1,2,3,4,5,6,1,1,1\n" +
+                     ok),
+            "g.csv:2: an outgoing velocity is given but the row is not a maneuver (maneuver 1, or "
+            "leave the outgoing-velocity cells empty)");
+  EXPECT_EQ(error_of("name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps,vx_out_kmps,vy_out_kmps,"
+                     "vz_out_kmps,maneuver\nP,0,1,2,3,4,5,6,1,,1,1\n" +
+                     ok),
+            "g.csv:2: give all three outgoing-velocity cells of the row or leave all three empty");
+  EXPECT_EQ(error_of(h + ok), "g.csv: 1 patch point(s); give at least two");
+  EXPECT_EQ(error_of("# only a comment\n"), "g.csv: no header row");
+}
+
+TEST(PatchPointFile, RefusesWhatIsNotARegularFile) {
+  auto err = [](const std::string& path) {
+    try {
+      (void)read_patch_point_csv(path, false);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  };
+  EXPECT_EQ(err("/nonexistent/g.csv"), "/nonexistent/g.csv: the patch-point file does not exist");
+  EXPECT_EQ(err("/tmp"), "/tmp: the patch-point file is not a regular file");
+  const auto rows = read_patch_point_csv(
+      std::string(TK_SOURCE_DIR) + "/scenarios/data/leo-geo-hohmann-sketch.csv", false);
+  EXPECT_EQ(rows.size(), 7u);
+}
+
+// What the writer renders reads back to the same doubles, names and flags.
+TEST(PatchPointFile, WrittenFileReadsBackToTheSameNumbers) {
+  std::vector<targetkit::io::PatchPointRow> rows(3);
+  rows[0].name = "P0";
+  rows[0].t = 0.1;
+  rows[0].position = targetkit::Vec3(1.0 / 3.0, -2e-17, 6378.137);
+  rows[0].velocity = targetkit::Vec3(7.7251234567890123, 0.0, -1e300);
+  rows[1].name = "burn";
+  rows[1].t = 1234.5678901234567;
+  rows[1].maneuver = true;
+  rows[1].velocity_out = targetkit::Vec3(-9.9828190000000001, 1.84286, 3.0e-5);
+  rows[2].name = "end";
+  rows[2].t = 86400.000000000015;
+  rows[2].position = targetkit::Vec3(42164.0, 0.5, -0.25);
+  for (const bool nd : {false, true}) {
+    const std::string text = targetkit::io::format_patch_point_csv(rows, nd, {"a comment"});
+    const auto back = parse_patch_point_csv(text, "w.csv", nd);
+    ASSERT_EQ(back.size(), rows.size()) << text;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(back[i].name, rows[i].name);
+      EXPECT_EQ(back[i].t, rows[i].t);
+      EXPECT_EQ(back[i].maneuver, rows[i].maneuver);
+      for (int k = 0; k < 3; ++k) {
+        EXPECT_EQ(back[i].position[k], rows[i].position[k]);
+        EXPECT_EQ(back[i].velocity[k], rows[i].velocity[k]);
+      }
+      EXPECT_EQ(back[i].velocity_out.has_value(), rows[i].velocity_out.has_value());
+      if (rows[i].velocity_out)
+        for (int k = 0; k < 3; ++k)
+          EXPECT_EQ((*back[i].velocity_out)[k], (*rows[i].velocity_out)[k]);
+    }
+  }
+}
