@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 
 #include "targetkit/core/constants.hpp"
@@ -28,8 +29,11 @@ constexpr double kDeg = constants::kDegToRad;
 
 // Patch points as rows of the patch-point file (io/patch_point_file.hpp): time from `t0`,
 // positions and velocities divided by the file's units (km and km/s; 1 for nondimensional).
+// Burns with their engine's name, controls and axes (the CR3BP names its rotating axes
+// `model`); the engines themselves are the scenario's.
 std::vector<PatchPointRow> patch_point_rows(const std::vector<PatchPoint>& pts, double t0,
-                                            double length_unit, double velocity_unit) {
+                                            double length_unit, double velocity_unit,
+                                            bool cr3bp = false) {
   std::vector<PatchPointRow> rows;
   for (const auto& p : pts) {
     PatchPointRow r;
@@ -39,6 +43,24 @@ std::vector<PatchPointRow> patch_point_rows(const std::vector<PatchPoint>& pts, 
     r.velocity = p.v_minus / velocity_unit;
     r.maneuver = p.maneuver;
     if (p.maneuver) r.velocity_out = Vec3(p.v_plus / velocity_unit);
+    if (p.burn) {
+      const Burn& b = *p.burn;
+      BurnRow br;
+      br.engine = b.engine;
+      br.whole_arc = b.whole_arc;
+      if (!b.whole_arc) br.duration = b.duration;
+      if (b.controls == BurnControls::ThrottleAngles) {
+        br.angles = b.angles;
+      } else {
+        br.direction = b.direction;
+      }
+      br.axes = b.axes.axes == dynamics::ThrustAxes::Vnb        ? "vnb"
+                : b.axes.axes == dynamics::ThrustAxes::Inertial ? "inertial"
+                : cr3bp                                         ? "model"
+                                                                : "inertial";
+      br.velocity_design = b.velocity_design;
+      r.burn = std::move(br);
+    }
     rows.push_back(std::move(r));
   }
   return rows;
@@ -75,7 +97,8 @@ class TargeterRun final : public ProblemRun {
           false,
           {fmt::format("Patch points of the {} stage's answer ({}), {} axes, t_s from {}",
                        last.name, to_string(last.solved.result.status), frame, epoch),
-           "States only: finite burns are in result.json's maneuvers, not in this file"});
+           "Burns are on the scenario's engines (by name); the engines themselves are not in this "
+           "file"});
     }
     out.result = tei_stage_report(pb, last, samples_);
     const auto solved_points = last.flown_points();
@@ -234,11 +257,20 @@ class LowThrustRun final : public ProblemRun {
     out.result = low_thrust_stage_report(pb, last, samples_);
     if (!ctx.output_dir.empty()) {
       write_patch_point_csv(
-          ctx.output_dir + "/patch_points.csv", patch_point_rows(last.solved.points, 0.0, 1.0, 1.0),
+          ctx.output_dir + "/guess_points.csv", patch_point_rows(g.points, 0.0, 1.0, 1.0, true),
           true,
+          {fmt::format("Guess of the L1-L2 generator (manifold arcs and a bridge of thrust arcs, "
+                       "angles arc-constant in the inertial frame), {}, nondimensional",
+                       pb.propagator->description()),
+           "Patch-point file of docs/methods-targeting.md: `patch_points: {file: ...}` reads it; "
+           "its burns are on the engine 'electric'"});
+      write_patch_point_csv(
+          ctx.output_dir + "/patch_points.csv",
+          patch_point_rows(last.solved.points, 0.0, 1.0, 1.0, true), true,
           {fmt::format("Patch points of the {} stage's answer ({}), {}, nondimensional", last.name,
                        to_string(last.solved.result.status), pb.propagator->description()),
-           "States only: the thrust arcs are in result.json, not in this file"});
+           "Burns are on the scenario's engines (by name); the engines themselves are not in this "
+           "file"});
     }
     auto& b = out.block;
     b["case"] = "l1_l2_low_thrust";
@@ -416,7 +448,8 @@ class CustomRun final : public ProblemRun {
           cr3bp,
           {fmt::format("Patch points of the answer ({}), {}", to_string(sol.solved.result.status),
                        sol.model_description),
-           "States only: finite burns are in result.json's maneuvers, not in this file"});
+           "Burns are on the scenario's engines (by name); the engines themselves are not in this "
+           "file"});
     }
     auto& b = out.block;
     b["case"] = "custom";
@@ -453,27 +486,49 @@ class CustomRun final : public ProblemRun {
   int samples_;
 };
 
+// The engine `name` of the `engines` block, in the model's units (the CR3BP: nondimensionalized
+// with the vehicle mass). `where` names the key that chose it in messages.
+dynamics::EngineParameters custom_engine(const ScenarioNode& eng, const std::string& name,
+                                         bool cr3bp, const CustomProblemSpec& spec, double mass_kg,
+                                         const std::function<void(const std::string&)>& fail) {
+  const auto names = eng.keys();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    fail(
+        fmt::format("no engine '{}' in `engines` (its engines: {})", name, fmt::join(names, ", ")));
+  const auto e = eng.child(name);
+  const double thrust = e.number("thrust_N", Range::positive());
+  const double isp = e.number("isp_s", Range::positive());
+  const double g0 = e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
+  if (!cr3bp) return dynamics::EngineParameters::from_si(thrust, isp, g0);
+  if (!(mass_kg > 0.0)) fail("a burn in the CR3BP needs vehicle.mass_kg > 0 (the mass unit)");
+  return dynamics::cr3bp_engine(spec.model.system, thrust, isp, mass_kg, g0);
+}
+
+// Axes a burn's direction is constant in: inertial / vnb for two-body and ephemeris models;
+// model (rotating) / inertial / vnb for the CR3BP.
+std::vector<std::string> burn_axes_names(bool cr3bp) {
+  return cr3bp ? std::vector<std::string>{"model", "inertial", "vnb"}
+               : std::vector<std::string>{"inertial", "vnb"};
+}
+dynamics::ThrustAxes burn_axes(const std::string& axes, bool cr3bp) {
+  return axes == "vnb"                   ? dynamics::ThrustAxes::Vnb
+         : (cr3bp && axes == "inertial") ? dynamics::ThrustAxes::Inertial
+                                         : dynamics::ThrustAxes::Model;
+}
+
 // A finite burn of a custom patch point on an engine of the `engines` block: a split arc
 // (`duration_s` / `duration_nd`) or a thrust arc (`whole_arc: true`), direction u
 // (`direction`, with `axes` inertial / vnb for two-body models; model / inertial for the CR3BP)
 // or throttle angles (`angles_rad`: γ, α, β with T = T_max sin²γ), and whether Level I also
 // varies v⁺ (`velocity_design`).
-Burn read_custom_burn(const ScenarioNode& root, const ScenarioNode& bn, bool cr3bp,
-                      const CustomProblemSpec& spec, double mass_kg) {
-  const auto eng = root.child("engines");
+Burn read_custom_burn(const std::optional<ScenarioNode>& engines, const ScenarioNode& bn,
+                      bool cr3bp, const CustomProblemSpec& spec, double mass_kg) {
   Burn b;
+  if (!engines) bn.fail("engine", "a burn needs an `engines` block naming its engine");
+  const ScenarioNode& eng = *engines;
   b.engine = bn.string("engine", eng.keys());
-  const auto e = eng.child(b.engine);
-  const double thrust = e.number("thrust_N", Range::positive());
-  const double isp = e.number("isp_s", Range::positive());
-  const double g0 = e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
-  if (cr3bp) {
-    if (!(mass_kg > 0.0))
-      bn.fail("engine", "a burn in the CR3BP needs vehicle.mass_kg > 0 (the mass unit)");
-    b.engine_parameters = dynamics::cr3bp_engine(spec.model.system, thrust, isp, mass_kg, g0);
-  } else {
-    b.engine_parameters = dynamics::EngineParameters::from_si(thrust, isp, g0);
-  }
+  b.engine_parameters = custom_engine(eng, b.engine, cr3bp, spec, mass_kg,
+                                      [&](const std::string& msg) { bn.fail("engine", msg); });
   b.whole_arc = bn.boolean_or("whole_arc", false);
   const char* dur_key = cr3bp ? "duration_nd" : "duration_s";
   if (b.whole_arc) {
@@ -490,11 +545,35 @@ Burn read_custom_burn(const ScenarioNode& root, const ScenarioNode& bn, bool cr3
     b.direction = bn.vec3("direction");
     if (!(b.direction.norm() > 0.0)) bn.fail("direction", "the burn direction must be non-zero");
   }
-  const std::string axes = cr3bp ? bn.string_or("axes", "model", {"model", "inertial", "vnb"})
-                                 : bn.string_or("axes", "inertial", {"inertial", "vnb"});
-  b.axes.axes = axes == "vnb"                   ? dynamics::ThrustAxes::Vnb
-                : (cr3bp && axes == "inertial") ? dynamics::ThrustAxes::Inertial
-                                                : dynamics::ThrustAxes::Model;
+  const auto names = burn_axes_names(cr3bp);
+  b.axes.axes = burn_axes(bn.string_or("axes", names.front(), names), cr3bp);
+  return b;
+}
+
+// The same burn from a row of a patch-point file; `fail` names the file and the line.
+Burn custom_burn_from_row(const std::optional<ScenarioNode>& engines, const BurnRow& in, bool cr3bp,
+                          const CustomProblemSpec& spec, double mass_kg,
+                          const std::function<void(const std::string&)>& fail) {
+  Burn b;
+  b.engine = in.engine;
+  if (!engines) fail(fmt::format("the burn's engine '{}' needs an `engines` block", in.engine));
+  b.engine_parameters = custom_engine(*engines, in.engine, cr3bp, spec, mass_kg, fail);
+  b.whole_arc = in.whole_arc;
+  if (in.duration) b.duration = *in.duration;
+  b.velocity_design = in.velocity_design;
+  if (in.angles) {
+    b.controls = BurnControls::ThrottleAngles;
+    b.angles = *in.angles;
+  } else {
+    b.direction = *in.direction;
+    if (!(b.direction.norm() > 0.0)) fail("the burn direction must be non-zero");
+  }
+  const auto names = burn_axes_names(cr3bp);
+  const std::string axes = in.axes.empty() ? names.front() : in.axes;
+  if (std::find(names.begin(), names.end(), axes) == names.end())
+    fail(fmt::format("column 'burn_axes': expected one of {}, found '{}'", fmt::join(names, ", "),
+                     axes));
+  b.axes.axes = burn_axes(axes, cr3bp);
   return b;
 }
 
@@ -524,6 +603,12 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     model.accept({"system", "abs_tol_nd"});
   } else if (cr3bp) {
     m.system = dynamics::cr3bp_system(model.string_or("system", "earth-moon", {"earth-moon"}));
+    // A paper's own constants (e.g. York & Howell Table 1) in place of the library's.
+    m.system.length_m =
+        1000.0 * model.number_or("length_km", m.system.length_m / 1000.0, Range::positive());
+    m.system.time_s =
+        86400.0 * model.number_or("time_days", m.system.time_s / 86400.0, Range::positive());
+    m.system.mu = model.number_or("mu", m.system.mu, Range{0.0, 0.5, true, false});
     m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
     m.integrator.abs_tol = model.number_or("abs_tol_nd", 1e-12, Range::positive());
     model.accept({"central_body", "abs_tol_m"});
@@ -547,6 +632,8 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   // Level I freedoms, a burn. The inline form gives them with the state; the file form in
   // `patch_points.settings`, by point name.
   const char* vout_key = cr3bp ? "velocity_out_nd" : "velocity_out_kmps";
+  std::optional<ScenarioNode> engines;
+  if (root.has("engines")) engines = root.child("engines");
   auto apply_point_keys = [&](const ScenarioNode& n, PatchPoint& p) {
     p.maneuver = n.boolean_or("maneuver", p.maneuver);
     // A maneuver point may give the outgoing velocity of its guess separately.
@@ -569,7 +656,7 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       for (const auto& c : fv) p.level1_free_velocity[static_cast<std::size_t>(c[0] - 'x')] = true;
     }
     if (auto bn = n.child_opt("burn")) {
-      p.burn = read_custom_burn(root, *bn, cr3bp, spec, mass);
+      p.burn = read_custom_burn(engines, *bn, cr3bp, spec, mass);
       p.burn->axes.reference_time = p.t;  // inertial axes coincide with the model's at ignition
     }
   };
@@ -609,7 +696,22 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       p.v_minus = p.v_plus = row.velocity * k;
       p.maneuver = row.maneuver;
       if (row.velocity_out) p.v_plus = *row.velocity_out * k;
+      if (row.burn) {
+        p.burn = custom_burn_from_row(
+            engines, *row.burn, cr3bp, spec, mass, [&](const std::string& msg) {
+              pp.fail("file", fmt::format("{}:{}: {}", file, row.line, msg));
+            });
+        p.burn->axes.reference_time = p.t;
+      }
       spec.points.push_back(p);
+    }
+    // The axes of every burn of the file at once (York & Howell's procedure: the same angles,
+    // now arc-constant in another frame).
+    if (pp.has("burn_axes")) {
+      const auto names = burn_axes_names(cr3bp);
+      const auto axes = burn_axes(pp.string("burn_axes", names), cr3bp);
+      for (auto& p : spec.points)
+        if (p.burn) p.burn->axes.axes = axes;
     }
     if (auto set = pp.child_opt("settings")) {
       for (const auto& name : set->keys()) {
@@ -625,11 +727,11 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       }
     }
   }
-  if (root.has("engines")) {
-    // Every engine is validated, used or not.
-    const auto eng = root.child("engines");
-    for (const auto& name : eng.keys()) {
-      const auto e = eng.child(name);
+  if (engines) {
+    // Every engine is validated, used or not (one node for the whole file: each engine's keys
+    // are read once).
+    for (const auto& name : engines->keys()) {
+      const auto e = engines->child(name);
       (void)e.number("thrust_N", Range::positive());
       (void)e.number("isp_s", Range::positive());
       (void)e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));

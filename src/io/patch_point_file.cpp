@@ -36,19 +36,53 @@ std::vector<std::string> split_cells(const std::string& line) {
   }
 }
 
-// The columns of the format: index into a row's 14 numeric slots, or -1 for `name`.
+// The columns of the format: numbers (time, state, outgoing velocity, burn duration, angles,
+// direction), flags (maneuver, whole arc, velocity design) and text (name, engine, axes).
+enum class Kind { Number, Flag, Text };
 struct Column {
   std::string name;
+  Kind kind;
   int slot;
 };
+constexpr int kNumbers = 17, kFlags = 3, kTexts = 3;
+enum NumberSlot { kT = 0, kPos = 1, kVel = 4, kVout = 7, kDuration = 10, kAngles = 11, kDir = 14 };
+enum FlagSlot { kManeuver = 0, kWholeArc = 1, kVelocityDesign = 2 };
+enum TextSlot { kName = 0, kEngine = 1, kAxes = 2 };
 
 std::vector<Column> known_columns(bool nd) {
   const std::string pos = nd ? "_nd" : "_km";
   const std::string vel = nd ? "_nd" : "_kmps";
   const std::string vout = nd ? "_out_nd" : "_out_kmps";
-  return {{"name", -1},     {nd ? "t_nd" : "t_s", 0}, {"x" + pos, 1},   {"y" + pos, 2},
-          {"z" + pos, 3},   {"vx" + vel, 4},          {"vy" + vel, 5},  {"vz" + vel, 6},
-          {"vx" + vout, 7}, {"vy" + vout, 8},         {"vz" + vout, 9}, {"maneuver", 10}};
+  return {{"name", Kind::Text, kName},
+          {nd ? "t_nd" : "t_s", Kind::Number, kT},
+          {"x" + pos, Kind::Number, kPos},
+          {"y" + pos, Kind::Number, kPos + 1},
+          {"z" + pos, Kind::Number, kPos + 2},
+          {"vx" + vel, Kind::Number, kVel},
+          {"vy" + vel, Kind::Number, kVel + 1},
+          {"vz" + vel, Kind::Number, kVel + 2},
+          {"vx" + vout, Kind::Number, kVout},
+          {"vy" + vout, Kind::Number, kVout + 1},
+          {"vz" + vout, Kind::Number, kVout + 2},
+          {"maneuver", Kind::Flag, kManeuver},
+          {"burn_engine", Kind::Text, kEngine},
+          {nd ? "burn_duration_nd" : "burn_duration_s", Kind::Number, kDuration},
+          {"burn_whole_arc", Kind::Flag, kWholeArc},
+          {"burn_gamma_rad", Kind::Number, kAngles},
+          {"burn_alpha_rad", Kind::Number, kAngles + 1},
+          {"burn_beta_rad", Kind::Number, kAngles + 2},
+          {"burn_ux", Kind::Number, kDir},
+          {"burn_uy", Kind::Number, kDir + 1},
+          {"burn_uz", Kind::Number, kDir + 2},
+          {"burn_axes", Kind::Text, kAxes},
+          {"burn_velocity_design", Kind::Flag, kVelocityDesign}};
+}
+
+// Name of the column of a number slot (for messages).
+std::string number_column(const std::vector<Column>& cols, int slot) {
+  for (const auto& c : cols)
+    if (c.kind == Kind::Number && c.slot == slot) return c.name;
+  return "?";
 }
 
 }  // namespace
@@ -59,86 +93,102 @@ std::vector<PatchPointRow> parse_patch_point_csv(const std::string& text,
   std::istringstream in(text);
   std::string line;
   int line_no = 0;
-  // Header: cell index -> slot.
-  std::vector<int> slot_of_cell;
-  std::vector<std::string> header;
+  std::vector<const Column*> column_of_cell;  // header: cell index -> column
   std::vector<PatchPointRow> rows;
-  auto fail = [&](int ln, const std::string& msg) -> void {
+  std::array<bool, kNumbers> has_number{};
+  auto fail = [&](int ln, const std::string& msg) {
     throw InputError(fmt::format("{}:{}: {}", display_name, ln, msg));
+  };
+  // A group of three number columns: all or none in the header.
+  auto triple_in_header = [&](int slot, const char* what, int ln) {
+    const int n = has_number[static_cast<std::size_t>(slot)] +
+                  has_number[static_cast<std::size_t>(slot + 1)] +
+                  has_number[static_cast<std::size_t>(slot + 2)];
+    if (n != 0 && n != 3) fail(ln, fmt::format("give all three {} columns or none", what));
   };
   while (std::getline(in, line)) {
     ++line_no;
     const std::string t = trim(line);
     if (t.empty() || t.front() == '#') continue;
     const auto cells = split_cells(t);
-    if (header.empty()) {
-      header = cells;
-      std::array<bool, 11> seen{};
-      bool has_name = false;
+    if (column_of_cell.empty()) {
       for (const auto& c : cells) {
-        int slot = -2;
+        const Column* col = nullptr;
         for (const auto& k : columns)
-          if (k.name == c) slot = k.slot;
-        if (slot == -2) {
+          if (k.name == c) col = &k;
+        if (!col) {
           std::string list;
           for (const auto& k : columns) list += (list.empty() ? "" : ", ") + k.name;
           fail(line_no, fmt::format("unknown column '{}' (the columns are {}{})", c, list,
                                     nd ? "; this model is nondimensional" : ""));
         }
-        if (slot == -1 ? has_name : seen[static_cast<std::size_t>(slot)])
-          fail(line_no, fmt::format("column '{}' appears twice", c));
-        (slot == -1 ? has_name : seen[static_cast<std::size_t>(slot)]) = true;
-        slot_of_cell.push_back(slot);
+        for (const Column* seen : column_of_cell)
+          if (seen == col) fail(line_no, fmt::format("column '{}' appears twice", c));
+        if (col->kind == Kind::Number) has_number[static_cast<std::size_t>(col->slot)] = true;
+        column_of_cell.push_back(col);
       }
-      for (int s = 0; s <= 6; ++s) {
-        if (!seen[static_cast<std::size_t>(s)])
-          fail(line_no, fmt::format("column '{}' is missing",
-                                    columns[static_cast<std::size_t>(s + 1)].name));
+      for (int s = kT; s < kVout; ++s) {
+        if (!has_number[static_cast<std::size_t>(s)])
+          fail(line_no, fmt::format("column '{}' is missing", number_column(columns, s)));
       }
-      const int vout = seen[7] + seen[8] + seen[9];
-      if (vout != 0 && vout != 3) fail(line_no, "give all three outgoing-velocity columns or none");
+      triple_in_header(kVout, "outgoing-velocity", line_no);
+      triple_in_header(kAngles, "burn angle", line_no);
+      triple_in_header(kDir, "burn direction", line_no);
       continue;
     }
-    if (cells.size() != header.size())
-      fail(line_no, fmt::format("{} cells where the header has {}", cells.size(), header.size()));
+    if (cells.size() != column_of_cell.size())
+      fail(line_no,
+           fmt::format("{} cells where the header has {}", cells.size(), column_of_cell.size()));
     PatchPointRow row;
     row.line = line_no;
-    std::array<double, 11> v{};
-    std::array<bool, 11> given{};
+    std::array<double, kNumbers> v{};
+    std::array<bool, kNumbers> given{};
+    std::array<bool, kFlags> flag{}, flag_given{};
+    std::array<std::string, kTexts> text_cell{};
     for (std::size_t i = 0; i < cells.size(); ++i) {
-      const int slot = slot_of_cell[i];
+      const Column& col = *column_of_cell[i];
       const std::string& c = cells[i];
-      if (slot == -1) {
-        row.name = c;
-        continue;
-      }
-      if (slot == 10) {
+      const auto slot = static_cast<std::size_t>(col.slot);
+      if (col.kind == Kind::Text) {
+        text_cell[slot] = c;
+      } else if (col.kind == Kind::Flag) {
         if (c == "1" || c == "true") {
-          row.maneuver = true;
-        } else if (c == "0" || c == "false" || c.empty()) {
-          row.maneuver = false;
-        } else {
+          flag[slot] = true;
+        } else if (!(c == "0" || c == "false" || c.empty())) {
           fail(line_no,
-               fmt::format("column 'maneuver': expected 0/1 or true/false, found '{}'", c));
+               fmt::format("column '{}': expected 0/1 or true/false, found '{}'", col.name, c));
         }
-        continue;
+        flag_given[slot] = !c.empty();
+      } else {
+        // Only the time and the state are required in every row.
+        if (c.empty() && col.slot >= kVout) continue;
+        double x = 0.0;
+        const auto res = std::from_chars(c.data(), c.data() + c.size(), x);
+        if (c.empty() || res.ec != std::errc() || res.ptr != c.data() + c.size() ||
+            !std::isfinite(x))
+          fail(line_no,
+               fmt::format("column '{}': expected a finite number, found '{}'", col.name, c));
+        v[slot] = x;
+        given[slot] = true;
       }
-      if (slot >= 7 && slot <= 9 && c.empty()) continue;  // no outgoing velocity on this row
-      double x = 0.0;
-      const auto res = std::from_chars(c.data(), c.data() + c.size(), x);
-      if (c.empty() || res.ec != std::errc() || res.ptr != c.data() + c.size() || !std::isfinite(x))
-        fail(line_no,
-             fmt::format("column '{}': expected a finite number, found '{}'", header[i], c));
-      v[static_cast<std::size_t>(slot)] = x;
-      given[static_cast<std::size_t>(slot)] = true;
     }
-    row.t = v[0];
-    row.position = Vec3(v[1], v[2], v[3]);
-    row.velocity = Vec3(v[4], v[5], v[6]);
-    const int vout = given[7] + given[8] + given[9];
-    if (vout != 0 && vout != 3)
-      fail(line_no, "give all three outgoing-velocity cells of the row or leave all three empty");
-    if (vout == 3) row.velocity_out = Vec3(v[7], v[8], v[9]);
+    auto triple = [&](int slot, const char* what) -> std::optional<Vec3> {
+      const auto s0 = static_cast<std::size_t>(slot);
+      const int n = given[s0] + given[s0 + 1] + given[s0 + 2];
+      if (n != 0 && n != 3)
+        fail(line_no,
+             fmt::format("give all three {} cells of the row or leave all three empty", what));
+      if (n == 0) return std::nullopt;
+      return Vec3(v[s0], v[s0 + 1], v[s0 + 2]);
+    };
+    row.name = text_cell[kName];
+    row.t = v[kT];
+    row.position = Vec3(v[kPos], v[kPos + 1], v[kPos + 2]);
+    row.velocity = Vec3(v[kVel], v[kVel + 1], v[kVel + 2]);
+    row.maneuver = flag[kManeuver];
+    row.velocity_out = triple(kVout, "outgoing-velocity");
+    const auto angles = triple(kAngles, "burn angle");
+    const auto direction = triple(kDir, "burn direction");
     if (!rows.empty() && !(row.t > rows.back().t))
       fail(line_no, fmt::format("time {} does not increase (the previous row, line {}, is at {})",
                                 row.t, rows.back().line, rows.back().t));
@@ -146,9 +196,31 @@ std::vector<PatchPointRow> parse_patch_point_csv(const std::string& text,
       fail(line_no,
            "an outgoing velocity is given but the row is not a maneuver (maneuver 1, or leave the "
            "outgoing-velocity cells empty)");
+    if (!text_cell[kEngine].empty()) {
+      BurnRow b;
+      b.engine = text_cell[kEngine];
+      b.whole_arc = flag[kWholeArc];
+      b.velocity_design = flag[kVelocityDesign];
+      b.axes = text_cell[kAxes];
+      b.angles = angles;
+      b.direction = direction;
+      if (given[kDuration]) b.duration = v[kDuration];
+      if (b.angles.has_value() == b.direction.has_value())
+        fail(line_no, "a burn needs either the three burn angles or the three direction cells");
+      if (b.whole_arc == b.duration.has_value())
+        fail(line_no, fmt::format("a burn needs a duration ({}) or burn_whole_arc 1, not both",
+                                  number_column(columns, kDuration)));
+      if (b.duration && !(*b.duration > 0.0))
+        fail(line_no, fmt::format("column '{}': the burn duration must be > 0, found {}",
+                                  number_column(columns, kDuration), *b.duration));
+      row.burn = std::move(b);
+    } else if (angles || direction || given[kDuration] || flag_given[kWholeArc] ||
+               flag_given[kVelocityDesign] || !text_cell[kAxes].empty()) {
+      fail(line_no, "burn cells are given but burn_engine is empty");
+    }
     rows.push_back(std::move(row));
   }
-  if (header.empty()) throw InputError(fmt::format("{}: no header row", display_name));
+  if (column_of_cell.empty()) throw InputError(fmt::format("{}: no header row", display_name));
   if (rows.size() < 2)
     throw InputError(
         fmt::format("{}: {} patch point(s); give at least two", display_name, rows.size()));
@@ -177,17 +249,39 @@ std::string format_patch_point_csv(const std::vector<PatchPointRow>& rows, bool 
                                    const std::vector<std::string>& comments) {
   std::string out;
   for (const auto& c : comments) out += "# " + c + "\n";
+  bool burns = false;
+  for (const auto& r : rows) burns = burns || r.burn.has_value();
   const auto cols = known_columns(nd);
-  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i].name;
-  out += "\n";
+  std::string header;
+  for (const auto& c : cols) {
+    if (!burns && c.name.rfind("burn_", 0) == 0) continue;
+    header += (header.empty() ? "" : ",") + c.name;
+  }
+  out += header + "\n";
+  auto num = [](double x) { return fmt::format(",{:.17g}", x); };
+  auto triple = [&](const std::optional<Vec3>& t) {
+    std::string s;
+    for (int k = 0; k < 3; ++k) s += t ? num((*t)[k]) : ",";
+    return s;
+  };
   for (const auto& r : rows) {
-    out += fmt::format("{},{:.17g}", r.name, r.t);
-    for (int k = 0; k < 3; ++k) out += fmt::format(",{:.17g}", r.position[k]);
-    for (int k = 0; k < 3; ++k) out += fmt::format(",{:.17g}", r.velocity[k]);
+    out += r.name + num(r.t);
+    for (int k = 0; k < 3; ++k) out += num(r.position[k]);
+    for (int k = 0; k < 3; ++k) out += num(r.velocity[k]);
     // The outgoing velocity only where it may differ (a maneuver); empty cells elsewhere.
-    for (int k = 0; k < 3; ++k)
-      out += r.velocity_out && r.maneuver ? fmt::format(",{:.17g}", (*r.velocity_out)[k]) : ",";
-    out += r.maneuver ? ",1\n" : ",0\n";
+    out += triple(r.maneuver ? r.velocity_out : std::nullopt);
+    out += r.maneuver ? ",1" : ",0";
+    if (burns) {
+      if (r.burn) {
+        const BurnRow& b = *r.burn;
+        out += "," + b.engine + (b.duration ? num(*b.duration) : ",") + (b.whole_arc ? ",1" : ",0");
+        out += triple(b.angles) + triple(b.direction) + "," + b.axes +
+               (b.velocity_design ? ",1" : ",0");
+      } else {
+        out += ",,,,,,,,,,,";
+      }
+    }
+    out += "\n";
   }
   return out;
 }

@@ -519,13 +519,9 @@ TEST_F(CliTest, PatchPointsFromAFileGiveTheInlineAnswer) {
       << bad_file.out;
 }
 
-// The Orion impulsive case written as a custom problem (issue 12): the shipped guess file is
-// what the named case's generator writes (guess_points.csv), and the custom problem built from
-// it with the constraints by name converges to the named case's answer.
-TEST_F(CliTest, OrionCaseWrittenAsACustomProblem) {
-  Outcome a, b;
-  const auto named = run_scenario("orion-tei-impulsive.yaml", dir_ / "named", a);
-  ASSERT_EQ(a.code, 0) << a.out;
+// A patch-point file written by a run against the one shipped in scenarios/data: the same
+// rows and text cells, numbers to 1e-9 relative (the header and the names exactly).
+static void expect_same_patch_point_file(const fs::path& fresh_path, const fs::path& shipped_path) {
   auto read_rows = [](const fs::path& p) {
     std::ifstream in(p);
     std::vector<std::vector<std::string>> rows;
@@ -536,26 +532,69 @@ TEST_F(CliTest, OrionCaseWrittenAsACustomProblem) {
       std::stringstream ss(line);
       std::string c;
       while (std::getline(ss, c, ',')) cells.push_back(c);
+      if (!line.empty() && line.back() == ',') cells.emplace_back();
       rows.push_back(cells);
     }
     return rows;
   };
-  const auto fresh = read_rows(dir_ / "named" / "guess_points.csv");
-  const auto shipped =
-      read_rows(fs::path(TK_SOURCE_DIR) / "scenarios" / "data" / "orion-tei-guess.csv");
+  const auto fresh = read_rows(fresh_path);
+  const auto shipped = read_rows(shipped_path);
   ASSERT_EQ(fresh.size(), shipped.size());
   ASSERT_GT(fresh.size(), 10u);
   for (std::size_t i = 0; i < fresh.size(); ++i) {
     ASSERT_EQ(fresh[i].size(), shipped[i].size()) << i;
     for (std::size_t k = 0; k < fresh[i].size(); ++k) {
-      if (i == 0 || k == 0 || fresh[i][k].empty() || k + 1 == fresh[i].size()) {
+      char* end = nullptr;
+      const double y = std::strtod(shipped[i][k].c_str(), &end);
+      const bool number = i > 0 && !shipped[i][k].empty() && end && *end == '\0';
+      if (!number) {
         EXPECT_EQ(fresh[i][k], shipped[i][k]) << "row " << i << " cell " << k;
       } else {
-        const double x = std::stod(fresh[i][k]), y = std::stod(shipped[i][k]);
+        const double x = std::stod(fresh[i][k]);
         EXPECT_NEAR(x, y, 1e-9 * std::max(1.0, std::abs(y))) << "row " << i << " cell " << k;
       }
     }
   }
+}
+
+// York & Howell's L1-to-L2 case written as a custom problem (issue 12): the shipped guess file
+// (53 points, 24 thrust arcs) is what the named case's generator writes, and the custom problem
+// with the angles held in the rotating frame converges as the named rotating minimum-norm stage.
+TEST_F(CliTest, LowThrustCaseWrittenAsACustomProblem) {
+  Outcome a, b;
+  const auto named = run_scenario("earth-moon-l1-l2-low-thrust.yaml", dir_ / "named", a);
+  ASSERT_EQ(a.code, 0) << a.out;
+  expect_same_patch_point_file(dir_ / "named" / "guess_points.csv",
+                               fs::path(TK_SOURCE_DIR) / "scenarios" / "data" / "l1-l2-guess.csv");
+  const auto custom = run_scenario("earth-moon-l1-l2-low-thrust-custom.yaml", dir_ / "custom", b);
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_EQ(custom.at("status"), "converged");
+  const nlohmann::json* stage = nullptr;
+  for (const auto& st : named.at("two_level_targeter").at("stages"))
+    if (st.at("name") == "rotating-minimum-norm") stage = &st;
+  ASSERT_NE(stage, nullptr);
+  EXPECT_EQ(custom.at("iterations"), stage->at("iterations"));
+  double propellant = 0.0;
+  int burns = 0;
+  for (const auto& m : custom.at("maneuvers")) {
+    propellant += m.at("propellant_kg").get<double>();
+    ++burns;
+  }
+  EXPECT_EQ(burns, 24);
+  EXPECT_NEAR(propellant, stage->at("propellant_kg").get<double>(), 1e-6);
+  for (const auto& c : custom.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+}
+
+// The Orion impulsive case written as a custom problem (issue 12): the shipped guess file is
+// what the named case's generator writes (guess_points.csv), and the custom problem built from
+// it with the constraints by name converges to the named case's answer.
+TEST_F(CliTest, OrionCaseWrittenAsACustomProblem) {
+  Outcome a, b;
+  const auto named = run_scenario("orion-tei-impulsive.yaml", dir_ / "named", a);
+  ASSERT_EQ(a.code, 0) << a.out;
+  expect_same_patch_point_file(
+      dir_ / "named" / "guess_points.csv",
+      fs::path(TK_SOURCE_DIR) / "scenarios" / "data" / "orion-tei-guess.csv");
   const auto custom = run_scenario("orion-tei-impulsive-custom.yaml", dir_ / "custom", b);
   ASSERT_EQ(b.code, 0) << b.out;
   EXPECT_EQ(custom.at("status"), "converged");
@@ -609,6 +648,20 @@ TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
   Outcome o;
   const auto j = run_scenario("leo-geo-finite-j2.yaml", dir_ / "lf", o);
   ASSERT_EQ(o.code, 0) << o.out;
+  {
+    // A second engine in `engines`, unused, is validated and not an unknown key.
+    const std::string src = std::string(TK_SOURCE_DIR) + "/scenarios/leo-geo-finite-j2.yaml";
+    std::ifstream in(src);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string text = ss.str();
+    const std::string line = "  main: {thrust_N: 10000, isp_s: 320}\n";
+    ASSERT_NE(text.find(line), std::string::npos);
+    text.replace(text.find(line), line.size(), line + "  spare: {thrust_N: 400, isp_s: 300}\n");
+    std::ofstream(dir_ / "two-engines.yaml") << text;
+    const auto two = run_cli("check '" + (dir_ / "two-engines.yaml").string() + "'");
+    EXPECT_EQ(two.code, 0) << two.out;
+  }
   EXPECT_EQ(j.at("status"), "converged");
   const double mdot = 10000.0 / (320.0 * 9.80665), c = 320.0 * 9.80665;
   double mass = 2000.0;

@@ -150,3 +150,51 @@ TEST(PatchPointFile, WrittenFileReadsBackToTheSameNumbers) {
     }
   }
 }
+
+// Burn columns: a thrust arc with throttle angles and a split arc with a direction read as
+// written; an incomplete burn, or burn cells without an engine, are errors naming the line.
+TEST(PatchPointFile, BurnColumns) {
+  const std::string h =
+      "name,t_nd,x_nd,y_nd,z_nd,vx_nd,vy_nd,vz_nd,burn_engine,burn_duration_nd,burn_whole_arc,"
+      "burn_gamma_rad,burn_alpha_rad,burn_beta_rad,burn_ux,burn_uy,burn_uz,burn_axes,"
+      "burn_velocity_design\n";
+  const std::string coast = "C,2,1,0,0,0,1,0,,,,,,,,,,,\n";
+  const auto rows = parse_patch_point_csv(h +
+                                              "A,0,1,0,0,0,1,0,electric,,1,0.4,-2.5,0,,,,model,1\n"
+                                              "B,1,1,0,0,0,1,0,main,0.25,0,,,,1,0,0,,\n" +
+                                              coast,
+                                          "b.csv", true);
+  ASSERT_EQ(rows.size(), 3u);
+  ASSERT_TRUE(rows[0].burn.has_value());
+  EXPECT_EQ(rows[0].burn->engine, "electric");
+  EXPECT_TRUE(rows[0].burn->whole_arc);
+  EXPECT_FALSE(rows[0].burn->duration.has_value());
+  ASSERT_TRUE(rows[0].burn->angles.has_value());
+  EXPECT_DOUBLE_EQ((*rows[0].burn->angles)[1], -2.5);
+  EXPECT_EQ(rows[0].burn->axes, "model");
+  EXPECT_TRUE(rows[0].burn->velocity_design);
+  ASSERT_TRUE(rows[1].burn.has_value());
+  EXPECT_DOUBLE_EQ(*rows[1].burn->duration, 0.25);
+  ASSERT_TRUE(rows[1].burn->direction.has_value());
+  EXPECT_FALSE(rows[1].burn->angles.has_value());
+  EXPECT_FALSE(rows[2].burn.has_value());
+  EXPECT_EQ(error_of(h + "A,0,1,0,0,0,1,0,e,,1,,,,,,,,\n" + coast, true),
+            "g.csv:2: a burn needs either the three burn angles or the three direction cells");
+  EXPECT_EQ(error_of(h + "A,0,1,0,0,0,1,0,e,0.5,1,0.4,0,0,,,,,\n" + coast, true),
+            "g.csv:2: a burn needs a duration (burn_duration_nd) or burn_whole_arc 1, not both");
+  EXPECT_EQ(error_of(h + "A,0,1,0,0,0,1,0,e,-0.5,0,0.4,0,0,,,,,\n" + coast, true),
+            "g.csv:2: column 'burn_duration_nd': the burn duration must be > 0, found -0.5");
+  EXPECT_EQ(error_of(h + "A,0,1,0,0,0,1,0,e,,1,0.4,0,,,,,,\n" + coast, true),
+            "g.csv:2: give all three burn angle cells of the row or leave all three empty");
+  EXPECT_EQ(error_of(h + "A,0,1,0,0,0,1,0,,0.5,,,,,,,,,\n" + coast, true),
+            "g.csv:2: burn cells are given but burn_engine is empty");
+  // Written and read back with the burns.
+  const std::string text = targetkit::io::format_patch_point_csv(rows, true);
+  const auto back = parse_patch_point_csv(text, "w.csv", true);
+  ASSERT_EQ(back.size(), 3u);
+  EXPECT_EQ(back[0].burn->engine, "electric");
+  EXPECT_EQ(*back[0].burn->angles, *rows[0].burn->angles);
+  EXPECT_EQ(*back[1].burn->direction, *rows[1].burn->direction);
+  EXPECT_EQ(*back[1].burn->duration, *rows[1].burn->duration);
+  EXPECT_FALSE(back[2].burn.has_value());
+}

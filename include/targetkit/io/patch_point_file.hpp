@@ -5,13 +5,16 @@
 ///
 ///     # comment lines start with '#'; blank lines are skipped
 ///     name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps[,vx_out_kmps,vy_out_kmps,vz_out_kmps][,maneuver]
+///     [,burn_engine,burn_duration_s,burn_whole_arc,burn_gamma_rad,burn_alpha_rad,burn_beta_rad,
+///      burn_ux,burn_uy,burn_uz,burn_axes,burn_velocity_design]
 ///
 /// or, for nondimensional models (the CR3BP), the same columns with the suffix `_nd`
-/// (`t_nd`, `x_nd`, ..., `vx_out_nd`). Columns may come in any order; `name`, the outgoing
-/// velocity and `maneuver` (0/1, true/false) are optional; a row that is not a maneuver leaves
-/// its outgoing-velocity cells empty. Every value is checked: a missing
-/// or unknown column, a cell that is not a finite number, a row with the wrong number of
-/// cells or times that do not increase are errors naming the file, the line and the column.
+/// (`t_nd`, `x_nd`, ..., `vx_out_nd`, `burn_duration_nd`). Columns may come in any order; only
+/// the time, the position and the velocity are required. A row that is not a maneuver leaves its
+/// outgoing-velocity cells empty; a row without a burn leaves its burn cells empty. Every value
+/// is checked: a missing or unknown column, a cell that is not a finite number, a row with the
+/// wrong number of cells, times that do not increase, an incomplete burn are errors naming the
+/// file, the line and the column.
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +22,17 @@
 #include "targetkit/core/types.hpp"
 
 namespace targetkit::io {
+
+/// A finite burn starting at a patch point (the inline `burn` keys of a custom problem).
+struct BurnRow {
+  std::string engine;              ///< an engine of the scenario's `engines` block
+  std::optional<double> duration;  ///< split arc (empty for a thrust arc)
+  bool whole_arc = false;          ///< thrust arc: the burn lasts to the next point
+  std::optional<Vec3> angles;      ///< (γ, α, β) [rad], T = T_max sin²γ
+  std::optional<Vec3> direction;   ///< or a constant direction u
+  std::string axes;                ///< empty: the model's default axes
+  bool velocity_design = false;    ///< Level I also varies v⁺
+};
 
 /// One row of the file, in the file's units (km, km/s, s; or nondimensional).
 struct PatchPointRow {
@@ -29,6 +43,7 @@ struct PatchPointRow {
   Vec3 velocity = Vec3::Zero();      ///< incoming velocity v⁻ (and v⁺ unless given)
   std::optional<Vec3> velocity_out;  ///< v⁺ of a maneuver point
   bool maneuver = false;
+  std::optional<BurnRow> burn;
 };
 
 /// Reads the file (a regular file of at most 64 MiB). `nondimensional` selects the `_nd`
@@ -40,9 +55,10 @@ std::vector<PatchPointRow> parse_patch_point_csv(const std::string& text,
                                                  const std::string& display_name,
                                                  bool nondimensional);
 
-/// The file's text for `rows`: every column (name, time, position, incoming velocity, outgoing
-/// velocity, maneuver; `_nd` names when `nondimensional`) with 17 significant digits, so that
-/// reading it back gives the same doubles; `comments` first, each as a `#` line.
+/// The file's text for `rows`: the state columns, the outgoing velocity and the maneuver flag,
+/// and the burn columns when a row has a burn (`_nd` names when `nondimensional`), numbers with
+/// 17 significant digits so that reading it back gives the same doubles; `comments` first,
+/// each as a `#` line.
 std::string format_patch_point_csv(const std::vector<PatchPointRow>& rows, bool nondimensional,
                                    const std::vector<std::string>& comments = {});
 
