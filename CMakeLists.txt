@@ -11,6 +11,7 @@ endif()
 
 option(TARGETKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TARGETKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(TARGETKIT_WITH_MPI "Split Monte Carlo campaigns and sweeps over MPI ranks (OpenMPI)" ON)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TargetkitDependencies)
@@ -24,7 +25,7 @@ add_library(targetkit_lib INTERFACE)
 add_library(targetkit::targetkit ALIAS targetkit_lib)
 foreach(mod IN LISTS TK_MODULES)
   file(GLOB_RECURSE mod_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/*.cpp)
-  list(FILTER mod_src EXCLUDE REGEX "/reference/")
+  list(FILTER mod_src EXCLUDE REGEX "/(reference|mpi)/")
   if(mod_src)
     add_library(tk_${mod} STATIC ${mod_src})
     target_include_directories(tk_${mod} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -45,8 +46,30 @@ foreach(mod IN LISTS TK_MODULES)
 endforeach()
 target_include_directories(targetkit_lib INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
+# MPI ranks as a sim::ProcessGroup (src/sim/mpi/): only the CLI links it, so the library and its
+# tests build without MPI.
+if(TARGETKIT_WITH_MPI)
+  set(MPI_CXX_SKIP_MPICXX ON)  # the C API from C++, without the MPI-2 C++ bindings
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(TARGETKIT_WITH_MPI AND MPI_CXX_FOUND)
+  add_library(tk_sim_mpi STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/sim/mpi/mpi_process_group.cpp)
+  target_link_libraries(tk_sim_mpi PUBLIC tk_sim PRIVATE MPI::MPI_CXX)
+  # The C API only: no MPI C++ bindings (removed from the MPI standard).
+  target_compile_definitions(tk_sim_mpi PRIVATE OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  target_compile_options(tk_sim_mpi PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+  set(TARGETKIT_HAVE_MPI ON)
+else()
+  set(TARGETKIT_HAVE_MPI OFF)
+  message(STATUS "targetkit: built without MPI (campaigns run in one process)")
+endif()
+
 add_executable(targetkit apps/targetkit/main.cpp)
 target_link_libraries(targetkit PRIVATE targetkit::targetkit CLI11::CLI11 fmt::fmt)
+if(TARGETKIT_HAVE_MPI)
+  target_link_libraries(targetkit PRIVATE tk_sim_mpi)
+  target_compile_definitions(targetkit PRIVATE TARGETKIT_HAVE_MPI=1)
+endif()
 target_compile_options(targetkit PRIVATE -Wall -Wextra -Wpedantic)
 
 if(TARGETKIT_BUILD_TESTS)

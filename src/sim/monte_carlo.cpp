@@ -6,11 +6,13 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <limits>
 #include <mutex>
 #include <random>
 #include <thread>
+#include <type_traits>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
@@ -154,6 +156,122 @@ MonteCarloSummary summarize(const std::vector<MonteCarloRun>& runs, const MonteC
   return s;
 }
 
+namespace {
+
+// One field after another, native byte order: the ranks of a job run the same binary.
+class Packer {
+ public:
+  explicit Packer(std::string& out) : out_(out) {}
+  template <typename T>
+  void put(const T& v) {
+    static_assert(std::is_trivially_copyable_v<T>);
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out_.append(b, sizeof(T));
+  }
+
+ private:
+  std::string& out_;
+};
+
+class Unpacker {
+ public:
+  explicit Unpacker(const std::string& in) : in_(in) {}
+  template <typename T>
+  T get() {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (pos_ + sizeof(T) > in_.size()) throw Error("unpack_runs: truncated run record");
+    T v;
+    std::memcpy(&v, in_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  [[nodiscard]] bool done() const { return pos_ == in_.size(); }
+
+ private:
+  const std::string& in_;
+  std::size_t pos_ = 0;
+};
+
+// A field added to these structs must be added to pack_runs / unpack_runs: the sizes below
+// make the build say so.
+static_assert(sizeof(ApproachState) == 6 * sizeof(double));
+static_assert(sizeof(FinalErrors) == 8 * sizeof(double));
+static_assert(sizeof(LandingOutcome) == 208);  // 15 fields, the Vec6 16-byte aligned
+
+}  // namespace
+
+std::string pack_runs(const std::vector<MonteCarloRun>& runs) {
+  std::string out;
+  out.reserve(runs.size() * 256);
+  Packer p(out);
+  for (const auto& r : runs) {
+    p.put(r.index);
+    const ApproachState& a = r.initial;
+    for (double v : {a.range_north_m, a.range_east_m, a.altitude_m, a.speed_mps, a.flight_path_deg,
+                     a.azimuth_deg}) {
+      p.put(v);
+    }
+    const LandingOutcome& o = r.outcome;
+    p.put(o.status);
+    p.put(o.failure_reason);
+    p.put(o.time_of_flight_s);
+    p.put(o.performance_index_mps);
+    const FinalErrors& e = o.final;
+    for (double v : {e.range_m, e.north_m, e.east_m, e.altitude_m, e.altitude_rate_mps,
+                     e.horizontal_speed_mps, e.position_error_m, e.velocity_error_mps}) {
+      p.put(v);
+    }
+    for (int k = 0; k < 6; ++k) p.put(o.final_topocentric[k]);
+    p.put(o.final_latitude_deg);
+    p.put(o.final_longitude_deg);
+    p.put(o.redesignated);
+    p.put(o.redesignation_time_s);
+    p.put(o.guidance_calls);
+    p.put(o.guidance_failures);
+    p.put(o.predicted_below_surface);
+    p.put(o.first_time_to_go_s);
+    p.put(o.steps);
+  }
+  return out;
+}
+
+std::vector<MonteCarloRun> unpack_runs(const std::string& bytes) {
+  std::vector<MonteCarloRun> runs;
+  Unpacker u(bytes);
+  while (!u.done()) {
+    MonteCarloRun r;
+    r.index = u.get<std::uint64_t>();
+    ApproachState& a = r.initial;
+    for (double* v : {&a.range_north_m, &a.range_east_m, &a.altitude_m, &a.speed_mps,
+                      &a.flight_path_deg, &a.azimuth_deg}) {
+      *v = u.get<double>();
+    }
+    LandingOutcome& o = r.outcome;
+    o.status = u.get<LandingStatus>();
+    o.failure_reason = u.get<descent::InfeasibleReason>();
+    o.time_of_flight_s = u.get<double>();
+    o.performance_index_mps = u.get<double>();
+    FinalErrors& e = o.final;
+    for (double* v : {&e.range_m, &e.north_m, &e.east_m, &e.altitude_m, &e.altitude_rate_mps,
+                      &e.horizontal_speed_mps, &e.position_error_m, &e.velocity_error_mps}) {
+      *v = u.get<double>();
+    }
+    for (int k = 0; k < 6; ++k) o.final_topocentric[k] = u.get<double>();
+    o.final_latitude_deg = u.get<double>();
+    o.final_longitude_deg = u.get<double>();
+    o.redesignated = u.get<bool>();
+    o.redesignation_time_s = u.get<double>();
+    o.guidance_calls = u.get<int>();
+    o.guidance_failures = u.get<int>();
+    o.predicted_below_surface = u.get<bool>();
+    o.first_time_to_go_s = u.get<double>();
+    o.steps = u.get<int>();
+    runs.push_back(r);
+  }
+  return runs;
+}
+
 MonteCarloResult run_monte_carlo(const LandingConfig& config_in, const GuidanceLaw& guidance,
                                  const MonteCarloOptions& o) {
   o.validate();
@@ -162,10 +280,19 @@ MonteCarloResult run_monte_carlo(const LandingConfig& config_in, const GuidanceL
   config.validate();
   (void)initial_fixed_state(config, config.initial);  // reject a bad mean state up front
 
+  const ProcessGroup& group = o.processes ? *o.processes : single_process();
+  // This rank's share: runs rank, rank + size, ... (the same split whatever the threads).
+  const std::vector<std::size_t> mine = group.owned(o.runs);
+  const std::size_t n_mine = mine.size();
+
   MonteCarloResult res;
-  res.runs.resize(o.runs);
-  unsigned n_threads = o.threads ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  n_threads = static_cast<unsigned>(std::min<std::size_t>(n_threads, o.runs));
+  res.ranks = group.size();
+  std::vector<MonteCarloRun> local(n_mine);
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  unsigned n_threads =
+      o.threads ? o.threads : std::max(1u, cores / static_cast<unsigned>(group.local_size()));
+  n_threads =
+      static_cast<unsigned>(std::max<std::size_t>(1, std::min<std::size_t>(n_threads, n_mine)));
   res.threads_used = n_threads;
 
   std::atomic<std::size_t> next{0}, done{0};
@@ -174,10 +301,11 @@ MonteCarloResult run_monte_carlo(const LandingConfig& config_in, const GuidanceL
   std::mutex error_mutex;
   auto worker = [&]() {
     while (!stop.load(std::memory_order_relaxed)) {
-      const std::size_t i = next.fetch_add(1, std::memory_order_relaxed);
-      if (i >= o.runs) return;
+      const std::size_t k = next.fetch_add(1, std::memory_order_relaxed);
+      if (k >= n_mine) return;
       try {
-        MonteCarloRun& run = res.runs[i];
+        const std::size_t i = mine[k];
+        MonteCarloRun& run = local[k];
         run.index = i;
         run.initial = dispersed_state(config.initial, o.dispersions, o.seed, i);
         run.outcome = simulate_landing(config, run.initial, guidance).outcome;
@@ -197,18 +325,37 @@ MonteCarloResult run_monte_carlo(const LandingConfig& config_in, const GuidanceL
   const auto interval = std::chrono::duration<double>(o.progress_interval_s);
   // Poll until done, reporting progress from this thread.
   auto last_report = t0;
-  while (done.load(std::memory_order_acquire) < o.runs && !stop.load()) {
+  while (done.load(std::memory_order_acquire) < n_mine && !stop.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     const auto now = std::chrono::steady_clock::now();
     if (o.progress && now - last_report >= interval) {
       last_report = now;
-      o.progress(done.load(), o.runs);
+      o.progress(done.load(), n_mine);
     }
   }
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  if (o.progress) o.progress(n_mine, n_mine);
+
+  if (group.size() == 1) {
+    res.runs = std::move(local);
+  } else {
+    res.runs.resize(o.runs);
+    std::vector<bool> seen(o.runs, false);
+    for (const std::string& part : group.all_gather(pack_runs(local))) {
+      for (MonteCarloRun& r : unpack_runs(part)) {
+        if (r.index >= o.runs || seen[r.index]) {
+          throw Error(fmt::format("Monte Carlo gather: run {} out of range or twice", r.index));
+        }
+        seen[r.index] = true;
+        res.runs[r.index] = r;
+      }
+    }
+    if (std::find(seen.begin(), seen.end(), false) != seen.end()) {
+      throw Error("Monte Carlo gather: a run is missing");
+    }
+  }
   res.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (o.progress) o.progress(o.runs, o.runs);
   res.summary = summarize(res.runs, o);
   return res;
 }

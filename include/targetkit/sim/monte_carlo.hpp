@@ -1,14 +1,17 @@
 #pragma once
 /// @file Dispersed closed-loop landings (Rea & Bishop section XII, Table 5): uniform
 /// dispersions of the six Table 1 quantities, one reproducible random stream per run index,
-/// runs spread over a std::thread pool. Run i draws the same state whatever the thread count,
-/// so results do not depend on the number of threads, and the same seed gives the flights to
-/// the primary and to the divert site the same dispersed states (section XII.C).
+/// runs spread over the ranks of a ProcessGroup (MPI) and, in each, over a std::thread pool. Run
+/// i draws the same state whatever the rank and thread counts, so results do not depend on them,
+/// and the same seed gives the flights to the primary and to the divert site the same dispersed
+/// states (section XII.C).
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "targetkit/sim/landing.hpp"
+#include "targetkit/sim/process_group.hpp"
 
 namespace targetkit::sim {
 
@@ -62,7 +65,9 @@ struct MonteCarloSummary {
 struct MonteCarloOptions {
   std::size_t runs = 100;  ///< Rea & Bishop section XII: 100
   std::uint64_t seed = 1;
-  unsigned threads = 0;     ///< 0: std::thread::hardware_concurrency()
+  /// Worker threads of each process; 0: std::thread::hardware_concurrency() shared among the
+  /// group's processes on this machine (at least 1).
+  unsigned threads = 0;
   Dispersions dispersions;  ///< Table 5
   double position_tolerance_m = 1.0;
   double velocity_tolerance_mps = 0.5;
@@ -70,8 +75,11 @@ struct MonteCarloOptions {
   /// m_p = m_0 (1 - exp(-J / (I_sp g_0))).
   double initial_mass_kg = 0.0;
   double isp_s = 0.0;
-  /// Called from the calling thread with (runs done, runs total), about every
-  /// progress_interval_s and once at the end. May be empty.
+  /// The processes the runs are split over (run i on rank i mod size); nullptr: this process
+  /// alone. Every rank must call run_monte_carlo with the same config and options.
+  const ProcessGroup* processes = nullptr;
+  /// Called from the calling thread with (runs done, runs total) of this process's share,
+  /// about every progress_interval_s and once at the end. May be empty.
   std::function<void(std::size_t, std::size_t)> progress;
   double progress_interval_s = 0.5;
   /// @throws InputError naming the field.
@@ -79,18 +87,26 @@ struct MonteCarloOptions {
 };
 
 struct MonteCarloResult {
-  std::vector<MonteCarloRun> runs;  ///< in index order
+  std::vector<MonteCarloRun> runs;  ///< every run (all ranks' runs gathered), in index order
   MonteCarloSummary summary;
-  double wall_time_s = 0.0;
-  unsigned threads_used = 0;
+  double wall_time_s = 0.0;   ///< this process, gathering included
+  unsigned threads_used = 0;  ///< per process
+  int ranks = 1;              ///< processes the runs were split over
 };
 
 /// Flies options.runs dispersed landings of `config` (dispersions about config.initial).
 /// `guidance` is called concurrently from several threads: it must be thread-safe (the
 /// descent solvers are pure functions). The trajectory record (config.sample_interval_s) is
-/// not kept. @throws InputError for an invalid config or options.
+/// not kept. With options.processes of several ranks, each rank flies its share and every rank
+/// returns the whole result, the same bit for bit as one process with the same seed.
+/// @throws InputError for an invalid config or options.
 MonteCarloResult run_monte_carlo(const LandingConfig& config, const GuidanceLaw& guidance,
                                  const MonteCarloOptions& options);
+
+/// A run as bytes (for gathering across processes) and back; unpack_runs throws Error for bytes
+/// not made by pack_runs.
+std::string pack_runs(const std::vector<MonteCarloRun>& runs);
+std::vector<MonteCarloRun> unpack_runs(const std::string& bytes);
 
 /// Summary of a set of runs (as run_monte_carlo computes it).
 MonteCarloSummary summarize(const std::vector<MonteCarloRun>& runs,
