@@ -8,6 +8,7 @@ Figures written to DIR:
                   kinds with Moon-centred columns get a Moon-centred and an Earth-centred view
   history.png     constraint-error and step norms per iteration (when there is a history)
   profile.png     kind-specific time histories (altitude, primer magnitude, speed, ...)
+  sweep.png       a sweep's result columns against its first axis (plot_sweep.py)
 """
 import csv
 import json
@@ -89,7 +90,8 @@ def main():
     d = sys.argv[1]
     with open(os.path.join(d, "result.json")) as f:
         res = json.load(f)
-    cols = load_csv(os.path.join(d, "trajectory.csv"))
+    traj = os.path.join(d, "trajectory.csv")
+    cols = load_csv(traj) if os.path.exists(traj) else {}  # a sweep has none
     kind = res.get("problem", "")
     block = res.get(kind, {})
     name = res.get("scenario", {}).get("name", "")

@@ -1,19 +1,26 @@
-// targetkit: command-line front end. Loads a scenario, runs its problem kind, writes
-// result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged or
-// infeasible, 2 bad input, 3 internal error.
+// targetkit: command-line front end. Loads a scenario, runs its problem kind (or the sweep of a
+// scenario with a `sweep:` block), writes result.json / trajectory.csv, renders plots. Exit
+// codes: 0 solved, 1 not converged or infeasible, 2 bad input, 3 internal error. Started by
+// mpirun, the ranks split a campaign; rank 0 writes the files and prints, the others are silent.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <limits>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +28,11 @@
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/io/result_writer.hpp"
 #include "targetkit/io/scenario.hpp"
+#include "targetkit/io/sweep.hpp"
+#include "targetkit/sim/process_group.hpp"
+#ifdef TARGETKIT_HAVE_MPI
+#include "targetkit/sim/mpi_process_group.hpp"
+#endif
 
 extern char** environ;
 
@@ -41,11 +53,22 @@ struct Loaded {
   std::unique_ptr<io::ProblemRun> run;
 };
 
-Loaded load(const std::string& path, const std::vector<std::string>& overrides) {
+/// How this process takes part: alone, or as one rank of an MPI job.
+struct Process {
+  const sim::ProcessGroup* group = &sim::single_process();
+  std::FILE* rank_err = stderr;  ///< the real stderr (a non-root rank's stdio goes to /dev/null)
+  [[nodiscard]] bool root() const { return group->is_root(); }
+  [[nodiscard]] bool alone() const { return group->size() == 1; }
+};
+
+/// `in_sweep`: the scenario's `sweep:` block is accepted unread (a sweep point).
+Loaded load(const std::string& path, const std::vector<std::string>& overrides,
+            bool in_sweep = false) {
   Loaded l{io::ScenarioDocument::load(path, overrides), {}, {}, {}, {}};
   const auto root = l.doc.root();
   l.name = root.string("name");
   root.accept({"description"});
+  if (in_sweep) root.accept({"sweep"});
   l.kind = root.string("problem");
   l.epoch = root.has("epoch") ? root.epoch("epoch") : Epoch::from_tdb_seconds(0.0);
   const auto& handler = io::find_problem_kind(l.kind, root);
@@ -54,32 +77,109 @@ Loaded load(const std::string& path, const std::vector<std::string>& overrides) 
   return l;
 }
 
+/// Runs `f` on every rank and agrees on the outcome before any rank goes on to a collective
+/// call: bad input found by one rank stops them all. Returns 0 or the worst exit code; rank 0
+/// prints its error, another rank prints only an error that rank 0 did not have. Alone, `f`
+/// runs as it is (its exceptions go to main).
+template <typename F>
+int agree(const Process& p, F&& f) {
+  if (p.alone()) {
+    f();
+    return kExitSolved;
+  }
+  int code = kExitSolved;
+  std::string message;
+  try {
+    f();
+  } catch (const InputError& e) {
+    code = kExitBadInput;
+    message = fmt::format("error: {}", e.what());
+  } catch (const std::exception& e) {
+    code = kExitInternal;
+    message = fmt::format("internal error: {}", e.what());
+  }
+  const int worst = p.group->max(code);
+  const bool root_failed = p.group->max(p.root() && code != kExitSolved ? 1 : 0) != 0;
+  if (code != kExitSolved && p.root()) fmt::print(stderr, "{}\n", message);
+  if (code != kExitSolved && !p.root() && !root_failed) {
+    fmt::print(p.rank_err, "rank {}: {}\n", p.group->rank(), message);
+  }
+  return worst;
+}
+
 std::string plot_script() {
   if (const char* env = std::getenv("TARGETKIT_PLOT_SCRIPT")) return env;
   return std::string(TARGETKIT_SOURCE_DIR) + "/scripts/plot.py";
 }
 
-int cmd_run(const std::string& path, const std::string& out_dir,
-            const std::vector<std::string>& overrides, bool quiet, bool verbose) {
-  auto l = load(path, overrides);
+/// A solved problem, rendered as result.json.
+struct Solved {
+  io::RunOutput out;
+  nlohmann::json doc;
+  std::vector<std::string> warnings;  ///< non-finite values (the writer adds the trajectory's)
+  double wall_time_s = 0.0;
+};
+
+Solved solve_loaded(Loaded& l, const std::string& path, const io::RunContext& ctx) {
+  Solved s;
+  const auto t0 = std::chrono::steady_clock::now();
+  s.out = l.run->solve(ctx);
+  flag_unmet_constraints(s.out.result);  // a reported constraint not met is not a success
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  io::ResultMeta meta{l.name, path, l.kind, l.epoch, s.wall_time_s};
+  s.doc = io::result_to_json(s.out.result, meta, s.out.block);
+  for (const auto& w : s.doc["warnings"]) s.warnings.push_back(w.get<std::string>());
+  return s;
+}
+
+int exit_code_of(const SolveResult& r) {
+  return r.status == SolveStatus::Converged ? kExitSolved : kExitNotSolved;
+}
+
+/// The output directory made ready by rank 0: writable, and emptied of an earlier run's files.
+void prepare_output_dir(const Process& p, const std::string& out_dir, bool quiet) {
+  if (!p.root()) return;
   io::check_output_dir(out_dir);  // an unwritable --out is bad input, found before the solve
   // A reused --out keeps no other run's files (a Shuttle result beside last week's runs.csv).
   if (const auto removed = io::remove_previous_results(out_dir); !removed.empty() && !quiet) {
     fmt::print(stderr, "removed the previous run's files from {}: {}\n", out_dir,
                fmt::join(removed, ", "));
   }
+}
+
+int cmd_sweep(const Process& p, const std::string& path, const std::string& out_dir,
+              const std::vector<std::string>& overrides, bool quiet);
+
+int cmd_run(const Process& p, const std::string& path, const std::string& out_dir,
+            const std::vector<std::string>& overrides, bool quiet, bool verbose) {
+  std::optional<Loaded> loaded;
+  bool sweep = false;
+  if (const int rc = agree(p,
+                           [&] {
+                             sweep =
+                                 io::ScenarioDocument::load(path, overrides).root().has("sweep");
+                             if (sweep) return;
+                             loaded.emplace(load(path, overrides));
+                             prepare_output_dir(p, out_dir, quiet);
+                           });
+      rc != kExitSolved) {
+    return rc;
+  }
+  if (sweep) return cmd_sweep(p, path, out_dir, overrides, quiet);
+  Loaded& l = *loaded;
   io::RunContext ctx;
   ctx.verbose = verbose;
-  ctx.output_dir = out_dir;
-  if (!quiet) ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
-  const auto t0 = std::chrono::steady_clock::now();
-  io::RunOutput out = l.run->solve(ctx);
-  flag_unmet_constraints(out.result);  // a reported constraint not met is not a success
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  io::ResultMeta meta{l.name, path, l.kind, l.epoch, wall};
-  auto doc = io::result_to_json(out.result, meta, out.block);
-  auto warnings = io::write_result_files(out_dir, doc, out.result.trajectory);
-  for (const auto& w : doc["warnings"]) warnings.push_back(w.get<std::string>());
+  ctx.processes = p.group;
+  if (p.root()) ctx.output_dir = out_dir;  // the other ranks write nothing
+  if (!quiet && p.root()) {
+    ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
+  }
+  Solved solved = solve_loaded(l, path, ctx);
+  const io::RunOutput& out = solved.out;
+  if (!p.root()) return exit_code_of(out.result);
+  auto warnings = io::write_result_files(out_dir, solved.doc, out.result.trajectory);
+  warnings.insert(warnings.end(), solved.warnings.begin(), solved.warnings.end());
+  const double wall = solved.wall_time_s;
   if (!quiet) {
     fmt::print("{} ({}): {} after {} iterations in {:.3f} s\n", l.name, l.kind,
                to_string(out.result.status), out.result.iterations, wall);
@@ -118,7 +218,204 @@ int cmd_run(const std::string& path, const std::string& out_dir,
   return kExitSolved;
 }
 
+// ---------------------------------------------------------------------------------------
+// sweeps
+
+nlohmann::json trajectory_json(const TrajectoryTable& t) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const auto& r : t.rows) {
+    nlohmann::json row = nlohmann::json::array();
+    for (double v : r) row.push_back(std::isfinite(v) ? nlohmann::json(v) : nlohmann::json());
+    rows.push_back(std::move(row));
+  }
+  return {{"columns", t.columns}, {"rows", rows}};
+}
+
+TrajectoryTable trajectory_from_json(const nlohmann::json& j) {
+  TrajectoryTable t;
+  t.columns = j.at("columns").get<std::vector<std::string>>();
+  for (const auto& row : j.at("rows")) {
+    std::vector<double> r;
+    r.reserve(row.size());
+    for (const auto& v : row) {
+      r.push_back(v.is_null() ? std::numeric_limits<double>::quiet_NaN() : v.get<double>());
+    }
+    t.rows.push_back(std::move(r));
+  }
+  return t;
+}
+
+/// Loads and solves one point as `targetkit run` would; a failure becomes the row's status.
+/// `payload` receives {row, result, trajectory} for rank 0 to write.
+io::SweepRow run_point(const std::string& path, const std::vector<std::string>& base_overrides,
+                       const io::SweepSpec& spec, const io::SweepPoint& point,
+                       nlohmann::json& payload) {
+  io::SweepRow row;
+  row.index = point.index;
+  row.values = point.values;
+  row.columns.assign(spec.columns.size(), "");
+  row.total_dv_mps = std::numeric_limits<double>::quiet_NaN();  // empty unless solved
+  std::vector<std::string> overrides = base_overrides;
+  overrides.insert(overrides.end(), point.overrides.begin(), point.overrides.end());
+  payload = nlohmann::json::object();
+  try {
+    Loaded l = load(path, overrides, true);
+    io::RunContext ctx;  // no progress, no extra files, one process: the sweep splits points
+    Solved solved = solve_loaded(l, path, ctx);
+    const SolveResult& r = solved.out.result;
+    row.status = std::string(to_string(r.status));
+    row.exit_code = exit_code_of(r);
+    row.iterations = r.iterations;
+    row.total_dv_mps = r.total_dv_mps();
+    row.wall_time_s = solved.wall_time_s;
+    row.message = r.message;
+    for (std::size_t c = 0; c < spec.columns.size(); ++c) {
+      row.columns[c] = io::result_value(solved.doc, spec.columns[c]);
+    }
+    payload["result"] = std::move(solved.doc);
+    payload["trajectory"] = trajectory_json(r.trajectory);
+  } catch (const InputError& e) {
+    row.status = "bad_input";
+    row.exit_code = kExitBadInput;
+    row.message = e.what();
+  } catch (const std::exception& e) {
+    row.status = "error";
+    row.exit_code = kExitInternal;
+    row.message = e.what();
+  }
+  payload["row"] = io::to_json(row);
+  return row;
+}
+
+std::string describe_point(const io::SweepPoint& point) {
+  return fmt::format("{}", fmt::join(point.overrides, " "));
+}
+
+int cmd_sweep(const Process& p, const std::string& path, const std::string& out_dir,
+              const std::vector<std::string>& overrides, bool quiet) {
+  io::SweepSpec spec;
+  std::string name, kind;
+  if (const int rc = agree(p,
+                           [&] {
+                             const auto doc = io::ScenarioDocument::load(path, overrides);
+                             const auto root = doc.root();
+                             name = root.string("name");
+                             kind = root.string("problem");
+                             spec = io::read_sweep(root.child("sweep"));
+                             prepare_output_dir(p, out_dir, quiet);
+                           });
+      rc != kExitSolved) {
+    return rc;
+  }
+  const std::size_t n = spec.points.size();
+  const std::vector<std::size_t> mine = p.group->owned(n);
+  const auto t0 = std::chrono::steady_clock::now();
+  nlohmann::json local = nlohmann::json::array();
+  for (std::size_t k = 0; k < mine.size(); ++k) {
+    const io::SweepPoint& point = spec.points[mine[k]];
+    nlohmann::json payload;
+    const io::SweepRow row = run_point(path, overrides, spec, point, payload);
+    local.push_back(std::move(payload));
+    if (p.root() && !quiet) {
+      const double el =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const std::string share = p.alone()
+                                    ? fmt::format("{}/{} points", k + 1, n)
+                                    : fmt::format("{}/{} points of rank 0 ({} points on {} ranks)",
+                                                  k + 1, mine.size(), n, p.group->size());
+      fmt::print(stderr, "sweep: {}, {:.1f} s elapsed; point {} [{}]: {} (exit {}) in {:.2f} s\n",
+                 share, el, point.index, describe_point(point), row.status, row.exit_code,
+                 row.wall_time_s);
+    }
+  }
+  // Every rank's points, in point order.
+  std::vector<nlohmann::json> payloads(n);
+  if (p.alone()) {
+    for (std::size_t k = 0; k < mine.size(); ++k) payloads[mine[k]] = std::move(local[k]);
+  } else {
+    for (const std::string& part : p.group->all_gather(local.dump())) {
+      for (auto& pl : nlohmann::json::parse(part)) {
+        const std::size_t i = pl.at("row").at("point").get<std::size_t>();
+        payloads.at(i) = std::move(pl);
+      }
+    }
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<io::SweepRow> rows;
+  rows.reserve(n);
+  for (const auto& pl : payloads) rows.push_back(io::sweep_row_from_json(pl.at("row")));
+  std::size_t solved = 0;
+  for (const auto& r : rows) solved += r.exit_code == kExitSolved ? 1 : 0;
+  const int code = solved == n ? kExitSolved : kExitNotSolved;
+  if (!p.root()) return code;
+
+  // Rank 0 writes: each point's result files, the table, the sweep's result.json.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!payloads[i].contains("result")) continue;
+    const std::string dir = fmt::format("{}/points/{:03d}", out_dir, i);
+    for (const auto& w : io::write_result_files(dir, payloads[i]["result"],
+                                                trajectory_from_json(payloads[i]["trajectory"]))) {
+      if (!quiet) fmt::print(stderr, "warning: point {}: {}\n", i, w);
+    }
+  }
+  io::write_sweep_csv(out_dir + "/sweep.csv", spec, rows);
+  SolveResult summary;
+  summary.status = code == kExitSolved ? SolveStatus::Converged : SolveStatus::NotConverged;
+  summary.iterations = static_cast<int>(n);
+  summary.message = fmt::format("{} points: {} solved (exit 0), {} not", n, solved, n - solved);
+  nlohmann::json block = {{"base_problem", kind}, {"axes", spec.axes}, {"columns", spec.columns},
+                          {"points", n},          {"solved", solved},  {"ranks", p.group->size()},
+                          {"table", "sweep.csv"}};
+  nlohmann::json table = nlohmann::json::array();
+  for (const auto& r : rows) table.push_back(io::to_json(r));
+  block["rows"] = table;
+  io::ResultMeta meta{name, path, "sweep", Epoch::from_tdb_seconds(0.0), wall};
+  {
+    const auto doc = io::result_to_json(summary, meta, block);
+    std::ofstream f(out_dir + "/result.json");
+    if (!f) throw Error(fmt::format("cannot write '{}/result.json'", out_dir));
+    f << doc.dump(2) << "\n";
+  }
+  if (!quiet) {
+    fmt::print("{} (sweep of {}): {} in {:.3f} s on {} rank{}\n", name, kind, summary.message, wall,
+               p.group->size(), p.group->size() == 1 ? "" : "s");
+    for (const auto& r : rows) {
+      if (r.exit_code == kExitSolved) continue;
+      fmt::print("  point {} [{}]: {} (exit {}): {}\n", r.index,
+                 describe_point(spec.points[r.index]), r.status, r.exit_code, r.message);
+    }
+    fmt::print("  wrote {}/sweep.csv, {}/result.json and {}/points/NNN/\n", out_dir, out_dir,
+               out_dir);
+  }
+  return code;
+}
+
+int cmd_check_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+  const auto doc = io::ScenarioDocument::load(path, overrides);
+  const auto root = doc.root();
+  const std::string name = root.string("name");
+  const std::string kind = root.string("problem");
+  const io::SweepSpec spec = io::read_sweep(root.child("sweep"));
+  std::size_t bad = 0;
+  for (const auto& point : spec.points) {
+    std::vector<std::string> o = overrides;
+    o.insert(o.end(), point.overrides.begin(), point.overrides.end());
+    try {
+      (void)load(path, o, true);
+    } catch (const InputError& e) {
+      ++bad;
+      fmt::print(stderr, "error: sweep point {} [{}]: {}\n", point.index, describe_point(point),
+                 e.what());
+    }
+  }
+  if (bad) return kExitBadInput;
+  fmt::print("{}: valid sweep of {} {} points over '{}'\n", path, spec.points.size(), kind, name);
+  return kExitSolved;
+}
 int cmd_check(const std::string& path, const std::vector<std::string>& overrides) {
+  if (io::ScenarioDocument::load(path, overrides).root().has("sweep")) {
+    return cmd_check_sweep(path, overrides);
+  }
   auto l = load(path, overrides);
   fmt::print("{}: valid {} scenario '{}'\n", path, l.kind, l.name);
   return kExitSolved;
@@ -154,7 +451,60 @@ int cmd_plot(const std::string& dir) {
 
 }  // namespace
 
+/// Under mpirun, the ranks of the job (rank 0 prints; the others' stdout and stderr go to
+/// /dev/null, an error of their own to `rank_err`). Alone otherwise.
+struct ProcessSetup {
+#ifdef TARGETKIT_HAVE_MPI
+  std::unique_ptr<sim::MpiProcessGroup> mpi;
+#endif
+  Process process;
+  void start() {
+    if (!sim::launched_by_mpi()) return;
+#ifdef TARGETKIT_HAVE_MPI
+    mpi = std::make_unique<sim::MpiProcessGroup>();
+    process.group = mpi.get();
+    if (!process.root()) {
+      const int fd = dup(STDERR_FILENO);
+      if (fd >= 0) {
+        if (std::FILE* f = fdopen(fd, "w")) process.rank_err = f;
+      }
+      std::fflush(stdout);
+      std::fflush(stderr);
+      if (!std::freopen("/dev/null", "w", stdout) || !std::freopen("/dev/null", "w", stderr)) {
+        throw Error("cannot silence a rank other than 0 (/dev/null)");
+      }
+    }
+#else
+    throw InputError(
+        "targetkit was started by mpirun but built without MPI (CMake option TARGETKIT_WITH_MPI, "
+        "Debian package libopenmpi-dev); run it without mpirun or rebuild");
+#endif
+  }
+  /// An error after the ranks' agreement: this rank alone may have it, so the job is ended.
+  [[noreturn]] void fail_job(int code, const std::string& message) {
+    fmt::print(process.rank_err, "{}{}\n",
+               process.root() ? "" : fmt::format("rank {}: ", process.group->rank()), message);
+    std::fflush(process.rank_err);
+#ifdef TARGETKIT_HAVE_MPI
+    if (mpi) mpi->abort(code);
+#endif
+    std::exit(code);
+  }
+};
+
 int main(int argc, char** argv) {
+  ProcessSetup setup;
+  try {
+    setup.start();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "internal error: {}\n", e.what());
+    return kExitInternal;
+  }
+  const Process& proc = setup.process;
+
   CLI::App app{"targetkit: spacecraft maneuver targeting, optimization and guidance"};
   app.set_version_flag("--version", std::string("targetkit ") + TARGETKIT_VERSION);
   app.require_subcommand(1);
@@ -163,7 +513,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool quiet = false, verbose = false;
 
-  auto* run = app.add_subcommand("run", "load, validate and solve a scenario; write result files");
+  auto* run = app.add_subcommand(
+      "run", "load, validate and solve a scenario (or run its sweep); write result files");
   run->add_option("scenario", scenario, "scenario YAML file")->required();
   run->add_option("--out", out_dir, "output directory (default: results)");
   run->add_option("--set", overrides, "override a scenario value: dotted.key=value")
@@ -187,16 +538,20 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmd_run(scenario, out_dir, overrides, quiet, verbose);
+    if (*run) return cmd_run(proc, scenario, out_dir, overrides, quiet, verbose);
     if (*check) return cmd_check(scenario, overrides);
-    if (*plot) return cmd_plot(plot_dir);
+    if (*plot) return proc.root() ? cmd_plot(plot_dir) : kExitSolved;  // one plotter per job
   } catch (const InputError& e) {
+    if (!proc.alone() && *run) setup.fail_job(kExitBadInput, fmt::format("error: {}", e.what()));
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
+    if (!proc.alone() && *run)
+      setup.fail_job(kExitInternal, fmt::format("internal error: {}", e.what()));
     fmt::print(stderr, "internal error: {}\n", e.what());
     return kExitInternal;
   } catch (...) {
+    if (!proc.alone() && *run) setup.fail_job(kExitInternal, "internal error: unknown exception");
     fmt::print(stderr, "internal error: unknown exception\n");
     return kExitInternal;
   }

@@ -610,16 +610,19 @@ class LandingMonteCarloRun final : public ProblemRun {
         s_.bounded ? sim::bounded_acceleration_guidance() : sim::constant_acceleration_guidance();
     const sim::LandingResult nominal = sim::simulate_landing(s_.config, guidance);
     sim::MonteCarloOptions o = s_.mc;
+    o.processes = ctx.processes;
+    const int ranks = ctx.processes ? ctx.processes->size() : 1;
     const auto t0 = std::chrono::steady_clock::now();
     if (ctx.progress) {
       o.progress = [&](std::size_t done, std::size_t total) {
         const double el =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const double left = done > 0 ? el * static_cast<double>(total - done) / done : 0.0;
-        ctx.progress(
-            fmt::format("landing_monte_carlo: {}/{} runs ({:.1f}%), {:.1f} s elapsed, "
-                        "~{:.0f} s left",
-                        done, total, 100.0 * done / total, el, left));
+        ctx.progress(fmt::format(
+            "landing_monte_carlo: {}/{} runs{} ({:.1f}%), {:.1f} s elapsed, "
+            "~{:.0f} s left",
+            done, total, ranks > 1 ? fmt::format(" of this rank ({} ranks)", ranks) : "",
+            100.0 * done / total, el, left));
       };
     }
     const sim::MonteCarloResult mc = sim::run_monte_carlo(s_.config, guidance, o);
@@ -645,11 +648,13 @@ class LandingMonteCarloRun final : public ProblemRun {
                             ? SolveStatus::Converged
                             : SolveStatus::NotConverged;
     out.result.iterations = static_cast<int>(sm.runs);
+    const std::string on = ranks > 1 ? fmt::format("{} ranks x {} threads", ranks, mc.threads_used)
+                                     : fmt::format("{} threads", mc.threads_used);
     out.result.message = fmt::format(
-        "{} dispersed runs on {} threads in {:.2f} s ({:.0f} runs/s): {} completed, {} within "
+        "{} dispersed runs on {} in {:.2f} s ({:.0f} runs/s): {} completed, {} within "
         "{} m / {} m/s",
-        sm.runs, mc.threads_used, mc.wall_time_s, sm.runs / std::max(mc.wall_time_s, 1e-9),
-        sm.completed, sm.within_tolerance, sm.position_tolerance_m, sm.velocity_tolerance_mps);
+        sm.runs, on, mc.wall_time_s, sm.runs / std::max(mc.wall_time_s, 1e-9), sm.completed,
+        sm.within_tolerance, sm.position_tolerance_m, sm.velocity_tolerance_mps);
     add_constraints(out.result, nominal.outcome, s_);
     out.result.constraints.push_back(
         {"runs_within_tolerance", static_cast<double>(sm.within_tolerance),
@@ -666,6 +671,7 @@ class LandingMonteCarloRun final : public ProblemRun {
     out.block["monte_carlo"] = {{"runs", sm.runs},
                                 {"seed", o.seed},
                                 {"threads", mc.threads_used},
+                                {"ranks", mc.ranks},
                                 {"wall_time_s", mc.wall_time_s},
                                 {"runs_per_s", sm.runs / std::max(mc.wall_time_s, 1e-9)},
                                 {"dispersions",
@@ -696,8 +702,8 @@ class LandingMonteCarloRun final : public ProblemRun {
     }
     if (!ctx.output_dir.empty()) write_runs(ctx.output_dir + "/runs.csv", mc, sm);
 
-    out.summary.push_back(fmt::format("{:.0f} runs/s on {} threads",
-                                      sm.runs / std::max(mc.wall_time_s, 1e-9), mc.threads_used));
+    out.summary.push_back(
+        fmt::format("{:.0f} runs/s on {}", sm.runs / std::max(mc.wall_time_s, 1e-9), on));
     out.summary.push_back(fmt::format(
         "position error min/mean/max {:.3g}/{:.3g}/{:.3g} m, velocity error {:.3g}/{:.3g}/{:.3g} "
         "m/s",

@@ -121,8 +121,13 @@ std::vector<std::string> remove_previous_results(const std::string& dir) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
     const bool ours = name == "result.json" || name == "trajectory.csv" || name == "runs.csv" ||
-                      entry.path().extension() == ".png";
+                      name == "sweep.csv" || entry.path().extension() == ".png";
     if (ours && std::filesystem::remove(entry.path(), ec)) removed.push_back(name);
+  }
+  // A sweep's per-point results.
+  const auto points = std::filesystem::path(dir) / "points";
+  if (std::filesystem::is_directory(points, ec) && std::filesystem::remove_all(points, ec) > 0) {
+    removed.push_back("points/");
   }
   std::sort(removed.begin(), removed.end());
   return removed;

@@ -10,6 +10,7 @@
 
 #include "targetkit/core/result.hpp"
 #include "targetkit/io/scenario.hpp"
+#include "targetkit/sim/process_group.hpp"
 
 namespace targetkit::io {
 
@@ -18,7 +19,12 @@ struct RunContext {
   bool verbose = false;
   /// Progress line for long runs (the CLI prints it on stderr); may be empty.
   std::function<void(const std::string&)> progress;
-  std::string output_dir;  ///< where result.json goes (for kinds that write extra files)
+  /// Where result.json goes (for kinds that write extra files); empty: write no files (the
+  /// MPI ranks other than 0).
+  std::string output_dir;
+  /// The processes a campaign kind splits its work over (landing_monte_carlo); nullptr: this
+  /// process alone. Every rank solves the same problem and gets the same RunOutput.
+  const sim::ProcessGroup* processes = nullptr;
 };
 
 /// What a problem returns to the CLI.

@@ -31,8 +31,9 @@ std::vector<std::string> sanitize_non_finite(nlohmann::json& doc);
 /// @throws InputError naming the directory and the reason.
 void check_output_dir(const std::string& dir);
 
-/// Removes what an earlier run or plot left in `dir` (result.json, trajectory.csv, runs.csv and
-/// *.png), so that the directory holds only this run's files. Returns the names removed.
+/// Removes what an earlier run, sweep or plot left in `dir` (result.json, trajectory.csv,
+/// runs.csv, sweep.csv, *.png and a sweep's points/ directory), so that the directory holds only
+/// this run's files. Returns the names removed.
 std::vector<std::string> remove_previous_results(const std::string& dir);
 
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,
