@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "temp_dir_test.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -33,15 +35,8 @@ Outcome run_cli(const std::string& args) {
   return o;
 }
 
-class CliTest : public ::testing::Test {
+class CliTest : public TempDirTest {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("targetkit_cli_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   // Runs scenarios/<file> into `out` (exit code checked by the caller) and parses result.json.
   nlohmann::json run_scenario(const std::string& file, const fs::path& out, Outcome& o) {
     const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/" + file;
@@ -54,7 +49,6 @@ class CliTest : public ::testing::Test {
     std::ofstream(p, std::ios::binary) << text;
     return p.string();
   }
-  fs::path dir_;
 };
 
 const char* kLeo =
