@@ -174,7 +174,7 @@ TEST_F(Campaigns, MonteCarloIsTheSameOnOneTwoAndThreeRanks) {
   for (const auto& e : fs::directory_iterator(ref)) {
     if (e.path().extension() != ".png") continue;
     ++pngs;
-    EXPECT_EQ(slurp(two / e.path().filename()), slurp(e.path())) << e.path().filename();
+    EXPECT_TRUE(slurp(two / e.path().filename()) == slurp(e.path())) << e.path().filename();
   }
   EXPECT_GE(pngs, 2u);
 }

@@ -3,7 +3,13 @@
 // acceptance tolerances (the full 100-run sets are produced by scenarios/lunar-landing-mc*.yaml).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/sim/guidance.hpp"
@@ -169,4 +175,167 @@ TEST(MonteCarlo, BadOptionsRejected) {
   o.runs = 2;
   c.initial.altitude_m = std::nan("");
   EXPECT_THROW(run_monte_carlo(c, constant_acceleration_guidance(), o), InputError);
+}
+
+namespace {
+
+/// N ranks in one process, one thread each: all_gather and max wait for every rank (a barrier),
+/// as MPI's collectives do.
+class ThreadRanks {
+ public:
+  explicit ThreadRanks(int n) : n_(n), parts_(static_cast<std::size_t>(n)) {}
+  class Rank final : public ProcessGroup {
+   public:
+    Rank(ThreadRanks& all, int rank) : all_(all), rank_(rank) {}
+    [[nodiscard]] int rank() const override { return rank_; }
+    [[nodiscard]] int size() const override { return all_.n_; }
+    [[nodiscard]] int local_size() const override { return all_.n_; }
+    [[nodiscard]] std::vector<std::string> all_gather(const std::string& local) const override {
+      return all_.exchange(rank_, local);
+    }
+    [[nodiscard]] int max(int value) const override {
+      int m = value;
+      for (const auto& s : all_.exchange(rank_, std::to_string(value)))
+        m = std::max(m, std::stoi(s));
+      return m;
+    }
+
+   private:
+    ThreadRanks& all_;
+    int rank_;
+  };
+
+ private:
+  std::vector<std::string> exchange(int rank, const std::string& local) {
+    std::unique_lock<std::mutex> lock(m_);
+    const int gen = generation_;
+    parts_[static_cast<std::size_t>(rank)] = local;
+    if (++arrived_ == n_) {
+      result_ = parts_;
+      arrived_ = 0;
+      ++generation_;
+      cv_.notify_all();
+    } else {
+      cv_.wait(lock, [&] { return generation_ != gen; });
+    }
+    return result_;
+  }
+  int n_;
+  std::vector<std::string> parts_, result_;
+  int arrived_ = 0, generation_ = 0;
+  std::mutex m_;
+  std::condition_variable cv_;
+};
+
+}  // namespace
+
+// Run i belongs to rank i mod N; the shares of 3 ranks over 10 runs are disjoint and cover all.
+TEST(ProcessGroup, OwnedIndicesPartitionTheRuns) {
+  ThreadRanks ranks(3);
+  std::vector<int> owner(10, -1);
+  for (int r = 0; r < 3; ++r) {
+    const ThreadRanks::Rank g(ranks, r);
+    for (std::size_t i : g.owned(10)) {
+      EXPECT_EQ(owner[i], -1) << i;
+      EXPECT_EQ(static_cast<int>(i % 3), r);
+      EXPECT_TRUE(g.owns(i));
+      owner[i] = r;
+    }
+  }
+  for (std::size_t i = 0; i < owner.size(); ++i) EXPECT_NE(owner[i], -1) << i;
+  EXPECT_EQ(single_process().owned(4), (std::vector<std::size_t>{0, 1, 2, 3}));
+}
+
+// Every field of a run survives pack_runs / unpack_runs bit for bit; a cut record is an error.
+TEST(MonteCarlo, PackedRunsRoundTrip) {
+  MonteCarloRun r;
+  r.index = 123456789012ULL;
+  r.initial = {1.5, -2.25, 3.125, 4.0625, -5.5, 6.75};
+  LandingOutcome& o = r.outcome;
+  o.status = LandingStatus::Completed;
+  o.failure_reason = descent::InfeasibleReason::None;
+  o.time_of_flight_s = 101.25;
+  o.performance_index_mps = 560.125;
+  o.final = {0.1, 0.2, 0.3, 100.4, -5.5, 0.06, 0.7, 0.08};
+  o.final_topocentric << 1.0, 2.0, 3.0, 4.0, 5.0, 6.0;
+  o.final_latitude_deg = 58.9;
+  o.final_longitude_deg = 146.73;
+  o.redesignated = true;
+  o.redesignation_time_s = 12.5;
+  o.guidance_calls = 11;
+  o.guidance_failures = 2;
+  o.predicted_below_surface = true;
+  o.first_time_to_go_s = 99.0;
+  o.steps = 2143;
+  MonteCarloRun other = r;
+  other.index = 7;
+  other.outcome.status = LandingStatus::GuidanceFailed;
+  const std::string bytes = pack_runs({r, other});
+  const auto back = unpack_runs(bytes);
+  ASSERT_EQ(back.size(), 2u);
+  const auto& b = back[0];
+  EXPECT_EQ(b.index, r.index);
+  EXPECT_EQ(b.initial.range_north_m, 1.5);
+  EXPECT_EQ(b.initial.range_east_m, -2.25);
+  EXPECT_EQ(b.initial.altitude_m, 3.125);
+  EXPECT_EQ(b.initial.speed_mps, 4.0625);
+  EXPECT_EQ(b.initial.flight_path_deg, -5.5);
+  EXPECT_EQ(b.initial.azimuth_deg, 6.75);
+  EXPECT_EQ(b.outcome.status, LandingStatus::Completed);
+  EXPECT_EQ(b.outcome.time_of_flight_s, 101.25);
+  EXPECT_EQ(b.outcome.performance_index_mps, 560.125);
+  EXPECT_EQ(b.outcome.final.range_m, 0.1);
+  EXPECT_EQ(b.outcome.final.north_m, 0.2);
+  EXPECT_EQ(b.outcome.final.east_m, 0.3);
+  EXPECT_EQ(b.outcome.final.altitude_m, 100.4);
+  EXPECT_EQ(b.outcome.final.altitude_rate_mps, -5.5);
+  EXPECT_EQ(b.outcome.final.horizontal_speed_mps, 0.06);
+  EXPECT_EQ(b.outcome.final.position_error_m, 0.7);
+  EXPECT_EQ(b.outcome.final.velocity_error_mps, 0.08);
+  EXPECT_EQ(b.outcome.final_topocentric, o.final_topocentric);
+  EXPECT_EQ(b.outcome.final_latitude_deg, 58.9);
+  EXPECT_EQ(b.outcome.final_longitude_deg, 146.73);
+  EXPECT_TRUE(b.outcome.redesignated);
+  EXPECT_EQ(b.outcome.redesignation_time_s, 12.5);
+  EXPECT_EQ(b.outcome.guidance_calls, 11);
+  EXPECT_EQ(b.outcome.guidance_failures, 2);
+  EXPECT_TRUE(b.outcome.predicted_below_surface);
+  EXPECT_EQ(b.outcome.first_time_to_go_s, 99.0);
+  EXPECT_EQ(b.outcome.steps, 2143);
+  EXPECT_EQ(back[1].index, 7u);
+  EXPECT_EQ(back[1].outcome.status, LandingStatus::GuidanceFailed);
+  EXPECT_THROW((void)unpack_runs(bytes.substr(0, bytes.size() - 1)), Error);
+}
+
+// Split over 3 ranks (threads standing in for MPI processes), every rank returns the one
+// process's runs and summary, bit for bit.
+TEST(MonteCarlo, ResultsIndependentOfRankCount) {
+  LandingConfig c;
+  c.initial.range_east_m = -11120.0;
+  MonteCarloOptions o;
+  o.runs = 8;
+  o.seed = 5;
+  o.threads = 1;
+  const auto alone = run_monte_carlo(c, constant_acceleration_guidance(), o);
+  ThreadRanks ranks(3);
+  std::vector<MonteCarloResult> results(3);
+  std::vector<std::thread> threads;
+  for (int r = 0; r < 3; ++r) {
+    threads.emplace_back([&, r] {
+      const ThreadRanks::Rank g(ranks, r);
+      MonteCarloOptions mine = o;
+      mine.processes = &g;
+      results[static_cast<std::size_t>(r)] =
+          run_monte_carlo(c, constant_acceleration_guidance(), mine);
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (const auto& res : results) {
+    EXPECT_EQ(res.ranks, 3);
+    ASSERT_EQ(res.runs.size(), alone.runs.size());
+    EXPECT_EQ(pack_runs(res.runs), pack_runs(alone.runs));
+    EXPECT_EQ(res.summary.performance_index_mps.mean, alone.summary.performance_index_mps.mean);
+    EXPECT_EQ(res.summary.position_error_m.max, alone.summary.position_error_m.max);
+    EXPECT_EQ(res.summary.within_tolerance, alone.summary.within_tolerance);
+  }
 }
