@@ -1,13 +1,17 @@
 #include "targetkit/io/scenario.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -230,9 +234,17 @@ double ScenarioNode::number_or(std::string_view key, double fallback, Range rang
 }
 
 int ScenarioNode::integer(std::string_view key, int min, int max) const {
-  const double v = number(key, Range::closed(min, max));
-  if (std::floor(v) != v)
-    fail(key, fmt::format("expected an integer in [{}, {}], found {:g}", min, max, v));
+  // Read as any number first, so that an out-of-range integer is written as an integer
+  // ("found 100000001", not "found 1e+08").
+  const std::string hint = unit_hint(key);
+  const double v = number(key, Range::any());
+  const bool whole = std::floor(v) == v;
+  if (!whole || v < min || v > max) {
+    const std::string found = whole && std::abs(v) < 1e18
+                                  ? fmt::format("{}", static_cast<long long>(v))
+                                  : fmt::format("{:g}", v);
+    fail(key, fmt::format("expected an integer in [{}, {}]{}, found {}", min, max, hint, found));
+  }
   return static_cast<int>(v);
 }
 
@@ -440,6 +452,18 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
+YAML::Node parse_override_value(const std::string& path, const std::string& value) {
+  try {
+    return YAML::Load(value);
+  } catch (const YAML::Exception& e) {
+    throw InputError(fmt::format("--set {}: value '{}' is not valid YAML: {}", path, value, e.msg));
+  }
+}
+
+/// Applies "dotted.key=value". A key missing from the file is created (with any missing parent
+/// mappings): whether the problem kind knows it is decided by the loader itself, which reports a
+/// key it never reads as unknown (ScenarioNode::finish), so the documented keys have one home.
+/// Records in `overridden` the canonical path of the value and of every mapping it created.
 void apply_override(YAML::Node root, const std::string& display, const std::string& text,
                     std::set<std::string>& overridden) {
   const auto eq = text.find('=');
@@ -450,6 +474,7 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
   const std::string value = text.substr(eq + 1);
   const auto parts = split_path(path);
   if (parts.empty()) throw InputError(fmt::format("--set '{}': empty key path", text));
+  const YAML::Node parsed = parse_override_value(path, value);
   YAML::Node cur = root;
   std::string walked;
   for (std::size_t i = 0; i < parts.size(); ++i) {
@@ -457,44 +482,46 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
     const bool last = i + 1 == parts.size();
     if (p.front() == '[') {
       std::size_t idx = 0;
-      try {
-        idx = std::stoul(p.substr(1, p.size() - 2));
-      } catch (...) {
+      const std::string digits = p.substr(1, p.size() - 2);
+      if (digits.empty() || p.back() != ']' ||
+          !std::all_of(digits.begin(), digits.end(),
+                       [](unsigned char c) { return std::isdigit(c) != 0; }) ||
+          digits.size() > 9) {
         throw InputError(fmt::format("--set {}: bad index '{}'", path, p));
       }
+      idx = std::stoul(digits);
       if (!cur.IsSequence() || idx >= cur.size()) {
         throw InputError(fmt::format("{}: --set {}: '{}{}' does not exist in the scenario", display,
                                      path, walked, p));
       }
       walked += p;
       if (last) {
-        cur[idx] = YAML::Load(value);
+        cur[idx] = parsed;
       } else {
         cur.reset(cur[idx]);
       }
     } else {
       const std::string here = walked.empty() ? p : walked + "." + p;
-      if (!cur.IsMap() || !cur[p].IsDefined()) {
-        std::set<std::string> cands;
-        if (cur.IsMap()) {
-          for (const auto& kv : cur) cands.insert(kv.first.as<std::string>());
-        }
-        const std::string near = nearest(p, cands);
-        throw InputError(
-            fmt::format("{}: --set {}: key '{}' does not exist in the scenario{}", display, path,
-                        here, near.empty() ? "" : fmt::format(" (did you mean '{}'?)", near)));
+      if (!cur.IsMap()) {
+        throw InputError(fmt::format("{}: --set {}: '{}' is not a mapping, so it has no key '{}'",
+                                     display, path, walked, p));
+      }
+      bool present = false;
+      for (const auto& kv : cur) {
+        if (kv.first.IsScalar() && kv.first.Scalar() == p) present = true;
       }
       walked = here;
       if (last) {
-        YAML::Node parsed;
-        try {
-          parsed = YAML::Load(value);
-        } catch (const YAML::Exception& e) {
-          throw InputError(
-              fmt::format("--set {}: value '{}' is not valid YAML: {}", path, value, e.msg));
-        }
         cur[p] = parsed;
       } else {
+        if (!present) {
+          if (parts[i + 1].front() == '[') {
+            throw InputError(fmt::format("{}: --set {}: '{}' does not exist in the scenario",
+                                         display, path, here));
+          }
+          cur[p] = YAML::Node(YAML::NodeType::Map);
+          overridden.insert(here);
+        }
         YAML::Node next = cur[p];
         cur.reset(next);
       }
@@ -511,18 +538,195 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
   overridden.insert(canon);
 }
 
+/// Where a node is: "FILE:LINE: PATH" or, for a value given with --set, "FILE: --set PATH".
+std::string locate(const std::string& file, const std::string& path, int line,
+                   const std::set<std::string>& overridden) {
+  for (std::string p = path;;) {  // the value itself or a mapping or sequence --set replaced
+    if (overridden.count(p)) return fmt::format("{}: --set {}", file, p);
+    const auto cut = p.find_last_of(".[");
+    if (cut == std::string::npos) break;
+    p.resize(cut);
+  }
+  return line > 0 ? fmt::format("{}:{}: {}", file, line, path.empty() ? "(top level)" : path)
+                  : fmt::format("{}: {}", file, path.empty() ? "(top level)" : path);
+}
+
+/// The YAML features a scenario does not use, rejected before any value is read: duplicate
+/// keys (yaml-cpp keeps both and a lookup finds the first), keys that are not plain scalars
+/// (`? [a, b]`), tags (`!!str 5`), and keys with no value (`key: ~`), which would otherwise
+/// silently take the default. `budget` bounds the nodes visited (aliases can make a small file a
+/// huge tree).
+void check_tree(const YAML::Node& node, const std::string& path, const std::string& file,
+                const std::set<std::string>& overridden, std::size_t& budget) {
+  if (budget == 0) {
+    throw InputError(
+        fmt::format("{}: more than {} YAML nodes (anchors and aliases expand to "
+                    "too large a tree); a scenario is a small file",
+                    file, kMaxScenarioNodes));
+  }
+  --budget;
+  const std::string& tag = node.Tag();
+  if (!tag.empty() && tag != "?" && tag != "!") {
+    throw InputError(
+        fmt::format("{}: YAML tags are not supported (found '{}'); write the plain "
+                    "value, quoted if it is a string",
+                    locate(file, path, line_of(node), overridden), tag));
+  }
+  if (node.IsMap()) {
+    std::vector<std::pair<std::string, int>> seen;
+    for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) {
+        throw InputError(fmt::format("{}: a key must be a plain name, found {} as a key",
+                                     locate(file, path, line_of(kv.first), overridden),
+                                     describe_found(kv.first)));
+      }
+      const std::string key = kv.first.Scalar();
+      const std::string full = join_path(path, key);
+      const int line = line_of(kv.first);
+      for (const auto& [k, first_line] : seen) {
+        if (k == key) {
+          throw InputError(fmt::format(
+              "{}: duplicate key '{}' (first at line {}, again at line {}); a key may appear "
+              "once in a mapping",
+              locate(file, full, line, overridden), key, first_line, line));
+        }
+      }
+      seen.emplace_back(key, line);
+      const std::string& ktag = kv.first.Tag();
+      if (!ktag.empty() && ktag != "?" && ktag != "!") {
+        throw InputError(fmt::format("{}: YAML tags are not supported (found '{}')",
+                                     locate(file, full, line, overridden), ktag));
+      }
+      if (!kv.second.IsDefined() || kv.second.IsNull()) {
+        throw InputError(fmt::format(
+            "{}: no value given (null); give a value, or remove the key to take its default",
+            locate(file, full, line, overridden)));
+      }
+      check_tree(kv.second, full, file, overridden, budget);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      check_tree(node[i], fmt::format("{}[{}]", path, i), file, overridden, budget);
+    }
+  }
+}
+
+/// Records where a YAML document's first node is and whether it has more than a null.
+struct FirstNode : YAML::EventHandler {
+  int nodes = 0;
+  YAML::Mark mark;
+  bool only_null = true;
+  void note(const YAML::Mark& m, bool null) {
+    if (nodes++ == 0) mark = m;
+    if (!null) only_null = false;
+  }
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { note(m, true); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m, false); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                const std::string&) override {
+    note(m, false);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {
+    note(m, false);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {
+    note(m, false);
+  }
+  void OnMapEnd() override {}
+};
+
+/// A scenario is one YAML document: a second one (after '---') would be silently ignored.
+/// Reads at most two documents with yaml-cpp's event parser -- its LoadAll never returns on a
+/// stray ',' at the start of a document (the parser yields the same null document forever),
+/// which is recognised here as a second document at the same place as the first.
+/// @throws YAML::ParserException for YAML the parser rejects.
+void check_single_document(const std::string& text, const std::string& display_name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  FirstNode first, second;
+  if (!parser.HandleNextDocument(first)) return;
+  if (!parser.HandleNextDocument(second)) return;
+  const int line = second.mark.line + 1;
+  if (second.mark.pos == first.mark.pos) {
+    throw InputError(
+        fmt::format("{}:{}: not valid YAML: the parser cannot read past line {} "
+                    "(a stray ',' or other flow indicator?)",
+                    display_name, line, line));
+  }
+  if (!second.only_null) {
+    throw InputError(
+        fmt::format("{}:{}: a second YAML document (after '---'); a scenario file "
+                    "holds one document",
+                    display_name, line));
+  }
+}
+
+/// First byte offset where `text` is not valid UTF-8 (text.size() if it all is).
+std::size_t invalid_utf8_at(const std::string& text) {
+  std::size_t i = 0;
+  const std::size_t n = text.size();
+  while (i < n) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t len = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      len = 2;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      len = 3;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      len = 4;
+      cp = c & 0x07;
+    } else {
+      return i;
+    }
+    if (i + len > n) return i;
+    for (std::size_t k = 1; k < len; ++k) {
+      const auto cc = static_cast<unsigned char>(text[i + k]);
+      if ((cc & 0xC0) != 0x80) return i;
+      cp = (cp << 6) | (cc & 0x3F);
+    }
+    // Overlong forms, surrogates and code points past U+10FFFF are not UTF-8.
+    const std::uint32_t min_cp[] = {0, 0, 0x80, 0x800, 0x10000};
+    if (cp < min_cp[len] || cp > 0x10FFFF || (cp >= 0xD800 && cp <= 0xDFFF)) return i;
+    i += len;
+  }
+  return n;
+}
+
 }  // namespace
 
 ScenarioDocument ScenarioDocument::parse(const std::string& text, const std::string& display_name,
                                          const std::vector<std::string>& overrides) {
+  if (text.size() > kMaxScenarioBytes) {
+    throw InputError(fmt::format("{}: the scenario file is larger than {} bytes", display_name,
+                                 kMaxScenarioBytes));
+  }
   for (unsigned char c : text) {
     if (c == 0 || (c < 0x09) || (c > 0x0d && c < 0x20 && c != 0x1b)) {
       throw InputError(fmt::format("{}: not a text file (binary content); expected a YAML scenario",
                                    display_name));
     }
   }
+  if (const std::size_t bad = invalid_utf8_at(text); bad < text.size()) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<long>(bad), '\n');
+    throw InputError(
+        fmt::format("{}:{}: invalid UTF-8 (byte 0x{:02x}); a scenario file is UTF-8 "
+                    "text",
+                    display_name, line, static_cast<unsigned char>(text[bad])));
+  }
   YAML::Node root;
   try {
+    check_single_document(text, display_name);
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw InputError(
@@ -539,7 +743,15 @@ ScenarioDocument ScenarioDocument::parse(const std::string& text, const std::str
         display_name, root.IsSequence() ? "a sequence" : "a single value"));
   }
   auto overridden = std::make_shared<std::set<std::string>>();
+  {
+    std::size_t budget = kMaxScenarioNodes;
+    check_tree(root, "", display_name, *overridden, budget);
+  }
   for (const auto& o : overrides) apply_override(root, display_name, o, *overridden);
+  if (!overrides.empty()) {
+    std::size_t budget = kMaxScenarioNodes;
+    check_tree(root, "", display_name, *overridden, budget);
+  }
   ScenarioDocument doc;
   doc.file_ = display_name;
   doc.root_ = std::make_shared<ScenarioNode::Impl>();
@@ -552,11 +764,31 @@ ScenarioDocument ScenarioDocument::parse(const std::string& text, const std::str
 
 ScenarioDocument ScenarioDocument::load(const std::string& path,
                                         const std::vector<std::string>& overrides) {
+  // stat() first: a directory, FIFO or device is refused before it is opened (a FIFO would
+  // block, /dev/zero never ends).
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    throw InputError(
+        fmt::format("{}: cannot open the scenario file: {}", path, std::strerror(errno)));
+  }
+  if (S_ISDIR(st.st_mode)) {
+    throw InputError(fmt::format("{}: is a directory; expected a scenario file", path));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw InputError(fmt::format(
+        "{}: not a regular file (a FIFO, device or socket); expected a scenario file", path));
+  }
+  if (static_cast<std::uintmax_t>(st.st_size) > kMaxScenarioBytes) {
+    throw InputError(
+        fmt::format("{}: the scenario file is larger than {} bytes", path, kMaxScenarioBytes));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(fmt::format("{}: cannot open the scenario file", path));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parse(ss.str(), path, overrides);
+  // Read at most one byte past the limit: the file may have grown since stat().
+  std::string text(kMaxScenarioBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  return parse(text, path, overrides);
 }
 
 ScenarioNode ScenarioDocument::root() const { return ScenarioNode(root_); }

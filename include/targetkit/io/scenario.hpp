@@ -3,6 +3,7 @@
 /// ScenarioNode is a checked view of one YAML mapping: every getter validates type and range
 /// and names the file, line, key path, what was expected and what was found; keys never read
 /// are reported by finish() as unknown, with the nearest known key suggested.
+#include <cstddef>
 #include <memory>
 #include <optional>
 #include <string>
@@ -18,6 +19,11 @@ class Node;
 }
 
 namespace targetkit::io {
+
+/// Largest scenario file read (bytes); a larger file, a directory, FIFO or device is refused.
+inline constexpr std::size_t kMaxScenarioBytes = std::size_t{1} << 20;
+/// Most YAML nodes in a scenario (aliases can expand a small file to a huge tree).
+inline constexpr std::size_t kMaxScenarioNodes = 100000;
 
 /// Closed interval for a scalar; either side may be open (exclusive) or absent.
 struct Range {
@@ -93,9 +99,12 @@ class ScenarioNode {
 /// A loaded scenario file, with --set overrides applied.
 class ScenarioDocument {
  public:
-  /// Loads `path`; applies each override "dotted.key=value" (YAML scalar or flow sequence;
-  /// list items as key[i]). @throws InputError: unreadable file, empty, not YAML, top level not
-  /// a mapping, an override path that does not exist.
+  /// Loads `path`; applies each override "dotted.key=value" (any YAML value; list items as
+  /// key[i]; a key the file lacks is created, and finish() rejects it if the problem kind does
+  /// not read it). @throws InputError: not a regular file, larger than kMaxScenarioBytes,
+  /// unreadable, empty, not UTF-8 text, not YAML, more than one YAML document, top level not a
+  /// mapping, a duplicate key, a key that is not a plain scalar, a YAML tag, a key with a null
+  /// value, an override of a list item that does not exist.
   static ScenarioDocument load(const std::string& path,
                                const std::vector<std::string>& overrides = {});
   static ScenarioDocument parse(const std::string& text, const std::string& display_name,
