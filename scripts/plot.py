@@ -82,14 +82,44 @@ def plot_views(ax_xy, ax_xz, cols, prefix, title, body_radius_m=None, segments=N
     ax_xy.legend(fontsize=7)
 
 
+class BadResult(Exception):
+    """A result directory that is not what `targetkit run` writes (exit status 2)."""
+
+
+def read_result(d):
+    """Reads and checks DIR/result.json and DIR/trajectory.csv (formats in docs/results.md)."""
+    path = os.path.join(d, "result.json")
+    try:
+        with open(path, encoding="utf-8") as f:
+            res = json.load(f)
+    except (OSError, UnicodeDecodeError, ValueError) as e:
+        raise BadResult(f"{path}: not a readable result.json: {e}") from None
+    if not isinstance(res, dict):
+        raise BadResult(f"{path}: expected a JSON object at the top level")
+    for key, kind in (("problem", str), ("status", str), ("scenario", dict), ("history", list)):
+        if not isinstance(res.get(key), kind):
+            raise BadResult(f"{path}: '{key}' is missing or not a JSON {kind.__name__}")
+    for i, h in enumerate(res["history"]):
+        if not isinstance(h, dict) or not isinstance(h.get("iteration"), int):
+            raise BadResult(f"{path}: history[{i}] has no integer 'iteration'")
+    csv_path = os.path.join(d, "trajectory.csv")
+    try:
+        cols = load_csv(csv_path)
+    except (OSError, UnicodeDecodeError, ValueError, csv.Error) as e:
+        raise BadResult(f"{csv_path}: not a readable trajectory.csv: {e}") from None
+    return res, cols
+
+
 def main():
     if len(sys.argv) != 2:
         print(__doc__, file=sys.stderr)
         return 2
     d = sys.argv[1]
-    with open(os.path.join(d, "result.json")) as f:
-        res = json.load(f)
-    cols = load_csv(os.path.join(d, "trajectory.csv"))
+    try:
+        res, cols = read_result(d)
+    except BadResult as e:
+        print(f"plot: {e}", file=sys.stderr)
+        return 2
     kind = res.get("problem", "")
     block = res.get(kind, {})
     name = res.get("scenario", {}).get("name", "")

@@ -1,6 +1,6 @@
 // targetkit: command-line front end. Loads a scenario, runs its problem kind, writes
-// result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged or
-// infeasible, 2 bad input, 3 internal error.
+// result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged,
+// infeasible or a numerical failure (NumericalError), 2 bad input, 3 internal error.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
@@ -33,25 +33,8 @@ constexpr int kExitNotSolved = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
-struct Loaded {
-  io::ScenarioDocument doc;
-  std::string name;
-  std::string kind;
-  Epoch epoch;
-  std::unique_ptr<io::ProblemRun> run;
-};
-
-Loaded load(const std::string& path, const std::vector<std::string>& overrides) {
-  Loaded l{io::ScenarioDocument::load(path, overrides), {}, {}, {}, {}};
-  const auto root = l.doc.root();
-  l.name = root.string("name");
-  root.accept({"description"});
-  l.kind = root.string("problem");
-  l.epoch = root.has("epoch") ? root.epoch("epoch") : Epoch::from_tdb_seconds(0.0);
-  const auto& handler = io::find_problem_kind(l.kind, root);
-  l.run = handler.load(root, l.epoch);
-  root.finish();
-  return l;
+io::LoadedScenario load(const std::string& path, const std::vector<std::string>& overrides) {
+  return io::load_scenario(io::ScenarioDocument::load(path, overrides));
 }
 
 std::string plot_script() {
@@ -62,6 +45,7 @@ std::string plot_script() {
 int cmd_run(const std::string& path, const std::string& out_dir,
             const std::vector<std::string>& overrides, bool quiet, bool verbose) {
   auto l = load(path, overrides);
+  for (const auto& w : l.warnings) fmt::print(stderr, "warning: {}\n", w);
   io::check_output_dir(out_dir);  // an unwritable --out is bad input, found before the solve
   // A reused --out keeps no other run's files (a Shuttle result beside last week's runs.csv).
   if (const auto removed = io::remove_previous_results(out_dir); !removed.empty() && !quiet) {
@@ -120,6 +104,7 @@ int cmd_run(const std::string& path, const std::string& out_dir,
 
 int cmd_check(const std::string& path, const std::vector<std::string>& overrides) {
   auto l = load(path, overrides);
+  for (const auto& w : l.warnings) fmt::print(stderr, "warning: {}\n", w);
   fmt::print("{}: valid {} scenario '{}'\n", path, l.kind, l.name);
   return kExitSolved;
 }
@@ -144,6 +129,10 @@ int cmd_plot(const std::string& dir) {
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) {
     throw Error(fmt::format("plot: waiting for '{}' failed: {}", py, std::strerror(errno)));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
+    // The plotter found the result directory malformed and said why on stderr.
+    throw InputError(fmt::format("plot: '{}' does not hold a readable Targetkit result", dir));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error(fmt::format("plot: '{} {} {}' failed with status {}", py, script, dir,
@@ -193,6 +182,11 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const NumericalError& e) {
+    // A numerical method that could not do what the input asked (Kepler iteration on an
+    // extreme state, integrator underflow): the run did not solve, it did not crash.
+    fmt::print(stderr, "error: numerical failure: {}\n", e.what());
+    return kExitNotSolved;
   } catch (const std::exception& e) {
     fmt::print(stderr, "internal error: {}\n", e.what());
     return kExitInternal;

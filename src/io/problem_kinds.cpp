@@ -3,6 +3,8 @@
 #include <set>
 
 #include "kinds.hpp"
+#include "targetkit/core/frames.hpp"
+#include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/io/problem_kind.hpp"
 
 namespace targetkit::io {
@@ -14,6 +16,49 @@ const std::vector<KindHandler>& problem_kinds() {
     return k;
   }();
   return kinds;
+}
+
+void read_inertial_frame(const ScenarioNode& state) {
+  if (!state.has("frame")) return;
+  const std::string name = state.string("frame");
+  try {
+    if (parse_frame(name) == FrameId::Icrf) return;
+  } catch (const InputError& e) {
+    state.fail("frame", e.what());
+  }
+  state.fail("frame", fmt::format("expected an inertial frame (ICRF, J2000, EME2000, GCRF), found "
+                                  "'{}'",
+                                  name));
+}
+
+void require_outside_body(const ScenarioNode& state, std::string_view key, const Vec3& r_m,
+                          Body body) {
+  const double radius = body_data(body).radius;
+  if (!(r_m.norm() > radius)) {
+    state.fail(key, fmt::format("the position is {:.3f} km from the centre of the {}, on or "
+                                "inside the body (radius {:.1f} km)",
+                                r_m.norm() / 1000.0, to_string(body), radius / 1000.0));
+  }
+}
+
+LoadedScenario load_scenario(ScenarioDocument doc) {
+  LoadedScenario l{std::move(doc), {}, {}, {}, {}, {}};
+  const auto root = l.doc.root();
+  l.name = root.string("name");
+  root.accept({"description"});
+  l.kind = root.string("problem");
+  l.epoch = root.has("epoch") ? root.epoch("epoch") : Epoch::from_tdb_seconds(0.0);
+  if (root.has("epoch") && (l.epoch.tdb_seconds() < kAnalyticEphemerisFirstTdbS ||
+                            l.epoch.tdb_seconds() > kAnalyticEphemerisLastTdbS)) {
+    l.warnings.push_back(fmt::format(
+        "{}: epoch {} is outside 1950-2100, the span over which the analytic Sun and Moon "
+        "ephemeris' accuracy is stated; Sun and Moon positions there are extrapolations",
+        l.doc.file(), format_epoch(l.epoch, TimeScale::TDB, 0)));
+  }
+  const auto& handler = find_problem_kind(l.kind, root);
+  l.run = handler.load(root, l.epoch);
+  root.finish();
+  return l;
 }
 
 const KindHandler& find_problem_kind(const std::string& name, const ScenarioNode& root) {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <ostream>
 
 #include "targetkit/core/error.hpp"
 
@@ -128,33 +130,64 @@ std::vector<std::string> remove_previous_results(const std::string& dir) {
   return removed;
 }
 
+namespace {
+
+/// Writes `path` whole or not at all: the text goes to a temporary file in the same directory,
+/// which is renamed over `path` only once it is complete and flushed. `render` may throw (e.g.
+/// invalid UTF-8 in a string of the JSON document); then nothing is left behind.
+void write_file_atomically(const std::string& path,
+                           const std::function<void(std::ostream&)>& render) {
+  const std::string tmp = path + ".tmp";
+  try {
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) throw Error(fmt::format("cannot write '{}'", path));
+      render(out);
+      out.flush();
+      if (!out) throw Error(fmt::format("cannot write '{}'", path));
+    }
+    std::error_code ec;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) throw Error(fmt::format("cannot write '{}': {}", path, ec.message()));
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,
                                             const TrajectoryTable& traj) {
   std::vector<std::string> warnings;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("cannot create output directory '{}': {}", dir, ec.message()));
-  {
-    std::ofstream out(dir + "/result.json");
-    if (!out) throw Error(fmt::format("cannot write '{}/result.json'", dir));
-    out << doc.dump(2) << "\n";
+  // Render the JSON first: an unrepresentable document throws before any file is touched.
+  std::string json_text;
+  try {
+    json_text = doc.dump(2) + "\n";
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(fmt::format("cannot write '{}/result.json': {}", dir, e.what()));
   }
-  std::ofstream csv(dir + "/trajectory.csv");
-  if (!csv) throw Error(fmt::format("cannot write '{}/trajectory.csv'", dir));
-  for (std::size_t i = 0; i < traj.columns.size(); ++i) csv << (i ? "," : "") << traj.columns[i];
-  csv << "\n";
+  write_file_atomically(dir + "/result.json", [&](std::ostream& out) { out << json_text; });
   std::size_t bad = 0;
-  for (const auto& row : traj.rows) {
-    for (std::size_t i = 0; i < row.size(); ++i) {
-      if (i) csv << ',';
-      if (std::isfinite(row[i])) {
-        csv << fmt::format("{:.15g}", row[i]);
-      } else {
-        ++bad;
-      }
-    }
+  write_file_atomically(dir + "/trajectory.csv", [&](std::ostream& csv) {
+    for (std::size_t i = 0; i < traj.columns.size(); ++i) csv << (i ? "," : "") << traj.columns[i];
     csv << "\n";
-  }
+    for (const auto& row : traj.rows) {
+      for (std::size_t i = 0; i < row.size(); ++i) {
+        if (i) csv << ',';
+        if (std::isfinite(row[i])) {
+          csv << fmt::format("{:.15g}", row[i]);
+        } else {
+          ++bad;
+        }
+      }
+      csv << "\n";
+    }
+  });
   if (bad)
     warnings.push_back(fmt::format("{} non-finite trajectory values written as empty fields", bad));
   return warnings;

@@ -1,6 +1,6 @@
 #pragma once
 /// @file The exception hierarchy. The CLI maps each class to an exit code:
-/// InputError -> 2, everything else derived from Error -> 3 (internal).
+/// InputError -> 2, NumericalError -> 1 (not solved), everything else -> 3 (internal).
 /// A solver that fails to converge does not throw: it returns a Result with status
 /// `not_converged` or `infeasible` (exit code 1).
 #include <stdexcept>

@@ -44,6 +44,23 @@ struct KindHandler {
   std::function<std::unique_ptr<ProblemRun>(const ScenarioNode& root, const Epoch& epoch)> load;
 };
 
+/// A scenario read and validated as far as it can be without solving: what `targetkit check`
+/// reports valid and `targetkit run` then solves.
+struct LoadedScenario {
+  ScenarioDocument doc;
+  std::string name;
+  std::string kind;
+  Epoch epoch;
+  std::unique_ptr<ProblemRun> run;
+  /// What is valid but doubtful (an epoch outside the analytic ephemeris' stated span).
+  std::vector<std::string> warnings;
+};
+
+/// Reads the common keys (name, description, problem, epoch), hands the rest to the problem
+/// kind's loader and rejects any key nobody read. @throws InputError (bad input) or
+/// NumericalError (a check at load time that could not be computed).
+LoadedScenario load_scenario(ScenarioDocument doc);
+
 /// Every registered kind (src/io/problem_kinds.cpp lists them).
 const std::vector<KindHandler>& problem_kinds();
 /// @throws InputError naming the known kinds (with a suggestion).
