@@ -4,6 +4,7 @@
 
 #include <erfa.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -291,5 +292,19 @@ Vec6 icrf_to_cr3bp_rotating(const Vec6& x, const Vec6& p1, const Vec6& p2, const
   out.tail<3>() = rho_dot * (s.time_s / s.length_m);
   return out;
 }
+
+FrameId parse_frame(std::string_view name) {
+  std::string upper(name);
+  for (auto& ch : upper) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+  if (upper == "ICRF" || upper == "J2000" || upper == "EME2000" || upper == "GCRF") {
+    return FrameId::Icrf;
+  }
+  if (upper == "ITRF" || upper == "ECEF") return FrameId::Itrf;
+  throw InputError("frame '" + std::string(name) +
+                   "' is not known (expected ICRF or its aliases J2000, EME2000, GCRF; or ITRF, "
+                   "alias ECEF; case-insensitive)");
+}
+
+std::string_view to_string(FrameId frame) { return frame == FrameId::Icrf ? "icrf" : "itrf"; }
 
 }  // namespace targetkit

@@ -289,19 +289,45 @@ LandingSpec read_landing(const ScenarioNode& root) {
     }
     c.centripetal_correction = g->boolean_or("centripetal_correction", true);
     s.warm_start = g->boolean_or("warm_start", false);
-    c.guidance_period_s = g->number_or("period_s", 10.0, Range::positive());
+    c.guidance_period_s = g->number_or("period_s", 10.0, Range::closed(1e-3, 1e4));
     c.open_loop_tgo_s = g->number_or("open_loop_time_to_go_s", 10.0, Range::non_negative());
     const std::string frame =
         g->string_or("frame", "target_topocentric", {"target_topocentric", "vehicle_curvilinear"});
     c.guidance_frame = frame == "vehicle_curvilinear" ? sim::GuidanceFrame::VehicleCurvilinear
                                                       : sim::GuidanceFrame::TargetTopocentric;
   }
+  // Physical bounds: a step or sample interval below a millisecond, or a flight limit above a
+  // day, is not a landing (a denormal step_s hung the simulation, a huge max_time_s sized an
+  // allocation); the step and sample counts they imply stay below kMaxSteps and kMaxSamples.
+  constexpr double kMinStep = 1e-3, kMaxFlight = 86400.0;
+  constexpr double kMaxSteps = 1e7, kMaxSamples = 1e6;
   if (auto m = root.child_opt("simulation")) {
-    c.step_s = m->number_or("step_s", 0.05, Range{0.0, 10.0, true, false});
-    c.max_time_s = m->number_or("max_time_s", 2000.0, Range::positive());
-    c.sample_interval_s = m->number_or("sample_interval_s", 0.5, Range{0.0, 1e6, true, false});
+    c.step_s = m->number_or("step_s", 0.05, Range::closed(kMinStep, 10.0));
+    c.max_time_s = m->number_or("max_time_s", 2000.0, Range{0.0, kMaxFlight, true, false});
+    c.sample_interval_s = m->number_or("sample_interval_s", 0.5, Range::closed(kMinStep, 1e6));
+    if (c.max_time_s / c.step_s > kMaxSteps) {
+      m->fail(m->has("max_time_s") ? "max_time_s" : "step_s",
+              fmt::format("max_time_s / step_s = {:.0f} steps, more than {:.0f}",
+                          c.max_time_s / c.step_s, kMaxSteps));
+    }
+    if (c.max_time_s / c.sample_interval_s > kMaxSamples) {
+      m->fail(m->has("max_time_s") ? "max_time_s" : "sample_interval_s",
+              fmt::format("max_time_s / sample_interval_s = {:.0f} samples, more than {:.0f}",
+                          c.max_time_s / c.sample_interval_s, kMaxSamples));
+    }
   } else {
     c.sample_interval_s = 0.5;
+  }
+  // The integration step cannot exceed the guidance period: name the key that was set.
+  if (c.step_s > c.guidance_period_s) {
+    const auto m = root.child_opt("simulation");
+    if (m && m->has("step_s")) {
+      m->fail("step_s", fmt::format("expected a step <= guidance.period_s = {:g} s, found {:g}",
+                                    c.guidance_period_s, c.step_s));
+    }
+    root.child("guidance")
+        .fail("period_s", fmt::format("expected a period >= simulation.step_s = {:g} s, found {:g}",
+                                      c.step_s, c.guidance_period_s));
   }
   if (auto t = root.child_opt("tolerance")) {
     s.position_tol = t->number_or("position_m", 1.0, Range::positive());

@@ -234,16 +234,10 @@ std::unique_ptr<ProblemRun> load_propagate(const ScenarioNode& root, const Epoch
     s.x0.tail<3>() = st.vec3("velocity_nd");
     s.duration = root.number("duration_nd", Range::positive());
   } else {
-    if (st.has("frame")) (void)st.string("frame", {"icrf"});
+    read_inertial_frame(st);
     s.x0.head<3>() = st.vec3("position_km") * 1000.0;
     s.x0.tail<3>() = st.vec3("velocity_kmps") * 1000.0;
-    if (s.x0.head<3>().norm() <= body_data(s.central).radius * 0.5) {
-      st.fail("position_km",
-              fmt::format("the initial position is {:.3f} km from the centre of the {}, "
-                          "inside the body (radius {:.1f} km)",
-                          s.x0.head<3>().norm() / 1000.0, to_string(s.central),
-                          body_data(s.central).radius / 1000.0));
-    }
+    require_outside_body(st, "position_km", s.x0.head<3>(), s.central);
     s.duration = root.number("duration_s", Range{0.0, 1e10, true, false});
   }
   s.stm = root.boolean_or("stm", false);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <memory>
 
+#include "kinds.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -436,12 +437,12 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   const bool cr3bp = m.type == CustomModelSpec::Type::Cr3bp;
   if (cr3bp) {
     m.system = dynamics::cr3bp_system(model.string_or("system", "earth-moon", {"earth-moon"}));
-    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model.number_or("abs_tol_nd", 1e-12, Range::positive());
     model.accept({"central_body", "abs_tol_m"});
   } else {
     m.central = parse_body(model.string_or("central_body", "earth", {"earth", "moon"}));
-    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model.number_or("abs_tol_m", 1e-6, Range::positive());
     model.accept({"system", "abs_tol_nd"});
   }
@@ -593,19 +594,21 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
     (void)model->string_or("ephemeris", "analytic", {"analytic"});  // validated only
     m.ephemeris_cache_step_s =
         model->number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
-    m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
+    if (m.ephemeris_cache_step_s != 0.0 && m.ephemeris_cache_step_s < 60.0) {
+      // A node spacing below a minute only costs memory and time (a denormal one never ends).
+      model->fail("ephemeris_cache_step_s",
+                  fmt::format("expected 0 (no cache) or a spacing in [60, 86400] s, found {:g}",
+                              m.ephemeris_cache_step_s));
+    }
+    m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model->number_or("abs_tol_m", 1e-7, Range::positive());
   }
   // Initial state (Moon-centred ICRF).
   const auto st = root.child("initial_state");
   (void)st.string("center", {"moon"});  // validated: states are Moon-centred
-  (void)st.string_or("frame", "icrf", {"icrf", "j2000"});
+  read_inertial_frame(st);
   m.initial_state_moon << vec_km(st, "position_km"), vec_km(st, "velocity_kmps");
-  if (!(m.initial_state_moon.head<3>().norm() > constants::kMoonMeanRadius)) {
-    st.fail("position_km", fmt::format("the initial position must be above the lunar surface "
-                                       "(|r| > 1737.4 km), got |r| = {:.3f} km",
-                                       m.initial_state_moon.head<3>().norm() / 1000.0));
-  }
+  require_outside_body(st, "position_km", m.initial_state_moon.head<3>(), Body::Moon);
   if (auto v = root.child_opt("vehicle")) {
     m.initial_mass_kg = v->number_or("mass_kg", 20339.9, Range::positive());
     m.isp_s = v->number_or("isp_s", 326.0, Range::non_negative());

@@ -276,7 +276,9 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
   if (record) {
     const auto n = static_cast<std::size_t>(cfg.max_time_s / cfg.sample_interval_s) + 16;
     result.trajectory.reserve(std::min<std::size_t>(n, 200000));
-    result.calls.reserve(static_cast<std::size_t>(cfg.max_time_s / cfg.guidance_period_s) + 4);
+    // A reservation, not a limit: capped so that a long max_time_s sizes no huge allocation.
+    const double calls = cfg.max_time_s / cfg.guidance_period_s + 4.0;
+    result.calls.reserve(static_cast<std::size_t>(std::min(calls, 100000.0)));
   }
   double next_sample = 0.0;
   auto push_sample = [&](const State& xs, double ts) {

@@ -10,6 +10,8 @@
 ///
 /// Every function names both frames. States are [position; velocity] in m and m/s unless the
 /// name says nondimensional.
+#include <string_view>
+
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/core/types.hpp"
 
@@ -116,5 +118,14 @@ Vec6 cr3bp_rotating_to_icrf(const Vec6& x_rotating, const Vec6& primary1_icrf,
 /// Inverse of cr3bp_rotating_to_icrf.
 Vec6 icrf_to_cr3bp_rotating(const Vec6& x_icrf, const Vec6& primary1_icrf,
                             const Vec6& primary2_icrf, const Cr3bpSystem& system);
+
+/// Frames a state in a file may be given in (docs/frames.md, "Frames").
+enum class FrameId { Icrf, Itrf };
+
+/// Parses a frame name, case-insensitive: "ICRF" and its aliases "J2000", "EME2000" and "GCRF"
+/// (all ICRS axes, docs/frames.md "J2000 vs ICRF"); "ITRF" and its alias "ECEF".
+/// @throws InputError naming the accepted names.
+FrameId parse_frame(std::string_view name);
+std::string_view to_string(FrameId frame);  ///< "icrf", "itrf"
 
 }  // namespace targetkit

@@ -18,6 +18,12 @@
 
 namespace targetkit {
 
+/// The span over which both series' accuracy is stated above, 1950-01-01 to 2100-01-01 TDB, in
+/// TDB seconds since J2000 (18262.5 and 36524.5 days from 2000-01-01T12:00 TDB). Outside it
+/// the errors grow; the CLI warns about a scenario epoch outside it.
+inline constexpr double kAnalyticEphemerisFirstTdbS = -18262.5 * 86400.0;
+inline constexpr double kAnalyticEphemerisLastTdbS = 36524.5 * 86400.0;
+
 /// Analytic Sun-Earth-Moon ephemeris from ERFA Moon98 + Epv00. Thread-safe, stateless.
 class AnalyticEphemeris final : public Ephemeris {
  public:
