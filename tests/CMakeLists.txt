@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB TK_TEST_MODULES LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(mod IN LISTS TK_TEST_MODULES)
-  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${mod} AND NOT mod STREQUAL "data")
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${mod} AND NOT mod STREQUAL "data"
+     AND NOT mod STREQUAL "fuzz")
     file(GLOB TK_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
     if(TK_TEST_SRC)
       add_executable(test_${mod} ${TK_TEST_SRC})
@@ -31,3 +32,5 @@ foreach(mod IN LISTS TK_TEST_MODULES)
     endif()
   endif()
 endforeach()
+
+add_subdirectory(fuzz)  # the scenario-loader fuzzer and its smoke run (not a GoogleTest module)

@@ -117,10 +117,132 @@ TEST_F(CliTest, SetOnMissingPathIsBadInput) {
   const auto o =
       run_cli("run " + p + " --out " + (dir_ / "out").string() + " --set model.mass_kg=3");
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.out.find("--set model.mass_kg: key 'model.mass_kg' does not exist in the scenario"),
+  EXPECT_NE(o.out.find("--set model.mass_kg: unknown key 'mass_kg'"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
+}
+
+// Issue 17, section 2: --set reaches every key the problem's loader reads, also one the file
+// does not contain (these four said "does not exist in the scenario").
+TEST_F(CliTest, SetReachesDocumentedKeysTheFileLacks) {
+  const std::string s = std::string(TK_SOURCE_DIR) + "/scenarios/";
+  const auto p = write("s.yaml", kLeo);
+  for (const auto& [file, set] : std::vector<std::pair<std::string, std::string>>{
+           {p, "model.j2=true"},
+           {p, "'events=[{type: periapsis, terminal: true}]'"},
+           {s + "orion-tei-impulsive.yaml", "solver.max_backtracks=5"},
+           {s + "lunar-landing.yaml", "vehicle.isp_s=300"}}) {
+    const auto o = run_cli("check " + file + " --set " + set);
+    EXPECT_EQ(o.code, 0) << set << ": " << o.out;
+  }
+  // A key no loader reads is still unknown, with the nearest known key.
+  const auto o = run_cli("check " + p + " --set model.j3=true");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("--set model.j3: unknown key 'j3': did you mean 'j2'?"), std::string::npos)
+      << o.out;
+}
+
+TEST_F(CliTest, DuplicateKeyIsBadInput) {
+  // Appending duration_s: 60 used to be valid and propagate the first value, 86400 s.
+  const std::string text = std::string(kLeo) + "duration_s: 60\n";
+  const auto o = run_cli("check " + write("d.yaml", text));
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("d.yaml:13: duration_s: duplicate key 'duration_s' (first at line 10, "
+                       "again at line 13)"),
             std::string::npos)
       << o.out;
+}
+
+// Issue 17, section 2: the fuzz reproducers. Each exits 2 with a message naming the key, in
+// seconds (they ended as internal errors, hung or allocated without bound).
+TEST_F(CliTest, FuzzReproducersAreBadInput) {
+  const std::string landing = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing.yaml";
+  const std::string out = " --out " + (dir_ / "out").string();
+  struct Case {
+    std::string args, message;
+  };
+  const std::vector<Case> cases = {
+      {"run " + landing + out + " --set simulation.max_time_s=9223372036854775808",
+       "simulation.max_time_s: expected a number in (0, 86400] seconds"},
+      {"run " + landing + out + " --set simulation.step_s=1e-320",
+       "simulation.step_s: expected a number in [0.001, 10] seconds"},
+      {"run " + landing + out + " --set simulation.sample_interval_s=4.9e-324",
+       "simulation.sample_interval_s: expected a number in [0.001, 1e+06] seconds"},
+      {"run " + landing + out + " --set guidance.period_s=1 --set simulation.step_s=2",
+       "--set simulation.step_s: expected a step <= guidance.period_s = 1 s, found 2"},
+      {"check " + landing + " --set guidance.period_s=0.01",
+       "--set guidance.period_s: expected a period >= simulation.step_s = 0.05 s, found 0.01"},
+      {"check " + landing + " --set 'burns[0]={'", "--set burns[0]: value '{' is not valid YAML"},
+      {"check " + landing + " --set vehicle.thrust_accel_mps2=",
+       "--set vehicle.thrust_accel_mps2: no value given (null)"},
+      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing-mc.yaml" +
+           " --set monte_carlo.runs=100000001",
+       "expected an integer in [1, 100000000], found 100000001"},
+      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios", "scenarios: is a directory"},
+      {"check /dev/zero", "/dev/zero: not a regular file"},
+  };
+  for (const auto& c : cases) {
+    const auto o = run_cli(c.args);
+    EXPECT_EQ(o.code, 2) << c.args << ": " << o.out;
+    EXPECT_NE(o.out.find(c.message), std::string::npos) << c.args << ": " << o.out;
+    EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
+  }
   EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
+}
+
+TEST_F(CliTest, InvalidUtf8NameIsBadInputAndWritesNothing) {
+  std::string text = kLeo;
+  text.replace(0, 8, "name: l\xe9o\n");  // Latin-1, not UTF-8
+  const auto o = run_cli("run " + write("u.yaml", text) + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("u.yaml:1: invalid UTF-8 (byte 0xe9)"), std::string::npos) << o.out;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
+}
+
+TEST_F(CliTest, FrameAliasesAndTheBodyRadius) {
+  const std::string moon = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-orbit-propagate.yaml";
+  for (const char* f : {"J2000", "eme2000", "GCRF", "ICRF"}) {
+    const auto o = run_cli("check " + moon + " --set initial_state.frame=" + f);
+    EXPECT_EQ(o.code, 0) << f << ": " << o.out;
+  }
+  const auto itrf = run_cli("check " + moon + " --set initial_state.frame=itrf");
+  EXPECT_EQ(itrf.code, 2);
+  EXPECT_NE(itrf.out.find("expected an inertial frame (ICRF, J2000, EME2000, GCRF), found 'itrf'"),
+            std::string::npos)
+      << itrf.out;
+  // 900 km from the Moon's centre is 837 km under its surface (radius 1737.4 km).
+  const auto inside = run_cli("check " + moon + " --set 'initial_state.position_km=[900, 0, 0]'");
+  EXPECT_EQ(inside.code, 2);
+  EXPECT_NE(inside.out.find("initial_state.position_km: the position is 900.000 km from the centre "
+                            "of the moon, on or inside the body (radius 1737.4 km)"),
+            std::string::npos)
+      << inside.out;
+  // The Orion targeter reads the same frame names and the same check.
+  const std::string tei = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive.yaml";
+  EXPECT_EQ(run_cli("check " + tei + " --set initial_state.frame=EME2000").code, 0);
+  const auto tei_inside =
+      run_cli("check " + tei + " --set 'initial_state.position_km=[900, 0, 0]'");
+  EXPECT_EQ(tei_inside.code, 2);
+  EXPECT_NE(tei_inside.out.find("on or inside the body (radius 1737.4 km)"), std::string::npos)
+      << tei_inside.out;
+}
+
+TEST_F(CliTest, EpochOutsideTheEphemerisSpanWarns) {
+  const std::string moon = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-orbit-propagate.yaml";
+  const auto o = run_cli("check " + moon + " --set 'epoch=2400-01-01T00:00:00 TDB'");
+  EXPECT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("warning: " + moon + ": epoch 2400-01-01T00:00:00 TDB is outside 1950-2100"),
+            std::string::npos)
+      << o.out;
+  EXPECT_EQ(run_cli("check " + moon).out.find("warning"), std::string::npos);
+}
+
+TEST_F(CliTest, PlotOfAMalformedResultIsBadInput) {
+  write("result.json", "{\"problem\": \"propagate\", \"history\": [");
+  write("trajectory.csv", "t_s\n0\n");
+  const auto o = run_cli("plot " + dir_.string());
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("result.json: not a readable result.json"), std::string::npos) << o.out;
+  EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
 }
 
 TEST_F(CliTest, PositionInsideTheBodyIsBadInput) {

@@ -290,3 +290,21 @@ TEST(Geodesy, InputErrors) {
   }
   EXPECT_THROW(itrf_to_geodetic(Vec3(NAN, 0, 0)), InputError);
 }
+
+// docs/frames.md, "Frames": the ICRF aliases of the table, case-insensitive (issue 17: the
+// propagator read only "icrf", the targeter "icrf" and "j2000").
+TEST(FrameNames, AliasesAreOneFrameInAnyCase) {
+  for (const char* n : {"ICRF", "icrf", "J2000", "j2000", "EME2000", "eme2000", "GCRF", "Gcrf"}) {
+    EXPECT_EQ(targetkit::parse_frame(n), targetkit::FrameId::Icrf) << n;
+  }
+  EXPECT_EQ(targetkit::parse_frame("ecef"), targetkit::FrameId::Itrf);
+  EXPECT_EQ(targetkit::parse_frame("ITRF"), targetkit::FrameId::Itrf);
+  try {
+    (void)targetkit::parse_frame("B1950");
+    ADD_FAILURE() << "B1950 accepted";
+  } catch (const targetkit::InputError& e) {
+    EXPECT_STREQ(e.what(),
+                 "frame 'B1950' is not known (expected ICRF or its aliases J2000, EME2000, GCRF; "
+                 "or ITRF, alias ECEF; case-insensitive)");
+  }
+}

@@ -1,11 +1,19 @@
 // Scenario loader: bad-input suite (issue 2, section 5). Each case asserts the exact message.
 // The expected texts are the loader's specified wording (docs/scenarios.md, "Errors").
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/io/result_writer.hpp"
 #include "targetkit/io/scenario.hpp"
 
 using targetkit::InputError;
@@ -166,12 +174,37 @@ TEST(ScenarioOverrides, SetReplacesAValue) {
   EXPECT_DOUBLE_EQ(doc.root().child("vehicle").number("thrust_N"), 33361.6621);
 }
 
-TEST(ScenarioOverrides, NonexistentPathIsAnError) {
-  EXPECT_EQ(error_of([] { ScenarioDocument::parse(kVehicle, "s.yaml", {"vehicle.thrust_n=1"}); }),
-            "s.yaml: --set vehicle.thrust_n: key 'vehicle.thrust_n' does not exist in the "
-            "scenario (did you mean 'thrust_N'?)");
+TEST(ScenarioOverrides, MissingKeyIsCreatedAndJudgedByTheLoader) {
+  // A key the file lacks is created; the reads of the problem's loader decide whether it is
+  // known (issue 17, section 2: --set model.j2=true on a file without it).
+  auto doc = ScenarioDocument::parse(kVehicle, "s.yaml",
+                                     {"vehicle.mass_kg=1200", "solver.max_iterations=7"});
+  auto v = doc.root().child("vehicle");
+  EXPECT_DOUBLE_EQ(v.number_or("mass_kg", 1.0), 1200.0);
+  EXPECT_EQ(doc.root().child("solver").integer("max_iterations", 1, 100), 7);
+  (void)v.number("thrust_N");
+  (void)v.number("isp_s");
+  (void)doc.root().string("name");
+  EXPECT_NO_THROW(doc.root().finish());
+  // A key no loader reads is unknown, named as the override, with the nearest read key.
+  auto typo = ScenarioDocument::parse(kVehicle, "s.yaml", {"vehicle.thrust_n=1"});
+  auto tv = typo.root().child("vehicle");
+  (void)tv.number("thrust_N");
+  (void)tv.number("isp_s");
+  (void)typo.root().string("name");
+  EXPECT_EQ(error_of([&] { typo.root().finish(); }),
+            "s.yaml: --set vehicle.thrust_n: unknown key 'thrust_n': did you mean 'thrust_N'?");
+  // A mapping created by --set that the problem does not read names the override too.
+  auto extra = ScenarioDocument::parse(kVehicle, "s.yaml", {"solvr.max_iterations=7"});
+  (void)extra.root().string("name");
+  (void)extra.root().child_opt("solver");
+  (void)extra.root().child_opt("vehicle");
+  EXPECT_EQ(error_of([&] { extra.root().finish(); }),
+            "s.yaml: --set solvr: unknown key 'solvr': did you mean 'solver'?");
   EXPECT_EQ(error_of([] { ScenarioDocument::parse(kVehicle, "s.yaml", {"thrust_N"}); }),
             "--set 'thrust_N': expected dotted.key=value");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse(kVehicle, "s.yaml", {"name.x=1"}); }),
+            "s.yaml: --set name.x: 'name' is not a mapping, so it has no key 'x'");
 }
 
 TEST(ScenarioOverrides, BadOverriddenValueNamesTheOverride) {
@@ -193,10 +226,157 @@ TEST(ScenarioOverrides, ListItems) {
                                       {"burns[3].dt_s=7"});
             }),
             "s.yaml: --set burns[3].dt_s: 'burns[3]' does not exist in the scenario");
+  // Not valid YAML as a list item is bad input like on a plain key (it was an internal error).
+  EXPECT_EQ(error_of([] {
+              ScenarioDocument::parse("name: t\nburns:\n  - dt_s: 1\n", "s.yaml", {"burns[0]={"});
+            }),
+            "--set burns[0]: value '{' is not valid YAML: end of map flow not found");
+}
+
+// Issue 17, section 2: the YAML a scenario does not use is rejected, naming file, line and key.
+TEST(ScenarioLoader, DuplicateKeyNamesBothLines) {
+  EXPECT_EQ(error_of([] {
+              ScenarioDocument::parse("name: t\nduration_s: 86400\nsamples: 3\nduration_s: 60\n",
+                                      "s.yaml");
+            }),
+            "s.yaml:4: duration_s: duplicate key 'duration_s' (first at line 2, again at line 4); "
+            "a key may appear once in a mapping");
+  EXPECT_EQ(
+      error_of([] { ScenarioDocument::parse("name: t\nv:\n  - a: 1\n    a: 2\n", "s.yaml"); }),
+      "s.yaml:4: v[0].a: duplicate key 'a' (first at line 3, again at line 4); a key may "
+      "appear once in a mapping");
+}
+
+TEST(ScenarioLoader, ComplexKeyIsAnError) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\n? [a, b]\n: 1\n", "s.yaml"); }),
+            "s.yaml:2: (top level): a key must be a plain name, found a sequence of 2 items as a "
+            "key");
+}
+
+TEST(ScenarioLoader, InvalidUtf8IsAnError) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\xff\n", "s.yaml"); }),
+            "s.yaml:1: invalid UTF-8 (byte 0xff); a scenario file is UTF-8 text");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\n# caf\xc3\n", "s.yaml"); }),
+            "s.yaml:2: invalid UTF-8 (byte 0xc3); a scenario file is UTF-8 text");
+  // Overlong encoding of '/' and a surrogate are not UTF-8 either; real UTF-8 is fine.
+  EXPECT_NE(error_of([] { ScenarioDocument::parse("name: \xc0\xaf\n", "s.yaml"); }), "<no error>");
+  EXPECT_NE(error_of([] { ScenarioDocument::parse("name: \xed\xa0\x80\n", "s.yaml"); }),
+            "<no error>");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: \xce\x94v caf\xc3\xa9\n", "s.yaml"); }),
+            "<no error>");
+}
+
+TEST(ScenarioLoader, NullValueIsAnErrorNotTheDefault) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\nv:\n  mass_kg: ~\n", "s.yaml"); }),
+            "s.yaml:3: v.mass_kg: no value given (null); give a value, or remove the key to take "
+            "its default");
+  // The empty --set value used to say "found 'thrust_N': did you mean 'thrust_N'?".
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse(kVehicle, "s.yaml", {"vehicle.thrust_N="}); }),
+            "s.yaml: --set vehicle.thrust_N: no value given (null); give a value, or remove the "
+            "key to take its default");
+}
+
+TEST(ScenarioLoader, SecondDocumentIsAnError) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\n---\nname: u\n", "s.yaml"); }),
+            "s.yaml:3: a second YAML document (after '---'); a scenario file holds one document");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\n...\n", "s.yaml"); }), "<no error>");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\n---\n", "s.yaml"); }), "<no error>");
+  // A fuzz finding: yaml-cpp's LoadAll never returned on a stray ',' starting a document.
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("# a\n,# b\nname: t\n", "s.yaml"); }),
+            "s.yaml:2: not valid YAML: the parser cannot read past line 2 (a stray ',' or other "
+            "flow indicator?)");
+}
+
+TEST(ScenarioLoader, TagsAreAnError) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse("name: t\nsamples: !!str 5\n", "s.yaml"); }),
+            "s.yaml:2: samples: YAML tags are not supported (found 'tag:yaml.org,2002:str'); "
+            "write the plain value, quoted if it is a string");
+  EXPECT_EQ(error_of([] { ScenarioDocument::parse(kVehicle, "s.yaml", {"vehicle.isp_s=!x 3"}); }),
+            "s.yaml: --set vehicle.isp_s: YAML tags are not supported (found '!x'); write the "
+            "plain value, quoted if it is a string");
+}
+
+TEST(ScenarioLoader, AliasBombIsBounded) {
+  std::string text = "a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
+  for (int i = 1; i < 8; ++i) {
+    text += fmt::format("a{}: &a{} [", i, i);
+    for (int k = 0; k < 10; ++k) text += fmt::format("{}*a{}", k ? ", " : "", i - 1);
+    text += "]\n";
+  }
+  EXPECT_EQ(error_of([&] { ScenarioDocument::parse(text, "s.yaml"); }),
+            "s.yaml: more than 100000 YAML nodes (anchors and aliases expand to too large a "
+            "tree); a scenario is a small file");
+}
+
+TEST(ScenarioLoader, IntegersAreWrittenAsIntegers) {
+  auto doc = ScenarioDocument::parse("name: t\nmc:\n  runs: 100000001\n  seed: 1.5\n", "s.yaml");
+  auto mc = doc.root().child("mc");
+  EXPECT_EQ(error_of([&] { (void)mc.integer("runs", 1, 100000000); }),
+            "s.yaml:3: mc.runs: expected an integer in [1, 100000000], found 100000001");
+  EXPECT_EQ(error_of([&] { (void)mc.integer("seed", 0, 10); }),
+            "s.yaml:4: mc.seed: expected an integer in [0, 10], found 1.5");
+}
+
+// Only regular files of at most kMaxScenarioBytes are read (a FIFO blocked, /dev/zero grew to
+// 2 GB, a directory said "the scenario file is empty").
+TEST(ScenarioLoader, OnlyBoundedRegularFilesAreRead) {
+  EXPECT_EQ(error_of([] { ScenarioDocument::load("/dev/zero"); }),
+            "/dev/zero: not a regular file (a FIFO, device or socket); expected a scenario file");
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("targetkit_scenario_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  EXPECT_EQ(error_of([&] { ScenarioDocument::load(dir.string()); }),
+            dir.string() + ": is a directory; expected a scenario file");
+  const auto fifo = dir / "fifo.yaml";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(
+      error_of([&] { ScenarioDocument::load(fifo.string()); }),
+      fifo.string() + ": not a regular file (a FIFO, device or socket); expected a scenario file");
+  const auto big = dir / "big.yaml";
+  {
+    std::ofstream out(big);
+    out << "name: t\n";
+    out << "# " << std::string(targetkit::io::kMaxScenarioBytes, 'x') << "\n";
+  }
+  EXPECT_EQ(error_of([&] { ScenarioDocument::load(big.string()); }),
+            big.string() + ": the scenario file is larger than 1048576 bytes");
+  std::filesystem::remove_all(dir);
 }
 
 TEST(EditDistance, Basic) {
   EXPECT_EQ(targetkit::io::edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(targetkit::io::edit_distance("thrust_N", "thrust_n"), 0u);  // case-insensitive
   EXPECT_EQ(targetkit::io::edit_distance("", "abc"), 3u);
+}
+
+// Issue 17, section 2: a name holding invalid UTF-8 left a 0-byte result.json. The writer
+// renders everything before touching a file and writes each file through a temporary + rename.
+TEST(ResultWriter, WritesWholeFilesOrNone) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("targetkit_writer_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  nlohmann::json doc = {{"scenario", {{"name", std::string("bad \xff name")}}}};
+  targetkit::TrajectoryTable traj;
+  traj.columns = {"t_s"};
+  traj.rows = {{0.0}};
+  const std::string msg = [&] {
+    try {
+      (void)targetkit::io::write_result_files(dir.string(), doc, traj);
+    } catch (const targetkit::Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("<no error>");
+  }();
+  EXPECT_EQ(msg.rfind("cannot write '" + dir.string() + "/result.json': ", 0), 0u) << msg;
+  EXPECT_FALSE(std::filesystem::exists(dir / "result.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "result.json.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv"));
+  // A good document is written whole, and no temporary file stays behind.
+  doc["scenario"]["name"] = "good";
+  EXPECT_TRUE(targetkit::io::write_result_files(dir.string(), doc, traj).empty());
+  std::ifstream in(dir / "result.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["scenario"]["name"], "good");
+  EXPECT_FALSE(std::filesystem::exists(dir / "result.json.tmp"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "trajectory.csv.tmp"));
+  std::filesystem::remove_all(dir);
 }
