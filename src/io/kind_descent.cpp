@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -321,7 +322,9 @@ LandingSpec read_landing(const ScenarioNode& root) {
   // The integration step cannot exceed the guidance period: name the key that was set.
   if (c.step_s > c.guidance_period_s) {
     const auto m = root.child_opt("simulation");
-    if (m && m->has("step_s")) {
+    const auto g = root.child_opt("guidance");
+    const bool period_set = g && g->has("period_s") && g->overridden("period_s");
+    if (m && m->has("step_s") && (m->overridden("step_s") || !period_set)) {
       m->fail("step_s", fmt::format("expected a step <= guidance.period_s = {:g} s, found {:g}",
                                     c.guidance_period_s, c.step_s));
     }
@@ -427,7 +430,9 @@ FirstCall first_call(const sim::LandingResult& r, const sim::LandingConfig& c) {
 std::string num(double v, int prec = 4) {
   if (!std::isfinite(v)) return "—";
   const double a = std::abs(v);
-  if (a != 0.0 && (a < 1e-2 || a >= 1e5)) return fmt::format("{:.{}e}", v, prec - 1);
+  // Scientific notation for very small or large values; prec 0 (whole metres) keeps one
+  // significant digit there (a 1 mm target altitude asked fmt for precision -1).
+  if (a != 0.0 && (a < 1e-2 || a >= 1e5)) return fmt::format("{:.{}e}", v, std::max(prec - 1, 0));
   return fmt::format("{:.{}f}", v, prec);
 }
 

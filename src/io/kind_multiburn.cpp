@@ -139,8 +139,10 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
   MultiburnOptions o;
   p.name = root.string_or("name", "multiburn");
   if (auto body = root.child_opt("central_body")) {
-    p.mu = body->number_or("gm_m3ps2", p.mu, Range::positive());
-    p.body_radius_m = body->number_or("radius_m", p.body_radius_m, Range::positive());
+    // Physical bounds: nothing more massive or larger than the Sun (GM 1.327e20 m^3/s^2,
+    // radius 6.957e8 m, IAU 2015 nominal values) is a central body here.
+    p.mu = body->number_or("gm_m3ps2", p.mu, Range{0.0, 2e20, true, false});
+    p.body_radius_m = body->number_or("radius_m", p.body_radius_m, Range{0.0, 1e9, true, false});
   }
   p.initial_state = read_state(root.child("initial_state"));
   p.final_state = read_state(root.child("final_state"));

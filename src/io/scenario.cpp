@@ -148,6 +148,10 @@ bool ScenarioNode::has(std::string_view key) const {
   return v.IsDefined() && !v.IsNull();
 }
 
+bool ScenarioNode::overridden(std::string_view key) const {
+  return impl_->overridden && impl_->overridden->count(join_path(impl_->path, key)) > 0;
+}
+
 void ScenarioNode::fail(std::string_view key, const std::string& message) const {
   const std::string full = join_path(impl_->path, key);
   if (impl_->overridden && impl_->overridden->count(full)) {

@@ -177,6 +177,9 @@ TEST_F(CliTest, FuzzReproducersAreBadInput) {
       {"check " + std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing-mc.yaml" +
            " --set monte_carlo.runs=100000001",
        "expected an integer in [1, 100000000], found 100000001"},
+      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml" +
+           " --set central_body.gm_m3ps2=1e30",
+       "--set central_body.gm_m3ps2: expected a number in (0, 2e+20]"},
       {"check " + std::string(TK_SOURCE_DIR) + "/scenarios", "scenarios: is a directory"},
       {"check /dev/zero", "/dev/zero: not a regular file"},
   };
@@ -187,6 +190,16 @@ TEST_F(CliTest, FuzzReproducersAreBadInput) {
     EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
   }
   EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
+}
+
+// A 1 mm target altitude reached the landing report as "internal error: negative precision".
+TEST_F(CliTest, TinyTargetAltitudeIsReported) {
+  const std::string landing = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing.yaml";
+  const auto o = run_cli("run " + landing + " --quiet --out " + (dir_ / "out").string() +
+                         " --set primary_target.altitude_m=0.001");
+  EXPECT_TRUE(o.code == 0 || o.code == 1) << o.out;
+  EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
+  EXPECT_TRUE(fs::exists(dir_ / "out" / "result.json"));
 }
 
 TEST_F(CliTest, InvalidUtf8NameIsBadInputAndWritesNothing) {

@@ -86,6 +86,10 @@ class ScenarioNode {
   /// child obtained from this node.
   void finish() const;
 
+  /// True when the value at `key` was given with --set (for a check between two keys, to blame
+  /// the one the user just changed).
+  [[nodiscard]] bool overridden(std::string_view key) const;
+
   /// Error at this node's key: "FILE:LINE: KEYPATH: MESSAGE".
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
 
