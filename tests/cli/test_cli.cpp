@@ -354,7 +354,7 @@ INSTANTIATE_TEST_SUITE_P(
                      "fixed by the key suffix _s), found '97.14 min' (write the bare number: "
                      "units are given by the key suffix, not in the value)"},
         BadInputCase{"out_of_range", leo_with("samples: 50", "samples: 0"),
-                     "FILE:12: samples: expected a number in [1, 100000], found 0"},
+                     "FILE:12: samples: expected an integer in [1, 100000], found 0"},
         BadInputCase{"nan", leo_with("5828.516683695568", ".nan"),
                      "FILE:10: duration_s: expected a number in (0, 1e+10] seconds (the unit is "
                      "fixed by the key suffix _s), found '.nan' (NaN is not allowed)"},
