@@ -1,7 +1,8 @@
 // targetkit: command-line front end. Loads a scenario, runs its problem kind (or the sweep of a
 // scenario with a `sweep:` block), writes result.json / trajectory.csv, renders plots. Exit
-// codes: 0 solved, 1 not converged or infeasible, 2 bad input, 3 internal error. Started by
-// mpirun, the ranks split a campaign; rank 0 writes the files and prints, the others are silent.
+// codes: 0 solved, 1 not converged, infeasible or a numerical failure (NumericalError), 2 bad
+// input, 3 internal error. Started by mpirun, the ranks split a campaign; rank 0 writes the
+// files and prints, the others are silent.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
@@ -45,13 +46,7 @@ constexpr int kExitNotSolved = 1;
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
 
-struct Loaded {
-  io::ScenarioDocument doc;
-  std::string name;
-  std::string kind;
-  Epoch epoch;
-  std::unique_ptr<io::ProblemRun> run;
-};
+using Loaded = io::LoadedScenario;
 
 /// How this process takes part: alone, or as one rank of an MPI job.
 struct Process {
@@ -64,17 +59,7 @@ struct Process {
 /// `in_sweep`: the scenario's `sweep:` block is accepted unread (a sweep point).
 Loaded load(const std::string& path, const std::vector<std::string>& overrides,
             bool in_sweep = false) {
-  Loaded l{io::ScenarioDocument::load(path, overrides), {}, {}, {}, {}};
-  const auto root = l.doc.root();
-  l.name = root.string("name");
-  root.accept({"description"});
-  if (in_sweep) root.accept({"sweep"});
-  l.kind = root.string("problem");
-  l.epoch = root.has("epoch") ? root.epoch("epoch") : Epoch::from_tdb_seconds(0.0);
-  const auto& handler = io::find_problem_kind(l.kind, root);
-  l.run = handler.load(root, l.epoch);
-  root.finish();
-  return l;
+  return io::load_scenario(io::ScenarioDocument::load(path, overrides), in_sweep);
 }
 
 /// Runs `f` on every rank and agrees on the outcome before any rank goes on to a collective
@@ -93,6 +78,9 @@ int agree(const Process& p, F&& f) {
     f();
   } catch (const InputError& e) {
     code = kExitBadInput;
+    message = fmt::format("error: {}", e.what());
+  } catch (const NumericalError& e) {
+    code = kExitNotSolved;
     message = fmt::format("error: {}", e.what());
   } catch (const std::exception& e) {
     code = kExitInternal;
@@ -167,6 +155,8 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
   }
   if (sweep) return cmd_sweep(p, path, out_dir, overrides, quiet);
   Loaded& l = *loaded;
+  if (p.root())
+    for (const auto& w : l.warnings) fmt::print(stderr, "warning: {}\n", w);
   io::RunContext ctx;
   ctx.verbose = verbose;
   ctx.processes = p.group;
@@ -277,6 +267,10 @@ io::SweepRow run_point(const std::string& path, const std::vector<std::string>& 
   } catch (const InputError& e) {
     row.status = "bad_input";
     row.exit_code = kExitBadInput;
+    row.message = e.what();
+  } catch (const NumericalError& e) {
+    row.status = "numerical_failure";
+    row.exit_code = kExitNotSolved;
     row.message = e.what();
   } catch (const std::exception& e) {
     row.status = "error";
@@ -417,6 +411,7 @@ int cmd_check(const std::string& path, const std::vector<std::string>& overrides
     return cmd_check_sweep(path, overrides);
   }
   auto l = load(path, overrides);
+  for (const auto& w : l.warnings) fmt::print(stderr, "warning: {}\n", w);
   fmt::print("{}: valid {} scenario '{}'\n", path, l.kind, l.name);
   return kExitSolved;
 }
@@ -441,6 +436,10 @@ int cmd_plot(const std::string& dir) {
   int status = 0;
   if (waitpid(pid, &status, 0) < 0) {
     throw Error(fmt::format("plot: waiting for '{}' failed: {}", py, std::strerror(errno)));
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 2) {
+    // The plotter found the result directory malformed and said why on stderr.
+    throw InputError(fmt::format("plot: '{}' does not hold a readable Targetkit result", dir));
   }
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
     throw Error(fmt::format("plot: '{} {} {}' failed with status {}", py, script, dir,
@@ -545,6 +544,11 @@ int main(int argc, char** argv) {
     if (!proc.alone() && *run) setup.fail_job(kExitBadInput, fmt::format("error: {}", e.what()));
     fmt::print(stderr, "error: {}\n", e.what());
     return kExitBadInput;
+  } catch (const NumericalError& e) {
+    // A numerical method that could not do what the input asked (Kepler iteration on an
+    // extreme state, integrator underflow): the run did not solve, it did not crash.
+    fmt::print(stderr, "error: numerical failure: {}\n", e.what());
+    return kExitNotSolved;
   } catch (const std::exception& e) {
     if (!proc.alone() && *run)
       setup.fail_job(kExitInternal, fmt::format("internal error: {}", e.what()));
