@@ -340,6 +340,38 @@ KeplerStmResult kepler_propagate_with_stm(double gm, const Vec6& x0, double dt) 
   return out;
 }
 
+double kepler_min_radius(double gm, const Vec6& x0, double dt) {
+  Vec6 a = x0;
+  if (dt < 0.0) {
+    a = kepler_propagate(gm, x0, dt);
+    dt = -dt;
+  }
+  const Vec6 b = kepler_propagate(gm, a, dt);
+  const Vec3 r = a.head<3>(), v = a.tail<3>();
+  const double r0 = r.norm(), r1 = b.head<3>().norm();
+  const double ends = std::min(r0, r1);
+  const Vec3 h = r.cross(v);
+  const Vec3 evec = v.cross(h) / gm - r / r0;
+  const double e = evec.norm();
+  if (e < 1e-12) return ends;  // circular: the radius is constant
+  const double rp = h.squaredNorm() / (gm * (1.0 + e));
+  const double inv_a = 2.0 / r0 - v.squaredNorm() / gm;
+  const double rdotv = r.dot(v);
+  if (inv_a > 0.0) {
+    // Elliptic: time from `a` to the next periapsis, from the mean anomaly in (-pi, pi].
+    const double sma = 1.0 / inv_a;
+    const double ecc_anomaly =
+        std::atan2(rdotv / (e * std::sqrt(gm * sma)), (1.0 - r0 * inv_a) / e);
+    const double mean = ecc_anomaly - e * std::sin(ecc_anomaly);
+    const double n = std::sqrt(gm * inv_a * inv_a * inv_a);
+    const double to_periapsis = (mean <= 0.0 ? -mean : 2.0 * constants::kPi - mean) / n;
+    return to_periapsis <= dt ? std::min(ends, rp) : ends;
+  }
+  // Parabolic or hyperbolic: approaching at the start and receding at the end.
+  const bool passed = rdotv < 0.0 && b.head<3>().dot(b.tail<3>()) > 0.0;
+  return passed ? std::min(ends, rp) : ends;
+}
+
 Mat6 symplectic_unit() {
   Mat6 j = Mat6::Zero();
   j.block<3, 3>(0, 3) = Mat3::Identity();

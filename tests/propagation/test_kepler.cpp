@@ -371,3 +371,53 @@ TEST(Kepler, RejectsBadInput) {
   zero[4] = 1.0;
   EXPECT_THROW(tp::kepler_propagate(3.986e14, zero, 10.0), tk::InputError);
 }
+
+// Minimum radius of a coast arc. Exact cases by construction (the periapsis radius rp of a
+// conic built from rp; Kepler's third law for the period), then seeded random conics against
+// the smallest radius of 4001 samples of the arc, which may not be below it and lies within the
+// sampling error above it.
+TEST(Kepler, MinRadiusOfArc) {
+  const double gm = tk::constants::kGmEarth;
+  std::mt19937_64 rng(20261217);
+  const double rp = 7000.0 * kKm, e = 0.3;
+  const double a = rp / (1.0 - e);
+  const double period = tk::constants::kTwoPi * std::sqrt(a * a * a / gm);
+  const Vec6 apo = make_conic(gm, rp, e, tk::constants::kPi, rng);
+  // From apoapsis: half a period reaches periapsis, 0.45 of one does not (ends above rp).
+  EXPECT_NEAR(tp::kepler_min_radius(gm, apo, 0.5001 * period), rp, 1e-6 * rp);
+  EXPECT_GT(tp::kepler_min_radius(gm, apo, 0.45 * period), rp * 1.01);
+  // Backwards over the same half orbit, and across several revolutions.
+  EXPECT_NEAR(tp::kepler_min_radius(gm, apo, -0.5001 * period), rp, 1e-6 * rp);
+  EXPECT_NEAR(tp::kepler_min_radius(gm, apo, 3.2 * period), rp, 1e-6 * rp);
+  // Starting just after periapsis, an arc of 0.9 periods
+  // passes apoapsis and comes back down without reaching periapsis again.
+  const Vec6 after = make_conic(gm, rp, e, 0.2, rng);
+  EXPECT_GT(tp::kepler_min_radius(gm, after, 0.9 * period), rp * 1.001);
+  EXPECT_NEAR(tp::kepler_min_radius(gm, after, 0.99 * period), rp, 1e-6 * rp);
+  // Hyperbolic flyby: inbound through periapsis, and an outbound arc that never sees it.
+  const double eh = 1.8;
+  const Vec6 in = make_conic(gm, rp, eh, -1.0, rng);
+  EXPECT_NEAR(tp::kepler_min_radius(gm, in, 20000.0), rp, 1e-6 * rp);
+  const Vec6 out = make_conic(gm, rp, eh, 0.5, rng);
+  EXPECT_NEAR(tp::kepler_min_radius(gm, out, 5000.0), out.head<3>().norm(), 1e-9 * rp);
+
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  for (int i = 0; i < 300; ++i) {
+    const bool hyperbolic = i % 3 == 2;
+    const double rpi = (6600.0 + 30000.0 * uni(rng)) * kKm;
+    const double ei = hyperbolic ? 1.1 + 2.0 * uni(rng) : 0.8 * uni(rng);
+    const double nu = hyperbolic ? (2.0 * uni(rng) - 1.0) * 0.8 * std::acos(-1.0 / ei)
+                                 : tk::constants::kTwoPi * uni(rng);
+    const Vec6 x0 = make_conic(gm, rpi, ei, nu, rng);
+    const double t_scale = tk::constants::kTwoPi * std::sqrt(rpi * rpi * rpi / gm);
+    const double dt = (2.0 * uni(rng) - 1.0) * 1.5 * t_scale;
+    double sampled = 1e300;
+    for (int k = 0; k <= 4000; ++k) {
+      sampled = std::min(sampled, tp::kepler_propagate(gm, x0, dt * k / 4000.0).head<3>().norm());
+    }
+    const double got = tp::kepler_min_radius(gm, x0, dt);
+    EXPECT_LE(got, sampled * (1.0 + 1e-12)) << "case " << i;
+    EXPECT_GE(got, rpi * (1.0 - 1e-12)) << "case " << i;
+    EXPECT_GT(got, sampled * (1.0 - 1e-3)) << "case " << i;
+  }
+}

@@ -36,6 +36,15 @@ Vec6 kepler_propagate(double gm, const Vec6& x0, double dt);
 /// @throws as kepler_propagate
 KeplerStmResult kepler_propagate_with_stm(double gm, const Vec6& x0, double dt);
 
+/// Smallest distance from the centre reached on the two-body arc from x0 over dt (either sign:
+/// the arc between t0 + dt and t0), in closed form: the smaller end radius, or the periapsis
+/// radius h^2 / (gm (1 + e)) when a periapsis passage falls inside the arc (elliptic: the time
+/// to the next periapsis from the mean anomaly, Kepler's equation; hyperbolic and parabolic:
+/// the radius has one minimum, passed when the radial velocity changes sign on the arc).
+/// @return [m]
+/// @throws as kepler_propagate
+double kepler_min_radius(double gm, const Vec6& x0, double dt);
+
 /// The 6x6 symplectic unit J = [0 I; -I 0].
 Mat6 symplectic_unit();
 
