@@ -19,16 +19,26 @@ using optimal::MultiburnOptions;
 using optimal::MultiburnProblem;
 
 // A state as the paper gives it (radius, right ascension, declination, speed, flight-path
-// angle, azimuth), or Cartesian position_m / velocity_mps.
-Vec6 read_state(const ScenarioNode& n) {
+// angle, azimuth), or Cartesian position_m / velocity_mps; at or above the central body's
+// surface (radius body_radius_m).
+Vec6 read_state(const ScenarioNode& n, double body_radius_m) {
+  const std::string below = fmt::format(
+      "must be at least the central body's radius {:.0f} m (the state lies below the surface)",
+      body_radius_m);
   if (n.has("position_m")) {
     Vec6 x;
     x << n.vec3("position_m"), n.vec3("velocity_mps");
-    if (!(x.head<3>().norm() > 0.0)) n.fail("position_m", "must be nonzero");
+    if (!(x.head<3>().norm() >= body_radius_m)) {
+      n.fail("position_m",
+             fmt::format("{}, got |position_m| = {:.0f} m", below, x.head<3>().norm()));
+    }
     return x;
   }
   optimal::SphericalState s;
   s.radius_m = n.number("radius_m", Range::positive());
+  if (s.radius_m < body_radius_m) {
+    n.fail("radius_m", fmt::format("{}, got {:.0f}", below, s.radius_m));
+  }
   s.right_ascension_deg = n.number_or("right_ascension_deg", 0.0, Range::closed(-360.0, 360.0));
   s.declination_deg = n.number_or("declination_deg", 0.0, Range::closed(-90.0, 90.0));
   s.speed_mps = n.number("speed_mps", Range::positive());
@@ -43,7 +53,6 @@ class MultiburnRun final : public ProblemRun {
       : p_(std::move(p)), o_(o), epoch_(epoch) {}
 
   RunOutput solve(const RunContext& ctx) override {
-    if (ctx.progress) ctx.progress(fmt::format("multiburn: {} burns", p_.burns.size()));
     optimal::MultiburnOptions opts = o_;
     if (ctx.progress) opts.progress = ctx.progress;
     const auto r = optimal::solve_multiburn(p_, opts);
@@ -93,6 +102,16 @@ class MultiburnRun final : public ProblemRun {
                       {"thrusting", s.thrusting}});
     }
     b["primer_samples"] = prim;
+    if (std::isfinite(r.min_radius_m)) {  // not computed when the trajectory was not
+      b["minimum_radius_m"] = r.min_radius_m;
+      b["minimum_altitude_km"] = (r.min_radius_m - p_.body_radius_m) / 1000.0;
+      b["minimum_radius_arc"] = r.min_radius_arc;
+    }
+    nlohmann::json negative = nlohmann::json::array();
+    for (const auto& c : r.negative_coasts) {
+      negative.push_back({{"arc", c.name}, {"duration_s", c.duration_s}});  // and in message
+    }
+    b["negative_coasts"] = negative;
     if (!r.continuation.empty()) {
       nlohmann::json cont = nlohmann::json::array();
       for (const auto& c : r.continuation) {
@@ -115,15 +134,14 @@ class MultiburnRun final : public ProblemRun {
           "{:<16} {:<13} {:>3} iterations, sum dV {:.2f} m/s", optimal::to_string(s.stage),
           std::string(to_string(s.solve.status)), s.solve.iterations, s.total_dv_mps));
     }
-    for (std::size_t i = 0; i < r.burns.size(); ++i) {
-      const auto& x = r.burns[i];
-      out.summary.push_back(
-          fmt::format("burn {}: {:.1f} - {:.1f} s, dV {:.2f} m/s, d-inclination {:.2f} deg", i + 1,
-                      x.ignition_s, x.cutoff_s, x.dv_mps, x.inclination_change_deg));
-    }
     for (const auto& o : r.intermediate_orbits) {
       out.summary.push_back(fmt::format("intermediate orbit: perigee {:.1f} km, apogee {:.1f} km",
                                         o.perigee_altitude_km, o.apogee_altitude_km));
+    }
+    if (std::isfinite(r.min_radius_m)) {
+      out.summary.push_back(fmt::format("lowest point {:.1f} km altitude ({})",
+                                        (r.min_radius_m - p_.body_radius_m) / 1000.0,
+                                        r.min_radius_arc));
     }
     return out;
   }
@@ -142,8 +160,8 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     p.mu = body->number_or("gm_m3ps2", p.mu, Range::positive());
     p.body_radius_m = body->number_or("radius_m", p.body_radius_m, Range::positive());
   }
-  p.initial_state = read_state(root.child("initial_state"));
-  p.final_state = read_state(root.child("final_state"));
+  p.initial_state = read_state(root.child("initial_state"), p.body_radius_m);
+  p.final_state = read_state(root.child("final_state"), p.body_radius_m);
   const auto veh = root.child("vehicle");
   p.thrust_N = veh.number("thrust_N", Range::positive());
   p.isp_s = veh.number("isp_s", Range::positive());
@@ -245,6 +263,17 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
     o.direction_tolerance_rad = opt->number_or("direction_tolerance_rad", o.direction_tolerance_rad,
                                                Range{0.0, M_PI, true, false});
     o.geodesic_acceleration = opt->boolean_or("geodesic_acceleration", o.geodesic_acceleration);
+  }
+  // The solver's own check that needs more than one key, made here so that check rejects what
+  // run would, naming the key.
+  if (const double used = optimal::estimated_propellant_kg(p); used >= p.mass_kg) {
+    veh.fail("mass_kg",
+             fmt::format("must exceed the {:.1f} kg of propellant the burn estimates use (their "
+                         "durations at thrust_N {:.6g}{} and isp_s {:.6g}), got {:.6g}",
+                         used,
+                         p.thrust_continuation ? p.thrust_continuation->start_thrust_N : p.thrust_N,
+                         p.thrust_continuation ? " (thrust_continuation.start_thrust_N)" : "",
+                         p.isp_s, p.mass_kg));
   }
   return std::make_unique<MultiburnRun>(std::move(p), o, epoch);
 }

@@ -14,6 +14,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
+#include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/propagator.hpp"
 
 namespace targetkit::optimal {
@@ -124,6 +125,13 @@ double impulsive_hohmann_plane_change(double mu, double r1, double r2, double di
   return total(s);
 }
 
+double estimated_propellant_kg(const MultiburnProblem& p) {
+  double burn_time = 0.0;
+  for (const auto& b : p.burns) burn_time += b.cutoff_s - b.ignition_s;
+  const double thrust = p.thrust_continuation ? p.thrust_continuation->start_thrust_N : p.thrust_N;
+  return thrust / (p.isp_s * p.g0) * burn_time;
+}
+
 namespace {
 
 using detail::ArcModel;
@@ -153,7 +161,6 @@ void validate(const MultiburnProblem& p, const MultiburnOptions& o) {
   const int n = static_cast<int>(p.burns.size());
   if (n < 1 || n > 12) fail(fmt::format("number of burns must be in [1, 12], got {}", n));
   double prev = -std::numeric_limits<double>::infinity();
-  double burn_time = 0.0;
   for (int i = 0; i < n; ++i) {
     const auto& b = p.burns[i];
     if (!std::isfinite(b.ignition_s) || !std::isfinite(b.cutoff_s)) {
@@ -171,12 +178,10 @@ void validate(const MultiburnProblem& p, const MultiburnOptions& o) {
       fail(fmt::format("burns[{}].vector must be nonzero", i));
     }
     prev = b.cutoff_s;
-    burn_time += b.cutoff_s - b.ignition_s;
   }
-  const double mdot = p.thrust_N / (p.isp_s * p.g0);
-  if (mdot * burn_time >= p.mass_kg) {
-    fail(fmt::format("the estimated burns use {} kg of propellant, must be < mass_kg = {}",
-                     mdot * burn_time, p.mass_kg));
+  if (const double used = estimated_propellant_kg(p); used >= p.mass_kg) {
+    fail(fmt::format("the estimated burns use {:.1f} kg of propellant, must be < mass_kg = {:.6g}",
+                     used, p.mass_kg));
   }
   for (int a : p.nonnegative_arcs) {
     if (a < 0 || a > 2 * n) {
@@ -355,7 +360,7 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
       if (!violated || j >= 10) {
         out.solve.status = violated ? SolveStatus::Infeasible : SolveStatus::Converged;
         out.solve.message =
-            fmt::format("{}: converged in {} iterations, max |f| = {:.3e}", stage_name, it, err);
+            fmt::format("{}: converged, max |f| = {:.3e}", stage_name, err);  // count: history
         break;
       }
       ++j;
@@ -579,6 +584,7 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
   for (int k = 0; k <= 2 * n; ++k) {
     const double tau = ev.t[k + 1] - ev.t[k];
     const bool burn = k % 2 == 1;
+    if (!burn && tau < 0.0) continue;  // a negative coast is not flown: time only increases
     const ArcState& z0 = ev.z[k];
     if (burn && m.model == ArcModel::Omega) {
       const int segs = std::max(1, m.omega_segments);
@@ -681,6 +687,13 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
     out.push_back(ts);
   }
   return out;
+}
+
+// "initial coast", "burn 2", "coast 1" (after burn 1), "final coast".
+std::string arc_name(int k, int n) {
+  if (k == 0) return "initial coast";
+  if (k == 2 * n) return "final coast";
+  return fmt::format("{} {}", k % 2 ? "burn" : "coast", (k + 1) / 2);
 }
 
 StageReport make_stage_report(Stage st, const Setup& s, const MultiburnProblem& p,
@@ -891,6 +904,48 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
   } catch (const Error&) {
     result.samples.clear();
   }
+  // Coasts the optimum runs backwards, and the lowest point of the arcs actually flown.
+  result.min_radius_m = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 2 * n; ++k) {
+    const double tau = last_ev.t[k + 1] - last_ev.t[k];
+    if (k % 2 == 0 && tau < 0.0) {
+      result.negative_coasts.push_back({k, arc_name(k, n), tau * s.tu});
+      continue;
+    }
+    if (k % 2 == 0) {
+      double r = std::numeric_limits<double>::infinity();
+      try {
+        r = propagation::kepler_min_radius(1.0, last_ev.z[k].head<6>(), tau) * s.du;
+      } catch (const Error&) {
+        // Kepler's equation failed on this arc (extreme hyperbola): the arc has no minimum.
+      }
+      if (r < result.min_radius_m) {
+        result.min_radius_m = r;
+        result.min_radius_arc = arc_name(k, n);
+      }
+    }
+  }
+  for (const auto& smp : result.samples) {
+    if (!smp.thrusting) continue;
+    if (const double r = smp.x.head<3>().norm(); r < result.min_radius_m) {
+      result.min_radius_m = r;
+      // The burn holding the sample: the last ignition at or before it.
+      int burn = 1;
+      for (int i = 1; i <= n; ++i) {
+        if (smp.t_s >= last_ev.t[2 * i - 1] * s.tu) burn = i;
+      }
+      result.min_radius_arc = arc_name(2 * burn - 1, n);
+    }
+  }
+  for (const auto& c : result.negative_coasts) {
+    result.solve.message += fmt::format(
+        "; the optimum has a negative {} ({:.1f} s, left out of the trajectory samples): {}",
+        c.name, c.duration_s,
+        c.arc == 0       ? "the first burn starts before the initial state's epoch, on its orbit"
+        : c.arc == 2 * n ? "the target state lies that long before the last cutoff, on the orbit "
+                           "after it"
+                         : "the burns on either side of it overlap in time");
+  }
   // Generic maneuvers and the final-state constraints.
   for (std::size_t i = 0; i < result.burns.size(); ++i) {
     const auto& b = result.burns[i];
@@ -910,6 +965,12 @@ static MultiburnResult solve_chain(const MultiburnProblem& problem,
   result.solve.constraints.push_back({"final_position_error_m", pos_err, 0.0, 1.0, pos_err < 1.0});
   result.solve.constraints.push_back(
       {"final_velocity_error_mps", vel_err, 0.0, 1e-3, vel_err < 1e-3});
+  if (std::isfinite(result.min_radius_m)) {
+    // The flown trajectory stays above the surface (the body radius).
+    result.solve.constraints.push_back(
+        {"minimum_radius_m", result.min_radius_m, problem.body_radius_m, 0.0,
+         result.min_radius_m >= problem.body_radius_m, "lower_bound"});
+  }
   TrajectoryTable tab;
   tab.columns = {"t_s",
                  "x_m",

@@ -10,6 +10,7 @@
 /// equations); each is solved by the modified Newton/gradient iteration of eq A12 with the
 /// penalty function of eq A1 for nonnegative arc durations.
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -178,6 +179,15 @@ struct StageReport {
   double max_boundary_error = 0.0;  ///< max |f_i| at the end, canonical
 };
 
+/// A coast the solution gives a negative duration (the initial or final coast, which the
+/// penalty of eq A1 leaves free unless nonnegative_arcs names it): a final coast of -300 s means
+/// the target state lies 300 s before the last cutoff on the orbit the vehicle is on after it.
+struct NegativeCoast {
+  int arc = 0;              ///< arc index (0 = initial coast, 2n = final coast)
+  std::string name;         ///< "initial coast", "final coast", "coast 2" (after burn 2)
+  double duration_s = 0.0;  ///< < 0
+};
+
 /// Result of solve_multiburn(). The costate lambda = (P, Pdot) is given at t0 with Pdot per
 /// time unit sqrt(R_body^3/mu) and |lambda| = 1 (eq 31), as the paper's tables give it (Table
 /// II's columns are reproduced in these units). Internally the solver works with length |R(t0)|.
@@ -190,11 +200,26 @@ struct MultiburnResult {
   std::vector<BurnReport> burns;
   std::vector<OrbitReport> intermediate_orbits;
   double total_dv_mps = 0.0;
-  std::vector<TrajectorySample> samples;  ///< along the last stage's trajectory
+  /// Along the last stage's trajectory, time increasing: the samples of a coast of negative
+  /// duration (negative_coasts) are left out, the trajectory starts at the first burn's
+  /// ignition for a negative initial coast and ends at the last cutoff for a negative final one.
+  std::vector<TrajectorySample> samples;
+  std::vector<NegativeCoast> negative_coasts;
+  /// Smallest distance from the body's centre on the flown arcs (coasts of nonnegative duration
+  /// in closed form, propagation::kepler_min_radius; burns over their samples) [m], and the arc
+  /// where it occurs ("burn 1", "coast 1", "final coast", ...). Reported as the lower-bound
+  /// constraint minimum_radius_m >= body_radius_m in solve.constraints. Infinity when no
+  /// trajectory could be computed.
+  double min_radius_m = std::numeric_limits<double>::infinity();
+  std::string min_radius_arc;
   /// With a thrust continuation: every solve in order (the first is the stage chain); failed
   /// tries are listed too. The stages above are those of the last converged solve.
   std::vector<ContinuationStep> continuation;
 };
+
+/// Propellant the planner's burn estimates use at the problem's thrust (or at the continuation's
+/// start thrust, where the chain starts) [kg]; solve_multiburn requires it below mass_kg.
+double estimated_propellant_kg(const MultiburnProblem& problem);
 
 /// Solves the multiburn problem through the stages it names.
 /// @throws InputError for an invalid problem (message names the field, the valid range and the
