@@ -65,7 +65,17 @@ class PeriodicOrbitRun final : public ProblemRun {
     r.iterations = orbit.iterations;
     r.message =
         fmt::format("symmetric periodic orbit corrected to max |F| = {:.3e}", orbit.residual);
-    r.history.push_back({orbit.iterations, orbit.residual, 0.0, "final corrector residual", {}});
+    // Iteration 0 is the final correction's guess (docs/results.md).
+    for (std::size_t k = 0; k < orbit.history.size(); ++k) {
+      r.history.push_back({static_cast<int>(k),
+                           orbit.history[k].residual,
+                           orbit.history[k].step_norm,
+                           k == 0 ? "guess" : "",
+                           {}});
+    }
+    if (orbit.history.empty()) {  // a member the continuation's own corrector converged
+      r.history.push_back({orbit.iterations, orbit.residual, 0.0, "final corrector residual", {}});
+    }
     const double L = s_.system.length_m, T = s_.system.time_s, V = L / T;
 
     // One period sampled in the rotating frame.

@@ -252,7 +252,9 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
   int it = 0;
   SmallVec res_try(n);
   SmallMat jac_try(n, n);
+  double last_step = 0.0;
   for (; it <= options.max_iterations; ++it) {
+    out.history.push_back({norm_res, last_step});
     if (converged_now(norm_res, norm_prev, options)) {
       converged = true;
       break;
@@ -289,6 +291,8 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
           "vy0 = {}, period = {})",
           who, it, norm_res, x0[0], x0[2], x0[4], 2.0 * tau));
     }
+    last_step = (x_try - x0).cwiseAbs().maxCoeff();
+    if (lay.tau_free) last_step = std::max(last_step, std::abs(tau_try - tau));
     x0 = x_try;
     tau = tau_try;
     res = res_try;

@@ -48,6 +48,13 @@ struct PeriodicOrbit {
   Mat6 monodromy = Mat6::Zero();  ///< Phi(T, 0)
   int iterations = 0;             ///< Newton iterations used
   double residual = 0.0;  ///< max scaled |F| at convergence (crossing conditions, C if fixed)
+  /// The final correction, iteration by iteration: entry 0 is its starting guess (for a family
+  /// member, the guess the continuation ends with), entry k after k Newton steps.
+  struct Iteration {
+    double residual = 0.0;   ///< max scaled |F|
+    double step_norm = 0.0;  ///< max |dx| of the Newton step taken to reach it (0 for entry 0)
+  };
+  std::vector<Iteration> history;
 };
 
 /// An initial guess: a state on the x-z plane (the y, vx, vz entries are ignored and set to 0)
