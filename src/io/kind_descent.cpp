@@ -120,6 +120,21 @@ json solution_json(const descent::DescentSolution& s) {
           {"dual_iterations", s.dual_iterations}};
 }
 
+// The powered descent as one maneuver: from the start for the time of flight, ΔV = the
+// performance index (the integral of the thrust acceleration, eq 2). A steered burn has no
+// single direction: dv_vector is zero in frame "none".
+ManeuverRecord descent_maneuver(double time_of_flight_s, double performance_index_mps,
+                                double propellant_kg) {
+  ManeuverRecord m;
+  m.name = "powered descent";
+  m.start_epoch = Epoch::from_tdb_seconds(0.0);
+  m.duration_s = time_of_flight_s;
+  m.dv_mps = performance_index_mps;
+  m.dv_frame = "none";
+  m.propellant_kg = propellant_kg;
+  return m;
+}
+
 class PoweredDescentRun final : public ProblemRun {
  public:
   explicit PoweredDescentRun(PoweredDescentSpec s) : s_(std::move(s)) {}
@@ -155,6 +170,11 @@ class PoweredDescentRun final : public ProblemRun {
                              sol.position_miss <= 1e-3, "upper_bound"});
     r.constraints.push_back({"final_velocity_miss_mps", sol.velocity_miss, 0.0, 1e-5,
                              sol.velocity_miss <= 1e-5, "upper_bound"});
+    // The optimum of the flat problem may dip below the surface on its way (a trajectory no
+    // vehicle can fly): the lowest Z of the arc against surface_z_m.
+    r.constraints.push_back({"minimum_z_m", sol.min_z, s_.problem.surface_z, 0.0,
+                             !sol.passes_below_surface, "lower_bound"});
+    r.maneuvers.push_back(descent_maneuver(sol.time_of_flight, sol.performance_index, 0.0));
     out.block["final_position_m"] = vec(fin.position);
     out.block["final_velocity_mps"] = vec(fin.velocity);
     out.summary.push_back(fmt::format("time of flight {:.4f} s  (bracket [{:.3f}, {:.3f}] s)",
@@ -507,7 +527,7 @@ class LandingSimulationRun final : public ProblemRun {
     const sim::LandingResult r = sim::simulate_landing(s_.config, guidance);
     const auto& o = r.outcome;
     out.result.status = landing_status(o);
-    out.result.iterations = o.guidance_calls;
+    out.result.iterations = 0;  // a simulation: the guidance calls are counted in the message
     out.result.message =
         fmt::format("{} after {:.4f} s, {} guidance calls ({} failed){}", sim::to_string(o.status),
                     o.time_of_flight_s, o.guidance_calls, o.guidance_failures,
@@ -530,10 +550,13 @@ class LandingSimulationRun final : public ProblemRun {
                                          {"final_position_m", vec(fc.rf)},
                                          {"final_velocity_mps", vec(fc.vf)}};
     }
-    if (s_.mass_kg > 0.0 && s_.isp_s > 0.0) {
-      out.block["nominal"]["propellant_kg"] =
-          sim::propellant_kg(o.performance_index_mps, s_.mass_kg, s_.isp_s);
-    }
+    const double propellant =
+        s_.mass_kg > 0.0 && s_.isp_s > 0.0
+            ? sim::propellant_kg(o.performance_index_mps, s_.mass_kg, s_.isp_s)
+            : 0.0;
+    if (s_.mass_kg > 0.0 && s_.isp_s > 0.0) out.block["nominal"]["propellant_kg"] = propellant;
+    out.result.maneuvers.push_back(
+        descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant));
     std::optional<sim::LandingOutcome> primary_nominal;
     if (s_.config.divert) {
       sim::LandingConfig pc = s_.config;
@@ -644,7 +667,13 @@ class LandingMonteCarloRun final : public ProblemRun {
     out.result.status = (sm.completed == sm.runs && nominal.outcome.completed())
                             ? SolveStatus::Converged
                             : SolveStatus::NotConverged;
-    out.result.iterations = static_cast<int>(sm.runs);
+    out.result.iterations = 0;  // runs are not iterations: the run count is in the message
+    out.result.maneuvers.push_back(descent_maneuver(
+        nominal.outcome.time_of_flight_s, nominal.outcome.performance_index_mps,
+        s_.mass_kg > 0.0 && s_.isp_s > 0.0
+            ? sim::propellant_kg(nominal.outcome.performance_index_mps, s_.mass_kg, s_.isp_s)
+            : 0.0));
+    out.result.maneuvers.back().name = "powered descent (nominal run)";
     out.result.message = fmt::format(
         "{} dispersed runs on {} threads in {:.2f} s ({:.0f} runs/s): {} completed, {} within "
         "{} m / {} m/s",
@@ -696,8 +725,6 @@ class LandingMonteCarloRun final : public ProblemRun {
     }
     if (!ctx.output_dir.empty()) write_runs(ctx.output_dir + "/runs.csv", mc, sm);
 
-    out.summary.push_back(fmt::format("{:.0f} runs/s on {} threads",
-                                      sm.runs / std::max(mc.wall_time_s, 1e-9), mc.threads_used));
     out.summary.push_back(fmt::format(
         "position error min/mean/max {:.3g}/{:.3g}/{:.3g} m, velocity error {:.3g}/{:.3g}/{:.3g} "
         "m/s",
