@@ -44,6 +44,8 @@ foreach(mod IN LISTS TK_MODULES)
   endif()
 endforeach()
 target_include_directories(targetkit_lib INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# result.json's scenario hash (SHA-256, io only).
+target_link_libraries(tk_io PRIVATE OpenSSL::Crypto)
 
 add_executable(targetkit apps/targetkit/main.cpp)
 target_link_libraries(targetkit PRIVATE targetkit::targetkit CLI11::CLI11 fmt::fmt)

@@ -1,6 +1,7 @@
 #include "targetkit/io/result_writer.hpp"
 
 #include <fmt/format.h>
+#include <openssl/evp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,6 +34,17 @@ void sanitize(nlohmann::json& j, const std::string& path, std::vector<std::strin
 
 }  // namespace
 
+std::string sha256_hex(std::string_view bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  if (EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr) != 1) {
+    throw Error("sha256: OpenSSL's EVP_Digest failed");
+  }
+  std::string hex;
+  for (unsigned int i = 0; i < len; ++i) hex += fmt::format("{:02x}", digest[i]);
+  return hex;
+}
+
 std::vector<std::string> sanitize_non_finite(nlohmann::json& doc) {
   std::vector<std::string> found;
   sanitize(doc, "", found);
@@ -46,6 +58,8 @@ nlohmann::json result_to_json(const SolveResult& r, const ResultMeta& meta,
   doc["targetkit_version"] = TARGETKIT_VERSION;
   doc["scenario"] = {{"name", meta.scenario_name},
                      {"path", meta.scenario_path},
+                     {"sha256", meta.scenario_sha256},
+                     {"overrides", meta.overrides},
                      {"epoch", format_epoch(meta.scenario_epoch, TimeScale::TDB, 3)}};
   doc["problem"] = meta.problem;
   doc["status"] = std::string(to_string(r.status));

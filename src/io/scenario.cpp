@@ -542,6 +542,7 @@ ScenarioDocument ScenarioDocument::parse(const std::string& text, const std::str
   for (const auto& o : overrides) apply_override(root, display_name, o, *overridden);
   ScenarioDocument doc;
   doc.file_ = display_name;
+  doc.text_ = text;
   doc.root_ = std::make_shared<ScenarioNode::Impl>();
   doc.root_->file = display_name;
   doc.root_->node = root;

@@ -2,6 +2,8 @@
 /// @file result.json and trajectory.csv writers (formats in docs/results.md).
 #include <nlohmann/json.hpp>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "targetkit/core/result.hpp"
 
@@ -14,7 +16,12 @@ struct ResultMeta {
   std::string problem;   ///< problem kind
   Epoch scenario_epoch;  ///< the scenario's epoch (start_s counts from it)
   double wall_time_s = 0.0;
+  std::vector<std::string> overrides;  ///< the --set arguments, in order
+  std::string scenario_sha256;         ///< sha256_hex of the scenario text (before --set)
 };
+
+/// SHA-256 (FIPS 180-4) of `bytes` as 64 lowercase hexadecimal digits (OpenSSL's libcrypto).
+std::string sha256_hex(std::string_view bytes);
 
 /// Builds the result.json document. Non-finite numbers are written as null and each is listed
 /// in "warnings" with its JSON path, so no NaN or infinity ever reaches a file.

@@ -102,9 +102,12 @@ class ScenarioDocument {
                                 const std::vector<std::string>& overrides = {});
   [[nodiscard]] ScenarioNode root() const;
   [[nodiscard]] const std::string& file() const { return file_; }
+  /// The scenario text as read, before the overrides (what result.json's hash is taken of).
+  [[nodiscard]] const std::string& text() const { return text_; }
 
  private:
   std::string file_;
+  std::string text_;
   std::shared_ptr<ScenarioNode::Impl> root_;
 };
 
