@@ -1,12 +1,13 @@
 // targetkit: command-line front end. Loads a scenario, runs its problem kind, writes
-// result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged or
-// infeasible, 2 bad input, 3 internal error.
+// result.json / trajectory.csv, renders plots. Exit codes: 0 solved, 1 not converged,
+// infeasible or constraints not met, 2 bad input, 3 internal error.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -59,6 +60,35 @@ std::string plot_script() {
   return std::string(TARGETKIT_SOURCE_DIR) + "/scripts/plot.py";
 }
 
+constexpr std::size_t kFailedTail = 10;  // history entries printed after a failed solve
+
+void print_history_entry(std::FILE* stream, const IterationRecord& h) {
+  fmt::print(stream, "  iter {:4d}  |F| {:11.4e}  |dx| {:11.4e}  {}\n", h.iteration,
+             h.constraint_norm, h.step_norm, h.note);
+}
+
+// The one rendering of a run's outcome: status line, the solver's message, the kind's summary,
+// maneuvers, constraints, files. Each fact once.
+void print_summary(const Loaded& l, const io::RunOutput& out, double wall,
+                   const std::string& out_dir) {
+  const auto& r = out.result;
+  fmt::print("{} ({}): {}{} in {:.3f} s\n", l.name, l.kind, to_string(r.status),
+             r.iterations > 0 ? fmt::format(" after {} iterations", r.iterations) : "", wall);
+  if (!r.message.empty()) fmt::print("  {}\n", r.message);
+  for (const auto& s : out.summary) fmt::print("  {}\n", s);
+  for (const auto& m : r.maneuvers) {
+    fmt::print("  {:<10} start {}  duration {:9.3f} s  dv {:10.4f} m/s  propellant {:9.2f} kg{}\n",
+               m.name, format_epoch(m.start_epoch, TimeScale::TDB, 3), m.duration_s, m.dv_mps,
+               m.propellant_kg, m.engine.empty() ? "" : "  " + m.engine + " engine");
+  }
+  if (!r.maneuvers.empty()) fmt::print("  total dv {:.4f} m/s\n", r.total_dv_mps());
+  for (const auto& c : r.constraints) {
+    fmt::print("  {:<32} {:>16.9g}  {:<28} {}\n", c.name, c.achieved, describe_requirement(c),
+               c.satisfied ? "ok" : "NOT MET");
+  }
+  fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
+}
+
 int cmd_run(const std::string& path, const std::string& out_dir,
             const std::vector<std::string>& overrides, bool quiet, bool verbose) {
   auto l = load(path, overrides);
@@ -76,46 +106,27 @@ int cmd_run(const std::string& path, const std::string& out_dir,
   io::RunOutput out = l.run->solve(ctx);
   flag_unmet_constraints(out.result);  // a reported constraint not met is not a success
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  io::ResultMeta meta{l.name, path, l.kind, l.epoch, wall};
+  io::ResultMeta meta{l.name, path, l.kind, l.epoch, wall, overrides, io::sha256_hex(l.doc.text())};
   auto doc = io::result_to_json(out.result, meta, out.block);
   auto warnings = io::write_result_files(out_dir, doc, out.result.trajectory);
   for (const auto& w : doc["warnings"]) warnings.push_back(w.get<std::string>());
-  if (!quiet) {
-    fmt::print("{} ({}): {} after {} iterations in {:.3f} s\n", l.name, l.kind,
-               to_string(out.result.status), out.result.iterations, wall);
-    if (!out.result.message.empty()) fmt::print("  {}\n", out.result.message);
-    for (const auto& s : out.summary) fmt::print("  {}\n", s);
-    for (const auto& m : out.result.maneuvers) {
-      fmt::print("  {:<10} start {}  duration {:9.3f} s  dv {:10.4f} m/s  propellant {:9.2f} kg\n",
-                 m.name, format_epoch(m.start_epoch, TimeScale::TDB, 3), m.duration_s, m.dv_mps,
-                 m.propellant_kg);
-    }
-    if (!out.result.maneuvers.empty()) {
-      fmt::print("  total dv {:.4f} m/s\n", out.result.total_dv_mps());
-    }
-    for (const auto& c : out.result.constraints) {
-      fmt::print("  {:<32} achieved {:>16.9g}  target {:>16.9g}  {}\n", c.name, c.achieved,
-                 c.target, c.satisfied ? "ok" : "NOT MET");
-    }
-    fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
-    if (verbose) {
-      for (const auto& h : out.result.history) {
-        fmt::print("  iter {:3d}  |F| {:12.5e}  |dx| {:12.5e}  {}\n", h.iteration,
-                   h.constraint_norm, h.step_norm, h.note);
-      }
-    }
-  }
+  const bool solved = out.result.status == SolveStatus::Converged;
+  if (!quiet) print_summary(l, out, wall, out_dir);
+  std::fflush(stdout);  // the summary before the history tail on stderr
   for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-  if (out.result.status != SolveStatus::Converged) {
-    if (!quiet && !verbose) {
-      for (const auto& h : out.result.history) {
-        fmt::print(stderr, "  iter {:3d}  |F| {:12.5e}  |dx| {:12.5e}  {}\n", h.iteration,
-                   h.constraint_norm, h.step_norm, h.note);
-      }
+  // The iteration history: all of it with --verbose; after a failure the last entries only
+  // (a failed OPBURN chain has thousands), the whole history being in result.json.
+  const auto& hist = out.result.history;
+  if (!quiet && (verbose || !solved) && !hist.empty()) {
+    const std::size_t first = verbose ? 0 : hist.size() - std::min(hist.size(), kFailedTail);
+    std::FILE* stream = verbose ? stdout : stderr;
+    if (first > 0) {
+      fmt::print(stream, "  last {} of {} history entries (all in {}/result.json):\n",
+                 hist.size() - first, hist.size(), out_dir);
     }
-    return kExitNotSolved;
+    for (std::size_t i = first; i < hist.size(); ++i) print_history_entry(stream, hist[i]);
   }
-  return kExitSolved;
+  return solved ? kExitSolved : kExitNotSolved;
 }
 
 int cmd_check(const std::string& path, const std::vector<std::string>& overrides) {

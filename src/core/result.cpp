@@ -18,17 +18,19 @@ std::string_view to_string(SolveStatus status) {
   return "not_converged";
 }
 
+std::string describe_requirement(const ConstraintRecord& c) {
+  if (c.kind == "upper_bound") return fmt::format("at most {:.9g}", c.target + c.tolerance);
+  if (c.kind == "lower_bound") return fmt::format("at least {:.9g}", c.target - c.tolerance);
+  return fmt::format("target {:.9g} ± {:.3g}", c.target, c.tolerance);
+}
+
 void flag_unmet_constraints(SolveResult& result) {
   if (result.status != SolveStatus::Converged) return;
   std::string unmet;
   for (const auto& c : result.constraints) {
     if (c.satisfied) continue;
-    unmet += fmt::format("{}{} = {:.6g} ({} {:.6g}, tolerance {:.3g})", unmet.empty() ? "" : "; ",
-                         c.name, c.achieved,
-                         c.kind == "upper_bound"   ? "at most"
-                         : c.kind == "lower_bound" ? "at least"
-                                                   : "target",
-                         c.target, c.tolerance);
+    unmet += fmt::format("{}{} = {:.9g} ({})", unmet.empty() ? "" : "; ", c.name, c.achieved,
+                         describe_requirement(c));
   }
   if (unmet.empty()) return;
   result.status = SolveStatus::ConstraintsNotMet;

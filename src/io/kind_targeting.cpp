@@ -47,7 +47,7 @@ class TargeterRun final : public ProblemRun {
     b["iterations"] = out.result.iterations;
     b["stage"] = last.name;
     b["delta_v_sum_mps"] = out.result.total_dv_mps();
-    b["delta_v_sum_limit_mps"] = mission_.max_delta_v_sum_mps;
+    b["delta_v_sum_limit_mps"] = last.delta_v_sum_limit_mps;  // of the last stage; 0: none
     double propellant = 0.0;
     for (const auto& m : out.result.maneuvers) propellant += m.propellant_kg;
     b["propellant_kg"] = propellant;
@@ -124,20 +124,8 @@ class TargeterRun final : public ProblemRun {
                            {pb.guess.conic_delta_v_mps[0], pb.guess.conic_delta_v_mps[1],
                             pb.guess.conic_delta_v_mps[2]}},
                           {"entry_latitude_deg", pb.guess.entry_latitude_rad / kDeg}};
-    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
-                                      out.result.iterations, out.result.message));
-    for (const auto& m : out.result.maneuvers) {
-      if (m.engine.empty()) {
-        out.summary.push_back(fmt::format("{}  {}  ΔV {:.4f} km/s", m.name,
-                                          format_epoch(m.start_epoch, TimeScale::TDB, 3),
-                                          m.dv_mps / 1000.0));
-      } else {
-        out.summary.push_back(
-            fmt::format("{}  {}  {} engine  {:.4f} s  propellant {:.3f} kg  ΔV {:.4f} km/s", m.name,
-                        format_epoch(m.start_epoch, TimeScale::TDB, 3), m.engine, m.duration_s,
-                        m.propellant_kg, m.dv_mps / 1000.0));
-      }
-    }
+    // Status, message and maneuvers are printed by the CLI from the result; the summary adds
+    // what only this kind knows.
     if (mission_.propellant_budget_kg > 0.0) {
       out.summary.push_back(fmt::format("propellant {:.3f} kg of {:.3f} kg (margin {:.3f} kg)",
                                         propellant, mission_.propellant_budget_kg,
@@ -151,9 +139,14 @@ class TargeterRun final : public ProblemRun {
           f.altitude_error_m, f.longitude_error_deg, f.azimuth_error_deg,
           f.flight_path_angle_error_deg));
     }
-    out.summary.push_back(fmt::format("ΔV sum {:.4f} km/s (limit {:.4f})",
-                                      out.result.total_dv_mps() / 1000.0,
-                                      mission_.max_delta_v_sum_mps / 1000.0));
+    if (last.delta_v_sum_limit_mps > 0.0) {
+      out.summary.push_back(fmt::format("ΔV-sum limit {:.1f} m/s (margin {:.1f} m/s)",
+                                        last.delta_v_sum_limit_mps,
+                                        last.delta_v_sum_limit_mps - out.result.total_dv_mps()));
+    } else {
+      out.summary.push_back(fmt::format(
+          "no ΔV-sum limit on the {} stage (the propellant budget is the limit)", last.name));
+    }
     out.summary.push_back(fmt::format(
         "entry: altitude {:.4f} km, longitude {:.5f} deg, azimuth {:.5f} deg, fpa {:.5f} deg",
         e.altitude_m / 1000.0, e.longitude_rad / kDeg, e.azimuth_rad / kDeg,
@@ -260,8 +253,6 @@ class LowThrustRun final : public ProblemRun {
       b["orbits"][l2 ? "l2" : "l1"]["path"] = {{"x_km", op.x_km}, {"y_km", op.y_km}};
     }
     b["propellant_kg"] = last.propellant_kg;
-    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
-                                      out.result.iterations, out.result.message));
     for (const auto& st : stages) {
       out.summary.push_back(fmt::format(
           "{:<22} {:<14} {:>2} iterations  propellant {:.6f} kg  guess gaps {:.3f} km {:.4f} m/s  "
@@ -369,8 +360,6 @@ class CustomRun final : public ProblemRun {
           fmt::format("re-flight (one continuous propagation): largest gaps {:.3g} km, {:.3g} m/s",
                       sol.reflight.max_position_gap * l / 1e3, sol.reflight.max_velocity_gap * v));
     }
-    out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
-                                      out.result.iterations, out.result.message));
     return out;
   }
 

@@ -735,7 +735,9 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
     }
     if (scaled <= 1.0) {
       res.status = SolveStatus::Converged;
-      res.message = fmt::format("converged in {} iterations", iter);
+      // The iteration count is the result's; the message says why the solve stopped.
+      res.message =
+          fmt::format("every constraint within its tolerance (scaled error {:.3g} <= 1)", scaled);
       break;
     }
     if (scaled < options_.stall_ratio * best) {

@@ -529,8 +529,9 @@ Burn make_burn(const TeiEngine& e, dynamics::ThrustAxes axes) {
 
 std::string stage_line(const TeiStage& st) {
   const auto& r = st.solved.result;
-  return fmt::format("{} stage: {} after {} iterations ({} patch points): {}", st.name,
-                     to_string(r.status), r.iterations, st.guess.size(), r.message);
+  return fmt::format("{} stage: {} after {} iterations ({} patch points){}", st.name,
+                     to_string(r.status), r.iterations, st.guess.size(),
+                     r.status == SolveStatus::Converged ? "" : ": " + r.message);
 }
 
 }  // namespace
@@ -556,7 +557,10 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   if (m.reflight && !m.finite && imp.solved.result.status == SolveStatus::Converged) {
     imp.reflight = reflight_tei(pb, imp, pb.source_ephemeris);
   }
-  if (progress) progress(stage_line(imp));
+  // A stage line for every stage but the last, whose result the caller reports.
+  if (progress && m.finite && imp.solved.result.status == SolveStatus::Converged) {
+    progress(stage_line(imp));
+  }
   stages.push_back(imp);
   if (!m.finite || imp.solved.result.status != SolveStatus::Converged) return stages;
 
@@ -637,7 +641,7 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
       fin.retried = retried;
       retried.clear();
       if (m.reflight && last_step) fin.reflight = reflight_tei(pb, fin, pb.source_ephemeris);
-      if (progress) progress(stage_line(fin));
+      if (progress && (!last_step || m.engine_out)) progress(stage_line(fin));
       if (last_step) break;
       stages.push_back(fin);
       ++counter;
@@ -648,10 +652,7 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
       continue;
     }
     // A failed step: halve it, unless this was the first solve (f = 0 or the direct seed).
-    if (f < 0.0 || steps == 0 || halvings >= kMaxHalvings) {
-      if (progress && fin.targeter) progress(stage_line(fin));
-      break;
-    }
+    if (f < 0.0 || steps == 0 || halvings >= kMaxHalvings) break;
     ++halvings;
     retried.push_back(fmt::format("f = {:.4f}: {}", f_try, failure));
     if (progress) {
@@ -697,7 +698,6 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   if (m.reflight && eo.solved.result.status == SolveStatus::Converged) {
     eo.reflight = reflight_tei(pb, eo, pb.source_ephemeris);
   }
-  if (progress) progress(stage_line(eo));
   stages.push_back(eo);
   return stages;
 }

@@ -19,8 +19,7 @@ TEST(Result, UnmetConstraintTurnsConvergedIntoConstraintsNotMet) {
   flag_unmet_constraints(r);
   EXPECT_EQ(r.status, SolveStatus::ConstraintsNotMet);
   EXPECT_EQ(to_string(r.status), "constraints_not_met");
-  EXPECT_EQ(r.message,
-            "constraints not met: final_error_m = 1.17 (at most 0, tolerance 1); solver: done");
+  EXPECT_EQ(r.message, "constraints not met: final_error_m = 1.17 (at most 1); solver: done");
   SolveResult f;
   f.status = SolveStatus::NotConverged;
   f.constraints.push_back({"x", 1.0, 0.0, 0.1, false, "equality"});
@@ -29,3 +28,13 @@ TEST(Result, UnmetConstraintTurnsConvergedIntoConstraintsNotMet) {
 }
 
 }  // namespace
+
+// What a constraint asks, as the console and the messages print it: the bound with its tolerance
+// applied (upper: target + tolerance, lower: target - tolerance), an equality with its ±.
+TEST(Result, RequirementIsTheBoundWithItsTolerance) {
+  EXPECT_EQ(describe_requirement({"p_m", 1.2, 0.0, 1.0, false, "upper_bound"}), "at most 1");
+  EXPECT_EQ(describe_requirement({"r_m", 2.6e6, 6378137.0, 0.0, false, "lower_bound"}),
+            "at least 6378137");
+  EXPECT_EQ(describe_requirement({"h_km", 121.9, 121.92, 0.001, true, "equality"}),
+            "target 121.92 ± 0.001");
+}

@@ -53,6 +53,11 @@ struct ConstraintRecord {
   std::string kind = "equality";  ///< "equality", "upper_bound", "lower_bound"
 };
 
+/// What a constraint asks, as printed for people: "at most 1" (upper_bound: achieved <= target +
+/// tolerance), "at least 6.37814e+06" (lower_bound: achieved >= target - tolerance), "target 0 ±
+/// 0.001" (equality), numbers to 9 significant digits.
+std::string describe_requirement(const ConstraintRecord& constraint);
+
 /// Trajectory samples: named columns (with units in the names), one row per sample.
 struct TrajectoryTable {
   std::vector<std::string> columns;

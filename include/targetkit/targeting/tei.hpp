@@ -178,7 +178,8 @@ struct TeiStage {
 
 /// The chain of stages one scenario asks for: impulsive, then (mission.finite) finite burns
 /// seeded from it, then (mission.engine_out) the engine-out re-plan. Stops after a stage that
-/// does not converge. `progress` (may be empty) receives one line per stage.
+/// does not converge. `progress` (may be empty) receives one line per stage but the last
+/// (the returned stages.back(), which the caller reports).
 /// @throws InputError for an impossible seed (a burn that does not fit, more propellant than
 /// the vehicle has).
 std::vector<TeiStage> solve_tei(const TeiProblem& problem,
