@@ -42,10 +42,12 @@ class CliTest : public ::testing::Test {
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  // Runs scenarios/<file> into `out` (exit code checked by the caller) and parses result.json.
-  nlohmann::json run_scenario(const std::string& file, const fs::path& out, Outcome& o) {
+  // Runs scenarios/<file> into `out` with further arguments `extra` (--set ...; exit code
+  // checked by the caller) and parses result.json.
+  nlohmann::json run_scenario(const std::string& file, const fs::path& out, Outcome& o,
+                              const std::string& extra = "") {
     const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/" + file;
-    o = run_cli("run '" + scenario + "' --out '" + out.string() + "'");
+    o = run_cli("run '" + scenario + "' " + extra + " --out '" + out.string() + "'");
     std::ifstream in(out / "result.json");
     return in ? nlohmann::json::parse(in) : nlohmann::json::object();
   }
@@ -536,4 +538,272 @@ TEST_F(CliTest, ReusedOutputDirectoryKeepsOnlyThisRunsFiles) {
   EXPECT_TRUE(fs::exists(out / "notes.txt"));
   EXPECT_TRUE(fs::exists(out / "result.json"));
   EXPECT_NE(o.out.find("removed the previous run's files"), std::string::npos) << o.out;
+}
+
+namespace {
+
+// Column `name` of a trajectory.csv.
+std::vector<double> csv_column(const fs::path& file, const std::string& name) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  std::string cell;
+  int col = -1;
+  for (int i = 0; std::getline(hs, cell, ','); ++i) {
+    if (cell == name) col = i;
+  }
+  std::vector<double> out;
+  if (col < 0) return out;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    for (int i = 0; std::getline(ls, cell, ','); ++i) {
+      if (i == col) out.push_back(std::stod(cell));
+    }
+  }
+  return out;
+}
+
+const nlohmann::json* find_constraint(const nlohmann::json& j, const std::string& name) {
+  for (const auto& c : j.at("constraints")) {
+    if (c.at("name") == name) return &c;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+// A physically impossible answer is not a success (issue 17): the Shuttle AOA perturbed within
+// its ranges converges on a trajectory through the Earth. The lowest point of the flown arcs is
+// a reported constraint (minimum_radius_m at least the body radius, 6 378 137 m in the file),
+// not met: exit 1, constraints_not_met.
+TEST_F(CliTest, OpburnTrajectoryBelowTheSurfaceIsNotASuccess) {
+  const auto out = dir_ / "aoa";
+  Outcome o;
+  const auto j = run_scenario(
+      "shuttle-aoa.yaml", out, o,
+      "--set vehicle.isp_s=265.45378774705 --set initial_state.speed_mps=5224.680731578094");
+  EXPECT_EQ(o.code, 1) << o.out;
+  EXPECT_EQ(j.at("status"), "constraints_not_met");
+  const auto* c = find_constraint(j, "minimum_radius_m");
+  ASSERT_NE(c, nullptr) << j.at("constraints");
+  EXPECT_EQ(c->at("kind"), "lower_bound");
+  EXPECT_EQ(c->at("target").get<double>(), 6378137.0);
+  EXPECT_LT(c->at("achieved").get<double>(), 6378137.0);
+  EXPECT_FALSE(c->at("satisfied").get<bool>());
+  // The lowest altitude of trajectory.csv is at or above the reported minimum (closed form on
+  // the coasts; the samples cannot go lower).
+  const auto alt = csv_column(out / "trajectory.csv", "altitude_km");
+  ASSERT_FALSE(alt.empty());
+  EXPECT_GE(*std::min_element(alt.begin(), alt.end()) * 1000.0,
+            c->at("achieved").get<double>() - 6378137.0 - 1e-3);
+  EXPECT_NE(o.out.find("minimum_radius_m"), std::string::npos) << o.out;
+  // The unperturbed case stays above the surface and keeps exit 0 (its constraint is met).
+  Outcome ok;
+  const auto k = run_scenario("shuttle-aoa.yaml", dir_ / "aoa0", ok);
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  const auto* c0 = find_constraint(k, "minimum_radius_m");
+  ASSERT_NE(c0, nullptr);
+  EXPECT_TRUE(c0->at("satisfied").get<bool>());
+}
+
+// A target below the surface is bad input, rejected at load with the key (issue 17).
+TEST_F(CliTest, OpburnTargetBelowTheSurfaceIsBadInput) {
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa-constrained.yaml";
+  const auto o = run_cli("check '" + scenario + "' --set final_state.radius_m=3371726.860683002");
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("final_state.radius_m: must be at least the central body's radius "
+                       "6378137 m (the state lies below the surface), got 3371727"),
+            std::string::npos)
+      << o.out;
+}
+
+// check == run (issue 17): a vehicle too light for the planner's burns is rejected by check,
+// naming the key with its line, and run says the same before solving.
+TEST_F(CliTest, CheckRejectsWhatRunRejects) {
+  const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml";
+  for (const std::string cmd : {"check", "run"}) {
+    const auto o = run_cli(cmd + " '" + scenario + "' --set vehicle.mass_kg=100 --out '" +
+                           (dir_ / "m").string() + "'");
+    EXPECT_EQ(o.code, 2) << cmd << ": " << o.out;
+    EXPECT_NE(o.out.find("shuttle-aoa.yaml:"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find("vehicle.mass_kg: must exceed the"), std::string::npos) << o.out;
+    EXPECT_NE(o.out.find(", got 100"), std::string::npos) << o.out;
+    EXPECT_EQ(o.out.find("valid"), std::string::npos) << o.out;
+  }
+}
+
+// result.json records the --set overrides and the SHA-256 of the scenario text (issue 17); the
+// hash is compared with coreutils' sha256sum of the same file.
+TEST_F(CliTest, ResultRecordsOverridesAndScenarioHash) {
+  const auto p = write("leo.yaml", kLeo);
+  const auto out = dir_ / "h";
+  const auto o =
+      run_cli("run " + p + " --set samples=20 --set duration_s=600 --out " + out.string());
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  const auto& s = j.at("scenario");
+  EXPECT_EQ(s.at("overrides"), nlohmann::json::array({"samples=20", "duration_s=600"}));
+  std::string sum;
+  if (FILE* f = popen(("sha256sum '" + p + "'").c_str(), "r")) {
+    std::array<char, 256> buf{};
+    while (fgets(buf.data(), buf.size(), f)) sum += buf.data();
+    pclose(f);
+  }
+  const std::string hex = sum.substr(0, 64);
+  ASSERT_EQ(hex.size(), 64u) << sum;
+  EXPECT_EQ(s.at("sha256"), hex);
+}
+
+// Negative coasts (issue 17): the three-burn GEO optimum asks for a negative final coast (the
+// target state lies before the last cutoff on the final orbit). trajectory.csv runs forward in
+// time and the coast is named in result.json and on the console.
+TEST_F(CliTest, NegativeCoastKeepsTrajectoryTimeIncreasing) {
+  const auto out = dir_ / "geo3";
+  Outcome o;
+  const auto j = run_scenario("geo-transfer.yaml", out, o, "--set burn_plan=three_burn");
+  ASSERT_EQ(o.code, 0) << o.out;
+  const auto& b = j.at("multiburn_optimization");
+  const auto& sw = b.at("switch_times_s");
+  const double final_coast = sw.back().get<double>() - sw.at(sw.size() - 2).get<double>();
+  ASSERT_LT(final_coast, 0.0) << sw;  // the case this test is about
+  ASSERT_EQ(b.at("negative_coasts").size(), 1u);
+  EXPECT_EQ(b.at("negative_coasts")[0].at("arc"), "final coast");
+  EXPECT_NEAR(b.at("negative_coasts")[0].at("duration_s").get<double>(), final_coast, 1e-6);
+  const auto t = csv_column(out / "trajectory.csv", "t_s");
+  ASSERT_GT(t.size(), 10u);
+  for (std::size_t i = 1; i < t.size(); ++i) ASSERT_GE(t[i], t[i - 1]) << "row " << i;
+  // It ends at the last cutoff.
+  EXPECT_NEAR(t.back(), sw.at(sw.size() - 2).get<double>(), 1e-6);
+  EXPECT_NE(o.out.find("negative final coast"), std::string::npos) << o.out;
+  EXPECT_NE(j.at("message").get<std::string>().find("negative final coast"), std::string::npos);
+}
+
+// docs/results.md and the files agree (issue 17): a periodic orbit's history starts at
+// iteration 0 (the guess) and has one entry per Newton iteration after it.
+TEST_F(CliTest, PeriodicOrbitHistoryStartsAtTheGuess) {
+  Outcome o;
+  const auto j = run_scenario("earth-moon-l1-lyapunov.yaml", dir_ / "lyap", o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  const auto& h = j.at("history");
+  ASSERT_GE(h.size(), 2u);
+  EXPECT_EQ(h.size(), static_cast<std::size_t>(j.at("iterations").get<int>()) + 1);
+  for (std::size_t i = 0; i < h.size(); ++i) EXPECT_EQ(h[i].at("iteration"), i);
+  EXPECT_EQ(h[0].at("step_norm").get<double>(), 0.0);
+  EXPECT_GT(h[0].at("constraint_norm").get<double>(), h.back().at("constraint_norm").get<double>());
+}
+
+// docs/results.md and the files agree (issue 17): a landing simulation has no solver iterations
+// (0, its guidance calls are in the message) and one maneuver, the powered descent, whose ΔV is
+// the flown performance index.
+TEST_F(CliTest, LandingResultCountsNoIterationsAndOneManeuver) {
+  Outcome o;
+  const auto j = run_scenario("lunar-landing-corrected.yaml", dir_ / "land", o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(j.at("iterations"), 0);
+  const auto& b = j.at("landing_simulation");
+  const double pi = b.at("nominal").at("performance_index_mps").get<double>();
+  EXPECT_GT(pi, 100.0);
+  ASSERT_EQ(j.at("maneuvers").size(), 1u);
+  EXPECT_EQ(j.at("maneuvers")[0].at("dv_mps").get<double>(), pi);
+  EXPECT_EQ(j.at("total_dv_mps").get<double>(), pi);
+  EXPECT_EQ(j.at("maneuvers")[0].at("duration_s").get<double>(),
+            b.at("nominal").at("time_of_flight_s").get<double>());
+  EXPECT_EQ(o.out.find("iterations"), std::string::npos) << o.out;
+}
+
+namespace {
+
+// Lines printed more than once (blank lines ignored).
+std::vector<std::string> repeated_lines(const std::string& text) {
+  std::vector<std::string> seen, twice;
+  std::stringstream ss(text);
+  std::string line;
+  while (std::getline(ss, line)) {
+    if (line.find_first_not_of(' ') == std::string::npos) continue;
+    if (std::find(seen.begin(), seen.end(), line) != seen.end()) {
+      twice.push_back(line);
+    } else {
+      seen.push_back(line);
+    }
+  }
+  return twice;
+}
+
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+}  // namespace
+
+// The console says each thing once (issue 17, section 4): a Monte Carlo run prints its runs/s
+// once, never calls runs "iterations", and repeats no line.
+TEST_F(CliTest, MonteCarloConsoleSaysEachThingOnce) {
+  Outcome o;
+  (void)run_scenario("lunar-landing-mc-corrected.yaml", dir_ / "mc", o);
+  EXPECT_EQ(count_of(o.out, "runs/s"), 1u) << o.out;
+  EXPECT_EQ(count_of(o.out, "iterations"), 0u) << o.out;
+  EXPECT_TRUE(repeated_lines(o.out).empty()) << o.out;
+}
+
+// The console says each thing once (issue 17, section 4): the Orion TEI chain states the final
+// status and iteration count on one line, lists each burn once, and sends nothing but progress
+// to stderr (no "multiburn: 2 burns"-style strays).
+TEST_F(CliTest, TargeterConsoleSaysEachThingOnce) {
+  Outcome o;
+  const auto j = run_scenario("orion-tei-impulsive.yaml", dir_ / "tei", o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  const int it = j.at("iterations").get<int>();
+  EXPECT_EQ(count_of(o.out, "after " + std::to_string(it) + " iterations"), 1u) << o.out;
+  for (const auto& m : j.at("maneuvers")) {
+    EXPECT_EQ(count_of(o.out, m.at("name").get<std::string>() + " "), 1u) << o.out;
+  }
+  EXPECT_TRUE(repeated_lines(o.out).empty()) << o.out;
+}
+
+// A powered-descent optimum whose arc passes below the surface is not a success (issue 17): from
+// 3000 m instead of 6000 m the flat-problem optimum dips below Z = 0 on its way to the 100 m
+// target; minimum_z_m (at least surface_z_m = 0) is reported not met, exit 1.
+TEST_F(CliTest, PoweredDescentBelowTheSurfaceIsNotASuccess) {
+  Outcome o;
+  const auto j = run_scenario("powered-descent-corrected.yaml", dir_ / "pd", o,
+                              "--set initial_state.altitude_m=3000");
+  EXPECT_EQ(o.code, 1) << o.out;
+  EXPECT_EQ(j.at("status"), "constraints_not_met");
+  ASSERT_TRUE(j.at("powered_descent").at("passes_below_surface").get<bool>());
+  const auto* c = find_constraint(j, "minimum_z_m");
+  ASSERT_NE(c, nullptr) << j.at("constraints");
+  EXPECT_EQ(c->at("kind"), "lower_bound");
+  EXPECT_EQ(c->at("target").get<double>(), 0.0);
+  EXPECT_EQ(c->at("achieved").get<double>(), j.at("powered_descent").at("min_z_m").get<double>());
+  EXPECT_LT(c->at("achieved").get<double>(), 0.0);
+  EXPECT_FALSE(c->at("satisfied").get<bool>());
+  Outcome ok;  // the scenario as given stays above the surface
+  (void)run_scenario("powered-descent-corrected.yaml", dir_ / "pd0", ok);
+  EXPECT_EQ(ok.code, 0) << ok.out;
+}
+
+// A failing solve prints a summary and its last iterations, not its whole history (issue 17,
+// section 4): the two-burn GEO transfer at T/W 0.2 without continuation runs out of iterations
+// (over 2000 history entries); the console has the status, the stages and the last 10 entries.
+TEST_F(CliTest, FailingSolvePrintsSummaryAndLastIterations) {
+  Outcome o;
+  const auto j =
+      run_scenario("geo-transfer.yaml", dir_ / "geof", o, "--set vehicle.thrust_N=88964");
+  EXPECT_EQ(o.code, 1) << o.out;
+  EXPECT_EQ(j.at("status"), "not_converged");
+  const std::size_t entries = j.at("history").size();
+  ASSERT_GT(entries, 100u);
+  EXPECT_NE(o.out.find("last 10 of " + std::to_string(entries) + " history entries"),
+            std::string::npos)
+      << o.out;
+  EXPECT_LT(count_of(o.out, "\n"), 40u) << o.out;
+  EXPECT_EQ(count_of(o.out, "  iter "), 10u) << o.out;
+  EXPECT_NE(o.out.find("geo-transfer (multiburn_optimization): not_converged"), std::string::npos)
+      << o.out;
+  EXPECT_TRUE(repeated_lines(o.out).empty()) << o.out;
 }
