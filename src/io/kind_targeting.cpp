@@ -147,10 +147,7 @@ class TargeterRun final : public ProblemRun {
       out.summary.push_back(fmt::format(
           "no ΔV-sum limit on the {} stage (the propellant budget is the limit)", last.name));
     }
-    out.summary.push_back(fmt::format(
-        "entry: altitude {:.4f} km, longitude {:.5f} deg, azimuth {:.5f} deg, fpa {:.5f} deg",
-        e.altitude_m / 1000.0, e.longitude_rad / kDeg, e.azimuth_rad / kDeg,
-        e.flight_path_angle_rad / kDeg));
+    // The entry values are the entry constraints' rows, printed by the CLI.
     return out;
   }
 

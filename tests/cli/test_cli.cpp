@@ -700,7 +700,7 @@ TEST_F(CliTest, PeriodicOrbitHistoryStartsAtTheGuess) {
 // the flown performance index.
 TEST_F(CliTest, LandingResultCountsNoIterationsAndOneManeuver) {
   Outcome o;
-  const auto j = run_scenario("lunar-landing-corrected.yaml", dir_ / "land", o);
+  const auto j = run_scenario("lunar-landing.yaml", dir_ / "land", o);
   ASSERT_EQ(o.code, 0) << o.out;
   EXPECT_EQ(j.at("iterations"), 0);
   const auto& b = j.at("landing_simulation");
