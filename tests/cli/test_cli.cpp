@@ -624,8 +624,8 @@ TEST_F(CliTest, OpburnTargetBelowTheSurfaceIsBadInput) {
 TEST_F(CliTest, CheckRejectsWhatRunRejects) {
   const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml";
   for (const std::string cmd : {"check", "run"}) {
-    const auto o = run_cli(cmd + " '" + scenario + "' --set vehicle.mass_kg=100 --out '" +
-                           (dir_ / "m").string() + "'");
+    const std::string out = cmd == "run" ? " --out '" + (dir_ / "m").string() + "'" : "";
+    const auto o = run_cli(cmd + " '" + scenario + "' --set vehicle.mass_kg=100" + out);
     EXPECT_EQ(o.code, 2) << cmd << ": " << o.out;
     EXPECT_NE(o.out.find("shuttle-aoa.yaml:"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("vehicle.mass_kg: must exceed the"), std::string::npos) << o.out;
