@@ -45,6 +45,8 @@ foreach(mod IN LISTS TK_MODULES)
   endif()
 endforeach()
 target_include_directories(targetkit_lib INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# result.json's scenario hash (SHA-256, io only).
+target_link_libraries(tk_io PRIVATE OpenSSL::Crypto)
 
 # MPI ranks as a sim::ProcessGroup (src/sim/mpi/): only the CLI links it, so the library and its
 # tests build without MPI.

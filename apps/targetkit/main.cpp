@@ -1,7 +1,7 @@
 // targetkit: command-line front end. Loads a scenario, runs its problem kind (or the sweep of a
 // scenario with a `sweep:` block), writes result.json / trajectory.csv, renders plots. Exit
-// codes: 0 solved, 1 not converged, infeasible or a numerical failure (NumericalError), 2 bad
-// input, 3 internal error. Started by mpirun, the ranks split a campaign; rank 0 writes the
+// codes: 0 solved, 1 not converged, infeasible, constraints not met or a numerical failure
+// (NumericalError), 2 bad input, 3 internal error. Started by mpirun, the ranks split a campaign; rank 0 writes the
 // files and prints, the others are silent.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -100,6 +101,35 @@ std::string plot_script() {
   return std::string(TARGETKIT_SOURCE_DIR) + "/scripts/plot.py";
 }
 
+constexpr std::size_t kFailedTail = 10;  // history entries printed after a failed solve
+
+void print_history_entry(std::FILE* stream, const IterationRecord& h) {
+  fmt::print(stream, "  iter {:4d}  |F| {:11.4e}  |dx| {:11.4e}  {}\n", h.iteration,
+             h.constraint_norm, h.step_norm, h.note);
+}
+
+// The one rendering of a run's outcome: status line, the solver's message, the kind's summary,
+// maneuvers, constraints, files. Each fact once.
+void print_summary(const Loaded& l, const io::RunOutput& out, double wall,
+                   const std::string& out_dir) {
+  const auto& r = out.result;
+  fmt::print("{} ({}): {}{} in {:.3f} s\n", l.name, l.kind, to_string(r.status),
+             r.iterations > 0 ? fmt::format(" after {} iterations", r.iterations) : "", wall);
+  if (!r.message.empty()) fmt::print("  {}\n", r.message);
+  for (const auto& s : out.summary) fmt::print("  {}\n", s);
+  for (const auto& m : r.maneuvers) {
+    fmt::print("  {:<10} start {}  duration {:9.3f} s  dv {:10.4f} m/s  propellant {:9.2f} kg{}\n",
+               m.name, format_epoch(m.start_epoch, TimeScale::TDB, 3), m.duration_s, m.dv_mps,
+               m.propellant_kg, m.engine.empty() ? "" : "  " + m.engine + " engine");
+  }
+  if (!r.maneuvers.empty()) fmt::print("  total dv {:.4f} m/s\n", r.total_dv_mps());
+  for (const auto& c : r.constraints) {
+    fmt::print("  {:<32} {:>16.9g}  {:<28} {}\n", c.name, c.achieved, describe_requirement(c),
+               c.satisfied ? "ok" : "NOT MET");
+  }
+  fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
+}
+
 /// A solved problem, rendered as result.json.
 struct Solved {
   io::RunOutput out;
@@ -108,13 +138,15 @@ struct Solved {
   double wall_time_s = 0.0;
 };
 
-Solved solve_loaded(Loaded& l, const std::string& path, const io::RunContext& ctx) {
+Solved solve_loaded(Loaded& l, const std::string& path, const std::vector<std::string>& overrides,
+                    const io::RunContext& ctx) {
   Solved s;
   const auto t0 = std::chrono::steady_clock::now();
   s.out = l.run->solve(ctx);
   flag_unmet_constraints(s.out.result);  // a reported constraint not met is not a success
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  io::ResultMeta meta{l.name, path, l.kind, l.epoch, s.wall_time_s};
+  io::ResultMeta meta{l.name,         path,      l.kind, l.epoch, s.wall_time_s,
+                      overrides,      io::sha256_hex(l.doc.text())};
   s.doc = io::result_to_json(s.out.result, meta, s.out.block);
   for (const auto& w : s.doc["warnings"]) s.warnings.push_back(w.get<std::string>());
   return s;
@@ -164,48 +196,29 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
   if (!quiet && p.root()) {
     ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   }
-  Solved solved = solve_loaded(l, path, ctx);
-  const io::RunOutput& out = solved.out;
+  Solved result = solve_loaded(l, path, overrides, ctx);
+  const io::RunOutput& out = result.out;
   if (!p.root()) return exit_code_of(out.result);
-  auto warnings = io::write_result_files(out_dir, solved.doc, out.result.trajectory);
-  warnings.insert(warnings.end(), solved.warnings.begin(), solved.warnings.end());
-  const double wall = solved.wall_time_s;
-  if (!quiet) {
-    fmt::print("{} ({}): {} after {} iterations in {:.3f} s\n", l.name, l.kind,
-               to_string(out.result.status), out.result.iterations, wall);
-    if (!out.result.message.empty()) fmt::print("  {}\n", out.result.message);
-    for (const auto& s : out.summary) fmt::print("  {}\n", s);
-    for (const auto& m : out.result.maneuvers) {
-      fmt::print("  {:<10} start {}  duration {:9.3f} s  dv {:10.4f} m/s  propellant {:9.2f} kg\n",
-                 m.name, format_epoch(m.start_epoch, TimeScale::TDB, 3), m.duration_s, m.dv_mps,
-                 m.propellant_kg);
-    }
-    if (!out.result.maneuvers.empty()) {
-      fmt::print("  total dv {:.4f} m/s\n", out.result.total_dv_mps());
-    }
-    for (const auto& c : out.result.constraints) {
-      fmt::print("  {:<32} achieved {:>16.9g}  target {:>16.9g}  {}\n", c.name, c.achieved,
-                 c.target, c.satisfied ? "ok" : "NOT MET");
-    }
-    fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
-    if (verbose) {
-      for (const auto& h : out.result.history) {
-        fmt::print("  iter {:3d}  |F| {:12.5e}  |dx| {:12.5e}  {}\n", h.iteration,
-                   h.constraint_norm, h.step_norm, h.note);
-      }
-    }
-  }
+  auto warnings = io::write_result_files(out_dir, result.doc, out.result.trajectory);
+  warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
+  const double wall = result.wall_time_s;
+  const bool solved = out.result.status == SolveStatus::Converged;
+  if (!quiet) print_summary(l, out, wall, out_dir);
+  std::fflush(stdout);  // the summary before the history tail on stderr
   for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
-  if (out.result.status != SolveStatus::Converged) {
-    if (!quiet && !verbose) {
-      for (const auto& h : out.result.history) {
-        fmt::print(stderr, "  iter {:3d}  |F| {:12.5e}  |dx| {:12.5e}  {}\n", h.iteration,
-                   h.constraint_norm, h.step_norm, h.note);
-      }
+  // The iteration history: all of it with --verbose; after a failure the last entries only
+  // (a failed OPBURN chain has thousands), the whole history being in result.json.
+  const auto& hist = out.result.history;
+  if (!quiet && (verbose || !solved) && !hist.empty()) {
+    const std::size_t first = verbose ? 0 : hist.size() - std::min(hist.size(), kFailedTail);
+    std::FILE* stream = verbose ? stdout : stderr;
+    if (first > 0) {
+      fmt::print(stream, "  last {} of {} history entries (all in {}/result.json):\n",
+                 hist.size() - first, hist.size(), out_dir);
     }
-    return kExitNotSolved;
+    for (std::size_t i = first; i < hist.size(); ++i) print_history_entry(stream, hist[i]);
   }
-  return kExitSolved;
+  return solved ? kExitSolved : kExitNotSolved;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -251,7 +264,7 @@ io::SweepRow run_point(const std::string& path, const std::vector<std::string>& 
   try {
     Loaded l = load(path, overrides, true);
     io::RunContext ctx;  // no progress, no extra files, one process: the sweep splits points
-    Solved solved = solve_loaded(l, path, ctx);
+    Solved solved = solve_loaded(l, path, overrides, ctx);
     const SolveResult& r = solved.out.result;
     row.status = std::string(to_string(r.status));
     row.exit_code = exit_code_of(r);

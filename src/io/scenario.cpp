@@ -759,6 +759,7 @@ ScenarioDocument ScenarioDocument::parse(const std::string& text, const std::str
   }
   ScenarioDocument doc;
   doc.file_ = display_name;
+  doc.text_ = text;
   doc.root_ = std::make_shared<ScenarioNode::Impl>();
   doc.root_->file = display_name;
   doc.root_->node = root;
