@@ -16,15 +16,16 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TargetkitDependencies)
 
 # One static library per module (src/<module>/*.cpp); a module links the modules above it in
-# the DESIGN.md order. The Ipopt reference optimizers (src/<module>/reference/) form their own
-# target so that flight code never links an NLP solver. targetkit::targetkit is all of them.
+# the DESIGN.md order. The Ipopt reference optimizers (src/<module>/reference/) and the Ipopt
+# trajectory optimizer (src/<module>/optimization/, a design tool the CLI runs) form their own
+# targets so that flight code never links an NLP solver. targetkit::targetkit is all of them.
 set(TK_MODULES core ephemeris dynamics propagation targeting optimal descent sim io)
 set(TK_PREVIOUS "")
 add_library(targetkit_lib INTERFACE)
 add_library(targetkit::targetkit ALIAS targetkit_lib)
 foreach(mod IN LISTS TK_MODULES)
   file(GLOB_RECURSE mod_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/*.cpp)
-  list(FILTER mod_src EXCLUDE REGEX "/reference/")
+  list(FILTER mod_src EXCLUDE REGEX "/(reference|optimization)/")
   if(mod_src)
     add_library(tk_${mod} STATIC ${mod_src})
     target_include_directories(tk_${mod} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -42,7 +43,17 @@ foreach(mod IN LISTS TK_MODULES)
     target_link_libraries(tk_${mod}_reference PUBLIC tk_${mod} PkgConfig::IPOPT)
     target_compile_options(tk_${mod}_reference PRIVATE -Wall -Wextra)
   endif()
+  file(GLOB_RECURSE opt_src CONFIGURE_DEPENDS
+       ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/optimization/*.cpp)
+  if(opt_src)
+    add_library(tk_${mod}_optimization STATIC ${opt_src})
+    target_link_libraries(tk_${mod}_optimization PUBLIC tk_${mod} PkgConfig::IPOPT)
+    target_compile_options(tk_${mod}_optimization PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
+    target_link_libraries(targetkit_lib INTERFACE tk_${mod}_optimization)
+  endif()
 endforeach()
+# The scenario runs chain the targeter and its optimizer.
+target_link_libraries(tk_io PUBLIC tk_targeting_optimization)
 target_include_directories(targetkit_lib INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 add_executable(targetkit apps/targetkit/main.cpp)

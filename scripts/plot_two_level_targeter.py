@@ -8,7 +8,11 @@ L1-to-L2 low-thrust transfer (York & Howell): transfer.png, the minimum-norm and
 answers in the rotating frame with thrust arcs in red, the thrust direction at the start of each
 thrust arc as an arrow (length by throttle), the two Lyapunov orbits, the Moon and L1/L2
 (their Fig 9); lle_weights.png, the normalized local-Lyapunov-exponent weight of every patch
-point (their Fig 8); history.png, the constraint norm per iteration of both re-targetings."""
+point (their Fig 8); history.png, the constraint norm per iteration of both re-targetings.
+
+Optimized impulsive plans (block `optimization.primer`): primer.png, Lawden's primer-vector
+magnitude against time with the impulses marked, the |p| = 1 line and the largest value between
+impulses; the coasts before the first and after the last impulse dashed (extrapolated costate)."""
 import os
 
 import matplotlib
@@ -94,16 +98,60 @@ def plot_low_thrust(d, res, block):
     return written
 
 
+def plot_primer(d, primer):
+    s = primer["samples"]
+    t = [v / 3600.0 for v in s["t_s"]]
+    n = s["norm"]
+    ex = s["extrapolated"]
+    fig, (ax, az) = plt.subplots(1, 2, figsize=(12, 4.5), gridspec_kw={"width_ratios": [2, 1]})
+    for a in (ax, az):
+        for flag, style, label in ((0, "-", "between impulses"), (1, "--", "extrapolated")):
+            for k, r in enumerate(runs_of([e == flag for e in ex])):
+                a.plot([t[i] for i in r], [n[i] for i in r], style, lw=1.0, color="tab:blue",
+                       label=label if k == 0 else None)
+        a.axhline(1.0, color="0.4", lw=0.6)
+        for im in primer["impulses"]:
+            a.axvline(im["t_s"] / 3600.0, color="tab:red", lw=0.6, ls=":")
+        a.grid(True, lw=0.3)
+        a.set_xlabel("time after epoch [h]")
+    ax.set_ylabel("primer magnitude |p|")
+    for im in primer["impulses"]:
+        ax.annotate(im["name"], (im["t_s"] / 3600.0, 1.0), textcoords="offset points",
+                    xytext=(3, -12), fontsize=7, color="tab:red")
+    if "max_at_s" in primer:
+        tm = primer["max_at_s"] / 3600.0
+        ax.plot([tm], [primer["max_norm_between_impulses"]], "o", ms=4, color="tab:orange",
+                label=f"max between impulses {primer['max_norm_between_impulses']:.5f}")
+    ax.legend(fontsize=7, loc="lower right")
+    imps = [im["t_s"] / 3600.0 for im in primer["impulses"]]
+    lo, hi = min(imps), max(imps)
+    pad = 0.1 * (hi - lo)
+    az.set_xlim(lo - pad, hi + pad)
+    inside = [n[i] for i in range(len(t)) if lo - pad <= t[i] <= hi + pad]
+    if inside:
+        az.set_ylim(min(inside) - 0.02, max(max(inside), 1.0) + 0.02)
+    az.set_title("impulses close up", fontsize=9)
+    fig.suptitle("Lawden primer vector of the optimized impulsive plan")
+    fig.tight_layout()
+    p = os.path.join(d, "primer.png")
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    return [p]
+
+
 def plot(d, res, cols):
     block = res.get("two_level_targeter", {})
     if block.get("case") == "l1_l2_low_thrust":
         return plot_low_thrust(d, res, block)
+    written = []
+    primer = block.get("optimization", {}).get("primer")
+    if primer:
+        written += plot_primer(d, primer)
     burns = [m for m in block.get("maneuvers", []) if m.get("duration_s", 0.0) > 0.0]
     if not burns or "moon_x_m" not in cols or "epoch_tdb_s" not in cols:
-        return []
+        return written
     t = cols["epoch_tdb_s"]
     on = cols.get("thrusting", [0.0] * len(t))
-    written = []
     for b in burns:
         t0 = b["ignition_tdb_s"]
         dur = b["duration_s"]

@@ -17,6 +17,9 @@ foreach(mod IN LISTS TK_TEST_MODULES)
       if(TARGET tk_${mod}_reference)
         target_link_libraries(test_${mod} PRIVATE tk_${mod}_reference)
       endif()
+      if(TARGET tk_${mod}_optimization)
+        target_link_libraries(test_${mod} PRIVATE tk_${mod}_optimization)
+      endif()
       target_link_libraries(test_${mod} PRIVATE GTest::gtest GTest::gtest_main yaml-cpp
                                                 nlohmann_json::nlohmann_json)
       target_compile_definitions(test_${mod} PRIVATE

@@ -13,6 +13,7 @@
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/custom_problem.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
+#include "targetkit/targeting/optimization/tei_optimization.hpp"
 #include "targetkit/targeting/tei.hpp"
 
 namespace targetkit::io {
@@ -36,7 +37,18 @@ class TargeterRun final : public ProblemRun {
                                pb.guess.points.size(), pb.guess.conic_delta_v_mps[0],
                                pb.guess.conic_delta_v_mps[1], pb.guess.conic_delta_v_mps[2]));
     }
-    const std::vector<TeiStage> stages = solve_tei(pb, ctx.progress);
+    std::vector<TeiStage> stages = solve_tei(pb, ctx.progress);
+    // Optimization of the last stage when it converged (a chain that did not converge keeps
+    // its status and exits non-zero without optimizing).
+    std::optional<TeiOptimization> opt;
+    if (mission_.optimization && stages.back().solved.result.status == SolveStatus::Converged) {
+      opt = optimize_tei(pb, stages.back(), *mission_.optimization, samples_);
+      if (ctx.progress) {
+        ctx.progress(fmt::format("optimization of the {} stage: {}", opt->feasible_stage,
+                                 opt->optimization.message));
+      }
+      stages.push_back(opt->stage);
+    }
     const TeiStage& last = stages.back();
     out.result = tei_stage_report(pb, last, samples_);
     const auto solved_points = last.flown_points();
@@ -83,6 +95,7 @@ class TargeterRun final : public ProblemRun {
       stage_list.push_back(j);
     }
     b["stages"] = stage_list;
+    if (opt) render_optimization(pb, *opt, stages[stages.size() - 2], out);
     nlohmann::json burns = nlohmann::json::array();
     auto vec = [](const Vec3& v) { return nlohmann::json{v[0], v[1], v[2]}; };
     for (const auto& m : out.result.maneuvers) {
@@ -159,6 +172,132 @@ class TargeterRun final : public ProblemRun {
         e.altitude_m / 1000.0, e.longitude_rad / kDeg, e.azimuth_rad / kDeg,
         e.flight_path_angle_rad / kDeg));
     return out;
+  }
+
+  // result.json block `optimization` and the console lines of an optimized chain.
+  void render_optimization(const TeiProblem& pb, const TeiOptimization& opt,
+                           const TeiStage& feasible, RunOutput& out) const {
+    const auto& o = opt.optimization;
+    const SolveResult before = tei_stage_report(pb, feasible, 2);
+    const SolveResult after = tei_stage_report(pb, opt.stage, 2);
+    const double t0 = mission_.epoch.tdb_seconds();
+    nlohmann::json j = {{"status", std::string(to_string(o.status))},
+                        {"message", o.message},
+                        {"ipopt_status", o.ipopt_status},
+                        {"iterations", o.iterations},
+                        {"level1_evaluations", o.evaluations},
+                        {"failed_level1_evaluations", o.failed_evaluations},
+                        {"objective", o.objective_name},
+                        {"from_stage", opt.feasible_stage},
+                        {"feasible", o.objective_start},
+                        {"optimal", o.objective},
+                        {"improvement", o.objective_start - o.objective},
+                        {"feasible_delta_v_sum_mps", before.total_dv_mps()},
+                        {"optimal_delta_v_sum_mps", after.total_dv_mps()},
+                        {"dual_infeasibility", o.dual_infeasibility},
+                        {"complementarity", o.complementarity},
+                        {"constraint_violation_of_tolerance", o.constraint_violation},
+                        {"variables", o.variables},
+                        {"constraint_rows", o.constraint_rows},
+                        {"jacobian_nonzeros", o.jacobian_nonzeros},
+                        {"reflight_within_entry_limits", opt.reflight_ok}};
+    nlohmann::json man = nlohmann::json::array();
+    for (std::size_t k = 0; k < after.maneuvers.size(); ++k) {
+      const auto& a = after.maneuvers[k];
+      nlohmann::json m = {{"name", a.name},
+                          {"optimal_delta_v_mps", a.dv_mps},
+                          {"optimal_ignition_s", a.start_s},
+                          {"optimal_duration_s", a.duration_s},
+                          {"optimal_propellant_kg", a.propellant_kg}};
+      if (k < before.maneuvers.size()) {
+        const auto& f = before.maneuvers[k];
+        m["feasible_delta_v_mps"] = f.dv_mps;
+        m["feasible_ignition_s"] = f.start_s;
+        m["feasible_duration_s"] = f.duration_s;
+        m["feasible_propellant_kg"] = f.propellant_kg;
+      }
+      man.push_back(m);
+    }
+    j["maneuvers"] = man;
+    out.summary.push_back(fmt::format("optimization ({} stage): Ipopt {} after {} iterations",
+                                      opt.feasible_stage, o.ipopt_status, o.iterations));
+    out.summary.push_back(
+        fmt::format("ΔV sum feasible {:.4f} km/s -> optimal {:.4f} km/s ({:+.1f} m/s)",
+                    before.total_dv_mps() / 1000.0, after.total_dv_mps() / 1000.0,
+                    after.total_dv_mps() - before.total_dv_mps()));
+    for (const auto& m : man) {
+      out.summary.push_back(fmt::format("  {:<8} feasible {:.4f} km/s  optimal {:.4f} km/s",
+                                        m["name"].get<std::string>(),
+                                        m.value("feasible_delta_v_mps", 0.0) / 1000.0,
+                                        m["optimal_delta_v_mps"].get<double>() / 1000.0));
+    }
+    out.summary.push_back(
+        fmt::format("KKT at the answer: dual infeasibility {:.2e}, complementarity {:.2e}, "
+                    "constraint violation {:.2e} of the tolerances",
+                    o.dual_infeasibility, o.complementarity, o.constraint_violation));
+    if (opt.primer) {
+      const auto& pr = *opt.primer;
+      nlohmann::json p;
+      p["max_norm_between_impulses"] = pr.max_norm_between;
+      p["max_norm_extrapolated"] = pr.max_norm_extrapolated;
+      std::string where;
+      if (pr.max_segment >= 0) {
+        const auto& sg = pr.segments[static_cast<std::size_t>(pr.max_segment)];
+        where = fmt::format("between {} and {}, {:.1f} h after the epoch", sg.from, sg.to,
+                            (sg.t_max - t0) / 3600.0);
+        p["max_at_s"] = sg.t_max - t0;
+        p["max_between"] = {sg.from, sg.to};
+        p["max_direction_icrf"] = {sg.p_max[0] / sg.max_norm, sg.p_max[1] / sg.max_norm,
+                                   sg.p_max[2] / sg.max_norm};
+      }
+      nlohmann::json segs = nlohmann::json::array();
+      for (const auto& sg : pr.segments) {
+        segs.push_back({{"from", sg.from},
+                        {"to", sg.to},
+                        {"max_norm", sg.max_norm},
+                        {"max_at_s", sg.t_max - t0}});
+      }
+      p["segments"] = segs;
+      auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+      nlohmann::json imps = nlohmann::json::array();
+      for (const auto& im : pr.impulses) {
+        imps.push_back({{"name", im.name},
+                        {"t_s", im.t - t0},
+                        {"delta_v_mps", im.delta_v},
+                        {"norm_rate_before_per_s", num(im.slope_before)},
+                        {"norm_rate_after_per_s", num(im.slope_after)},
+                        {"rate_jump_per_s", im.rate_jump},
+                        {"cost_rate_mps_per_s", num(im.cost_rate)}});
+      }
+      p["impulses"] = imps;
+      std::vector<double> ts, ns;
+      std::vector<int> ex;
+      for (const auto& sm : pr.samples) {
+        ts.push_back(sm.t - t0);
+        ns.push_back(sm.norm);
+        ex.push_back(sm.extrapolated ? 1 : 0);
+      }
+      p["samples"] = {{"t_s", ts}, {"norm", ns}, {"extrapolated", ex}};
+      std::string verdict;
+      if (pr.max_norm_between > 1.0 + 1e-6) {
+        verdict = fmt::format(
+            "primer norm {:.6f} > 1 {}: Lawden's condition fails; an added impulse there along "
+            "the primer would lower the cost",
+            pr.max_norm_between, where);
+      } else {
+        verdict = fmt::format("primer norm <= 1 between impulses (max {:.6f} {})",
+                              pr.max_norm_between, where);
+      }
+      p["verdict"] = verdict;
+      j["primer"] = p;
+      out.summary.push_back(verdict);
+      if (pr.max_norm_extrapolated > 1.0 + 1e-6) {
+        out.summary.push_back(fmt::format(
+            "primer norm {:.4f} > 1 on the coasts before the first or after the last impulse",
+            pr.max_norm_extrapolated));
+      }
+    }
+    out.block["optimization"] = j;
   }
 
  private:
@@ -577,6 +716,30 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   return std::make_unique<CustomRun>(std::move(spec), epoch_s, samples);
 }
 
+// The `optimization:` block (docs/methods-optimization.md).
+TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
+  TrajectoryOptimizationOptions o;
+  o.objective =
+      n.string_or("objective", "delta_v_sum", {"delta_v_sum", "propellant"}) == "propellant"
+          ? OptimizationObjective::Propellant
+          : OptimizationObjective::DeltaVSum;
+  o.max_iterations = n.integer_or("max_iterations", o.max_iterations, 1, 100000);
+  o.tolerance = n.number_or("tolerance", o.tolerance, Range::positive());
+  o.constraint_tolerance =
+      n.number_or("constraint_tolerance", o.constraint_tolerance, Range{0.0, 1.0, true, false});
+  o.dual_tolerance = n.number_or("dual_tolerance", o.dual_tolerance, Range::positive());
+  o.position_scale = 1000.0 * n.number_or("position_scale_km", 1.0, Range::positive());
+  o.time_scale = n.number_or("time_scale_s", 1.0, Range::positive());
+  o.hessian_memory = n.integer_or("hessian_memory", o.hessian_memory, 1, 1000);
+  o.hessian_initial_value =
+      n.number_or("hessian_initial_value", o.hessian_initial_value, Range::positive());
+  o.lyapunov_scaling = n.boolean_or("lyapunov_scaling", o.lyapunov_scaling);
+  o.max_cpu_time_s = n.number_or("max_cpu_time_s", 0.0, Range::non_negative());
+  o.level1_position_tolerance =
+      n.number_or("level1_position_tolerance_m", o.level1_position_tolerance, Range::positive());
+  return o;
+}
+
 // ------------------------------------------------------------ case: trans_earth_injection
 std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch& epoch) {
   const std::string which =
@@ -704,6 +867,7 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
     o.max_backtracks = s->integer_or("max_backtracks", 10, 0, 100);
     o.stall_iterations = s->integer_or("stall_iterations", 15, 1, 1000);
   }
+  if (auto op = root.child_opt("optimization")) m.optimization = read_optimization(*op);
   int samples = 40;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", 40, 2, 10000);

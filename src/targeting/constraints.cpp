@@ -181,22 +181,20 @@ VecX DeltaVSumLimit::slack_scales() const { return VecX::Constant(1, std::sqrt(m
 void DeltaVSumLimit::initialize_slacks(const ConstraintContext& c, VecX& slacks) const {
   slacks[c.slack_offset] = std::sqrt(std::max(max_ - delta_v_sum(c.points), 0.01 * max_));
 }
-void DeltaVSumLimit::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
-                              Eigen::Ref<MatX> u) const {
-  const double psi = c.slacks[c.slack_offset];
+double DeltaVSumLimit::delta_v_sum_partials(const std::vector<PatchPoint>& points,
+                                            const Level2Layout& layout, Eigen::Ref<MatX> u) {
   double sum = 0.0;
-  for (int k = 0; k < c.layout.point_count(); ++k) {
-    const auto& p = at(c, k);
+  for (int k = 0; k < layout.point_count(); ++k) {
+    const auto& p = points[static_cast<std::size_t>(k)];
     if (p.burn) {
       // Finite burn (Scarritt, Marchand & Weeks eqs. 22-23): ΔV from the rocket equation with
       // the mass the burn starts with; the chain rule through V carries the mass coupling
       // to every earlier burn's duration (eqs. 46-49).
       sum += p.burn->delta_v(p.mass);
-      u(0, c.layout.burn_duration(k)) = p.burn->delta_v_per_duration(p.mass);
-      u(0, c.layout.m_plus(k)) = p.burn->delta_v_per_mass(p.mass);
+      u(0, layout.burn_duration(k)) = p.burn->delta_v_per_duration(p.mass);
+      u(0, layout.m_plus(k)) = p.burn->delta_v_per_mass(p.mass);
       // Throttle angles: the mass flow depends on γ (T = T_max sin²γ).
-      u.block<1, 3>(0, c.layout.burn_direction(k)) =
-          p.burn->delta_v_per_control(p.mass).transpose();
+      u.block<1, 3>(0, layout.burn_direction(k)) = p.burn->delta_v_per_control(p.mass).transpose();
       continue;
     }
     if (!p.maneuver) continue;
@@ -205,10 +203,16 @@ void DeltaVSumLimit::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
     sum += m;
     if (m > 0.0) {
       const Vec3 unit = dv / m;
-      u.block<1, 3>(0, c.layout.v_plus(k)) = unit.transpose();
-      u.block<1, 3>(0, c.layout.v_minus(k)) = -unit.transpose();
+      u.block<1, 3>(0, layout.v_plus(k)) = unit.transpose();
+      u.block<1, 3>(0, layout.v_minus(k)) = -unit.transpose();
     }
   }
+  return sum;
+}
+void DeltaVSumLimit::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
+                              Eigen::Ref<MatX> u) const {
+  const double psi = c.slacks[c.slack_offset];
+  const double sum = delta_v_sum_partials(c.points, c.layout, u);
   f[0] = sum - max_ + psi * psi;
   u(0, c.layout.slack(c.slack_offset)) = 2.0 * psi;
 }

@@ -113,6 +113,10 @@ class DeltaVSumLimit final : public Constraint {
   [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
   /// Sum of |ΔV| over the maneuver points.
   [[nodiscard]] static double delta_v_sum(const std::vector<PatchPoint>& points);
+  /// The ΔV sum and its partials dΣ/d𝒳 written into row 0 of `u` (1 x intermediate size,
+  /// zeroed on entry): the row of evaluate() without the slack (also the optimizer's objective).
+  static double delta_v_sum_partials(const std::vector<PatchPoint>& points,
+                                     const Level2Layout& layout, Eigen::Ref<MatX> u);
   [[nodiscard]] VecX slack_scales() const override;
 
  private:

@@ -19,6 +19,7 @@
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/targeting/entry_interface_constraint.hpp"
 #include "targetkit/targeting/targeter.hpp"
+#include "targetkit/targeting/trajectory_optimization.hpp"
 
 namespace targetkit::targeting {
 
@@ -79,6 +80,9 @@ struct TeiMission {
   double propellant_budget_kg = 0.0;
   std::optional<TeiFiniteBurns> finite;    ///< finite-burn stage after the impulsive one
   std::optional<TeiEngineOut> engine_out;  ///< engine-out stage after the finite one
+  /// Optimization of the chain's last converged stage (targeting/optimization/tei_optimization
+  /// .hpp); solve_tei() itself never optimizes.
+  std::optional<TrajectoryOptimizationOptions> optimization;
   /// Re-fly the converged plans on the uncached ephemeris (reflight_tei) for the result: the
   /// last stage of the chain, and in an engine-out chain also the finite plan before the loss
   /// (the impulsive seed and the continuation steps of a finite chain are not re-flown).

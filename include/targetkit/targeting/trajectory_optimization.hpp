@@ -1,0 +1,147 @@
+#pragma once
+/// @file Optimization on the two-level targeter's own discretization (no NLP solver here; the
+/// Ipopt driver is in targeting/optimization/). The variables are the targeter's Level II design
+/// X_II without its slacks: the free patch-point positions and epochs. At every value of X_II
+/// Level I is re-converged (impulsive: the outgoing velocities; finite: the burn directions and
+/// durations), so the constraints are the Level II rows F(X_II) (velocity continuity and every
+/// targeter constraint), their Jacobian is the targeter's DF = U V from the analytic STMs and
+/// constraint partials, and the objective (ΣΔV or propellant) is differentiated by the same
+/// chain (its row of U times V). A slack row F = g + s ψ² (s = ±1 times a positive factor)
+/// becomes the inequality s g <= 0 at ψ = 0.
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "targetkit/core/types.hpp"
+#include "targetkit/targeting/targeter.hpp"
+
+namespace targetkit::targeting {
+
+/// What is minimized.
+enum class OptimizationObjective {
+  DeltaVSum,   ///< Σ|ΔV| of the impulses plus Σ c ln(m/(m - ṁΔt)) of the burns [m/s]
+  Propellant,  ///< m_0 - m_{N-1}^- [kg]
+};
+
+/// Settings of the optimizer (scenario block `optimization:`, docs/methods-optimization.md).
+struct TrajectoryOptimizationOptions {
+  OptimizationObjective objective = OptimizationObjective::DeltaVSum;
+  int max_iterations = 300;  ///< Ipopt iterations
+  double tolerance = 1e-8;   ///< Ipopt `tol` (overall NLP error, scaled)
+  /// Largest |F_i| / tol_i (targeter tolerance of row i) accepted at the answer.
+  double constraint_tolerance = 0.1;
+  /// Largest dual infeasibility ‖∇f + Jᵀλ‖∞ accepted at the answer, in objective units per
+  /// optimizer variable unit (m/s per km and per s for ΣΔV).
+  double dual_tolerance = 1e-6;
+  double position_scale = 1000.0;  ///< one optimizer variable unit of a position [m]
+  double time_scale = 1.0;         ///< one optimizer variable unit of an epoch [s]
+  /// Divide each patch point's units by the square root of its local-Lyapunov-exponent weight
+  /// (York & Howell eqs. 39-41, as the targeter's LLE weighting): fast, sensitive points (low
+  /// lunar orbit) get small units, slow ones (an apoapsis) large ones.
+  bool lyapunov_scaling = false;
+  int hessian_memory = 50;  ///< limited-memory (L-BFGS) Hessian pairs
+  /// Initial L-BFGS Hessian σ I (objective units per variable unit squared).
+  double hessian_initial_value = 10.0;
+  double max_cpu_time_s = 0.0;  ///< 0: no limit
+  /// Level I position tolerance inside the optimization [m]. Not below the integrator's noise
+  /// floor on the longest arc (Orion: a few 1e-4 m over the 3-day return), where Level I's line
+  /// search stops without a decrease.
+  double level1_position_tolerance = 1e-3;
+};
+
+/// The NLP seen by the solver: scaled variables x_j = X_II_j / scale_j, scaled constraints
+/// g_i = F_i / tol_i, objective in its own units. Evaluations are cached on x; the Level I
+/// warm start is the last successful evaluation.
+class TargeterNlp {
+ public:
+  /// @param targeter the problem (its propagator, options and constraints); a copy with the
+  /// Level I tolerance of `options` is used for the evaluations.
+  /// @param start Level-I-converged patch points (e.g. the targeter's answer).
+  /// @throws InputError if the start's Level I does not converge or an option is out of range.
+  TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoint> start,
+              const TrajectoryOptimizationOptions& options);
+
+  [[nodiscard]] int variables() const { return n_; }
+  [[nodiscard]] int constraints() const { return m_; }
+  /// Scaled start x_0.
+  [[nodiscard]] const VecX& start() const { return x0_; }
+  /// Bounds of the scaled constraints: [0, 0] for an equality, [-inf, 0] or [0, inf] for a
+  /// slack row. `infinity` is the value standing for an unbounded side.
+  void constraint_bounds(VecX& lower, VecX& upper, double infinity) const;
+  [[nodiscard]] const std::vector<std::string>& row_names() const { return row_names_; }
+  /// +1 (s g <= 0 with s = 1), -1, or 0 (equality) per row.
+  [[nodiscard]] const std::vector<int>& row_sense() const { return sense_; }
+  /// Scale of each variable (x = X_II / scale).
+  [[nodiscard]] const VecX& variable_scales() const { return scale_; }
+
+  /// Everything at one x.
+  struct Evaluation {
+    bool ok = false;
+    std::string message;  ///< why not ok (Level I failure, epochs out of order, ...)
+    double objective = 0.0;
+    VecX gradient;  ///< d objective / dx
+    VecX g;         ///< scaled constraints
+    MatX jacobian;  ///< dg/dx (dense; jacobian_structure() lists the nonzeros)
+    std::vector<PatchPoint> points;
+    std::vector<ArcEnd> ends;
+  };
+  /// Evaluates (Level I, Level II system, objective) at x, or returns the cached evaluation.
+  const Evaluation& evaluate(const VecX& x) const;
+  /// Nonzero entries (row, column) of the Jacobian, from the analytic pattern at the start:
+  /// the entries of DF that are nonzero there (exact zeros of U V are structural).
+  [[nodiscard]] const std::vector<std::pair<int, int>>& jacobian_structure() const {
+    return structure_;
+  }
+  /// Objective of a Level-I-converged point set (ΣΔV or propagant, per the options).
+  [[nodiscard]] double objective_of(const std::vector<PatchPoint>& points) const;
+  /// The targeter used for the evaluations (tight Level I).
+  [[nodiscard]] const TwoLevelTargeter& targeter() const { return *targeter_; }
+  /// Number of evaluations that ran Level I, and of those that failed.
+  [[nodiscard]] int evaluation_count() const { return evaluations_; }
+  [[nodiscard]] int failed_evaluation_count() const { return failures_; }
+
+ private:
+  std::shared_ptr<TwoLevelTargeter> targeter_;
+  TrajectoryOptimizationOptions options_;
+  Level2Layout layout_;  ///< of the start (the design columns do not change)
+  int n_ = 0, m_ = 0, slack_count_ = 0;
+  VecX x0_, scale_;
+  std::vector<std::string> row_names_;
+  std::vector<int> sense_;
+  VecX row_tol_;
+  std::vector<std::pair<int, int>> structure_;
+  mutable std::vector<PatchPoint> warm_;
+  mutable std::optional<VecX> cached_x_;
+  mutable Evaluation cached_;
+  mutable int evaluations_ = 0, failures_ = 0;
+  void fill(const VecX& x, Evaluation& e) const;
+};
+
+/// Outcome of an optimization (targeting/optimization/ipopt_trajectory_optimizer.hpp).
+struct TrajectoryOptimizationResult {
+  SolveStatus status = SolveStatus::NotConverged;
+  std::string message;
+  std::string ipopt_status;  ///< Ipopt's return status by name, e.g. "Solve_Succeeded"
+  int iterations = 0;
+  int evaluations = 0;         ///< Level I passes
+  int failed_evaluations = 0;  ///< of those, Level I failures (Ipopt cut the step)
+  double objective_start = 0.0;
+  double objective = 0.0;
+  std::string objective_name;  ///< "delta_v_sum_mps" or "propellant_kg"
+  /// Certificates at the answer, unscaled: dual infeasibility ‖∇f + Jᵀλ‖∞ (objective units
+  /// per variable unit), complementarity, and the largest constraint violation |F_i| / tol_i.
+  double dual_infeasibility = 0.0;
+  double complementarity = 0.0;
+  double constraint_violation = 0.0;
+  int variables = 0;
+  int constraint_rows = 0;
+  int jacobian_nonzeros = 0;
+  /// The answer with Level I converged, in targeter form (points, ends, slacks from the
+  /// inequality margins), so that reports, re-flights and primer vectors treat it as a
+  /// targeter solution; result.history holds one record per Ipopt iteration.
+  TargeterResult solved;
+  std::vector<double> multipliers;  ///< λ per constraint row (scaled rows)
+};
+
+}  // namespace targetkit::targeting

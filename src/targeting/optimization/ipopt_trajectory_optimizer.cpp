@@ -1,0 +1,259 @@
+#include "targetkit/targeting/optimization/ipopt_trajectory_optimizer.hpp"
+
+#include <fmt/format.h>
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <cmath>
+
+#include "targetkit/core/error.hpp"
+
+namespace targetkit::targeting {
+
+namespace {
+
+constexpr double kInf = 2e19;
+
+const char* status_name(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    default:
+      return "Internal_Error";
+  }
+}
+
+class TargeterTnlp final : public Ipopt::TNLP {
+ public:
+  TargeterTnlp(const TargeterNlp& nlp, std::vector<IterationRecord>& history)
+      : nlp_(nlp), history_(history) {}
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.variables();
+    m = nlp_.constraints();
+    nnz_jac = static_cast<Ipopt::Index>(nlp_.jacobian_structure().size());
+    nnz_h = 0;
+    style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    std::fill(xl, xl + n, -kInf);
+    std::fill(xu, xu + n, kInf);
+    VecX lo, hi;
+    nlp_.constraint_bounds(lo, hi, kInf);
+    for (Ipopt::Index i = 0; i < m; ++i) {
+      gl[i] = lo[i];
+      gu[i] = hi[i];
+    }
+    return true;
+  }
+  bool get_starting_point(Ipopt::Index n, bool init_x, Ipopt::Number* x, bool, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool, Ipopt::Number*) override {
+    if (init_x) std::copy(nlp_.start().data(), nlp_.start().data() + n, x);
+    return true;
+  }
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    const auto& e = at(n, x);
+    if (e.ok) f = e.objective;
+    return e.ok;
+  }
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    const auto& e = at(n, x);
+    if (e.ok) std::copy(e.gradient.data(), e.gradient.data() + n, g);
+    return e.ok;
+  }
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
+    const auto& e = at(n, x);
+    if (e.ok) std::copy(e.g.data(), e.g.data() + m, g);
+    return e.ok;
+  }
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* vals) override {
+    const auto& s = nlp_.jacobian_structure();
+    if (vals == nullptr) {
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        rows[k] = s[k].first;
+        cols[k] = s[k].second;
+      }
+      return true;
+    }
+    const auto& e = at(n, x);
+    if (!e.ok) return false;
+    for (std::size_t k = 0; k < s.size(); ++k) vals[k] = e.jacobian(s[k].first, s[k].second);
+    return true;
+  }
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
+                             Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
+                             Ipopt::Number d_norm, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number alpha_pr, Ipopt::Index ls_trials,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    IterationRecord r;
+    r.iteration = iter;
+    r.constraint_norm = inf_pr;
+    r.step_norm = d_norm;
+    r.note = mode == Ipopt::RestorationPhaseMode ? "restoration" : "";
+    r.values = {{"objective", obj},
+                {"dual_infeasibility", inf_du},
+                {"barrier_mu", mu},
+                {"step_fraction", alpha_pr},
+                {"line_search_trials", ls_trials}};
+    history_.push_back(r);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    x_ = Eigen::Map<const VecX>(x, n);
+    lambda_ = Eigen::Map<const VecX>(lambda, m);
+  }
+  [[nodiscard]] const VecX& x() const { return x_; }
+  [[nodiscard]] const VecX& lambda() const { return lambda_; }
+
+ private:
+  const TargeterNlp::Evaluation& at(Ipopt::Index n, const Ipopt::Number* x) {
+    return nlp_.evaluate(Eigen::Map<const VecX>(x, n));
+  }
+  const TargeterNlp& nlp_;
+  std::vector<IterationRecord>& history_;
+  VecX x_, lambda_;
+};
+
+}  // namespace
+
+TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targeter,
+                                                 const std::vector<PatchPoint>& start,
+                                                 const TrajectoryOptimizationOptions& options) {
+  const TargeterNlp nlp(targeter, start, options);
+  TrajectoryOptimizationResult out;
+  out.objective_name =
+      options.objective == OptimizationObjective::DeltaVSum ? "delta_v_sum_mps" : "propellant_kg";
+  out.variables = nlp.variables();
+  out.constraint_rows = nlp.constraints();
+  out.jacobian_nonzeros = static_cast<int>(nlp.jacobian_structure().size());
+  const auto& e0 = nlp.evaluate(nlp.start());
+  out.objective_start = e0.objective;
+
+  std::vector<IterationRecord> history;
+  Ipopt::SmartPtr<TargeterTnlp> tnlp = new TargeterTnlp(nlp, history);
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  auto opt = app->Options();
+  opt->SetIntegerValue("print_level", 0);
+  opt->SetStringValue("sb", "yes");
+  opt->SetStringValue("hessian_approximation", "limited-memory");
+  opt->SetIntegerValue("limited_memory_max_history", options.hessian_memory);
+  opt->SetNumericValue("tol", options.tolerance);
+  opt->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  opt->SetNumericValue("dual_inf_tol", options.dual_tolerance);
+  opt->SetIntegerValue("max_iter", options.max_iterations);
+  opt->SetStringValue("mu_strategy", "adaptive");
+  // A constant initial L-BFGS matrix: the default (s'y/s's) took a 12,000 km first step on the
+  // Orion case and never recovered from the restoration phase.
+  opt->SetStringValue("limited_memory_initialization", "constant");
+  opt->SetNumericValue("limited_memory_init_val", options.hessian_initial_value);
+  if (options.max_cpu_time_s > 0.0) opt->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
+  Ipopt::ApplicationReturnStatus st = app->Initialize();
+  if (st == Ipopt::Solve_Succeeded) st = app->OptimizeTNLP(tnlp);
+  out.ipopt_status = status_name(st);
+  out.iterations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+  out.evaluations = nlp.evaluation_count();
+  out.failed_evaluations = nlp.failed_evaluation_count();
+  auto& res = out.solved.result;
+  const bool ipopt_ok = st == Ipopt::Solve_Succeeded;
+  if (tnlp->x().size() != nlp.variables()) {
+    res.status = SolveStatus::NotConverged;
+    res.message = fmt::format("optimization: Ipopt returned {} without a point", out.ipopt_status);
+    res.history = history;
+    out.status = res.status;
+    out.message = res.message;
+    return out;
+  }
+  const auto& e = nlp.evaluate(tnlp->x());
+  if (!e.ok) {
+    res.status = SolveStatus::NotConverged;
+    res.message = fmt::format("optimization: Ipopt returned {} at a point where {}",
+                              out.ipopt_status, e.message);
+    res.history = history;
+    out.status = res.status;
+    out.message = res.message;
+    return out;
+  }
+  // Certificates, recomputed at the answer from the same derivatives Ipopt used.
+  out.multipliers.assign(tnlp->lambda().data(), tnlp->lambda().data() + tnlp->lambda().size());
+  const VecX lagrangian = e.gradient + e.jacobian.transpose() * tnlp->lambda();
+  out.dual_infeasibility = lagrangian.lpNorm<Eigen::Infinity>();
+  for (int i = 0; i < nlp.constraints(); ++i) {
+    const int s = nlp.row_sense()[static_cast<std::size_t>(i)];
+    const double g = e.g[i];
+    const double viol = s == 0 ? std::abs(g) : std::max(0.0, s * g);
+    out.constraint_violation = std::max(out.constraint_violation, viol);
+    if (s != 0) {
+      out.complementarity = std::max(out.complementarity, std::abs(tnlp->lambda()[i] * g));
+    }
+  }
+  out.objective = e.objective;
+  // The targeter's own check of the answer (its tolerances, its records).
+  out.solved = targeter.solve(e.points);
+  res.history = history;
+  const int check_iterations = res.iterations;
+  res.iterations = out.iterations;
+  out.objective = nlp.objective_of(out.solved.points);
+  const bool feasible = res.status == SolveStatus::Converged && check_iterations == 0;
+  if (ipopt_ok && feasible) {
+    res.status = SolveStatus::Converged;
+    res.message = fmt::format(
+        "optimized in {} Ipopt iterations: {} {:.4f} -> {:.4f}, dual infeasibility {:.2e}, "
+        "constraint violation {:.2e} of the tolerances",
+        out.iterations, out.objective_name, out.objective_start, out.objective,
+        out.dual_infeasibility, out.constraint_violation);
+  } else {
+    res.status = SolveStatus::NotConverged;
+    res.message = !ipopt_ok ? fmt::format(
+                                  "optimization did not converge: Ipopt {} after {} iterations "
+                                  "(dual infeasibility {:.2e}, constraint violation {:.2e})",
+                                  out.ipopt_status, out.iterations, out.dual_infeasibility,
+                                  out.constraint_violation)
+                            : fmt::format(
+                                  "optimization: Ipopt {} but the targeter's check of the answer "
+                                  "needed {} iterations: {}",
+                                  out.ipopt_status, check_iterations, res.message);
+  }
+  out.status = res.status;
+  out.message = res.message;
+  return out;
+}
+
+}  // namespace targetkit::targeting
