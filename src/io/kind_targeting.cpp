@@ -222,9 +222,10 @@ class TargeterRun final : public ProblemRun {
     out.summary.push_back(fmt::format("optimization ({} stage): Ipopt {} after {} iterations",
                                       opt.feasible_stage, o.ipopt_status, o.iterations));
     out.summary.push_back(
-        fmt::format("ΔV sum feasible {:.4f} km/s -> optimal {:.4f} km/s ({:+.1f} m/s)",
-                    before.total_dv_mps() / 1000.0, after.total_dv_mps() / 1000.0,
-                    after.total_dv_mps() - before.total_dv_mps()));
+        fmt::format("ΔV sum feasible {:.4f} km/s -> {} {:.4f} km/s ({:+.1f} m/s)",
+                    before.total_dv_mps() / 1000.0,
+                    o.status == SolveStatus::Converged ? "optimal" : "last iterate (not converged)",
+                    after.total_dv_mps() / 1000.0, after.total_dv_mps() - before.total_dv_mps()));
     for (const auto& m : man) {
       out.summary.push_back(fmt::format("  {:<8} feasible {:.4f} km/s  optimal {:.4f} km/s",
                                         m["name"].get<std::string>(),
