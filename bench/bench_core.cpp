@@ -1,11 +1,15 @@
 // Kernels of the core and ephemeris modules: ephemeris state calls, ICRF -> ITRF, entry form.
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include "targetkit/core/elements.hpp"
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/ephemeris/chebyshev_ephemeris.hpp"
+#include "targetkit/ephemeris/spk.hpp"
+#include "targetkit/ephemeris/spk_writer.hpp"
 
 using namespace targetkit;
 
@@ -50,6 +54,44 @@ void BM_ChebyshevSunWrtMoon(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ChebyshevSunWrtMoon);
+
+// The same calls through a JPL SPK kernel (type 2, DE layout: Moon and Earth relative to the
+// Earth-Moon barycentre, which is relative to the Sun), fitted to the analytic ephemeris over
+// 10 days: Moon wrt Earth chains two segments, Sun wrt Moon three.
+const SpkEphemeris& spk_kernel() {
+  static const SpkEphemeris eph = [] {
+    const std::string path =
+        (std::filesystem::temp_directory_path() / "targetkit_bench_core.bsp").string();
+    write_spk_from_ephemeris(path, AnalyticEphemeris(), kEpoch.tdb_seconds(),
+                             kEpoch.tdb_seconds() + 10.0 * 86400.0);
+    SpkEphemeris e(path);
+    std::filesystem::remove(path);
+    return e;
+  }();
+  return eph;
+}
+
+void BM_SpkMoonWrtEarth(benchmark::State& state) {
+  const SpkEphemeris& eph = spk_kernel();
+  double dt = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(eph.state(Body::Moon, Body::Earth, kEpoch + dt));
+    dt += 1.0;
+    if (dt > 8.0 * 86400.0) dt = 0.0;
+  }
+}
+BENCHMARK(BM_SpkMoonWrtEarth);
+
+void BM_SpkSunWrtMoon(benchmark::State& state) {
+  const SpkEphemeris& eph = spk_kernel();
+  double dt = 0.0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(eph.state(Body::Sun, Body::Moon, kEpoch + dt));
+    dt += 1.0;
+    if (dt > 8.0 * 86400.0) dt = 0.0;
+  }
+}
+BENCHMARK(BM_SpkSunWrtMoon);
 
 // Full ICRF -> ITRF state transform at a new epoch each call (IAU 2006/2000A nutation series).
 void BM_IcrfToItrf(benchmark::State& state) {

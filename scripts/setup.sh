@@ -4,7 +4,7 @@
 set -euo pipefail
 PKGS=(g++ cmake make pkg-config libeigen3-dev liberfa-dev libyaml-cpp-dev nlohmann-json3-dev
       libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
-      coinor-libipopt-dev python3-matplotlib python3-numpy)
+      coinor-libipopt-dev python3-matplotlib python3-numpy python3-jplephem)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -79,6 +79,14 @@ int cmd_run(const std::string& path, const std::string& out_dir,
   io::ResultMeta meta{l.name, path, l.kind, l.epoch, wall};
   auto doc = io::result_to_json(out.result, meta, out.block);
   auto warnings = io::write_result_files(out_dir, doc, out.result.trajectory);
+  bool oem_written = false;
+  if (out.ephemeris) {
+    std::string why;
+    oem_written = io::write_trajectory_oem(out_dir, *out.ephemeris, why);
+    if (!oem_written) warnings.push_back("trajectory.oem not written: " + why);
+  } else if (!out.no_ephemeris_reason.empty()) {
+    warnings.push_back("trajectory.oem not written: " + out.no_ephemeris_reason);
+  }
   for (const auto& w : doc["warnings"]) warnings.push_back(w.get<std::string>());
   if (!quiet) {
     fmt::print("{} ({}): {} after {} iterations in {:.3f} s\n", l.name, l.kind,
@@ -97,7 +105,8 @@ int cmd_run(const std::string& path, const std::string& out_dir,
       fmt::print("  {:<32} achieved {:>16.9g}  target {:>16.9g}  {}\n", c.name, c.achieved,
                  c.target, c.satisfied ? "ok" : "NOT MET");
     }
-    fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
+    fmt::print("  wrote {}/result.json, {}/trajectory.csv{}\n", out_dir, out_dir,
+               oem_written ? fmt::format(" and {}/trajectory.oem", out_dir) : std::string());
     if (verbose) {
       for (const auto& h : out.result.history) {
         fmt::print("  iter {:3d}  |F| {:12.5e}  |dx| {:12.5e}  {}\n", h.iteration,

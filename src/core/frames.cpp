@@ -292,4 +292,27 @@ Vec6 icrf_to_cr3bp_rotating(const Vec6& x, const Vec6& p1, const Vec6& p2, const
   return out;
 }
 
+Mat3 cr3bp_rotating_axes(const Vec6& p1, const Vec6& p2) {
+  Cr3bpSystem any{0.5, 1.0, 1.0};
+  return primary_frame("cr3bp_rotating_axes", p1, p2, any).c;
+}
+
+Vec6 cr3bp_rotating_to_primary_inertial(const Vec6& x, double t, const Cr3bpSystem& s, int primary,
+                                        const Mat3& axes) {
+  check_state("cr3bp_rotating_to_primary_inertial", x);
+  s.validate();
+  if (primary != 1 && primary != 2)
+    throw InputError("cr3bp_rotating_to_primary_inertial: primary must be 1 or 2, got " +
+                     std::to_string(primary));
+  if (!axes.allFinite())
+    throw InputError("cr3bp_rotating_to_primary_inertial: axes_at_t0 must be finite");
+  Vec6 rel = x;
+  rel[0] -= primary == 1 ? -s.mu : 1.0 - s.mu;  // the primary is at rest in the rotating frame
+  const Vec6 inertial = cr3bp_to_dimensional(cr3bp_rotating_to_inertial(rel, t), s);
+  Vec6 out;
+  out.head<3>() = axes * inertial.head<3>();
+  out.tail<3>() = axes * inertial.tail<3>();
+  return out;
+}
+
 }  // namespace targetkit

@@ -9,6 +9,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/factory.hpp"
+#include "targetkit/ephemeris/spk.hpp"
 
 namespace targetkit {
 namespace {
@@ -80,10 +81,14 @@ Vec6 AnalyticEphemeris::state(Body target, Body center, const Epoch& epoch) cons
 
 std::unique_ptr<Ephemeris> make_ephemeris(std::string_view model) {
   if (model == "analytic") return std::make_unique<AnalyticEphemeris>();
-  if (model.substr(0, 4) == "spk:")
-    throw InputError("ephemeris '" + std::string(model) +
-                     "': JPL SPK kernels are not supported yet (expected 'analytic')");
-  throw InputError("ephemeris '" + std::string(model) + "' is not known (expected 'analytic')");
+  if (model.substr(0, 4) == "spk:") {
+    const std::string path(model.substr(4));
+    if (path.empty())
+      throw InputError("ephemeris 'spk:': the kernel path is missing (expected spk:PATH)");
+    return std::make_unique<SpkEphemeris>(path);
+  }
+  throw InputError("ephemeris '" + std::string(model) +
+                   "' is not known (expected 'analytic' or 'spk:PATH')");
 }
 
 }  // namespace targetkit

@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "kinds.hpp"
+#include "oem_export.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
 namespace targetkit::io {
@@ -124,6 +126,17 @@ class MultiburnRun final : public ProblemRun {
     for (const auto& o : r.intermediate_orbits) {
       out.summary.push_back(fmt::format("intermediate orbit: perigee {:.1f} km, apogee {:.1f} km",
                                         o.perigee_altitude_km, o.apogee_altitude_km));
+    }
+    // The transfer is posed about one body by its GM: the Earth's (to 1e-4) makes it Earth-centred.
+    if (std::abs(p_.mu / constants::kGmEarth - 1.0) < 1e-4) {
+      out.ephemeris = inertial_history(
+          table_samples(out.result.trajectory, epoch_), out.result.maneuvers, Body::Earth, "ICRF",
+          {"targetkit multiburn_optimization (OPBURN): inverse-square gravity about the Earth; the "
+           "axes are the inertial axes the scenario's states are given in, taken as ICRF"});
+    } else {
+      out.no_ephemeris_reason = fmt::format(
+          "the central body (GM {} m^3/s^2) is not the Earth, so the OEM has no CENTER_NAME",
+          p_.mu);
     }
     return out;
   }

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "kinds.hpp"
+#include "oem_export.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
@@ -30,6 +31,7 @@ struct OrbitSpec {
   int occurrence = 1;
   int samples = 400;
   double tolerance = 1e-11;
+  Epoch epoch;  ///< the scenario's epoch (J2000 when it has none): t = 0 of trajectory.oem
 };
 
 class PeriodicOrbitRun final : public ProblemRun {
@@ -135,6 +137,9 @@ class PeriodicOrbitRun final : public ProblemRun {
         orbit.period, orbit.period * T / 86400.0, orbit.jacobi, orbit.stability_index));
     out.summary.push_back(
         fmt::format("closest approach to the second primary {:.1f} km", r2_min * L / 1000.0));
+    out.ephemeris = cr3bp_earth_history(
+        table_samples(r.trajectory, s_.epoch), {}, {mu, L, T}, std::string(s_.system.name),
+        s_.epoch, {"targetkit periodic_orbit: one period of the " + s_.family + " orbit"});
     return out;
   }
 
@@ -142,8 +147,9 @@ class PeriodicOrbitRun final : public ProblemRun {
   OrbitSpec s_;
 };
 
-std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const Epoch& /*epoch*/) {
+std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const Epoch& epoch) {
   OrbitSpec s;
+  s.epoch = epoch;
   s.system = dynamics::cr3bp_system(root.string("system", {"earth-moon"}));
   s.family = root.string("family", {"lyapunov", "halo", "dro"});
   if (s.family != "dro") {

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <memory>
 
+#include "ephemeris_choice.hpp"
 #include "kinds.hpp"
+#include "oem_export.hpp"
 #include "targetkit/core/body.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
@@ -34,6 +36,7 @@ struct PropagateSpec {
   Body central = Body::Earth;
   bool j2 = false;
   std::vector<Body> third_bodies;
+  std::shared_ptr<const Ephemeris> ephemeris;  // for the ephemeris model
   std::string cr3bp_system;
   double cr3bp_mu = 0.0;
   Epoch epoch;
@@ -147,12 +150,11 @@ class PropagateRun final : public ProblemRun {
         out.block["events"] = run_events(model, 0.0, s_, b.radius, 1.0, 1.0, s_.epoch);
       phi = run_legs(model, 0.0, s_, 1.0, 1.0, 1.0, r, stats);
     } else {
-      AnalyticEphemeris eph;
       dynamics::EphemerisModelOptions o;
       o.central = s_.central;
       o.third_bodies = s_.third_bodies;
       o.central_j2 = s_.j2;
-      dynamics::EphemerisModel model(&eph, o);
+      dynamics::EphemerisModel model(s_.ephemeris.get(), o);
       if (!s_.events.empty()) {
         out.block["events"] = run_events(model, s_.epoch.tdb_seconds(), s_,
                                          body_data(s_.central).radius, 1.0, 1.0, s_.epoch);
@@ -168,6 +170,7 @@ class PropagateRun final : public ProblemRun {
                           {"position_m", {last[1], last[2], last[3]}},
                           {"velocity_mps", {last[4], last[5], last[6]}}};
     out.block["model"] = s_.model;
+    if (s_.ephemeris) out.block["ephemeris"] = s_.ephemeris->name();
     out.block["central_body"] = std::string(to_string(s_.central));
     out.block["final_state"] = fin;
     out.block["final_epoch"] = format_epoch(s_.epoch + s_.duration * ts, TimeScale::TDB, 3);
@@ -190,6 +193,18 @@ class PropagateRun final : public ProblemRun {
         fmt::format("final position [m]: {:.6f} {:.6f} {:.6f}", last[1], last[2], last[3]));
     out.summary.push_back(
         fmt::format("final velocity [m/s]: {:.9f} {:.9f} {:.9f}", last[4], last[5], last[6]));
+    const auto samples = table_samples(r.trajectory, s_.epoch);
+    if (s_.model != "cr3bp") {
+      out.ephemeris = inertial_history(samples, r.maneuvers, s_.central, "ICRF",
+                                       {"targetkit propagate: " + s_.model + " model"});
+    } else if (!s_.cr3bp_system.empty()) {
+      const auto sys = dynamics::cr3bp_system(s_.cr3bp_system);
+      out.ephemeris =
+          cr3bp_earth_history(samples, r.maneuvers, {sys.mu, sys.length_m, sys.time_s},
+                              s_.cr3bp_system, s_.epoch, {"targetkit propagate: cr3bp model"});
+    } else {
+      out.no_ephemeris_reason = "a CR3BP given by mu alone has no l*, t* (name a model.system)";
+    }
     return out;
   }
 
@@ -245,6 +260,7 @@ std::unique_ptr<ProblemRun> load_propagate(const ScenarioNode& root, const Epoch
                           body_data(s.central).radius / 1000.0));
     }
     s.duration = root.number("duration_s", Range{0.0, 1e10, true, false});
+    if (s.model == "ephemeris") s.ephemeris = read_ephemeris(model, s.epoch, s.duration);
   }
   s.stm = root.boolean_or("stm", false);
   if (root.has("events")) {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 
+#include "ephemeris_choice.hpp"
+#include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -26,11 +28,12 @@ constexpr double kDeg = constants::kDegToRad;
 
 class TargeterRun final : public ProblemRun {
  public:
-  TargeterRun(TeiMission mission, int samples) : mission_(std::move(mission)), samples_(samples) {}
+  TargeterRun(TeiMission mission, int samples, std::shared_ptr<const Ephemeris> ephemeris)
+      : mission_(std::move(mission)), samples_(samples), ephemeris_(std::move(ephemeris)) {}
 
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const TeiProblem pb = build_tei_problem(mission_, std::make_shared<AnalyticEphemeris>());
+    const TeiProblem pb = build_tei_problem(mission_, ephemeris_);
     if (ctx.progress) {
       ctx.progress(fmt::format("guess: {} patch points, conic ΔV {:.1f} + {:.1f} + {:.1f} m/s",
                                pb.guess.points.size(), pb.guess.conic_delta_v_mps[0],
@@ -158,12 +161,18 @@ class TargeterRun final : public ProblemRun {
         "entry: altitude {:.4f} km, longitude {:.5f} deg, azimuth {:.5f} deg, fpa {:.5f} deg",
         e.altitude_m / 1000.0, e.longitude_rad / kDeg, e.azimuth_rad / kDeg,
         e.flight_path_angle_rad / kDeg));
+    out.ephemeris = inertial_history(
+        table_samples(out.result.trajectory, mission_.epoch), out.result.maneuvers, Body::Earth,
+        "ICRF",
+        {"targetkit two_level_targeter (trans_earth_injection): Earth-centred states of "
+         "the Sun-Earth-Moon ephemeris model"});
     return out;
   }
 
  private:
   TeiMission mission_;
   int samples_;
+  std::shared_ptr<const Ephemeris> ephemeris_;
 };
 
 Vec3 vec_km(const ScenarioNode& n, std::string_view key) { return n.vec3(key) * 1000.0; }
@@ -271,6 +280,14 @@ class LowThrustRun final : public ProblemRun {
           st.guess_discontinuity.velocity * v_mps, st.reflight_position_gap * l_km,
           st.reflight_velocity_gap * v_mps));
     }
+    {
+      const auto& sys = options_.system;
+      const Epoch t0 = Epoch::from_tdb_seconds(options_.epoch_tdb_s);
+      out.ephemeris =
+          cr3bp_earth_history(table_samples(out.result.trajectory, t0), out.result.maneuvers,
+                              {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name), t0,
+                              {"targetkit two_level_targeter (l1_l2_low_thrust)"});
+    }
     return out;
   }
 
@@ -371,6 +388,18 @@ class CustomRun final : public ProblemRun {
     }
     out.summary.push_back(fmt::format("{} after {} iterations: {}", to_string(out.result.status),
                                       out.result.iterations, out.result.message));
+    if (cr3bp) {
+      const auto& sys = spec_.model.system;
+      out.ephemeris = cr3bp_earth_history(
+          table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
+          out.result.maneuvers, {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name),
+          Epoch::from_tdb_seconds(epoch_), {"targetkit two_level_targeter (custom, CR3BP)"});
+    } else {
+      out.ephemeris =
+          inertial_history(table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
+                           out.result.maneuvers, spec_.model.central, "ICRF",
+                           {"targetkit two_level_targeter (custom, two-body)"});
+    }
     return out;
   }
 
@@ -587,10 +616,11 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");
   m.epoch = epoch;
   // Model.
-  if (auto model = root.child_opt("model")) {
+  const auto model_node = root.child_opt("model");
+  if (const auto& model = model_node) {
     m.central = parse_body(model->string_or("central_body", "moon", {"moon", "earth"}));
     m.sun = model->boolean_or("sun", true);
-    (void)model->string_or("ephemeris", "analytic", {"analytic"});  // validated only
+    model->accept({"ephemeris"});  // read below, once the maneuver times are known
     m.ephemeris_cache_step_s =
         model->number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
     m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range{0.0, 1e-3, true, false});
@@ -707,7 +737,11 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   int samples = 40;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", 40, 2, 10000);
-  return std::make_unique<TargeterRun>(m, samples);
+  // The ephemeris must cover the departure search, the burns and the return.
+  const double span_s = m.tei1_delay_s + m.tei1_search_s + 2.0 * m.return_tof_s + 2.0 * 86400.0;
+  std::shared_ptr<const Ephemeris> eph = std::make_shared<AnalyticEphemeris>();
+  if (model_node) eph = read_ephemeris(*model_node, m.epoch, span_s);
+  return std::make_unique<TargeterRun>(m, samples, std::move(eph));
 }
 
 }  // namespace

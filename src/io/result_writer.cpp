@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/io/oem.hpp"
 
 namespace targetkit::io {
 
@@ -120,7 +121,8 @@ std::vector<std::string> remove_previous_results(const std::string& dir) {
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
-    const bool ours = name == "result.json" || name == "trajectory.csv" || name == "runs.csv" ||
+    const bool ours = name == "result.json" || name == "trajectory.csv" ||
+                      name == "trajectory.oem" || name == "runs.csv" ||
                       entry.path().extension() == ".png";
     if (ours && std::filesystem::remove(entry.path(), ec)) removed.push_back(name);
   }
@@ -158,6 +160,20 @@ std::vector<std::string> write_result_files(const std::string& dir, const nlohma
   if (bad)
     warnings.push_back(fmt::format("{} non-finite trajectory values written as empty fields", bad));
   return warnings;
+}
+
+bool write_trajectory_oem(const std::string& dir, const StateHistory& history, std::string& why) {
+  std::string text;
+  try {
+    text = format_oem(history);
+  } catch (const InputError& e) {
+    why = e.what();
+    return false;
+  }
+  std::ofstream out(dir + "/trajectory.oem");
+  if (!out) throw Error(fmt::format("cannot write '{}/trajectory.oem'", dir));
+  out << text;
+  return true;
 }
 
 }  // namespace targetkit::io

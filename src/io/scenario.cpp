@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -142,6 +143,14 @@ bool ScenarioNode::has(std::string_view key) const {
   impl_->requested.insert(std::string(key));
   const YAML::Node v = impl_->node[std::string(key)];
   return v.IsDefined() && !v.IsNull();
+}
+
+std::string ScenarioNode::relative_file(std::string_view key, std::string_view path) const {
+  const std::filesystem::path p{std::string(path)};
+  if (p.is_absolute() ||
+      (impl_->overridden && impl_->overridden->count(join_path(impl_->path, key))))
+    return p.string();
+  return (std::filesystem::path(impl_->file).parent_path() / p).string();
 }
 
 void ScenarioNode::fail(std::string_view key, const std::string& message) const {

@@ -1,10 +1,12 @@
-// AnalyticEphemeris::state, ChebyshevEphemeris::state, HermiteEphemerisCache::state (including
-// the first use of its lazily filled nodes) and the precomputed frame transforms must not
-// allocate (they run inside propagation steps). Global operator new is counted while a flag is set.
+// AnalyticEphemeris::state, ChebyshevEphemeris::state, SpkEphemeris::state,
+// HermiteEphemerisCache::state (including the first use of its lazily filled nodes) and the
+// precomputed frame transforms must not allocate (they run inside propagation steps). Global
+// operator new is counted while a flag is set.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <filesystem>
 #include <new>
 
 #include "targetkit/core/elements.hpp"
@@ -12,6 +14,8 @@
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/ephemeris/chebyshev_ephemeris.hpp"
 #include "targetkit/ephemeris/hermite_cache.hpp"
+#include "targetkit/ephemeris/spk.hpp"
+#include "targetkit/ephemeris/spk_writer.hpp"
 
 namespace {
 std::atomic<bool> g_counting{false};
@@ -38,6 +42,11 @@ TEST(NoAllocation, EphemerisAndFrames) {
   const ChebyshevEphemeris fit(eph, t, t + 86400.0 * 3);
   const HermiteEphemerisCache cache(std::make_shared<AnalyticEphemeris>(), t.tdb_seconds(),
                                     t.tdb_seconds() + 86400.0 * 3);
+  const std::string kernel =
+      (std::filesystem::temp_directory_path() / "targetkit_no_allocation.bsp").string();
+  write_spk_from_ephemeris(kernel, eph, t.tdb_seconds() - 86400.0, t.tdb_seconds() + 86400.0 * 3);
+  const SpkEphemeris spk(kernel);
+  std::filesystem::remove(kernel);
   double sink = 0.0;
   g_allocations = 0;
   g_counting = true;
@@ -46,6 +55,7 @@ TEST(NoAllocation, EphemerisAndFrames) {
     sink += base.state(Body::Sun, Body::Moon, t + k)(1);
     sink += base.position(Body::Earth, Body::Sun, t + k)(2);
     sink += fit.state(Body::Sun, Body::Moon, t + 1000.0 * k)(4);
+    sink += spk.state(Body::Sun, Body::Moon, t + 1000.0 * k)(3);    // three chained segments
     sink += cache.state(Body::Sun, Body::Moon, t + 1000.0 * k)(5);  // fills new nodes
     sink += icrf_to_itrf(x, rot)(3);
     sink += icrf_to_entry_jacobian(x, rot, EntryVelocity::EarthRelative)(0, 0);

@@ -100,6 +100,21 @@ Vec6 cr3bp_rotating_to_inertial(const Vec6& x_rotating, double t);
 /// Inverse of cr3bp_rotating_to_inertial.
 Vec6 cr3bp_inertial_to_rotating(const Vec6& x_inertial, double t);
 
+/// Nondimensional CR3BP rotating state at nondimensional time `t` -> dimensional state [m, m/s]
+/// centred on primary `primary` (1: the larger, at x = -mu; 2: the smaller, at x = 1 - mu), in
+/// inertial axes that coincide with the rotating ones at t = 0, expressed through `axes_at_t0`
+/// (columns: the rotating frame's x, y, z at t = 0 in the target frame's components; identity
+/// keeps the CR3BP inertial axes): r = A R3(-t) (rho - r_p) L, v = A R3(-t) (rho' + z x
+/// (rho - r_p)) L / T. @throws InputError for a primary other than 1 or 2 or a non-finite input.
+Vec6 cr3bp_rotating_to_primary_inertial(const Vec6& x_rotating, double t, const Cr3bpSystem& system,
+                                        int primary, const Mat3& axes_at_t0 = Mat3::Identity());
+
+/// Axes of the CR3BP rotating frame attached to the primaries' states (same center and axes,
+/// m and m/s): columns x = r12/|r12|, y = z x x, z = (r12 x v12)/|r12 x v12| with r12 = r2 - r1.
+/// These are the axes cr3bp_rotating_to_icrf uses. @throws InputError when the primaries
+/// coincide or move along their joining line.
+Mat3 cr3bp_rotating_axes(const Vec6& primary1, const Vec6& primary2);
+
 /// Nondimensional -> dimensional state (same frame): r * L, v * L / T.
 Vec6 cr3bp_to_dimensional(const Vec6& x_nondimensional, const Cr3bpSystem& system);
 /// Dimensional -> nondimensional state (same frame): r / L, v * T / L.

@@ -7,8 +7,10 @@
 
 namespace targetkit {
 
-/// "analytic" -> AnalyticEphemeris. "spk:<path>" is reserved for JPL SPK kernels.
-/// @throws InputError for an unknown name, or for "spk:..." (not available yet).
+/// "analytic" -> AnalyticEphemeris; "spk:PATH" -> SpkEphemeris reading the JPL SPK kernel at
+/// PATH (as given: a scenario resolves it against its own directory first).
+/// @throws InputError for an unknown name, an empty path, or as SpkEphemeris (missing file,
+/// not an SPK kernel).
 std::unique_ptr<Ephemeris> make_ephemeris(std::string_view model);
 
 }  // namespace targetkit

@@ -5,10 +5,12 @@
 #include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "targetkit/core/result.hpp"
+#include "targetkit/core/state_history.hpp"
 #include "targetkit/io/scenario.hpp"
 
 namespace targetkit::io {
@@ -28,6 +30,11 @@ struct RunOutput {
   nlohmann::json block = nlohmann::json::object();
   /// Short human summary lines for the terminal.
   std::vector<std::string> summary;
+  /// The trajectory as an orbit ephemeris (centre, axes, segments at maneuvers), written as
+  /// trajectory.oem. Empty when the kind's trajectory has no such form.
+  std::optional<StateHistory> ephemeris;
+  /// Why there is no ephemeris (said on stderr), when `ephemeris` is empty.
+  std::string no_ephemeris_reason;
 };
 
 /// A validated problem, ready to solve.

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "targetkit/core/result.hpp"
+#include "targetkit/core/state_history.hpp"
 
 namespace targetkit::io {
 
@@ -31,11 +32,17 @@ std::vector<std::string> sanitize_non_finite(nlohmann::json& doc);
 /// @throws InputError naming the directory and the reason.
 void check_output_dir(const std::string& dir);
 
-/// Removes what an earlier run or plot left in `dir` (result.json, trajectory.csv, runs.csv and
-/// *.png), so that the directory holds only this run's files. Returns the names removed.
+/// Removes what an earlier run or plot left in `dir` (result.json, trajectory.csv,
+/// trajectory.oem, runs.csv and *.png), so that the directory holds only this run's files. Returns
+/// the names removed.
 std::vector<std::string> remove_previous_results(const std::string& dir);
 
 std::vector<std::string> write_result_files(const std::string& dir, const nlohmann::json& doc,
                                             const TrajectoryTable& trajectory);
+
+/// Writes DIR/trajectory.oem (CCSDS OEM, io/oem.hpp). Returns false and the reason in `why`
+/// when the history cannot be an OEM (e.g. its time runs backwards); nothing is written then.
+/// @throws Error if the file cannot be written.
+bool write_trajectory_oem(const std::string& dir, const StateHistory& history, std::string& why);
 
 }  // namespace targetkit::io

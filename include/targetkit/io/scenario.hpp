@@ -80,6 +80,10 @@ class ScenarioNode {
   /// child obtained from this node.
   void finish() const;
 
+  /// A file path named in the scenario, relative to the scenario file's directory (absolute paths
+  /// and paths given through --set are returned as they are).
+  [[nodiscard]] std::string relative_file(std::string_view key, std::string_view path) const;
+
   /// Error at this node's key: "FILE:LINE: KEYPATH: MESSAGE".
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
 
