@@ -129,10 +129,13 @@ class MultiburnRun final : public ProblemRun {
     }
     // The transfer is posed about one body by its GM: the Earth's (to 1e-4) makes it Earth-centred.
     if (std::abs(p_.mu / constants::kGmEarth - 1.0) < 1e-4) {
-      out.ephemeris = inertial_history(
-          table_samples(out.result.trajectory, epoch_), out.result.maneuvers, Body::Earth, "ICRF",
-          {"targetkit multiburn_optimization (OPBURN): inverse-square gravity about the Earth; the "
-           "axes are the inertial axes the scenario's states are given in, taken as ICRF"});
+      attach_ephemeris(out, [&] {
+        return inertial_history(
+            table_samples(out.result.trajectory, epoch_), out.result.maneuvers, Body::Earth, "ICRF",
+            {"targetkit multiburn_optimization (OPBURN): inverse-square gravity about the Earth; "
+             "the "
+             "axes are the inertial axes the scenario's states are given in, taken as ICRF"});
+      });
     } else {
       out.no_ephemeris_reason = fmt::format(
           "the central body (GM {} m^3/s^2) is not the Earth, so the OEM has no CENTER_NAME",

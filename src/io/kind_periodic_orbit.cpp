@@ -137,9 +137,11 @@ class PeriodicOrbitRun final : public ProblemRun {
         orbit.period, orbit.period * T / 86400.0, orbit.jacobi, orbit.stability_index));
     out.summary.push_back(
         fmt::format("closest approach to the second primary {:.1f} km", r2_min * L / 1000.0));
-    out.ephemeris = cr3bp_earth_history(
-        table_samples(r.trajectory, s_.epoch), {}, {mu, L, T}, std::string(s_.system.name),
-        s_.epoch, {"targetkit periodic_orbit: one period of the " + s_.family + " orbit"});
+    attach_ephemeris(out, [&] {
+      return cr3bp_earth_history(
+          table_samples(r.trajectory, s_.epoch), {}, {mu, L, T}, std::string(s_.system.name),
+          s_.epoch, {"targetkit periodic_orbit: one period of the " + s_.family + " orbit"});
+    });
     return out;
   }
 

@@ -195,13 +195,16 @@ class PropagateRun final : public ProblemRun {
         fmt::format("final velocity [m/s]: {:.9f} {:.9f} {:.9f}", last[4], last[5], last[6]));
     const auto samples = table_samples(r.trajectory, s_.epoch);
     if (s_.model != "cr3bp") {
-      out.ephemeris = inertial_history(samples, r.maneuvers, s_.central, "ICRF",
-                                       {"targetkit propagate: " + s_.model + " model"});
+      attach_ephemeris(out, [&] {
+        return inertial_history(samples, r.maneuvers, s_.central, "ICRF",
+                                {"targetkit propagate: " + s_.model + " model"});
+      });
     } else if (!s_.cr3bp_system.empty()) {
       const auto sys = dynamics::cr3bp_system(s_.cr3bp_system);
-      out.ephemeris =
-          cr3bp_earth_history(samples, r.maneuvers, {sys.mu, sys.length_m, sys.time_s},
-                              s_.cr3bp_system, s_.epoch, {"targetkit propagate: cr3bp model"});
+      attach_ephemeris(out, [&] {
+        return cr3bp_earth_history(samples, r.maneuvers, {sys.mu, sys.length_m, sys.time_s},
+                                   s_.cr3bp_system, s_.epoch, {"targetkit propagate: cr3bp model"});
+      });
     } else {
       out.no_ephemeris_reason = "a CR3BP given by mu alone has no l*, t* (name a model.system)";
     }

@@ -161,11 +161,13 @@ class TargeterRun final : public ProblemRun {
         "entry: altitude {:.4f} km, longitude {:.5f} deg, azimuth {:.5f} deg, fpa {:.5f} deg",
         e.altitude_m / 1000.0, e.longitude_rad / kDeg, e.azimuth_rad / kDeg,
         e.flight_path_angle_rad / kDeg));
-    out.ephemeris = inertial_history(
-        table_samples(out.result.trajectory, mission_.epoch), out.result.maneuvers, Body::Earth,
-        "ICRF",
-        {"targetkit two_level_targeter (trans_earth_injection): Earth-centred states of "
-         "the Sun-Earth-Moon ephemeris model"});
+    attach_ephemeris(out, [&] {
+      return inertial_history(
+          table_samples(out.result.trajectory, mission_.epoch), out.result.maneuvers, Body::Earth,
+          "ICRF",
+          {"targetkit two_level_targeter (trans_earth_injection): Earth-centred states of "
+           "the Sun-Earth-Moon ephemeris model"});
+    });
     return out;
   }
 
@@ -283,10 +285,11 @@ class LowThrustRun final : public ProblemRun {
     {
       const auto& sys = options_.system;
       const Epoch t0 = Epoch::from_tdb_seconds(options_.epoch_tdb_s);
-      out.ephemeris =
-          cr3bp_earth_history(table_samples(out.result.trajectory, t0), out.result.maneuvers,
-                              {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name), t0,
-                              {"targetkit two_level_targeter (l1_l2_low_thrust)"});
+      attach_ephemeris(out, [&] {
+        return cr3bp_earth_history(table_samples(out.result.trajectory, t0), out.result.maneuvers,
+                                   {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name), t0,
+                                   {"targetkit two_level_targeter (l1_l2_low_thrust)"});
+      });
     }
     return out;
   }
@@ -390,15 +393,19 @@ class CustomRun final : public ProblemRun {
                                       out.result.iterations, out.result.message));
     if (cr3bp) {
       const auto& sys = spec_.model.system;
-      out.ephemeris = cr3bp_earth_history(
-          table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
-          out.result.maneuvers, {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name),
-          Epoch::from_tdb_seconds(epoch_), {"targetkit two_level_targeter (custom, CR3BP)"});
+      attach_ephemeris(out, [&] {
+        return cr3bp_earth_history(
+            table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
+            out.result.maneuvers, {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name),
+            Epoch::from_tdb_seconds(epoch_), {"targetkit two_level_targeter (custom, CR3BP)"});
+      });
     } else {
-      out.ephemeris =
-          inertial_history(table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
-                           out.result.maneuvers, spec_.model.central, "ICRF",
-                           {"targetkit two_level_targeter (custom, two-body)"});
+      attach_ephemeris(out, [&] {
+        return inertial_history(
+            table_samples(out.result.trajectory, Epoch::from_tdb_seconds(epoch_)),
+            out.result.maneuvers, spec_.model.central, "ICRF",
+            {"targetkit two_level_targeter (custom, two-body)"});
+      });
     }
     return out;
   }

@@ -6,9 +6,11 @@
 #include <vector>
 
 #include "targetkit/core/body.hpp"
+#include "targetkit/core/error.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/core/result.hpp"
 #include "targetkit/core/state_history.hpp"
+#include "targetkit/io/problem_kind.hpp"
 
 namespace targetkit::io {
 
@@ -36,5 +38,17 @@ StateHistory cr3bp_earth_history(const std::vector<StateSample>& rotating_sample
                                  const std::vector<ManeuverRecord>& maneuvers,
                                  const Cr3bpSystem& system, const std::string& system_name,
                                  const Epoch& epoch0, std::vector<std::string> notes);
+
+/// Sets out.ephemeris to build(); a trajectory that cannot be an OEM (its time decreases, a
+/// value is not finite) leaves it empty with the reason, so the run still succeeds.
+template <class Build>
+void attach_ephemeris(RunOutput& out, Build&& build) {
+  try {
+    out.ephemeris = build();
+  } catch (const InputError& e) {
+    out.ephemeris.reset();
+    out.no_ephemeris_reason = e.what();
+  }
+}
 
 }  // namespace targetkit::io

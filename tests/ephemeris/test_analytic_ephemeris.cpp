@@ -134,15 +134,13 @@ TEST(AnalyticEphemeris, FactoryAndErrors) {
     (void)make_ephemeris("de440");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(), "ephemeris 'de440' is not known (expected 'analytic')");
+    EXPECT_STREQ(e.what(), "ephemeris 'de440' is not known (expected 'analytic' or 'spk:PATH')");
   }
   try {
     (void)make_ephemeris("spk:de440.bsp");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_STREQ(e.what(),
-                 "ephemeris 'spk:de440.bsp': JPL SPK kernels are not supported yet (expected "
-                 "'analytic')");
+    EXPECT_STREQ(e.what(), "spk 'de440.bsp': cannot be opened: No such file or directory");
   }
   EXPECT_THROW(AnalyticEphemeris().state(Body::Moon, Body::Earth, Epoch::from_tdb_seconds(NAN)),
                InputError);
