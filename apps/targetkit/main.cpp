@@ -111,7 +111,7 @@ void print_history_entry(std::FILE* stream, const IterationRecord& h) {
 // The one rendering of a run's outcome: status line, the solver's message, the kind's summary,
 // maneuvers, constraints, files. Each fact once.
 void print_summary(const Loaded& l, const io::RunOutput& out, double wall,
-                   const std::string& out_dir) {
+                   const std::string& out_dir, bool oem_written) {
   const auto& r = out.result;
   fmt::print("{} ({}): {}{} in {:.3f} s\n", l.name, l.kind, to_string(r.status),
              r.iterations > 0 ? fmt::format(" after {} iterations", r.iterations) : "", wall);
@@ -127,7 +127,8 @@ void print_summary(const Loaded& l, const io::RunOutput& out, double wall,
     fmt::print("  {:<32} {:>16.9g}  {:<28} {}\n", c.name, c.achieved, describe_requirement(c),
                c.satisfied ? "ok" : "NOT MET");
   }
-  fmt::print("  wrote {}/result.json and {}/trajectory.csv\n", out_dir, out_dir);
+  fmt::print("  wrote {}/result.json, {}/trajectory.csv{}\n", out_dir, out_dir,
+             oem_written ? fmt::format(" and {}/trajectory.oem", out_dir) : std::string());
 }
 
 /// A solved problem, rendered as result.json.
@@ -200,10 +201,18 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
   const io::RunOutput& out = result.out;
   if (!p.root()) return exit_code_of(out.result);
   auto warnings = io::write_result_files(out_dir, result.doc, out.result.trajectory);
+  bool oem_written = false;
+  if (out.ephemeris) {
+    std::string why;
+    oem_written = io::write_trajectory_oem(out_dir, *out.ephemeris, why);
+    if (!oem_written) warnings.push_back("trajectory.oem not written: " + why);
+  } else if (!out.no_ephemeris_reason.empty()) {
+    warnings.push_back("trajectory.oem not written: " + out.no_ephemeris_reason);
+  }
   warnings.insert(warnings.end(), result.warnings.begin(), result.warnings.end());
   const double wall = result.wall_time_s;
   const bool solved = out.result.status == SolveStatus::Converged;
-  if (!quiet) print_summary(l, out, wall, out_dir);
+  if (!quiet) print_summary(l, out, wall, out_dir, oem_written);
   std::fflush(stdout);  // the summary before the history tail on stderr
   for (const auto& w : warnings) fmt::print(stderr, "warning: {}\n", w);
   // The iteration history: all of it with --verbose; after a failure the last entries only

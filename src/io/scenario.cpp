@@ -153,6 +153,14 @@ bool ScenarioNode::overridden(std::string_view key) const {
   return impl_->overridden && impl_->overridden->count(join_path(impl_->path, key)) > 0;
 }
 
+std::string ScenarioNode::relative_file(std::string_view key, std::string_view path) const {
+  const std::filesystem::path p{std::string(path)};
+  if (p.is_absolute() ||
+      (impl_->overridden && impl_->overridden->count(join_path(impl_->path, key))))
+    return p.string();
+  return (std::filesystem::path(impl_->file).parent_path() / p).string();
+}
+
 void ScenarioNode::fail(std::string_view key, const std::string& message) const {
   const std::string full = join_path(impl_->path, key);
   if (impl_->overridden && impl_->overridden->count(full)) {
@@ -808,8 +816,7 @@ std::string ScenarioNode::file_path(std::string_view key) const {
   const std::string value = string(key);
   if (value.empty()) fail(key, "expected a file name, found an empty string");
   namespace fs = std::filesystem;
-  fs::path p(value);
-  if (p.is_relative()) p = fs::path(impl_->file).parent_path() / p;
+  const fs::path p(relative_file(key, value));
   std::error_code ec;
   if (!fs::exists(p, ec))
     fail(key, fmt::format("the file '{}' does not exist (relative paths start at the scenario "

@@ -78,8 +78,9 @@ class ScenarioNode {
   [[nodiscard]] std::vector<ScenarioNode> children(std::string_view key) const;
   /// Whether `key` holds a sequence (lets a key take either a list or a mapping form).
   [[nodiscard]] bool is_sequence(std::string_view key) const;
-  /// A file named by a string value, relative to the scenario file's directory (absolute paths
-  /// as given). @throws InputError if missing, empty, or the file does not exist.
+  /// A file named by a string value, resolved by relative_file (relative to the scenario file's
+  /// directory; absolute paths and --set paths as given). @throws InputError if missing, empty,
+  /// or the file does not exist.
   [[nodiscard]] std::string file_path(std::string_view key) const;
   /// Keys present in this mapping (in file order).
   [[nodiscard]] std::vector<std::string> keys() const;
@@ -94,6 +95,9 @@ class ScenarioNode {
   /// True when the value at `key` was given with --set (for a check between two keys, to blame
   /// the one the user just changed).
   [[nodiscard]] bool overridden(std::string_view key) const;
+  /// A file path named in the scenario, relative to the scenario file's directory (absolute paths
+  /// and paths given through --set are returned as they are).
+  [[nodiscard]] std::string relative_file(std::string_view key, std::string_view path) const;
 
   /// Error at this node's key: "FILE:LINE: KEYPATH: MESSAGE".
   [[noreturn]] void fail(std::string_view key, const std::string& message) const;
