@@ -78,11 +78,14 @@ else()
 endif()
 
 add_executable(targetkit apps/targetkit/main.cpp)
-target_link_libraries(targetkit PRIVATE targetkit::targetkit CLI11::CLI11 fmt::fmt)
 if(TARGETKIT_HAVE_MPI)
-  target_link_libraries(targetkit PRIVATE tk_sim_mpi)
+  # OpenMPI first among the executable's libraries: Debian's sequential MUMPS (linked by Ipopt)
+  # exports stub MPI_Init / MPI_Comm_rank / MPI_Finalize, and a library listed before libmpi
+  # would shadow OpenMPI's symbols (every rank would be rank 0). CliTest Campaigns.* catch it.
+  target_link_libraries(targetkit PRIVATE MPI::MPI_CXX tk_sim_mpi)
   target_compile_definitions(targetkit PRIVATE TARGETKIT_HAVE_MPI=1)
 endif()
+target_link_libraries(targetkit PRIVATE targetkit::targetkit CLI11::CLI11 fmt::fmt)
 target_compile_options(targetkit PRIVATE -Wall -Wextra -Wpedantic)
 
 if(TARGETKIT_BUILD_TESTS)

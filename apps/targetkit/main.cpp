@@ -1,8 +1,8 @@
 // targetkit: command-line front end. Loads a scenario, runs its problem kind (or the sweep of a
 // scenario with a `sweep:` block), writes result.json / trajectory.csv, renders plots. Exit
 // codes: 0 solved, 1 not converged, infeasible, constraints not met or a numerical failure
-// (NumericalError), 2 bad input, 3 internal error. Started by mpirun, the ranks split a campaign; rank 0 writes the
-// files and prints, the others are silent.
+// (NumericalError), 2 bad input, 3 internal error. Started by mpirun, the ranks split a campaign;
+// rank 0 writes the files and prints, the others are silent.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spawn.h>
@@ -146,8 +146,8 @@ Solved solve_loaded(Loaded& l, const std::string& path, const std::vector<std::s
   s.out = l.run->solve(ctx);
   flag_unmet_constraints(s.out.result);  // a reported constraint not met is not a success
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  io::ResultMeta meta{l.name,         path,      l.kind, l.epoch, s.wall_time_s,
-                      overrides,      io::sha256_hex(l.doc.text())};
+  io::ResultMeta meta{
+      l.name, path, l.kind, l.epoch, s.wall_time_s, overrides, io::sha256_hex(l.doc.text())};
   s.doc = io::result_to_json(s.out.result, meta, s.out.block);
   for (const auto& w : s.doc["warnings"]) s.warnings.push_back(w.get<std::string>());
   return s;
@@ -385,7 +385,13 @@ int cmd_sweep(const Process& p, const std::string& path, const std::string& out_
   nlohmann::json table = nlohmann::json::array();
   for (const auto& r : rows) table.push_back(io::to_json(r));
   block["rows"] = table;
-  io::ResultMeta meta{name, path, "sweep", Epoch::from_tdb_seconds(0.0), wall};
+  io::ResultMeta meta{name,
+                      path,
+                      "sweep",
+                      Epoch::from_tdb_seconds(0.0),
+                      wall,
+                      overrides,
+                      io::sha256_hex(io::ScenarioDocument::load(path, {}).text())};
   {
     const auto doc = io::result_to_json(summary, meta, block);
     std::ofstream f(out_dir + "/result.json");
@@ -412,20 +418,26 @@ int cmd_check_sweep(const std::string& path, const std::vector<std::string>& ove
   const std::string name = root.string("name");
   const std::string kind = root.string("problem");
   const io::SweepSpec spec = io::read_sweep(root.child("sweep"));
-  std::size_t bad = 0;
+  // A point that is bad input is recorded as such by `run` without stopping the sweep: named
+  // here as a warning. When every point is bad the sweep itself is (a misspelled axis).
+  std::vector<std::string> bad;
   for (const auto& point : spec.points) {
     std::vector<std::string> o = overrides;
     o.insert(o.end(), point.overrides.begin(), point.overrides.end());
     try {
       (void)load(path, o, true);
     } catch (const InputError& e) {
-      ++bad;
-      fmt::print(stderr, "error: sweep point {} [{}]: {}\n", point.index, describe_point(point),
-                 e.what());
+      bad.push_back(
+          fmt::format("sweep point {} [{}]: {}", point.index, describe_point(point), e.what()));
     }
   }
-  if (bad) return kExitBadInput;
-  fmt::print("{}: valid sweep of {} {} points over '{}'\n", path, spec.points.size(), kind, name);
+  const bool all_bad = !bad.empty() && bad.size() == spec.points.size();
+  for (const auto& b : bad) fmt::print(stderr, "{}: {}\n", all_bad ? "error" : "warning", b);
+  if (all_bad) return kExitBadInput;
+  fmt::print("{}: valid sweep of {} {} points over '{}'{}\n", path, spec.points.size(), kind, name,
+             bad.empty()
+                 ? std::string()
+                 : fmt::format(" ({} of them bad input, to be recorded as bad_input)", bad.size()));
   return kExitSolved;
 }
 int cmd_check(const std::string& path, const std::vector<std::string>& overrides) {

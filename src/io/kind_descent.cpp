@@ -4,8 +4,8 @@
 // Scenario keys: docs/methods-sim.md (merged into docs/scenarios.md).
 #include <fmt/format.h>
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -8,8 +8,8 @@
 #include <functional>
 #include <memory>
 
-#include "kinds.hpp"
 #include "ephemeris_choice.hpp"
+#include "kinds.hpp"
 #include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"

@@ -86,6 +86,9 @@ Proc targetkit(int ranks, std::vector<std::string> args, const fs::path& log) {
 nlohmann::json without_execution_record(nlohmann::json j) {
   j.erase("wall_time_s");
   j.erase("message");
+  // The --set arguments of the run (they differ in monte_carlo.threads).
+  EXPECT_TRUE(j.at("scenario").contains("overrides"));
+  j.at("scenario").erase("overrides");
   auto& mc = j.at("landing_monte_carlo").at("monte_carlo");
   for (const char* k : {"wall_time_s", "runs_per_s", "threads", "ranks"}) {
     EXPECT_TRUE(mc.contains(k)) << k;
@@ -262,6 +265,7 @@ TEST_F(Campaigns, SweepWritesOneRowPerPointAndRecordsFailures) {
     for (auto* j : {&a, &b}) {
       j->erase("wall_time_s");
       j->at("scenario").erase("path");
+      j->at("scenario").erase("sha256");  // the sweep file has a sweep block, the single one not
     }
     EXPECT_EQ(a, b);
   }
@@ -299,13 +303,19 @@ TEST_F(Campaigns, SweepOnTwoRanksGivesTheSameTable) {
 #endif
 }
 
-// The shipped sweep scenario is valid, and so is each of its points.
+// The shipped sweep scenario is valid; its one point whose burn estimates need more propellant
+// than the vehicle has (200 kN, two burns) is named as a warning (run records it as bad_input).
 TEST_F(Campaigns, ShippedSweepScenarioChecks) {
   const Proc r =
       targetkit(0, {"check", std::string(TK_SOURCE_DIR) + "/scenarios/geo-transfer-sweep.yaml"},
                 dir_ / "c.log");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("valid sweep of 8 multiburn_optimization points"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("(1 of them bad input, to be recorded as bad_input)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warning: sweep point 6 [vehicle.thrust_N=200000 burn_plan=two_burn]"),
+            std::string::npos)
       << r.out;
 }
 
@@ -325,7 +335,7 @@ TEST_F(Campaigns, BadSweepBlockIsBadInput) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("error: sweep point 0 [duration_s=1000 sampels=11]: "), std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("key 'sampels' does not exist in the scenario (did you mean 'samples'?)"),
+  EXPECT_NE(r.out.find("--set sampels: unknown key 'sampels': did you mean 'samples'?"),
             std::string::npos)
       << r.out;
 }
