@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages Targetkit needs (as root), skipping apt-get update
-# when everything is already present, then configures and builds in Release.
+# when everything is already present, then configures and builds in Release (all targets, or
+# the targets given as arguments).
 set -euo pipefail
 PKGS=(g++ cmake make pkg-config libeigen3-dev liberfa-dev libyaml-cpp-dev nlohmann-json3-dev
       libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev libboost-dev
@@ -19,4 +20,10 @@ if ((${#missing[@]})); then
 fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-cmake --build "$root/build" -j"$(nproc)"
+# With arguments, only those targets (the README's first command builds the CLI alone and runs
+# the flagship in minutes); without, everything: the libraries, the CLI, the tests, the benchmarks.
+if (($# > 0)); then
+  cmake --build "$root/build" -j"$(nproc)" --target "$@"
+else
+  cmake --build "$root/build" -j"$(nproc)"
+fi
