@@ -559,6 +559,18 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   return std::make_unique<LowThrustRun>(o, samples);
 }
 
+// Node spacing of the Hermite ephemeris cache: 0 (no cache) or [60, 86400] s (a spacing below a
+// minute only costs memory and time; a denormal one never ends).
+double read_cache_step(const ScenarioNode& model) {
+  const double step = model.number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
+  if (step != 0.0 && step < 60.0) {
+    model.fail(
+        "ephemeris_cache_step_s",
+        fmt::format("expected 0 (no cache) or a spacing in [60, 86400] s, found {:g}", step));
+  }
+  return step;
+}
+
 // Entry-interface targets (TEI case and the custom entry_interface constraint): geodetic
 // altitude, east longitude, azimuth and flight-path angle, the velocity they refer to, and the
 // tolerances.
@@ -758,10 +770,8 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     if (!root.has("epoch")) root.fail("epoch", "the ephemeris model needs an epoch");
     m.central = parse_body(model.string_or("central_body", "earth", {"earth", "moon"}));
     m.sun = model.boolean_or("sun", true);
-    (void)model.string_or("ephemeris", "analytic", {"analytic"});
-    m.ephemeris = std::make_shared<AnalyticEphemeris>();
-    m.ephemeris_cache_step_s =
-        model.number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
+    model.accept({"ephemeris"});  // read once the patch points' span is known
+    m.ephemeris_cache_step_s = read_cache_step(model);
     m.time_origin = epoch.tdb_seconds();
     m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model.number_or("abs_tol_m", 1e-7, Range::positive());
@@ -901,6 +911,10 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
       (void)e.number("isp_s", Range::positive());
       (void)e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
     }
+  }
+  if (m.type == CustomModelSpec::Type::Ephemeris) {
+    // The ephemeris must cover the patch points (analytic, or an SPK kernel: read_ephemeris).
+    m.ephemeris = read_ephemeris(model, epoch, spec.points.back().t - m.time_origin);
   }
   // The CR3BP's mass unit is the initial mass (cr3bp_engine): the mass state starts at 1.
   spec.mass_unit_kg = cr3bp && mass > 0.0 ? mass : 1.0;
@@ -1045,14 +1059,7 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
     m.central = parse_body(model->string_or("central_body", "moon", {"moon", "earth"}));
     m.sun = model->boolean_or("sun", true);
     model->accept({"ephemeris"});  // read below, once the maneuver times are known
-    m.ephemeris_cache_step_s =
-        model->number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
-    if (m.ephemeris_cache_step_s != 0.0 && m.ephemeris_cache_step_s < 60.0) {
-      // A node spacing below a minute only costs memory and time (a denormal one never ends).
-      model->fail("ephemeris_cache_step_s",
-                  fmt::format("expected 0 (no cache) or a spacing in [60, 86400] s, found {:g}",
-                              m.ephemeris_cache_step_s));
-    }
+    m.ephemeris_cache_step_s = read_cache_step(*model);
     m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model->number_or("abs_tol_m", 1e-7, Range::positive());
   }

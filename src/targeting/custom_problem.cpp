@@ -103,12 +103,15 @@ TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec, std::string
       case Type::Propellant:
         tlt.add_constraint(std::make_shared<PropellantBudget>(c.value, c.tolerance));
         break;
-      case Type::EpochBounds:
-        tlt.add_constraint(std::make_shared<EpochBounds>(
-            c.point, c.lower ? std::optional<double>(*c.lower + spec.model.time_origin) : c.lower,
-            c.upper ? std::optional<double>(*c.upper + spec.model.time_origin) : c.upper,
-            c.tolerance));
-        break;
+      case Type::EpochBounds: {
+        // The file's bounds count from the scenario's epoch, patch-point epochs from time_origin.
+        const auto shift = [&](std::optional<double> b) {
+          if (b) *b += spec.model.time_origin;
+          return b;
+        };
+        tlt.add_constraint(
+            std::make_shared<EpochBounds>(c.point, shift(c.lower), shift(c.upper), c.tolerance));
+      } break;
       case Type::EntryInterface: {
         if (spec.model.type != CustomModelSpec::Type::Ephemeris)
           throw InputError(

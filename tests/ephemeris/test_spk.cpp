@@ -148,6 +148,21 @@ std::vector<std::string> run_jplephem(const std::string& kernel, const std::vect
   return lines;
 }
 
+// One line of spk_jplephem.py's output: target, center, TDB seconds, state [km, km/s].
+struct JplephemRow {
+  int target = 0, center = 0;
+  double t = 0.0;
+  Vec6 state = Vec6::Zero();
+};
+JplephemRow parse_jplephem_row(const std::string& line) {
+  std::istringstream in(line);
+  JplephemRow r;
+  in >> r.target >> r.center >> r.t;
+  for (int c = 0; c < 6; ++c) in >> r.state[c];
+  EXPECT_FALSE(in.fail()) << "not a jplephem row: " << line;
+  return r;
+}
+
 void agree_with_jplephem(int type) {
   const std::string path = make_kernel("tk_spk_jpl" + std::to_string(type) + ".bsp", type);
   const SpkEphemeris spk(path);
@@ -159,12 +174,10 @@ void agree_with_jplephem(int type) {
   const auto lines = run_jplephem(path, epochs);
   ASSERT_EQ(lines.size(), 3 * epochs.size());
   for (const auto& l : lines) {
-    std::istringstream in(l);
-    int target = 0, center = 0;
-    double t = 0.0;
-    Vec6 ref;
-    in >> target >> center >> t;
-    for (int c = 0; c < 6; ++c) in >> ref[c];
+    const JplephemRow row = parse_jplephem_row(l);
+    const int target = row.target, center = row.center;
+    const double t = row.t;
+    const Vec6& ref = row.state;
     const Vec6 ours = spk.state_naif(target, center, t) / 1000.0;  // km, km/s
     for (int c = 0; c < 3; ++c) {
       // The same polynomial evaluated twice: equal to rounding (1e-14 of the magnitude).
@@ -250,12 +263,10 @@ TEST(Spk, De440WhenPresent) {
   const auto lines = run_jplephem(path, epochs);
   ASSERT_FALSE(lines.empty());
   for (const auto& l : lines) {
-    std::istringstream in(l);
-    int target = 0, center = 0;
-    double t = 0.0;
-    Vec6 ref;
-    in >> target >> center >> t;
-    for (int c = 0; c < 6; ++c) in >> ref[c];
+    const JplephemRow row = parse_jplephem_row(l);
+    const int target = row.target, center = row.center;
+    const double t = row.t;
+    const Vec6& ref = row.state;
     const Vec6 ours = spk.state_naif(target, center, t) / 1000.0;
     EXPECT_LT((ours.head<3>() - ref.head<3>()).norm(), 1e-14 * ref.head<3>().norm() + 1e-9) << l;
   }

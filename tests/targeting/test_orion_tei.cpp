@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "orion_mission.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
@@ -21,23 +22,7 @@ using namespace targetkit;
 using namespace targetkit::targeting;
 constexpr double kDeg = constants::kDegToRad;
 
-TeiMission orion_mission() {
-  TeiMission m;
-  m.epoch = parse_epoch("2024-04-04T15:30:00 TDT");
-  // Section IV, "State (J2000 Moon-centered inertial frame)" [km, km/s].
-  m.initial_state_moon << -1236.7970783385588e3, 1268.1142350088496e3, 468.38317094160635e3,
-      0.0329108058365355e3, 0.589269803607714e3, -1.528058717568413e3;
-  m.initial_mass_kg = 20339.9;
-  m.isp_s = 326.0;
-  // Section IV terminal targets.
-  m.entry.altitude_m = 121.92e3;
-  m.entry.longitude_rad = 175.6365 * kDeg;
-  m.entry.azimuth_rad = 49.3291 * kDeg;
-  m.entry.flight_path_angle_rad = -5.86 * kDeg;
-  m.entry.velocity = EntryVelocity::Inertial;
-  m.max_delta_v_sum_mps = 1400.0;
-  return m;
-}
+using test::orion_mission;
 
 struct Solved {
   TeiProblem pb;
