@@ -10,6 +10,12 @@ thrust arc as an arrow (length by throttle), the two Lyapunov orbits, the Moon a
 (their Fig 9); lle_weights.png, the normalized local-Lyapunov-exponent weight of every patch
 point (their Fig 8); history.png, the constraint norm per iteration of both re-targetings.
 
+EM-1-like DRO mission (York & Howell, case dro_mission): mission.png, the finite-burn answer in
+the rotating frame with the burns in red and their names, the impulsive reference dashed, the
+DRO, the Earth and the Moon, and a close-up of the Moon (their Fig 10); with a continuation,
+family.png, the family's trajectories coloured by T_max, and family_propellant.png, the
+propellant against T_max (log axis) with the Isp steps marked.
+
 Optimized impulsive plans (block `optimization.primer`): primer.png, Lawden's primer-vector
 magnitude against time with the impulses marked, the |p| = 1 line and the largest value between
 impulses; the coasts before the first and after the last impulse dashed (extrapolated costate)."""
@@ -139,10 +145,128 @@ def plot_primer(d, primer):
     return [p]
 
 
+def plot_dro(d, res, block):
+    name = res.get("scenario", {}).get("name", "")
+    sysb = block.get("system", {})
+    l_km, mu = sysb.get("length_km", 1.0), sysb.get("mu", 0.0)
+    moon_x, earth_x = (1 - mu) * l_km, -mu * l_km
+    fin = block.get("finite", {})
+    imp = block.get("impulsive", {})
+    written = []
+
+    def draw(ax, zoom):
+        dro = block.get("dro", {}).get("path")
+        if dro:
+            ax.plot(dro["x_km"], dro["y_km"], lw=0.8, color="tab:green", label="DRO")
+        ip = imp.get("path")
+        if ip:
+            ax.plot(ip["x_km"], ip["y_km"], lw=0.8, ls="--", color="0.5", label="impulsive reference")
+        p = fin.get("path")
+        if p:
+            x, y, on = p["x_km"], p["y_km"], p["thrusting"]
+            ax.plot(x, y, lw=1.0, color="tab:blue", label="finite-burn mission (coast)")
+            for k, r in enumerate(runs_of([f > 0 for f in on])):
+                lo = max(r[0] - 1, 0)
+                ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=3.0, color="tab:red",
+                        label="burn" if k == 0 else None)
+        ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
+        if not zoom:
+            ax.add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
+            ax.annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
+        ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, lw=0.3)
+        ax.set_xlabel("x [km], rotating frame, barycentric")
+        ax.set_ylabel("y [km]")
+
+    fig, axes = plt.subplots(1, 2, figsize=(14, 6))
+    draw(axes[0], False)
+    axes[0].set_title(f"{name}: finite-burn mission ({fin.get('iterations', '?')} iterations)")
+    axes[0].legend(loc="lower left", fontsize=8)
+    draw(axes[1], True)
+    # Close-up of the Moon: the DRO's extent.
+    dro = block.get("dro", {})
+    half = max(1.2 * dro.get("x_from_moon_km", 70000.0), 20000.0)
+    axes[1].set_xlim(moon_x - 1.6 * half, moon_x + 1.6 * half)
+    axes[1].set_ylim(-1.6 * half, 1.6 * half)
+    # Burn labels at their start (the trajectory samples where thrusting begins).
+    p = fin.get("path")
+    if p:
+        starts = [r[0] for r in runs_of([f > 0 for f in p["thrusting"]])]
+        burns = fin.get("burns", [])
+        for n, (i, b) in enumerate(zip(starts, burns)):
+            for ax in axes:
+                ax.annotate(f"{b['name']} {b['delta_v_mps']:.0f} m/s", (p["x_km"][i], p["y_km"][i]),
+                            textcoords="offset points", xytext=(8, 4 if n % 2 == 0 else -12),
+                            fontsize=8, color="tab:red")
+    axes[1].set_title("around the Moon")
+    fig.tight_layout()
+    out = os.path.join(d, "mission.png")
+    fig.savefig(out, dpi=110)
+    plt.close(fig)
+    written.append(out)
+
+    cont = block.get("continuation")
+    if cont and cont.get("members"):
+        import math
+        mem = cont["members"]
+        thrusts = [m["thrust_N"] for m in mem]
+        lo, hi = math.log10(min(thrusts)), math.log10(max(thrusts))
+        cmap = plt.get_cmap("viridis")
+        fig, ax = plt.subplots(figsize=(9, 7))
+        for m in mem:
+            if m["isp_s"] != mem[-1]["isp_s"]:
+                continue  # the Isp steps lie on top of each other; one Isp shown
+            f = 0.0 if hi == lo else (math.log10(m["thrust_N"]) - lo) / (hi - lo)
+            ax.plot(m["path"]["x_km"], m["path"]["y_km"], lw=0.8, color=cmap(f))
+        ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
+        ax.add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
+        sm = plt.cm.ScalarMappable(cmap=cmap, norm=matplotlib.colors.LogNorm(min(thrusts), max(thrusts)))
+        fig.colorbar(sm, ax=ax, label="T_max [N]")
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, lw=0.3)
+        ax.set_xlabel("x [km], rotating frame, barycentric")
+        ax.set_ylabel("y [km]")
+        ax.set_title(f"{name}: thrust continuation at Isp {mem[-1]['isp_s']:.0f} s, "
+                     f"{max(thrusts):.0f} N down to {min(thrusts):.4g} N")
+        fig.tight_layout()
+        out = os.path.join(d, "family.png")
+        fig.savefig(out, dpi=110)
+        plt.close(fig)
+        written.append(out)
+
+        fig, ax = plt.subplots(figsize=(8, 5))
+        isps = sorted({m["isp_s"] for m in mem})
+        for isp in isps:
+            ms = [m for m in mem if m["isp_s"] == isp]
+            ax.plot([m["thrust_N"] for m in ms], [m["propellant_kg"] for m in ms], "o-", ms=3,
+                    label=f"Isp {isp:.0f} s")
+        ax.axvline(cont.get("milestone_N", 75.0), color="k", lw=0.6, ls=":")
+        ax.annotate(f"milestone {cont.get('milestone_N', 75.0):g} N", (cont.get("milestone_N", 75.0), 0),
+                    xycoords=("data", "axes fraction"), xytext=(4, 8), textcoords="offset points", fontsize=8)
+        ax.set_xscale("log")
+        ax.invert_xaxis()
+        ax.set_xlabel("T_max [N] (decreasing to the right)")
+        ax.set_ylabel("propellant [kg]")
+        ax.grid(True, which="both", lw=0.3)
+        ax.legend(fontsize=8, ncol=2)
+        reached = "reached" if cont.get("reached_milestone") else "NOT reached"
+        ax.set_title(f"{name}: propellant along the family (milestone {reached}; lowest "
+                     f"{cont.get('lowest_thrust_N', 0):.4g} N)")
+        fig.tight_layout()
+        out = os.path.join(d, "family_propellant.png")
+        fig.savefig(out, dpi=110)
+        plt.close(fig)
+        written.append(out)
+    return written
+
+
 def plot(d, res, cols):
     block = res.get("two_level_targeter", {})
     if block.get("case") == "l1_l2_low_thrust":
         return plot_low_thrust(d, res, block)
+    if block.get("case") == "dro_mission":
+        return plot_dro(d, res, block)
     written = []
     primer = block.get("optimization", {}).get("primer")
     if primer:

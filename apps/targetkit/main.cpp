@@ -194,10 +194,25 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
   ctx.verbose = verbose;
   ctx.processes = p.group;
   if (p.root()) ctx.output_dir = out_dir;  // the other ranks write nothing
+  // Progress lines, and one updating status line for long loops (rewritten in place; a
+  // progress line or the end of the solve closes it).
+  auto status_open = std::make_shared<bool>(false);
   if (!quiet && p.root()) {
-    ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
+    const bool tty = isatty(fileno(stderr)) != 0;
+    ctx.progress = [status_open, tty](const std::string& line) {
+      if (*status_open) std::fputs(tty ? "\r\x1b[K" : "\n", stderr);
+      *status_open = false;
+      fmt::print(stderr, "{}\n", line);
+    };
+    ctx.status = [status_open, tty](const std::string& line) {
+      std::fputs(tty ? "\r\x1b[K" : "\r", stderr);
+      std::fputs(line.c_str(), stderr);
+      std::fflush(stderr);
+      *status_open = true;
+    };
   }
   Solved result = solve_loaded(l, path, overrides, ctx);
+  if (*status_open) fmt::print(stderr, "\n");
   const io::RunOutput& out = result.out;
   if (!p.root()) return exit_code_of(out.result);
   auto warnings = io::write_result_files(out_dir, result.doc, out.result.trajectory);

@@ -18,6 +18,7 @@
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/custom_problem.hpp"
+#include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
 #include "targetkit/targeting/optimization/tei_optimization.hpp"
 #include "targetkit/targeting/tei.hpp"
@@ -372,6 +373,25 @@ class TargeterRun final : public ProblemRun {
 
 Vec3 vec_km(const ScenarioNode& n, std::string_view key) { return n.vec3(key) * 1000.0; }
 
+// The `system` (a paper's l*, t*, mu) and `vehicle` blocks of the CR3BP cases (l1_l2_low_thrust,
+// dro_mission), into options with system, mass_kg, isp_s, thrust_n and g0_mps2.
+template <class Options>
+void read_cr3bp_case_vehicle(const ScenarioNode& root, Options& o) {
+  if (auto sys = root.child_opt("system")) {
+    o.system.length_m =
+        1000.0 * sys->number_or("length_km", o.system.length_m / 1000.0, Range::positive());
+    o.system.time_s =
+        86400.0 * sys->number_or("time_days", o.system.time_s / 86400.0, Range::positive());
+    o.system.mu = sys->number_or("mu", o.system.mu, Range{0.0, 0.5, true, false});
+  }
+  if (auto v = root.child_opt("vehicle")) {
+    o.mass_kg = v->number_or("mass_kg", o.mass_kg, Range::positive());
+    o.isp_s = v->number_or("isp_s", o.isp_s, Range::positive());
+    o.thrust_n = v->number_or("thrust_N", o.thrust_n, Range::positive());
+    o.g0_mps2 = v->number_or("g0_mps2", o.g0_mps2, Range::closed(9.0, 10.0));
+  }
+}
+
 // ------------------------------------------------------------ case: l1_l2_low_thrust
 class LowThrustRun final : public ProblemRun {
  public:
@@ -511,19 +531,7 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   LowThrustTransferOptions o;
   // t = 0 of the reports: the scenario's epoch if it gives one, else J2000.
   if (root.has("epoch")) o.epoch_tdb_s = epoch.tdb_seconds();
-  if (auto sys = root.child_opt("system")) {
-    o.system.length_m =
-        1000.0 * sys->number_or("length_km", o.system.length_m / 1000.0, Range::positive());
-    o.system.time_s =
-        86400.0 * sys->number_or("time_days", o.system.time_s / 86400.0, Range::positive());
-    o.system.mu = sys->number_or("mu", o.system.mu, Range{0.0, 0.5, true, false});
-  }
-  if (auto v = root.child_opt("vehicle")) {
-    o.mass_kg = v->number_or("mass_kg", o.mass_kg, Range::positive());
-    o.isp_s = v->number_or("isp_s", o.isp_s, Range::positive());
-    o.thrust_n = v->number_or("thrust_N", o.thrust_n, Range::positive());
-    o.g0_mps2 = v->number_or("g0_mps2", o.g0_mps2, Range::closed(9.0, 10.0));
-  }
+  read_cr3bp_case_vehicle(root, o);
   if (auto orb = root.child_opt("orbits")) {
     o.jacobi_l1 = orb->number_or("l1_jacobi", o.jacobi_l1, Range::closed(2.9, 3.2));
     o.jacobi_l2 = orb->number_or("l2_jacobi", o.jacobi_l2, Range::closed(2.9, 3.2));
@@ -1044,11 +1052,287 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
   return o;
 }
 
+// ------------------------------------------------------------ case: dro_mission
+// The EM-1-like DRO mission (York & Howell, "Translunar Finite Burn Mission"): the generated
+// impulsive reference, the finite-burn mission from it, and (with a `continuation` block) the
+// Isp and thrust continuation. Scenario keys: docs/methods-targeting.md, "The DRO mission".
+class DroMissionRun final : public ProblemRun {
+ public:
+  DroMissionRun(DroMissionOptions options, std::optional<DroContinuationOptions> continuation,
+                int samples)
+      : o_(std::move(options)), co_(std::move(continuation)), samples_(samples) {}
+
+  RunOutput solve(const RunContext& ctx) override {
+    RunOutput out;
+    const auto& sys = o_.system;
+    const double l_km = sys.length_m / 1000.0, v_mps = sys.velocity_mps();
+    const double days = sys.time_s / 86400.0;
+    const DroImpulsiveReference ref = build_dro_reference(o_);
+    if (ctx.progress) {
+      ctx.progress(fmt::format(
+          "impulsive reference: DRO x0 {:.1f} km beyond the Moon (period {:.3f} d); DRI at phase "
+          "{:.4f} ({} of {} phases feasible); outbound {:.3f} d, OPF -> DRI {:.3f} d, DRO coast "
+          "{:.3f} d",
+          o_.dro_x_km, ref.dro.period * days, ref.dri_phase, ref.phases_feasible, o_.dri_phases,
+          ref.outbound_time * days, ref.transfer_time * days, ref.dro_coast_time * days));
+    }
+    const CustomSolution imp = solve_custom_problem(ref.spec);
+    auto& b = out.block;
+    b["case"] = "dro_mission";
+    b["model"] = imp.model_description;
+    b["system"] = {
+        {"length_km", l_km}, {"time_days", days}, {"mu", sys.mu}, {"velocity_mps", v_mps}};
+    const auto path_of = [&](const std::shared_ptr<const ArcPropagator>& prop,
+                             const std::vector<PatchPoint>& pts) {
+      nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array(),
+                     on = nlohmann::json::array();
+      for (const auto& ps : sample_patch_points(*prop, pts, samples_)) {
+        x.push_back(ps.sample.x[0] * l_km);
+        y.push_back(ps.sample.x[1] * l_km);
+        on.push_back(ps.sample.thrusting ? 1 : 0);
+      }
+      return nlohmann::json{{"x_km", x}, {"y_km", y}, {"thrusting", on}};
+    };
+    {
+      nlohmann::json dro_path = {{"x_km", nlohmann::json::array()},
+                                 {"y_km", nlohmann::json::array()}};
+      for (const auto& [t, x] : imp.propagator->sample(0.0, ref.dro.x0, ref.dro.period, 200)) {
+        (void)t;
+        dro_path["x_km"].push_back(x[0] * l_km);
+        dro_path["y_km"].push_back(x[1] * l_km);
+      }
+      nlohmann::json impulses = nlohmann::json::object();
+      double total = 0.0;
+      for (const auto& p : imp.solved.points) {
+        if (!p.maneuver) continue;
+        impulses[p.name] = delta_v(p).norm() * v_mps;
+        total += delta_v(p).norm() * v_mps;
+      }
+      b["dro"] = {{"x0_nd", ref.dro.x0[0]},        {"vy0_nd", ref.dro.x0[4]},
+                  {"x_from_moon_km", o_.dro_x_km}, {"period_days", ref.dro.period * days},
+                  {"jacobi", ref.dro.jacobi},      {"path", dro_path}};
+      b["impulsive"] = {{"status", std::string(to_string(imp.solved.result.status))},
+                        {"message", imp.solved.result.message},
+                        {"iterations", imp.solved.result.iterations},
+                        {"dri_phase", ref.dri_phase},
+                        {"dri_velocity_scale", ref.dri_scale},
+                        {"opf_angle_deg", ref.opf_angle / kDeg},
+                        {"phases_feasible", ref.phases_feasible},
+                        {"outbound_days", ref.outbound_time * days},
+                        {"transfer_days", ref.transfer_time * days},
+                        {"dro_coast_days", ref.dro_coast_time * days},
+                        {"delta_v_mps", impulses},
+                        {"delta_v_total_mps", total},
+                        {"retained_mass_fraction",
+                         imp.solved.points.empty() ? 0.0 : imp.solved.points.back().mass_minus},
+                        {"path", path_of(imp.propagator, imp.solved.points)}};
+      out.summary.push_back(fmt::format(
+          "impulsive reference: {} in {} iterations, OPF {:.2f} + DRI {:.2f} + DRD {:.2f} + RPF "
+          "{:.2f} = {:.2f} m/s",
+          to_string(imp.solved.result.status), imp.solved.result.iterations,
+          impulses.value("OPF", 0.0), impulses.value("DRI", 0.0), impulses.value("DRD", 0.0),
+          impulses.value("RPF", 0.0), total));
+    }
+    if (imp.solved.result.status != SolveStatus::Converged) {
+      out.result = custom_problem_report(ref.spec, imp, o_.epoch_tdb_s, samples_);
+      out.result.message = "impulsive reference: " + out.result.message;
+      return out;
+    }
+    const CustomProblemSpec fb =
+        dro_finite_burn_problem(o_, ref.spec, imp.solved.points, ref.events);
+    const Discontinuity gap = patch_point_discontinuity(*imp.propagator, fb.points);
+    const CustomSolution fin = solve_custom_problem(fb);
+    out.result = custom_problem_report(fb, fin, o_.epoch_tdb_s, samples_);
+    {
+      nlohmann::json burns = nlohmann::json::array();
+      for (const auto& p : fin.solved.points) {
+        if (!p.burn) continue;
+        burns.push_back({{"name", p.name},
+                         {"start_days", p.t * days},
+                         {"duration_s", p.burn->duration * sys.time_s},
+                         {"delta_v_mps", p.burn->delta_v(p.mass) * v_mps},
+                         {"propellant_kg", p.burn->propellant() * o_.mass_kg},
+                         {"throttle", p.burn->thrust() / p.burn->engine_parameters.thrust}});
+      }
+      const double retained = fin.solved.points.empty() ? 0.0 : fin.solved.points.back().mass_minus;
+      b["finite"] = {{"status", std::string(to_string(fin.solved.result.status))},
+                     {"iterations", fin.solved.result.iterations},
+                     {"thrust_N", o_.thrust_n},
+                     {"isp_s", o_.isp_s},
+                     {"guess_position_discontinuity_km", gap.position * l_km},
+                     {"guess_velocity_discontinuity_mps", gap.velocity * v_mps},
+                     {"burns", burns},
+                     {"retained_mass_fraction", retained},
+                     {"propellant_kg", (1.0 - retained) * o_.mass_kg},
+                     {"reflight_position_gap_km", fin.reflight.max_position_gap * l_km},
+                     {"reflight_velocity_gap_mps", fin.reflight.max_velocity_gap * v_mps},
+                     {"path", path_of(fin.propagator, fin.solved.points)}};
+      out.summary.push_back(
+          fmt::format("finite-burn mission: {} in {} iterations from guess gaps {:.1f} km, {:.2f} "
+                      "m/s; retained "
+                      "mass {:.5f}; re-flight gaps {:.3g} km, {:.3g} m/s",
+                      to_string(fin.solved.result.status), fin.solved.result.iterations,
+                      gap.position * l_km, gap.velocity * v_mps, retained,
+                      fin.reflight.max_position_gap * l_km, fin.reflight.max_velocity_gap * v_mps));
+    }
+    if (!ctx.output_dir.empty()) {
+      write_patch_point_csv(
+          ctx.output_dir + "/guess_points.csv", patch_point_rows(fb.points, 0.0, 1.0, 1.0, true),
+          true,
+          {fmt::format("Finite-burn guess of the DRO mission (eq. 42 from the impulsive "
+                       "reference), {}",
+                       fin.model_description),
+           "Burns are on the engine 'main'"});
+      write_patch_point_csv(
+          ctx.output_dir + "/patch_points.csv",
+          patch_point_rows(fin.solved.points, 0.0, 1.0, 1.0, true), true,
+          {fmt::format("Patch points of the finite-burn DRO mission ({}), {}",
+                       to_string(fin.solved.result.status), fin.model_description),
+           "Burns are on the engine 'main'"});
+    }
+    if (co_ && fin.solved.result.status == SolveStatus::Converged) {
+      const DroContinuation c = continue_dro_mission(o_, fb, fin.solved.points, *co_,
+                                                     ctx.status ? ctx.status : ctx.progress);
+      nlohmann::json family = nlohmann::json::array();
+      const auto cprop = make_custom_targeter(c.problem).propagator_ptr();
+      for (const auto& m : c.members) {
+        family.push_back({{"thrust_N", m.thrust_n},
+                          {"isp_s", m.isp_s},
+                          {"iterations", m.iterations},
+                          {"propellant_kg", m.propellant_kg},
+                          {"retained_mass_fraction", m.retained_fraction},
+                          {"patch_points", m.points.size()},
+                          {"coast_arcs", m.coast_arcs},
+                          {"split_arcs", m.split_arcs},
+                          {"thrust_arcs", m.thrust_arcs},
+                          {"failed_attempts", m.failed_attempts},
+                          {"repairs", m.repairs},
+                          {"path", path_of(cprop, m.points)}});
+      }
+      b["continuation"] = {{"members", family},
+                           {"reached_milestone", c.reached_milestone},
+                           {"milestone_N", co_->thrust_milestone_n},
+                           {"floor_N", co_->thrust_floor_n},
+                           {"lowest_thrust_N", c.lowest_thrust_n},
+                           {"stop_reason", c.stop_reason}};
+      ConstraintRecord rec;
+      rec.name = "continuation_lowest_thrust_N";
+      rec.achieved = c.lowest_thrust_n;
+      rec.target = co_->thrust_milestone_n;
+      rec.kind = "upper_bound";
+      rec.satisfied = c.reached_milestone;
+      out.result.constraints.push_back(rec);
+      out.summary.push_back(fmt::format(
+          "continuation: {} members, lowest T_max {:.6g} N (milestone {:g} N {}); stopped: {}",
+          c.members.size(), c.lowest_thrust_n, co_->thrust_milestone_n,
+          c.reached_milestone ? "reached" : "NOT reached", c.stop_reason));
+      if (!c.reached_milestone && out.result.status == SolveStatus::Converged) {
+        out.result.status = SolveStatus::NotConverged;
+        out.result.message = fmt::format(
+            "the finite-burn mission converged, but the continuation stopped at T_max {:.6g} N, "
+            "above the {:g} N milestone: {}",
+            c.lowest_thrust_n, co_->thrust_milestone_n, c.stop_reason);
+      }
+    }
+    attach_ephemeris(out, [&] {
+      return cr3bp_earth_history(
+          table_samples(out.result.trajectory, Epoch::from_tdb_seconds(o_.epoch_tdb_s)),
+          out.result.maneuvers, {sys.mu, sys.length_m, sys.time_s}, std::string(sys.name),
+          Epoch::from_tdb_seconds(o_.epoch_tdb_s), {"targetkit two_level_targeter (dro_mission)"});
+    });
+    return out;
+  }
+
+ private:
+  DroMissionOptions o_;
+  std::optional<DroContinuationOptions> co_;
+  int samples_;
+};
+
+std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
+  DroMissionOptions o;
+  if (root.has("epoch")) o.epoch_tdb_s = epoch.tdb_seconds();
+  read_cr3bp_case_vehicle(root, o);
+  if (auto m = root.child_opt("mission")) {
+    o.dro_x_km = m->number_or("dro_x_km", o.dro_x_km, Range::positive());
+    o.flyby_altitude_km = m->number_or("flyby_altitude_km", o.flyby_altitude_km, Range::positive());
+    o.tli_altitude_km = m->number_or("tli_altitude_km", o.tli_altitude_km, Range::positive());
+    o.departure_delay_days =
+        m->number_or("departure_delay_days", o.departure_delay_days, Range::non_negative());
+    o.dro_extra_revolutions =
+        m->integer_or("dro_extra_revolutions", o.dro_extra_revolutions, 0, 20);
+  }
+  if (auto g = root.child_opt("guess")) {
+    o.dri_phases = g->integer_or("dri_phases", o.dri_phases, 4, 10000);
+    o.max_leg_days = g->number_or("max_leg_days", o.max_leg_days, Range::positive());
+    o.outbound_arcs = g->integer_or("outbound_arcs", o.outbound_arcs, 1, 200);
+    o.transfer_arcs = g->integer_or("transfer_arcs", o.transfer_arcs, 1, 200);
+    o.dro_arcs = g->integer_or("dro_arcs", o.dro_arcs, 1, 200);
+    o.initial_gamma =
+        g->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
+  }
+  if (auto s = root.child_opt("solver")) {
+    auto& t = o.targeter;
+    t.max_iterations = s->integer_or("max_iterations", t.max_iterations, 0, 10000);
+    t.velocity_tolerance =
+        s->number_or("velocity_tolerance_nd", t.velocity_tolerance, Range::positive());
+    t.level1.position_tolerance = s->number_or("level1_position_tolerance_nd",
+                                               t.level1.position_tolerance, Range::positive());
+    o.apse_tolerance_deg =
+        s->number_or("apse_tolerance_deg", o.apse_tolerance_deg, Range{0.0, 1.0, true, true});
+  }
+  std::optional<DroContinuationOptions> co;
+  if (auto c = root.child_opt("continuation")) {
+    DroContinuationOptions d;
+    if (c->has("isp_s")) d.isp_s = c->numbers("isp_s", Range::positive());
+    d.thrust_milestone_n =
+        c->number_or("thrust_milestone_N", d.thrust_milestone_n, Range::positive());
+    d.thrust_floor_n = c->number_or("thrust_floor_N", d.thrust_floor_n, Range::positive());
+    d.first_step = c->number_or("first_step", d.first_step, Range{0.0, 1.0, true, true});
+    d.largest_step = c->number_or("largest_step", d.largest_step, Range{0.0, 1.0, true, true});
+    d.smallest_step = c->number_or("smallest_step", d.smallest_step, Range{0.0, 1.0, true, true});
+    d.max_iterations = c->integer_or("max_iterations", d.max_iterations, 1, 1000);
+    d.split_fill = c->number_or("split_fill", d.split_fill, Range{0.0, 1.0, true, false});
+    d.max_burn_turn_deg =
+        c->number_or("max_burn_turn_deg", d.max_burn_turn_deg, Range{0.0, 180.0, true, false});
+    d.min_burn_arc_hours =
+        c->number_or("min_burn_arc_hours", d.min_burn_arc_hours, Range::positive());
+    d.max_members = c->integer_or("max_members", d.max_members, 1, 100000);
+    d.max_patch_points = c->integer_or("max_patch_points", d.max_patch_points, 10, 100000);
+    if (d.thrust_floor_n > d.thrust_milestone_n)
+      c->fail("thrust_floor_N", fmt::format("must not exceed thrust_milestone_N ({:g} N), got {:g}",
+                                            d.thrust_milestone_n, d.thrust_floor_n));
+    if (d.thrust_milestone_n >= o.thrust_n)
+      c->fail("thrust_milestone_N",
+              fmt::format("must be below the vehicle's thrust_N ({:g} N), got {:g}", o.thrust_n,
+                          d.thrust_milestone_n));
+    if (d.smallest_step > d.first_step || d.first_step > d.largest_step)
+      c->fail("first_step", "expected smallest_step <= first_step <= largest_step");
+    for (std::size_t i = 0; i < d.isp_s.size(); ++i) {
+      if (d.isp_s[i] <= (i == 0 ? o.isp_s : d.isp_s[i - 1]))
+        c->fail("isp_s", fmt::format("must increase from the vehicle's isp_s ({:g} s), entry {} is "
+                                     "{:g} s",
+                                     o.isp_s, i, d.isp_s[i]));
+    }
+    co = d;
+  }
+  int samples = 20;
+  if (auto out = root.child_opt("output"))
+    samples = out->integer_or("samples_per_arc", samples, 2, 10000);
+  try {
+    validate(o);
+  } catch (const InputError& e) {
+    root.fail("mission", e.what());
+  }
+  return std::make_unique<DroMissionRun>(o, co, samples);
+}
+
 // ------------------------------------------------------------ case: trans_earth_injection
 std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch& epoch) {
   const std::string which =
-      root.string("case", {"trans_earth_injection", "l1_l2_low_thrust", "custom"});
+      root.string("case", {"trans_earth_injection", "l1_l2_low_thrust", "custom", "dro_mission"});
   if (which == "l1_l2_low_thrust") return load_l1_l2_low_thrust(root, epoch);
+  if (which == "dro_mission") return load_dro_mission(root, epoch);
   if (which == "custom") return load_custom(root, epoch);
   TeiMission m;
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");

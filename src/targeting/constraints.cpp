@@ -309,8 +309,10 @@ VecX MinimumAltitude::tolerances() const { return VecX::Constant(1, tolerance_);
 std::vector<ConstraintRecord> MinimumAltitude::records(const ConstraintContext& c) const {
   const auto& p = at(c, point_);
   const double h = (p.r - body_.state_at(p.t).head<3>()).norm() - radius_;
+  // The row's tolerance as a distance: F changes by r_min δ / scale² for a distance δ.
+  const double delta = tolerance_ * scale_ * scale_ / (radius_ + altitude_);
   return {{"altitude_" + body_name_ + "_" + point_label(c, point_) + "_km", h / 1000.0,
-           altitude_ / 1000.0, tolerance_, h >= altitude_ - 1.0, "lower_bound"}};
+           altitude_ / 1000.0, delta / 1000.0, h >= altitude_ - delta, "lower_bound"}};
 }
 
 }  // namespace targetkit::targeting

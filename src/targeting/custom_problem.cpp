@@ -138,12 +138,38 @@ CustomSolution solve_custom_problem(const CustomProblemSpec& spec) {
   return out;
 }
 
+void dimensionalize_cr3bp_records(std::vector<ConstraintRecord>& records,
+                                  const dynamics::Cr3bpSystem& sys, double mass_unit_kg) {
+  const double l = sys.length_m, v = sys.velocity_mps();
+  for (auto& c : records) {
+    const auto ends_with = [&](std::string_view suffix) {
+      return c.name.size() > suffix.size() &&
+             c.name.compare(c.name.size() - suffix.size(), suffix.size(), suffix) == 0;
+    };
+    double k = 1.0;
+    if (ends_with("_mps"))
+      k = v;
+    else if (ends_with("_m2ps"))
+      k = l * v;
+    else if (ends_with("_km"))
+      k = l;
+    else if (ends_with("_kg"))
+      k = mass_unit_kg;
+    else if (ends_with("_s"))
+      k = sys.time_s;
+    c.achieved *= k;
+    c.target *= k;
+    c.tolerance *= k;
+  }
+}
+
 SolveResult custom_problem_report(const CustomProblemSpec& spec, const CustomSolution& sol,
                                   double epoch_tdb_s, int samples_per_arc) {
   SolveResult r = sol.solved.result;
   const auto& prop = sol.propagator;
   if (!prop) throw InputError("custom problem report: the solution has no propagator (not solved)");
   const bool cr3bp = spec.model.type == CustomModelSpec::Type::Cr3bp;
+  if (cr3bp) dimensionalize_cr3bp_records(r.constraints, spec.model.system, spec.mass_unit_kg);
   const double l = cr3bp ? spec.model.system.length_m : 1.0;
   const double ts = cr3bp ? spec.model.system.time_s : 1.0;
   const double v = l / ts;

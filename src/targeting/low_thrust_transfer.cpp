@@ -12,6 +12,7 @@
 #include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/constraints.hpp"
+#include "targetkit/targeting/custom_problem.hpp"
 
 namespace targetkit::targeting {
 namespace {
@@ -424,19 +425,7 @@ SolveResult low_thrust_stage_report(const LowThrustTransferProblem& pb, const Lo
   const double l_star = o.system.length_m, t_star = o.system.time_s;
   const double v_star = o.system.velocity_mps();
   SolveResult r = st.solved.result;
-  // Constraint records in SI (the targeter writes them in the propagator's units).
-  for (auto& c : r.constraints) {
-    const auto ends_with = [&](const char* suffix) {
-      const std::string s(suffix);
-      return c.name.size() > s.size() && c.name.compare(c.name.size() - s.size(), s.size(), s) == 0;
-    };
-    double k = 1.0;
-    if (ends_with("_mps")) k = v_star;
-    if (ends_with("_kg")) k = o.mass_kg;
-    c.achieved *= k;
-    c.target *= k;
-    c.tolerance *= k;
-  }
+  dimensionalize_cr3bp_records(r.constraints, o.system, o.mass_kg);
   const auto& pts = st.solved.points;
   int index = 0;
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {

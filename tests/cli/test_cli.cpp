@@ -716,6 +716,54 @@ TEST_F(CliTest, LowThrustCaseWrittenAsACustomProblem) {
   for (const auto& c : custom.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
 }
 
+// The EM-1-like DRO mission (issue 13): the named case generates its impulsive reference,
+// converges the finite-burn mission with every constraint met and writes its guess; the same
+// mission written as a custom problem (issue 12) from the shipped guess file gives the same
+// burns.
+TEST_F(CliTest, DroMissionNamedAndCustom) {
+  Outcome a, b;
+  const auto named = run_scenario("earth-moon-dro-finite-burn.yaml", dir_ / "named", a);
+  ASSERT_EQ(a.code, 0) << a.out;
+  EXPECT_EQ(named.at("status"), "converged");
+  const auto& block = named.at("two_level_targeter");
+  EXPECT_EQ(block.at("case"), "dro_mission");
+  EXPECT_EQ(block.at("impulsive").at("status"), "converged");
+  EXPECT_EQ(block.at("finite").at("burns").size(), 4u);
+  for (const auto& c : named.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+  expect_same_patch_point_file(
+      dir_ / "named" / "guess_points.csv",
+      fs::path(TK_SOURCE_DIR) / "scenarios" / "data" / "dro-finite-guess.csv");
+  const auto custom = run_scenario("earth-moon-dro-finite-burn-custom.yaml", dir_ / "custom", b);
+  ASSERT_EQ(b.code, 0) << b.out;
+  EXPECT_EQ(custom.at("iterations"), named.at("iterations"));
+  ASSERT_EQ(custom.at("maneuvers").size(), named.at("maneuvers").size());
+  for (std::size_t i = 0; i < custom.at("maneuvers").size(); ++i) {
+    EXPECT_NEAR(custom.at("maneuvers")[i].at("propellant_kg").get<double>(),
+                named.at("maneuvers")[i].at("propellant_kg").get<double>(), 1e-4);
+  }
+  for (const auto& c : custom.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+}
+
+// The continuation that does not reach its milestone reports the constraint as not met and
+// exits 1 (issue 17's truthful exit codes), with the family in result.json.
+TEST_F(CliTest, DroContinuationReportsItsMilestone) {
+  Outcome a;
+  const auto res =
+      run_scenario("earth-moon-dro-continuation.yaml", dir_ / "cont", a,
+                   "--set continuation.thrust_milestone_N=5000 --set "
+                   "continuation.thrust_floor_N=5000 --set 'continuation.isp_s=[1000]'");
+  ASSERT_EQ(a.code, 0) << a.out;
+  const auto& c = res.at("two_level_targeter").at("continuation");
+  EXPECT_TRUE(c.at("reached_milestone").get<bool>());
+  EXPECT_EQ(c.at("members").back().at("thrust_N").get<double>(), 5000.0);
+  Outcome b;
+  const auto low =
+      run_scenario("earth-moon-dro-continuation.yaml", dir_ / "low", b,
+                   "--set continuation.max_members=4 --set 'continuation.isp_s=[1000]'");
+  EXPECT_EQ(b.code, 1) << b.out;
+  EXPECT_FALSE(low.at("two_level_targeter").at("continuation").at("reached_milestone").get<bool>());
+}
+
 // The Orion impulsive case written as a custom problem (issue 12): the shipped guess file is
 // what the named case's generator writes (guess_points.csv), and the custom problem built from
 // it with the constraints by name converges to the named case's answer.

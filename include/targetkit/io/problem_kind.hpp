@@ -21,6 +21,9 @@ struct RunContext {
   bool verbose = false;
   /// Progress line for long runs (the CLI prints it on stderr); may be empty.
   std::function<void(const std::string&)> progress;
+  /// Status of a long loop, shown on one updating line (the CLI rewrites one stderr line);
+  /// may be empty (then a kind may fall back to `progress`).
+  std::function<void(const std::string&)> status;
   /// Where result.json goes (for kinds that write extra files); empty: write no files (the
   /// MPI ranks other than 0).
   std::string output_dir;

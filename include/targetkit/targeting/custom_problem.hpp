@@ -95,8 +95,15 @@ TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec,
 /// @throws InputError for an invalid problem (naming the point or the constraint).
 CustomSolution solve_custom_problem(const CustomProblemSpec& spec);
 
-/// Status, history, constraint records, one maneuver record per impulsive maneuver (ΔV in the
-/// model axes, propellant from the targeter's impulsive Isp) or finite burn (duration, ṁΔt,
+/// Constraint records of a CR3BP solve in SI: the targeter writes them in the model's units
+/// under their SI names; by the name's unit suffix, `_mps` is multiplied by l*/t*, `_m2ps`
+/// by l*²/t*, `_km` by l* (the record holds model length / 1000), `_s` by t*, `_kg` by the mass
+/// unit.
+void dimensionalize_cr3bp_records(std::vector<ConstraintRecord>& records,
+                                  const dynamics::Cr3bpSystem& system, double mass_unit_kg);
+
+/// Status, history, constraint records (in SI), one maneuver record per impulsive maneuver (ΔV in
+/// the model axes, propellant from the targeter's impulsive Isp) or finite burn (duration, ṁΔt,
 /// rocket-equation ΔV, engine, direction at ignition in the model axes) and the trajectory table
 /// (`t_s, arc, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps, mass_kg, thrusting`; nondimensional
 /// columns `*_nd` for the CR3BP).
