@@ -40,5 +40,6 @@ continuation:
   smallest_step: 0.01
   max_iterations: 15           # per member, as the paper
   split_fill: 0.9
-  max_burn_turn_deg: 20
+  max_burn_turn_deg: 180       # no halving by turn angle (halving only as a repair)
   min_burn_arc_hours: 2
+  max_refinements: 3           # rounds of halving every burn before giving up at one thrust

@@ -251,7 +251,7 @@ def plot_dro(d, res, block):
         ax.grid(True, which="both", lw=0.3)
         ax.legend(fontsize=8, ncol=2)
         reached = "reached" if cont.get("reached_milestone") else "NOT reached"
-        ax.set_title(f"{name}: propellant along the family (milestone {reached}; lowest "
+        ax.set_title(f"{name}: propellant along the family\n(milestone {reached}; lowest T_max "
                      f"{cont.get('lowest_thrust_N', 0):.4g} N)")
         fig.tight_layout()
         out = os.path.join(d, "family_propellant.png")

@@ -1297,6 +1297,7 @@ std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epo
         c->number_or("max_burn_turn_deg", d.max_burn_turn_deg, Range{0.0, 180.0, true, false});
     d.min_burn_arc_hours =
         c->number_or("min_burn_arc_hours", d.min_burn_arc_hours, Range::positive());
+    d.max_refinements = c->integer_or("max_refinements", d.max_refinements, 0, 100);
     d.max_members = c->integer_or("max_members", d.max_members, 1, 100000);
     d.max_patch_points = c->integer_or("max_patch_points", d.max_patch_points, 10, 100000);
     if (d.thrust_floor_n > d.thrust_milestone_n)

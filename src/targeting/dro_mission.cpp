@@ -419,26 +419,13 @@ std::vector<std::string> predict_thrust_step(std::vector<PatchPoint>& pts,
                                              const ArcPropagator& prop) {
   std::vector<std::string> notes;
   double carry = 0.0;  // impulse still to deliver [thrust * time]
-  std::optional<Vec3> carry_angles;
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
     auto& p = pts[k];
     const double arc = pts[k + 1].t - p.t;
     double impulse = carry;
-    if (p.burn) {
-      impulse += p.burn->thrust() * p.burn->duration;
-    } else if (carry > 0.0 && carry_angles) {
-      Burn b;
-      b.engine = "main";
-      b.controls = BurnControls::ThrottleAngles;
-      b.axes.axes = dynamics::ThrustAxes::Model;
-      b.angles = *carry_angles;
-      b.velocity_design = true;
-      p.burn = b;
-      p.v_plus = p.v_minus;
-      notes.push_back(fmt::format("{}: coast -> burn", p.name));
-    }
     carry = 0.0;
     if (!p.burn) continue;
+    impulse += p.burn->thrust() * p.burn->duration;
     Burn& b = *p.burn;
     const double old_thrust = b.thrust();
     b.engine_parameters = engine;
@@ -449,21 +436,24 @@ std::vector<std::string> predict_thrust_step(std::vector<PatchPoint>& pts,
       b.angles[0] = gamma_cap;
     }
     const double need = impulse / b.thrust();
-    if (b.whole_arc) {
-      b.duration = arc;
-    } else if (need <= split_fill * arc) {
+    if (!b.whole_arc && need <= split_fill * arc) {
       b.duration = need;
-    } else {
+      continue;
+    }
+    if (!b.whole_arc) {
       b.whole_arc = true;
-      b.duration = arc;
       notes.push_back(fmt::format("{}: split -> thrust arc", p.name));
     }
-    if (need > b.duration) {
-      carry = (need - b.duration) * b.thrust();
-      carry_angles = b.angles;
+    // A thrust arc followed by a coast arc grows into it: the next point moves later by the
+    // missing burn time, at most half of its coast arc (the point is flown again below).
+    if (need > arc && k + 2 < pts.size() && !pts[k + 1].burn) {
+      const double room = 0.5 * (pts[k + 2].t - pts[k + 1].t);
+      pts[k + 1].t += std::min(need - arc, room);
     }
+    b.duration = pts[k + 1].t - p.t;
+    // What still does not fit goes to a burn that follows at once (a chain), else to Level II.
+    if (need > b.duration && pts[k + 1].burn) carry = (need - b.duration) * b.thrust();
   }
-  if (carry > 0.0) notes.push_back("burn carried past the last arc (dropped)");
   // Inside a chain of thrust arcs the points are flown again from the chain's start, so that
   // the guess is continuous where Level I has no duration to vary.
   for (std::size_t k = 0; k + 2 < pts.size(); ++k) {
@@ -557,10 +547,62 @@ std::vector<std::string> refine_burn_arcs(CustomProblemSpec& spec, const ArcProp
       --k;  // look at the first half again
       continue;
     }
-    if (!b.whole_arc && b.duration > 0.5 * arc && b.duration >= min_arc) {
+    // (Not where the coast left would be short: simplify_arcs merges those back.)
+    if (!b.whole_arc && b.duration > 0.5 * arc && b.duration >= min_arc &&
+        arc - b.duration >= 2.0 * min_arc) {
       cut_arc(spec, prop, k, pts[k].t + b.duration, "+");
       notes.push_back(fmt::format("{}: split arc cut at its burn end", pts[k].name));
       ++k;
+    }
+  }
+  return notes;
+}
+
+// Arc-type changes and patch-point removal on a converged member: a burn whose throttle has
+// gone to zero (sin²γ < 1e-4: the sin² parameterization cannot leave γ = 0) becomes a coast
+// arc; a short arc (< min_arc) is merged away where that is exact: two coast arcs into one, a
+// thrust arc and a coast arc into a split arc. Points a constraint names, the first and the last
+// are kept. Constraint point indices follow.
+std::vector<std::string> simplify_arcs(CustomProblemSpec& spec, double min_arc) {
+  std::vector<std::string> notes;
+  auto& pts = spec.points;
+  for (std::size_t k = 1; k + 1 < pts.size(); ++k) {
+    auto& p = pts[k];
+    if (!p.burn) continue;
+    const bool idle = p.burn->thrust() < 1e-4 * p.burn->engine_parameters.thrust ||
+                      (!p.burn->whole_arc && p.burn->duration < 1e-9);
+    if (idle) {
+      p.burn.reset();
+      notes.push_back(fmt::format("{}: burn at zero throttle -> coast arc", p.name));
+    }
+  }
+  const auto named = [&](int k) {
+    return std::any_of(spec.constraints.begin(), spec.constraints.end(),
+                       [k](const CustomConstraintSpec& c) { return c.point == k; });
+  };
+  for (std::size_t k = 1; k + 1 < pts.size();) {
+    const int ki = static_cast<int>(k);
+    const double before = pts[k].t - pts[k - 1].t, after = pts[k + 1].t - pts[k].t;
+    bool remove = false;
+    if (!pts[k].burn && !named(ki) && (before < min_arc || after < min_arc)) {
+      if (!pts[k - 1].burn) {
+        remove = true;
+        notes.push_back(fmt::format("{}: removed (two coast arcs merged)", pts[k].name));
+      } else if (pts[k - 1].burn->whole_arc && after < min_arc) {
+        pts[k - 1].burn->whole_arc = false;
+        pts[k - 1].burn->duration = before;
+        remove = true;
+        notes.push_back(
+            fmt::format("{}: removed (thrust arc and short coast -> split arc)", pts[k].name));
+      }
+    }
+    if (!remove) {
+      ++k;
+      continue;
+    }
+    pts.erase(pts.begin() + ki);
+    for (auto& c : spec.constraints) {
+      if (c.point > ki) --c.point;
     }
   }
   return notes;
@@ -654,7 +696,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
   // Thrust steps with step control and repairs.
   double thrust = thrust0;
   double step = co.first_step;
-  bool refined = false;
+  int refinements = 0;  // whole-family refinements at the present thrust
   while (thrust > co.thrust_floor_n * (1.0 + 1e-12)) {
     if (static_cast<int>(out.members.size()) >= co.max_members) {
       out.stop_reason = fmt::format("member limit {} reached", co.max_members);
@@ -668,8 +710,10 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     {
       CustomProblemSpec refined_spec = out.problem;
       refined_spec.points = out.members.back().points;
-      auto rnotes = refine_burn_arcs(refined_spec, *prop, co.max_patch_points,
-                                     co.max_burn_turn_deg * M_PI / 180.0, min_arc, false);
+      auto rnotes = simplify_arcs(refined_spec, min_arc);
+      const auto more = refine_burn_arcs(refined_spec, *prop, co.max_patch_points,
+                                         co.max_burn_turn_deg * M_PI / 180.0, min_arc, false);
+      rnotes.insert(rnotes.end(), more.begin(), more.end());
       if (!rnotes.empty()) {
         out.problem.constraints = refined_spec.constraints;
         out.members.back().points = refined_spec.points;
@@ -683,16 +727,16 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     if (attempt(next, isp, notes, guess)) {
       thrust = next;
       step = std::min(co.largest_step, step * 1.5);
-      refined = false;
+      refinements = 0;
       continue;
     }
     step *= 0.5;
     if (step >= co.smallest_step) continue;
-    if (refined) {
+    if (refinements >= co.max_refinements) {
       out.stop_reason = fmt::format(
           "at T_max {:.6g} N no step of at least {:.3g} % converged within {} iterations, after "
-          "patch-point insertion",
-          thrust, 100.0 * co.smallest_step, co.max_iterations);
+          "{} rounds of patch-point insertion",
+          thrust, 100.0 * co.smallest_step, co.max_iterations, co.max_refinements);
       break;
     }
     // Refine the last member's burn arcs and retry from a small step.
@@ -709,7 +753,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     out.members.back().points = refined_spec.points;
     out.members.back().repairs.insert(out.members.back().repairs.end(), rnotes.begin(),
                                       rnotes.end());
-    refined = true;
+    ++refinements;
     step = 4.0 * co.smallest_step;
   }
   if (out.stop_reason.empty()) out.stop_reason = "reached the thrust floor";

@@ -110,7 +110,8 @@ void set_dro_engine(const DroMissionOptions& options, double thrust_n, double is
 /// patch-point insertion: a split arc whose burn passes half its arc is cut at the burn end (a
 /// thrust arc and a coast arc), a burn over which the velocity turns by more than
 /// `max_burn_turn_deg` is halved (two arcs, two directions). Below `smallest_step` every burn is
-/// halved and the step retried once; then the continuation stops and says why.
+/// halved and the step retried, up to `max_refinements` times; then the continuation stops and
+/// says why.
 struct DroContinuationOptions {
   std::vector<double> isp_s = {500, 1000, 1500, 2000, 2500, 3000};
   double thrust_milestone_n = 75.0;  ///< reached exactly on the way down
@@ -122,7 +123,9 @@ struct DroContinuationOptions {
   double split_fill = 0.9;  ///< largest share of its arc a split arc's burn may take
   /// A burn over which the velocity turns by more than this is halved by a patch point before
   /// the next step (each half then has its own direction) [deg].
-  double max_burn_turn_deg = 20.0;
+  double max_burn_turn_deg = 180.0;
+  /// Rounds of halving every burn at one thrust before the continuation stops.
+  int max_refinements = 3;
   /// Shortest arc a cut may leave inside a burn [h] (a thrust arc varies only its angles in
   /// Level I: a short one cannot take up a position error).
   double min_burn_arc_hours = 2.0;
