@@ -37,9 +37,12 @@ continuation:
   thrust_floor_N: 10           # how far below it to try
   first_step: 0.3              # first relative thrust step
   largest_step: 0.5
-  smallest_step: 0.01
+  smallest_step: 0.001         # below this a failing step triggers a repair
   max_iterations: 15           # per member, as the paper
   split_fill: 0.9
   max_burn_turn_deg: 180       # no halving by turn angle (halving only as a repair)
   min_burn_arc_hours: 2
   max_refinements: 3           # rounds of halving every burn before giving up at one thrust
+  burn_axes: vnb               # burn angles held in VNB axes about the Moon along the family
+  keep_apse: true              # OPF and RPF burns keep starting at their perilunes
+  velocity_design: false       # v+ designed only at thrust arcs and inserted points

@@ -1205,6 +1205,8 @@ class DroMissionRun final : public ProblemRun {
                           {"coast_arcs", m.coast_arcs},
                           {"split_arcs", m.split_arcs},
                           {"thrust_arcs", m.thrust_arcs},
+                          {"min_moon_altitude_km", m.min_moon_altitude_km},
+                          {"min_earth_altitude_km", m.min_earth_altitude_km},
                           {"failed_attempts", m.failed_attempts},
                           {"repairs", m.repairs},
                           {"path", path_of(cprop, m.points)}});
@@ -1298,6 +1300,11 @@ std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epo
     d.min_burn_arc_hours =
         c->number_or("min_burn_arc_hours", d.min_burn_arc_hours, Range::positive());
     d.max_refinements = c->integer_or("max_refinements", d.max_refinements, 0, 100);
+    d.keep_apse = c->boolean_or("keep_apse", d.keep_apse);
+    d.velocity_design = c->boolean_or("velocity_design", d.velocity_design);
+    d.burn_axes = c->string_or("burn_axes", "vnb", {"vnb", "model"}) == "vnb"
+                      ? dynamics::ThrustAxes::Vnb
+                      : dynamics::ThrustAxes::Model;
     d.max_members = c->integer_or("max_members", d.max_members, 1, 100000);
     d.max_patch_points = c->integer_or("max_patch_points", d.max_patch_points, 10, 100000);
     if (d.thrust_floor_n > d.thrust_milestone_n)

@@ -9,6 +9,7 @@
 
 #include "targetkit/core/body.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/frames.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/propagator.hpp"
@@ -386,11 +387,11 @@ CustomProblemSpec dro_finite_burn_problem(const DroMissionOptions& o,
   return spec;
 }
 
-CustomProblemSpec dro_continuation_problem(const CustomProblemSpec& finite) {
+CustomProblemSpec dro_continuation_problem(const CustomProblemSpec& finite, bool keep_apse) {
   CustomProblemSpec spec = finite;
   spec.constraints.clear();
   for (const auto& c : finite.constraints) {
-    if (c.type != CustomConstraintSpec::Type::Apse) spec.constraints.push_back(c);
+    if (c.type != CustomConstraintSpec::Type::Apse || keep_apse) spec.constraints.push_back(c);
   }
   return spec;
 }
@@ -442,6 +443,9 @@ std::vector<std::string> predict_thrust_step(std::vector<PatchPoint>& pts,
     }
     if (!b.whole_arc) {
       b.whole_arc = true;
+      // A thrust arc has no duration to vary: Level I designs v⁺ too (eq. 8), else a saturated
+      // throttle (γ -> π/2) leaves it two useful controls for three position conditions.
+      if (k > 0) b.velocity_design = true;
       notes.push_back(fmt::format("{}: split -> thrust arc", p.name));
     }
     // A thrust arc followed by a coast arc grows into it: the next point moves later by the
@@ -585,15 +589,16 @@ std::vector<std::string> simplify_arcs(CustomProblemSpec& spec, double min_arc) 
     const double before = pts[k].t - pts[k - 1].t, after = pts[k + 1].t - pts[k].t;
     bool remove = false;
     if (!pts[k].burn && !named(ki) && (before < min_arc || after < min_arc)) {
-      if (!pts[k - 1].burn) {
-        remove = true;
-        notes.push_back(fmt::format("{}: removed (two coast arcs merged)", pts[k].name));
-      } else if (pts[k - 1].burn->whole_arc && after < min_arc) {
+      // The arc into P_k ends coasting (a coast arc, a split arc, or a thrust arc made a split
+      // arc of its own length), so P_k's coast arc continues it: the merge is exact.
+      remove = true;
+      if (pts[k - 1].burn && pts[k - 1].burn->whole_arc) {
         pts[k - 1].burn->whole_arc = false;
         pts[k - 1].burn->duration = before;
-        remove = true;
         notes.push_back(
-            fmt::format("{}: removed (thrust arc and short coast -> split arc)", pts[k].name));
+            fmt::format("{}: removed (thrust arc and coast arc -> split arc)", pts[k].name));
+      } else {
+        notes.push_back(fmt::format("{}: removed (arcs merged)", pts[k].name));
       }
     }
     if (!remove) {
@@ -615,10 +620,22 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
                                      const DroContinuationOptions& co,
                                      const std::function<void(const std::string&)>& progress) {
   DroContinuation out;
-  out.problem = dro_continuation_problem(finite);
+  out.problem = dro_continuation_problem(finite, co.keep_apse);
   out.problem.targeter.max_iterations = co.max_iterations;
   const auto prop = make_custom_targeter(out.problem).propagator_ptr();
   const double min_arc = co.min_burn_arc_hours * 3600.0 / o.system.time_s;
+  // Lowest altitudes along a member from its arcs' samples.
+  const auto altitudes = [&](DroFamilyMember& m) {
+    const Vec3 moon(1.0 - o.system.mu, 0.0, 0.0), earth(-o.system.mu, 0.0, 0.0);
+    const double l_km = o.system.length_m / 1000.0;
+    double dm = std::numeric_limits<double>::infinity(), de = dm;
+    for (const auto& ps : sample_patch_points(*prop, m.points, 50)) {
+      dm = std::min(dm, (ps.sample.x.head<3>() - moon).norm());
+      de = std::min(de, (ps.sample.x.head<3>() - earth).norm());
+    }
+    m.min_moon_altitude_km = dm * l_km - body_data(Body::Moon).radius / 1000.0;
+    m.min_earth_altitude_km = de * l_km - body_data(Body::Earth).radius / 1000.0;
+  };
   const auto member_of = [&](const CustomSolution& s, double thrust, double isp) {
     DroFamilyMember m;
     m.thrust_n = thrust;
@@ -628,6 +645,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     m.retained_fraction = m.points.back().mass_minus;
     m.propellant_kg = (1.0 - m.retained_fraction) * o.mass_kg;
     count_arcs(m.points, m);
+    altitudes(m);
     return m;
   };
   {
@@ -638,6 +656,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     m.retained_fraction = start.back().mass_minus;
     m.propellant_kg = (1.0 - m.retained_fraction) * o.mass_kg;
     count_arcs(start, m);
+    altitudes(m);
     out.members.push_back(m);
   }
   int failures = 0;
@@ -652,25 +671,70 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     out.problem.targeter.max_time_step = shortest / 3.0;
     out.problem.points = std::move(guess);
     const CustomSolution s = solve_custom_problem(out.problem);
-    const bool ok = s.solved.result.status == SolveStatus::Converged;
+    bool ok = s.solved.result.status == SolveStatus::Converged;
+    std::string why = s.solved.result.message;
+    std::optional<DroFamilyMember> m;
+    if (ok) {
+      // A converged member that passes through the Moon or the Earth is not a member.
+      m = member_of(s, thrust, isp);
+      if (m->min_moon_altitude_km <= 0.0 || m->min_earth_altitude_km <= 0.0) {
+        ok = false;
+        why = fmt::format(
+            "converged through a body (lowest altitude {:.1f} km above the Moon, "
+            "{:.1f} km above the Earth)",
+            m->min_moon_altitude_km, m->min_earth_altitude_km);
+      }
+    }
     if (progress) {
       progress(
           fmt::format("continuation: T_max {:.6g} N, Isp {:g} s: {} after {} iterations{}", thrust,
                       isp, ok ? "converged" : "not converged", s.solved.result.iterations,
                       ok ? fmt::format(", retained mass {:.5f}", s.solved.points.back().mass_minus)
-                         : ": " + s.solved.result.message));
+                         : ": " + why));
     }
     if (!ok) {
       ++failures;
       return false;
     }
-    DroFamilyMember m = member_of(s, thrust, isp);
-    m.repairs = std::move(repairs);
-    m.failed_attempts = failures;
+    m->repairs = std::move(repairs);
+    m->failed_attempts = failures;
     failures = 0;
-    out.members.push_back(std::move(m));
+    out.members.push_back(std::move(*m));
     return true;
   };
+  // The burns in the family's axes, with Level I designing v⁺ at every burn start (York &
+  // Howell eq. 8; Level II makes the velocity continuous): a saturated throttle (γ -> π/2)
+  // leaves a burn without v⁺ only two useful controls. Re-converged at the mission's thrust and
+  // Isp.
+  {
+    const Vec3 moon(1.0 - o.system.mu, 0.0, 0.0);
+    auto guess = out.members.back().points;
+    for (std::size_t k = 1; k < guess.size() && co.velocity_design; ++k) {
+      if (guess[k].burn) guess[k].burn->velocity_design = true;
+    }
+    for (auto& p : guess) {
+      if (co.burn_axes != dynamics::ThrustAxes::Vnb || !p.burn ||
+          p.burn->axes.axes == dynamics::ThrustAxes::Vnb)
+        continue;
+      Burn& b = *p.burn;
+      const Vec3 d =
+          dynamics::FiniteThrustAngles<Cr3bp>::direction_in_axes(b.angles[1], b.angles[2]);
+      const Vec3 dv = vnb_to_icrf_matrix(make_state(p.r - moon, p.v_plus)).transpose() * d;
+      b.angles[1] = std::atan2(dv.y(), dv.x());
+      b.angles[2] = std::asin(std::clamp(dv.z(), -1.0, 1.0));
+      b.axes.axes = dynamics::ThrustAxes::Vnb;
+      b.axes.vnb_center = moon;
+    }
+    std::vector<std::string> notes;
+    if (co.velocity_design) notes.push_back("v+ designed at every burn start");
+    if (co.burn_axes == dynamics::ThrustAxes::Vnb)
+      notes.push_back("burn angles held in VNB axes about the Moon");
+    if (!attempt(o.thrust_n, o.isp_s, notes, guess)) {
+      out.stop_reason = "the mission did not re-converge with the continuation's burn settings";
+      out.lowest_thrust_n = o.thrust_n;
+      return out;
+    }
+  }
   // Isp steps at the mission's thrust (halved on failure).
   double isp = o.isp_s;
   const double thrust0 = o.thrust_n;

@@ -149,13 +149,34 @@ TEST(DroMission, ContinuationStepsIspAndThrustDown) {
   EXPECT_DOUBLE_EQ(c.members.back().thrust_n, 5000.0);
   EXPECT_DOUBLE_EQ(c.members.back().isp_s, 3000.0);
   // A higher Isp retains more mass at the same thrust.
-  EXPECT_GT(c.members[2].retained_fraction, c.members[1].retained_fraction);
-  EXPECT_GT(c.members[1].retained_fraction, c.members[0].retained_fraction);
+  const auto at_isp = [&](double isp) {
+    const DroFamilyMember* found = nullptr;
+    for (const auto& mem : c.members)
+      if (mem.isp_s == isp && mem.thrust_n == m.o.thrust_n) found = &mem;
+    return found;
+  };
+  ASSERT_NE(at_isp(1000.0), nullptr);
+  ASSERT_NE(at_isp(3000.0), nullptr);
+  EXPECT_GT(at_isp(3000.0)->retained_fraction, at_isp(1000.0)->retained_fraction);
+  EXPECT_GT(at_isp(1000.0)->retained_fraction, c.members.front().retained_fraction);
+  // Lower thrust costs more propellant (gravity losses), and no member passes through a body.
+  EXPECT_GT(c.members.back().propellant_kg, at_isp(3000.0)->propellant_kg);
+  for (const auto& mem : c.members) {
+    EXPECT_GT(mem.min_moon_altitude_km, 0.0) << mem.thrust_n;
+    EXPECT_GT(mem.min_earth_altitude_km, 0.0) << mem.thrust_n;
+  }
   for (const auto& mem : c.members) EXPECT_LE(mem.iterations, co.max_iterations);
-  // The continuation's problem keeps the minimum altitudes, drops the apse rows.
-  int apse = 0;
-  for (const auto& k : c.problem.constraints) apse += k.type == CustomConstraintSpec::Type::Apse;
-  EXPECT_EQ(apse, 0);
+  // The continuation's problem keeps the minimum altitudes, and the apse rows unless told not
+  // to.
+  const auto apse_rows = [](const CustomProblemSpec& p) {
+    int n = 0;
+    for (const auto& k : p.constraints) n += k.type == CustomConstraintSpec::Type::Apse;
+    return n;
+  };
+  EXPECT_EQ(apse_rows(c.problem), 2);
+  EXPECT_EQ(apse_rows(dro_continuation_problem(m.finite, false)), 0);
+  EXPECT_EQ(dro_continuation_problem(m.finite, false).constraints.size(),
+            m.finite.constraints.size() - 2);
 }
 
 TEST(DroMission, InvalidOptionsAreNamed) {

@@ -113,12 +113,23 @@ void set_dro_engine(const DroMissionOptions& options, double thrust_n, double is
 /// halved and the step retried, up to `max_refinements` times; then the continuation stops and
 /// says why.
 struct DroContinuationOptions {
+  /// Axes the burn angles are held in along the family: Model (rotating, the paper's), or Vnb
+  /// about the Moon (velocity-normal-binormal of the Moon-relative state: a long burn through a
+  /// flyby keeps its angle to the velocity). The mission's burns are converted at the start
+  /// (same direction at ignition) and re-converged.
+  dynamics::ThrustAxes burn_axes = dynamics::ThrustAxes::Vnb;
+  /// Keep the OPF and RPF apse rows along the family (the burns then start at their perilunes,
+  /// which stay the closest approaches at 100 km or more).
+  bool keep_apse = true;
+  /// Level I designs v⁺ at every burn start along the family (York & Howell eq. 8), not only at
+  /// the points the continuation inserts.
+  bool velocity_design = false;
   std::vector<double> isp_s = {500, 1000, 1500, 2000, 2500, 3000};
   double thrust_milestone_n = 75.0;  ///< reached exactly on the way down
   double thrust_floor_n = 10.0;      ///< the continuation's aim below the milestone
   double first_step = 0.3;           ///< first relative thrust step 1 - T_{j+1}/T_j
   double largest_step = 0.5;
-  double smallest_step = 0.01;
+  double smallest_step = 0.001;
   int max_iterations = 15;  ///< global iterations of one member (the paper's 15)
   double split_fill = 0.9;  ///< largest share of its arc a split arc's burn may take
   /// A burn over which the velocity turns by more than this is halved by a patch point before
@@ -141,6 +152,11 @@ struct DroFamilyMember {
   double propellant_kg = 0.0;
   double retained_fraction = 0.0;  ///< m_final / m0
   int coast_arcs = 0, split_arcs = 0, thrust_arcs = 0;
+  /// Lowest altitudes above the Moon and the Earth over the member's trajectory samples (50 per
+  /// arc, patch points included: an upper bound of the true minimum) [km]; negative: through
+  /// the body.
+  double min_moon_altitude_km = 0.0;
+  double min_earth_altitude_km = 0.0;
   std::vector<std::string> repairs;  ///< what the continuation changed to reach this member
   int failed_attempts = 0;           ///< solves that did not converge before this one
   std::vector<PatchPoint> points;
@@ -154,10 +170,11 @@ struct DroContinuation {
   CustomProblemSpec problem;  ///< the continuation's constraints (last member's numbering)
 };
 
-/// The continuation's problem from the finite-burn mission: its constraints without the apse
-/// rows (a long burn no longer starts at the perilune), the minimum altitudes and the fixed
-/// initial state and final position kept.
-CustomProblemSpec dro_continuation_problem(const CustomProblemSpec& finite);
+/// The continuation's problem from the finite-burn mission: its constraints (fixed initial state
+/// and final position, minimum altitudes at OPF and RPF), with the apse rows if `keep_apse`
+/// (else a long burn need not start at its perilune, as the paper's continuation, which lists
+/// only continuity and the boundary positions).
+CustomProblemSpec dro_continuation_problem(const CustomProblemSpec& finite, bool keep_apse);
 
 /// Runs the continuation from the converged `start` (T = options.thrust_n, Isp = options.isp_s).
 /// `progress` (may be empty) receives one status line per attempt.
