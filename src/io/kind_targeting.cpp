@@ -263,7 +263,13 @@ class TargeterRun final : public ProblemRun {
                         {"variables", o.variables},
                         {"constraint_rows", o.constraint_rows},
                         {"jacobian_nonzeros", o.jacobian_nonzeros},
-                        {"reflight_within_entry_limits", opt.reflight_ok}};
+                        {"reflight_within_entry_limits", opt.reflight_ok},
+                        {"min_lunar_altitude_km", mission_.optimization->min_lunar_altitude / 1e3},
+                        {"reflight_above_lunar_altitude_limit", opt.altitude_ok}};
+    if (opt.stage.reflight) {
+      j["reflight_min_lunar_altitude_km"] = opt.stage.reflight->min_moon_altitude_m / 1e3;
+      j["reflight_min_lunar_altitude_at_s"] = opt.stage.reflight->min_moon_altitude_t - t0;
+    }
     nlohmann::json man = nlohmann::json::array();
     for (std::size_t k = 0; k < after.maneuvers.size(); ++k) {
       const auto& a = after.maneuvers[k];
@@ -1041,6 +1047,9 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
   o.max_cpu_time_s = n.number_or("max_cpu_time_s", 0.0, Range::non_negative());
   o.level1_position_tolerance =
       n.number_or("level1_position_tolerance_m", o.level1_position_tolerance, Range::positive());
+  o.min_lunar_altitude =
+      1000.0 * n.number_or("min_lunar_altitude_km", o.min_lunar_altitude / 1000.0,
+                           Range{-constants::kMoonMeanRadius / 1000.0, 1e6, true, false});
   return o;
 }
 

@@ -12,6 +12,7 @@
 #include "targetkit/core/geodesy.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
 #include "targetkit/ephemeris/hermite_cache.hpp"
+#include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/burn_seed.hpp"
@@ -671,6 +672,56 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   return stages;
 }
 
+namespace {
+
+// Smallest |r - r_body| along a continuously flown patch-point sequence and its time: on every
+// coast arc, flown from the state the flight reached at its first point (the impulse added),
+// the periapses with respect to the body (events of (r - r_b)·(v - v_b) increasing through 0,
+// Brent on the dense output) and the arc ends; on a burn arc 40 samples.
+std::pair<double, double> closest_approach(const dynamics::EphemerisModel& model,
+                                           const ArcPropagator& prop,
+                                           const propagation::IntegratorOptions& integrator,
+                                           const std::vector<PatchPoint>& pts,
+                                           const ContinuousFlight& flight, const BodyTrack& body) {
+  using Model = dynamics::EphemerisModel;
+  double best = std::numeric_limits<double>::infinity(), t_best = 0.0;
+  auto consider = [&](double t, const Vec6& x) {
+    const double d = (x.head<3>() - body.state_at(t).head<3>()).norm();
+    if (d < best) {
+      best = d;
+      t_best = t;
+    }
+  };
+  propagation::Event<Model> peri;
+  peri.name = "periapsis";
+  peri.direction = propagation::EventDirection::Increasing;
+  peri.g = [&body](double t, const Model::State& x) {
+    const Vec6 b = body.state_at(t);
+    return (x.head<3>() - b.head<3>()).dot(x.tail<3>() - b.tail<3>());
+  };
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    Vec6 x = flight.states[k];
+    if (k > 0 && p.maneuver) x.tail<3>() += delta_v(p);
+    consider(p.t, x);
+    consider(pts[k + 1].t, flight.states[k + 1]);
+    if (p.burn) {
+      Burn burn = *p.burn;
+      if (burn.whole_arc) burn.duration = pts[k + 1].t - p.t;
+      for (const auto& sm : prop.sample_arc(p.t, x, flight.masses[k], &burn, pts[k + 1].t, 40)) {
+        consider(sm.t, sm.x);
+      }
+      continue;
+    }
+    const auto r =
+        propagation::propagate_with_events(model, p.t, x, pts[k + 1].t, {peri}, integrator, false);
+    for (const auto& o : r.occurrences) consider(o.t, o.x);
+  }
+  return {best, t_best};
+}
+
+}  // namespace
+
 TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
                          std::shared_ptr<const Ephemeris> ephemeris) {
   if (!ephemeris) throw InputError("TEI re-flight: ephemeris is null");
@@ -687,6 +738,10 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
   const EntryInterfaceConstraint entry(static_cast<int>(pts.size()) - 1, m.entry,
                                        ephemeris_track(ephemeris, m.central, Body::Earth));
   TeiReflight out;
+  const BodyTrack moon = ephemeris_track(ephemeris, Body::Moon, m.central);
+  const auto closest = closest_approach(prop.model(), prop, m.integrator, pts, flight, moon);
+  out.min_moon_altitude_m = closest.first - constants::kMoonMeanRadius;
+  out.min_moon_altitude_t = closest.second;
   out.achieved = entry.achieved(last);
   out.final_mass_kg = mass;
   const auto& e = out.achieved;

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/targeting/constraints.hpp"
 
@@ -24,6 +25,13 @@ void check_options(const TrajectoryOptimizationOptions& o) {
   positive("time_scale", o.time_scale);
   positive("level1_position_tolerance", o.level1_position_tolerance);
   positive("hessian_initial_value", o.hessian_initial_value);
+  if (!(o.min_lunar_altitude > -constants::kMoonMeanRadius) ||
+      !std::isfinite(o.min_lunar_altitude)) {
+    throw InputError(fmt::format(
+        "trajectory optimization: min_lunar_altitude must be > -{} m (the Moon's mean radius), "
+        "got {}",
+        constants::kMoonMeanRadius, o.min_lunar_altitude));
+  }
   if (o.max_iterations < 1) {
     throw InputError(fmt::format("trajectory optimization: max_iterations must be >= 1, got {}",
                                  o.max_iterations));
@@ -54,7 +62,8 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
                      l1.message);
   }
   slack_count_ = static_cast<int>(targeter_->initial_slacks(start).size());
-  // Slack rows F = g + s k ψ² (k > 0): the difference of F at ψ = 1 and ψ = 0 gives s.
+  // Slack rows F = g + s k ψ² (k > 0): the sign of dF/dψ = 2 s k ψ at ψ = 1 gives s (not the
+  // difference of F at ψ = 1 and 0, which rounds to zero when |g| >> k).
   const Level2System sys0 = targeter_->level2_system(start, l1.ends, VecX::Zero(slack_count_));
   const Level2System sys1 = targeter_->level2_system(start, l1.ends, VecX::Ones(slack_count_));
   layout_ = sys0.layout;
@@ -64,7 +73,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   row_tol_ = sys0.tol;
   sense_.assign(static_cast<std::size_t>(m_), 0);
   for (int i = 0; i < m_; ++i) {
-    const double d = sys1.f[i] - sys0.f[i];
+    const double d = sys1.df.row(i).tail(slack_count_).sum();
     if (d != 0.0) sense_[static_cast<std::size_t>(i)] = d > 0.0 ? 1 : -1;
   }
   scale_ = VecX::Ones(n_);

@@ -156,6 +156,11 @@ struct TeiReflight {
   double azimuth_error_deg = 0.0;
   double flight_path_angle_error_deg = 0.0;
   double final_mass_kg = 0.0;
+  /// Closest approach to the Moon along the re-flight: altitude above the mean radius [m] and
+  /// its propagator time (every arc sampled from the continuously flown state, the coarse
+  /// minimum refined on its coast interval to 0.1 s).
+  double min_moon_altitude_m = 0.0;
+  double min_moon_altitude_t = 0.0;
 };
 /// One targeter run of the TEI chain (impulsive, finite, engine-out).
 struct TeiStage {

@@ -48,6 +48,11 @@ struct TrajectoryOptimizationOptions {
   /// floor on the longest arc (Orion: a few 1e-4 m over the 3-day return), where Level I's line
   /// search stops without a decrease.
   double level1_position_tolerance = 1e-3;
+  /// Lowest altitude above the Moon's mean radius [m] that the TEI chain's optimization
+  /// (optimize_tei) allows: a MinimumAltitude row at every free patch point, and the re-flight's
+  /// closest approach is checked against it. The targeter's answer stays near its guess and
+  /// needs no such row; an optimizer left without it takes the flyby under the lunar surface.
+  double min_lunar_altitude = 90e3;
 };
 
 /// The NLP seen by the solver: scaled variables x_j = X_II_j / scale_j, scaled constraints

@@ -4,11 +4,13 @@
 
 #include <cmath>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/targeting/constraints.hpp"
 
 namespace targetkit::targeting {
 
-TeiOptimization optimize_tei(const TeiProblem& pb, const TeiStage& feasible,
+TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible,
                              const TrajectoryOptimizationOptions& options,
                              int primer_samples_per_arc) {
   if (feasible.solved.result.status != SolveStatus::Converged || !feasible.targeter) {
@@ -17,10 +19,27 @@ TeiOptimization optimize_tei(const TeiProblem& pb, const TeiStage& feasible,
   }
   TeiOptimization out;
   out.feasible_stage = feasible.name;
-  out.optimization = optimize_trajectory(*feasible.targeter, feasible.solved.points, options);
+  // The stage's targeter with a lunar minimum-altitude row at every free patch point near the
+  // Moon.
+  const auto& pts = feasible.solved.points;
+  auto targeter = std::make_shared<TwoLevelTargeter>(feasible.targeter->propagator_ptr(),
+                                                     feasible.targeter->options());
+  for (const auto& c : feasible.targeter->constraints()) targeter->add_constraint(c);
+  const double r_min = constants::kMoonMeanRadius + options.min_lunar_altitude;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const auto& p = pts[k];
+    if (!p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
+    // Only the points near the Moon at the start (inside its 66,000 km sphere of influence).
+    if ((p.r - problem.moon.state_at(p.t).head<3>()).norm() > 66.0e6) continue;
+    // Row F = (|r - r_moon|² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
+    targeter->add_constraint(std::make_shared<MinimumAltitude>(
+        static_cast<int>(k), problem.moon, "moon", constants::kMoonMeanRadius,
+        options.min_lunar_altitude, r_min, 1.0 / r_min));
+  }
+  out.optimization = optimize_trajectory(*targeter, pts, options);
   TeiStage& st = out.stage;
   st.name = "optimized";
-  st.targeter = feasible.targeter;
+  st.targeter = targeter;
   st.entry = feasible.entry;
   st.guess = feasible.solved.points;
   st.prefix = feasible.prefix;
@@ -29,13 +48,38 @@ TeiOptimization optimize_tei(const TeiProblem& pb, const TeiStage& feasible,
   st.continuation_fraction = feasible.continuation_fraction;
   st.solved = out.optimization.solved;
   auto& res = st.solved.result;
-  if (out.optimization.status != SolveStatus::Converged) return out;
-  st.reflight = reflight_tei(pb, st, pb.source_ephemeris);
+  // The last iterate is re-flown and certified too (what it lacks is then visible), but only a
+  // converged optimization has its status changed by the re-flight.
+  if (st.solved.points.empty()) return out;
+  const bool converged = out.optimization.status == SolveStatus::Converged;
+  try {
+    st.reflight = reflight_tei(problem, st, problem.source_ephemeris);
+  } catch (const NumericalError& e) {
+    if (converged) {
+      res.status = SolveStatus::ConstraintsNotMet;
+      res.message = fmt::format("{}; but the re-flight failed: {}", res.message, e.what());
+      out.optimization.status = res.status;
+      out.optimization.message = res.message;
+    }
+    return out;
+  }
   const auto& f = *st.reflight;
   out.reflight_ok =
       std::abs(f.altitude_error_m) <= 10.0 && std::abs(f.longitude_error_deg) <= 1e-3 &&
       std::abs(f.azimuth_error_deg) <= 1e-3 && std::abs(f.flight_path_angle_error_deg) <= 1e-3;
-  if (!out.reflight_ok) {
+  // Between patch points the arcs may dip below the rows at the points: 10 m of slack.
+  out.altitude_ok = f.min_moon_altitude_m >= options.min_lunar_altitude - 10.0;
+  if (converged && !out.altitude_ok) {
+    res.status = SolveStatus::ConstraintsNotMet;
+    res.message = fmt::format(
+        "{}; but the re-flight passes {:.3f} km above the Moon at t = {:.1f} s, below the "
+        "{:.3f} km limit",
+        res.message, f.min_moon_altitude_m / 1e3, f.min_moon_altitude_t,
+        options.min_lunar_altitude / 1e3);
+    out.optimization.status = res.status;
+    out.optimization.message = res.message;
+  }
+  if (converged && !out.reflight_ok) {
     res.status = SolveStatus::ConstraintsNotMet;
     res.message = fmt::format(
         "{}; but the re-flight misses the entry targets (altitude {:+.3f} m, longitude {:+.2e} "
@@ -48,7 +92,11 @@ TeiOptimization optimize_tei(const TeiProblem& pb, const TeiStage& feasible,
   bool impulsive = true;
   for (const auto& p : st.solved.points) impulsive = impulsive && !p.burn;
   if (impulsive) {
-    out.primer = impulsive_primer(*pb.propagator, st.flown_points(), primer_samples_per_arc);
+    try {
+      out.primer = impulsive_primer(*problem.propagator, st.flown_points(), primer_samples_per_arc);
+    } catch (const Error&) {
+      if (converged) throw;  // a converged impulsive plan always has its primer
+    }
   }
   return out;
 }
