@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "targetkit/core/error.hpp"
@@ -21,6 +22,20 @@ void check_tolerance(const char* what, double tolerance) {
   if (!(tolerance > 0.0) || !std::isfinite(tolerance)) {
     throw InputError(fmt::format("{}: tolerance must be > 0 and finite, got {}", what, tolerance));
   }
+}
+
+// Arguments of a minimum-altitude row (MinimumAltitude, ArcMinimumAltitude).
+void check_altitude_row(const char* what, double body_radius, double min_altitude, double scale,
+                        double tolerance) {
+  check_tolerance(what, tolerance);
+  if (!(body_radius > 0.0)) {
+    throw InputError(fmt::format("{}: body radius must be > 0, got {}", what, body_radius));
+  }
+  if (!(body_radius + min_altitude > 0.0)) {
+    throw InputError(fmt::format("{}: radius + altitude must be > 0, got {} + {}", what,
+                                 body_radius, min_altitude));
+  }
+  if (!(scale > 0.0)) throw InputError(fmt::format("{}: scale must be > 0, got {}", what, scale));
 }
 
 const PatchPoint& at(const ConstraintContext& c, int i) {
@@ -267,16 +282,7 @@ MinimumAltitude::MinimumAltitude(int point, BodyTrack body, std::string body_nam
       altitude_(min_altitude),
       scale_(scale),
       tolerance_(tolerance) {
-  check_tolerance("minimum altitude", tolerance);
-  if (!(body_radius > 0.0)) {
-    throw InputError(fmt::format("minimum altitude: body radius must be > 0, got {}", body_radius));
-  }
-  if (!(body_radius + min_altitude > 0.0)) {
-    throw InputError(fmt::format("minimum altitude: radius + altitude must be > 0, got {} + {}",
-                                 body_radius, min_altitude));
-  }
-  if (!(scale > 0.0))
-    throw InputError(fmt::format("minimum altitude: scale must be > 0, got {}", scale));
+  check_altitude_row("minimum altitude", body_radius, min_altitude, scale, tolerance);
 }
 void MinimumAltitude::validate(const std::vector<PatchPoint>& points) const {
   check_point("minimum altitude", point_, points);
@@ -372,6 +378,154 @@ BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Bod
     return Vec3((vp - vm) / (2 * h));
   };
   return b;
+}
+
+}  // namespace targetkit::targeting
+
+namespace targetkit::targeting {
+
+// ---------------------------------------------------------------- arc minimum altitude
+ArcMinimumAltitude::ArcMinimumAltitude(int arc, std::shared_ptr<const ArcPropagator> propagator,
+                                       BodyTrack body, std::string body_name, double body_radius,
+                                       double min_altitude, double scale, double tolerance)
+    : arc_(arc),
+      propagator_(std::move(propagator)),
+      body_(std::move(body)),
+      body_name_(std::move(body_name)),
+      radius_(body_radius),
+      altitude_(min_altitude),
+      scale_(scale),
+      tolerance_(tolerance) {
+  check_altitude_row("arc minimum altitude", body_radius, min_altitude, scale, tolerance);
+  if (!propagator_) throw InputError("arc minimum altitude: propagator is null");
+}
+
+void ArcMinimumAltitude::validate(const std::vector<PatchPoint>& points) const {
+  check_point("arc minimum altitude", arc_, points);
+  if (arc_ + 1 >= static_cast<int>(points.size())) {
+    throw InputError(fmt::format("arc minimum altitude: arc must be in [0, {}], got {}",
+                                 static_cast<int>(points.size()) - 2, arc_));
+  }
+  if (points[static_cast<std::size_t>(arc_)].burn) {
+    throw InputError(fmt::format("arc minimum altitude: arc {} starts with a burn", arc_));
+  }
+}
+
+ArcMinimumAltitude::Closest ArcMinimumAltitude::closest(const std::vector<PatchPoint>& points,
+                                                        bool with_partials) const {
+  const auto& p = points[static_cast<std::size_t>(arc_)];
+  const auto& q = points[static_cast<std::size_t>(arc_) + 1];
+  const Vec6 x0 = make_state(p.r, p.v_plus);
+  auto rel = [this](double t, const Vec6& x) { return Vec6(x - body_.state_at(t)); };
+  // g = (r - r_b)·(v - v_b) and dg/dt = |v - v_b|² + (r - r_b)·(a - a_b).
+  auto g_of = [&](double t, const Vec6& x, double* dg) {
+    const Vec6 d = rel(t, x);
+    if (dg) {
+      const Vec3 a = propagator_->derivative(t, x).tail<3>() - body_.acceleration_at(t);
+      *dg = d.tail<3>().squaredNorm() + d.head<3>().dot(a);
+    }
+    return d.head<3>().dot(d.tail<3>());
+  };
+  constexpr int kSamples = 24;
+  const auto s = propagator_->sample(p.t, x0, q.t, kSamples);
+  std::size_t i_min = 0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (rel(s[i].first, s[i].second).head<3>().norm() <
+        rel(s[i_min].first, s[i_min].second).head<3>().norm()) {
+      i_min = i;
+    }
+  }
+  Closest out;
+  const std::size_t lo = i_min == 0 ? 0 : i_min - 1;
+  const std::size_t hi = std::min(i_min + 1, s.size() - 1);
+  double ta = s[lo].first, tb = s[hi].first;
+  const double ga = g_of(ta, s[lo].second, nullptr), gb = g_of(tb, s[hi].second, nullptr);
+  if (ga < 0.0 && gb > 0.0) {
+    // Periapsis in (ta, tb): Newton on g from the smallest sample, kept inside the bracket.
+    const double t_from = s[lo].first;
+    const Vec6 x_from = s[lo].second;
+    double t = s[i_min].first;
+    if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
+    for (int it = 0; it < 60; ++it) {
+      const Vec6 x = propagator_->propagate(t_from, x_from, t, false).x;
+      double dg = 0.0;
+      const double g = g_of(t, x, &dg);
+      if (g < 0.0)
+        ta = t;
+      else
+        tb = t;
+      double tn = dg > 0.0 ? t - g / dg : 0.5 * (ta + tb);
+      if (!(tn > ta && tn < tb)) tn = 0.5 * (ta + tb);
+      // To 1e-6 s (near the resolution of TDB seconds): the partials assume (r - r_b)·(v - v_b)
+      // = 0 at t*, and a residual δt leaves |v| δt ρ̂·v̂ ~ 1e-4 m/s in dρ/dt_k at 1e-4 s.
+      const bool done = std::abs(tn - t) < 1e-6 || tb - ta < 1e-6;
+      t = tn;
+      if (done) break;
+    }
+    const ArcEnd e = propagator_->propagate(p.t, x0, t, with_partials);
+    const Vec3 d = rel(t, e.x).head<3>();
+    out.rho = d.norm();
+    out.t = t;
+    if (with_partials) {
+      const Vec3 n = d / out.rho;
+      out.d_state.head<3>() = n.transpose() * e.stm.block<3, 3>(0, 0);
+      out.d_state.segment<3>(3) = n.transpose() * e.stm.block<3, 3>(0, 3);
+      const Vec6 f0 = propagator_->derivative(p.t, x0);
+      out.d_state(6) = -n.dot((e.stm * f0).head<3>());
+    }
+    return out;
+  }
+  // No periapsis inside: the closer arc end.
+  const Vec3 dp = p.r - body_.state_at(p.t).head<3>();
+  const Vec3 dq = q.r - body_.state_at(q.t).head<3>();
+  const bool start = dp.norm() <= dq.norm();
+  const Vec3 d = start ? dp : dq;
+  const double t = start ? p.t : q.t;
+  out.rho = d.norm();
+  out.t = t;
+  out.end_point = start ? arc_ : arc_ + 1;
+  if (with_partials) {
+    const Vec3 n = d / out.rho;
+    out.d_state.head<3>() = n.transpose();
+    out.d_state(6) = -n.dot(body_.state_at(t).tail<3>());
+  }
+  return out;
+}
+
+VecX ArcMinimumAltitude::slack_scales() const { return VecX::Constant(1, radius_ + altitude_); }
+
+void ArcMinimumAltitude::initialize_slacks(const ConstraintContext& c, VecX& slacks) const {
+  const double rho = closest(c.points, false).rho;
+  const double rmin = radius_ + altitude_;
+  slacks[c.slack_offset] = std::sqrt(std::max(rho * rho - rmin * rmin, 0.0));
+}
+
+void ArcMinimumAltitude::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f,
+                                  Eigen::Ref<MatX> u) const {
+  const Closest cl = closest(c.points, true);
+  const double psi = c.slacks[c.slack_offset];
+  const double rmin = radius_ + altitude_;
+  const double s2 = 1.0 / (scale_ * scale_);
+  f[0] = s2 * 0.5 * (cl.rho * cl.rho - rmin * rmin - psi * psi);
+  const double k = s2 * cl.rho;  // dF/dρ
+  if (cl.end_point < 0) {
+    u.block<1, 3>(0, c.layout.r(arc_)) = k * cl.d_state.head<3>();
+    u.block<1, 3>(0, c.layout.v_plus(arc_)) = k * cl.d_state.segment<3>(3);
+    u(0, c.layout.t(arc_)) = k * cl.d_state(6);
+  } else {
+    u.block<1, 3>(0, c.layout.r(cl.end_point)) = k * cl.d_state.head<3>();
+    u(0, c.layout.t(cl.end_point)) = k * cl.d_state(6);
+  }
+  u(0, c.layout.slack(c.slack_offset)) = -s2 * psi;
+}
+
+VecX ArcMinimumAltitude::tolerances() const { return VecX::Constant(1, tolerance_); }
+
+std::vector<ConstraintRecord> ArcMinimumAltitude::records(const ConstraintContext& c) const {
+  const double h = closest(c.points, false).rho - radius_;
+  return {{"arc_altitude_" + body_name_ + "_" + point_label(c, arc_) + "_" +
+               point_label(c, arc_ + 1) + "_km",
+           h / 1000.0, altitude_ / 1000.0, tolerance_, h >= altitude_ - 1.0, "lower_bound"}};
 }
 
 }  // namespace targetkit::targeting

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "targetkit/ephemeris/ephemeris.hpp"
+#include "targetkit/targeting/arc_propagator.hpp"
 #include "targetkit/targeting/constraint.hpp"
 
 namespace targetkit::targeting {
@@ -200,6 +201,51 @@ class MinimumAltitude final : public Constraint {
 
  private:
   int point_;
+  BodyTrack body_;
+  std::string body_name_;
+  double radius_, altitude_, scale_, tolerance_;
+};
+
+/// Minimum distance from a body along a whole coast arc, P_k to P_{k+1}, with a slack:
+/// F = (ρ² - r_min² - ψ²) / (2 scale²), ρ = min over [t_k, t_{k+1}] of |r(t) - r_b(t)| (the form
+/// of MinimumAltitude, York & Howell eq. 35, with the arc's closest approach for |r_k - r_b|).
+/// The arc is propagated from [r_k; v_k^+] at t_k. Closest approach at an interior periapsis t*
+/// ((r - r_b)·(v - v_b) = 0, located by a safeguarded Newton iteration from 24 samples): by the
+/// envelope theorem dρ = ρ̂ᵀ (Φ_rr δr_k + Φ_rv δv_k^+ - (Φ f(t_k, x_k^+))_r δt_k) with Φ = Φ(t*,
+/// t_k) (no t* term); at an arc end j: dρ = ρ̂ᵀ (δr_j - v_b δt_j). Patch-point rows miss what
+/// an arc does between its points (a departure hyperbola whose periapsis lies after the impulse).
+class ArcMinimumAltitude final : public Constraint {
+ public:
+  /// @param arc index k of the arc's first point (the arc must be a coast arc)
+  /// @param propagator the targeter's propagator (the arcs are flown with it)
+  /// @throws InputError as MinimumAltitude, or for a null propagator.
+  ArcMinimumAltitude(int arc, std::shared_ptr<const ArcPropagator> propagator, BodyTrack body,
+                     std::string body_name, double body_radius, double min_altitude, double scale,
+                     double tolerance);
+  [[nodiscard]] std::string name() const override {
+    return "min_altitude_arc_" + body_name_ + "@" + std::to_string(arc_);
+  }
+  [[nodiscard]] VecX slack_scales() const override;
+  [[nodiscard]] int rows() const override { return 1; }
+  [[nodiscard]] int slack_count() const override { return 1; }
+  void validate(const std::vector<PatchPoint>& points) const override;
+  void initialize_slacks(const ConstraintContext& c, VecX& slacks) const override;
+  void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
+  [[nodiscard]] VecX tolerances() const override;
+  [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
+
+  /// The arc's closest approach: distance ρ, time t*, and dρ/d[r_k; v_k^+; t_k] (interior) or
+  /// dρ/d[r_j; t_j] at the end j (`end_point` = k or k + 1; -1 for an interior periapsis).
+  struct Closest {
+    double rho = 0.0, t = 0.0;
+    int end_point = -1;
+    Eigen::Matrix<double, 1, 7> d_state = Eigen::Matrix<double, 1, 7>::Zero();
+  };
+  [[nodiscard]] Closest closest(const std::vector<PatchPoint>& points, bool with_partials) const;
+
+ private:
+  int arc_;
+  std::shared_ptr<const ArcPropagator> propagator_;
   BodyTrack body_;
   std::string body_name_;
   double radius_, altitude_, scale_, tolerance_;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "targetkit/core/constants.hpp"
@@ -9,6 +10,33 @@
 #include "targetkit/targeting/constraints.hpp"
 
 namespace targetkit::targeting {
+
+namespace {
+// Radius of the Moon's sphere of influence with respect to the Earth (Laplace) [m].
+constexpr double kLunarSphereOfInfluence = 66.1e6;
+}  // namespace
+
+std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
+    const TeiProblem& problem, const TeiStage& stage,
+    const TrajectoryOptimizationOptions& options) {
+  if (!stage.targeter) throw InputError("TEI optimization: the stage has no targeter");
+  const auto& pts = stage.solved.points;
+  auto targeter = std::make_shared<TwoLevelTargeter>(stage.targeter->propagator_ptr(),
+                                                     stage.targeter->options());
+  for (const auto& c : stage.targeter->constraints()) targeter->add_constraint(c);
+  const double r_min = constants::kMoonMeanRadius + options.min_lunar_altitude;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    if (!p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
+    if (p.burn) continue;
+    if ((p.r - problem.moon.state_at(p.t).head<3>()).norm() > kLunarSphereOfInfluence) continue;
+    // Row F = (ρ² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
+    targeter->add_constraint(std::make_shared<ArcMinimumAltitude>(
+        static_cast<int>(k), stage.targeter->propagator_ptr(), problem.moon, "moon",
+        constants::kMoonMeanRadius, options.min_lunar_altitude, r_min, 1.0 / r_min));
+  }
+  return targeter;
+}
 
 TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible,
                              const TrajectoryOptimizationOptions& options,
@@ -19,23 +47,8 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   }
   TeiOptimization out;
   out.feasible_stage = feasible.name;
-  // The stage's targeter with a lunar minimum-altitude row at every free patch point near the
-  // Moon.
   const auto& pts = feasible.solved.points;
-  auto targeter = std::make_shared<TwoLevelTargeter>(feasible.targeter->propagator_ptr(),
-                                                     feasible.targeter->options());
-  for (const auto& c : feasible.targeter->constraints()) targeter->add_constraint(c);
-  const double r_min = constants::kMoonMeanRadius + options.min_lunar_altitude;
-  for (std::size_t k = 0; k < pts.size(); ++k) {
-    const auto& p = pts[k];
-    if (!p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
-    // Only the points near the Moon at the start (inside its 66,000 km sphere of influence).
-    if ((p.r - problem.moon.state_at(p.t).head<3>()).norm() > 66.0e6) continue;
-    // Row F = (|r - r_moon|² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
-    targeter->add_constraint(std::make_shared<MinimumAltitude>(
-        static_cast<int>(k), problem.moon, "moon", constants::kMoonMeanRadius,
-        options.min_lunar_altitude, r_min, 1.0 / r_min));
-  }
+  const auto targeter = tei_optimization_targeter(problem, feasible, options);
   out.optimization = optimize_trajectory(*targeter, pts, options);
   TeiStage& st = out.stage;
   st.name = "optimized";

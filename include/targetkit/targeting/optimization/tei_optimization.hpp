@@ -25,9 +25,15 @@ struct TeiOptimization {
   std::optional<PrimerHistory> primer;  ///< impulsive plans
 };
 
-/// Optimizes `feasible` (a converged stage of solve_tei(problem)) with `options`, its
-/// targeter's constraints plus a lunar MinimumAltitude row (options.min_lunar_altitude) at
-/// every patch point with a free position.
+/// The NLP's constraints for a stage of the chain: `stage.targeter`'s constraints plus an
+/// ArcMinimumAltitude row (the Moon, options.min_lunar_altitude, 1 m tolerance) on every coast
+/// arc whose first point has a free position and lies inside the Moon's sphere of influence
+/// (66,100 km) at `stage.solved.points`. @throws InputError if the stage has no targeter.
+std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
+    const TeiProblem& problem, const TeiStage& stage, const TrajectoryOptimizationOptions& options);
+
+/// Optimizes `feasible` (a converged stage of solve_tei(problem)) with `options`, under the
+/// constraints of tei_optimization_targeter().
 /// Status: the optimizer's; a re-flight that misses an entry target by more than 10 m or
 /// 1e-3 deg, or whose closest approach to the Moon is more than 10 m below the limit, turns a
 /// converged optimization into ConstraintsNotMet.
