@@ -1050,6 +1050,7 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
   o.min_lunar_altitude =
       1000.0 * n.number_or("min_lunar_altitude_km", o.min_lunar_altitude / 1000.0,
                            Range{-constants::kMoonMeanRadius / 1000.0, 1e6, true, false});
+  o.restarts = n.integer_or("restarts", 0, 0, 1000);
   return o;
 }
 

@@ -216,6 +216,23 @@ TEST(TrajectoryOptimization, OrionIterateStaysAboveTheLunarAltitudeLimit) {
             DeltaVSumLimit::delta_v_sum(c.stages.back().solved.points) - 50.0);
 }
 
+// Successive solves: each restart runs its own Ipopt iterations from the targeter's
+// re-convergence of the previous last iterate; the record counts them all, in order.
+TEST(TrajectoryOptimization, RestartsAddTheirIterations) {
+  const auto& c = impulsive_chain();
+  const auto& st = c.stages.back();
+  TrajectoryOptimizationOptions o;
+  o.max_iterations = 5;
+  o.restarts = 2;
+  const auto r = optimize_trajectory(*st.targeter, st.solved.points, o);
+  EXPECT_EQ(r.iterations, 15);
+  EXPECT_DOUBLE_EQ(r.objective_start, DeltaVSumLimit::delta_v_sum(st.solved.points));
+  const auto& h = r.solved.result.history;
+  ASSERT_EQ(h.size(), 18u);  // iteration 0 of each solve, then its 5
+  for (std::size_t i = 1; i < h.size(); ++i) EXPECT_GE(h[i].iteration, h[i - 1].iteration);
+  EXPECT_EQ(h.back().iteration, 15);
+}
+
 TEST(TrajectoryOptimization, RejectsBadOptions) {
   const auto& c = impulsive_chain();
   TrajectoryOptimizationOptions o;

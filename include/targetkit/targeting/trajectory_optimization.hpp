@@ -54,6 +54,10 @@ struct TrajectoryOptimizationOptions {
   /// guess and needs no such row; an optimizer left without it takes the flyby under the lunar
   /// surface.
   double min_lunar_altitude = 90e3;
+  /// Successive solves: up to this many fresh Ipopt solves (new L-BFGS memory and barrier), each
+  /// from the targeter's re-convergence of the previous solve's last iterate when every targeter
+  /// constraint is met there; each runs up to max_iterations.
+  int restarts = 0;
 };
 
 /// The NLP seen by the solver: scaled variables x_j = X_II_j / scale_j, scaled constraints

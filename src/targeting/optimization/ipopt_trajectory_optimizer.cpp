@@ -154,9 +154,11 @@ class TargeterTnlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targeter,
-                                                 const std::vector<PatchPoint>& start,
-                                                 const TrajectoryOptimizationOptions& options) {
+namespace {
+
+TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
+                                        const std::vector<PatchPoint>& start,
+                                        const TrajectoryOptimizationOptions& options) {
   const TargeterNlp nlp(targeter, start, options);
   TrajectoryOptimizationResult out;
   out.objective_name =
@@ -253,6 +255,46 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
   }
   out.status = res.status;
   out.message = res.message;
+  return out;
+}
+
+}  // namespace
+
+TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targeter,
+                                                 const std::vector<PatchPoint>& start,
+                                                 const TrajectoryOptimizationOptions& options) {
+  TrajectoryOptimizationResult out = solve_once(targeter, start, options);
+  const double first_objective = out.objective_start;
+  std::vector<IterationRecord> history = out.solved.result.history;
+  int iterations = out.iterations, evaluations = out.evaluations, failed = out.failed_evaluations;
+  for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded"; ++r) {
+    // A restart needs a Level-I-converged, targeter-feasible point: the targeter's check of the
+    // last iterate.
+    if (out.solved.points.empty() || out.solved.result.constraints.empty()) break;
+    bool met = true;
+    for (const auto& c : out.solved.result.constraints) met = met && c.satisfied;
+    if (!met) break;
+    TrajectoryOptimizationResult next;
+    try {
+      next = solve_once(targeter, out.solved.points, options);
+    } catch (const InputError&) {
+      break;  // Level I fails at the restart point
+    }
+    for (auto h : next.solved.result.history) {
+      h.iteration += iterations;
+      history.push_back(h);
+    }
+    iterations += next.iterations;
+    evaluations += next.evaluations;
+    failed += next.failed_evaluations;
+    out = std::move(next);
+  }
+  out.objective_start = first_objective;
+  out.iterations = iterations;
+  out.evaluations = evaluations;
+  out.failed_evaluations = failed;
+  out.solved.result.history = std::move(history);
+  out.solved.result.iterations = iterations;
   return out;
 }
 
