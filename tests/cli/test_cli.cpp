@@ -1115,3 +1115,21 @@ TEST_F(CliTest, FailingSolvePrintsSummaryAndLastIterations) {
       << o.out;
   EXPECT_TRUE(repeated_lines(o.out).empty()) << o.out;
 }
+
+// The optimization block's lunar altitude limit is validated at load with file:line:key
+// (docs/methods-optimization.md, "Scenario block"); below the Moon's centre is bad input.
+TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {
+  std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string body = text.str();
+  const auto lines = static_cast<int>(std::count(body.begin(), body.end(), '\n'));
+  const auto p = write("opt.yaml", body + "optimization:\n  min_lunar_altitude_km: -2000\n");
+  const auto o = run_cli("check " + p);
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("opt.yaml:" + std::to_string(lines + 2) +
+                       ": optimization.min_lunar_altitude_km: expected a number in (-1737.4, "
+                       "1e+06] kilometres"),
+            std::string::npos)
+      << o.out;
+}
