@@ -678,11 +678,12 @@ namespace {
 // coast arc, flown from the state the flight reached at its first point (the impulse added),
 // the periapses with respect to the body (events of (r - r_b)·(v - v_b) increasing through 0,
 // Brent on the dense output) and the arc ends; on a burn arc 40 samples.
-std::pair<double, double> closest_approach(const dynamics::EphemerisModel& model,
-                                           const ArcPropagator& prop,
-                                           const propagation::IntegratorOptions& integrator,
-                                           const std::vector<PatchPoint>& pts,
-                                           const ContinuousFlight& flight, const BodyTrack& body) {
+std::pair<double, double> lunar_closest_approach(const dynamics::EphemerisModel& model,
+                                                 const ArcPropagator& prop,
+                                                 const propagation::IntegratorOptions& integrator,
+                                                 const std::vector<PatchPoint>& pts,
+                                                 const ContinuousFlight& flight,
+                                                 const BodyTrack& body) {
   using Model = dynamics::EphemerisModel;
   double best = std::numeric_limits<double>::infinity(), t_best = 0.0;
   auto consider = [&](double t, const Vec6& x) {
@@ -723,7 +724,7 @@ std::pair<double, double> closest_approach(const dynamics::EphemerisModel& model
 }  // namespace
 
 TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
-                         std::shared_ptr<const Ephemeris> ephemeris) {
+                         std::shared_ptr<const Ephemeris> ephemeris, bool closest_approach) {
   if (!ephemeris) throw InputError("TEI re-flight: ephemeris is null");
   const auto& m = pb.mission;
   const ModelArcPropagator<dynamics::EphemerisModel> prop(
@@ -738,10 +739,12 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
   const EntryInterfaceConstraint entry(static_cast<int>(pts.size()) - 1, m.entry,
                                        ephemeris_track(ephemeris, m.central, Body::Earth));
   TeiReflight out;
-  const BodyTrack moon = ephemeris_track(ephemeris, Body::Moon, m.central);
-  const auto closest = closest_approach(prop.model(), prop, m.integrator, pts, flight, moon);
-  out.min_moon_altitude_m = closest.first - constants::kMoonMeanRadius;
-  out.min_moon_altitude_t = closest.second;
+  if (closest_approach) {
+    const BodyTrack moon = ephemeris_track(ephemeris, Body::Moon, m.central);
+    const auto c = lunar_closest_approach(prop.model(), prop, m.integrator, pts, flight, moon);
+    out.min_moon_altitude_m = c.first - constants::kMoonMeanRadius;
+    out.min_moon_altitude_t = c.second;
+  }
   out.achieved = entry.achieved(last);
   out.final_mass_kg = mass;
   const auto& e = out.achieved;

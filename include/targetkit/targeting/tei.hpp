@@ -156,9 +156,9 @@ struct TeiReflight {
   double azimuth_error_deg = 0.0;
   double flight_path_angle_error_deg = 0.0;
   double final_mass_kg = 0.0;
-  /// Closest approach to the Moon along the re-flight: altitude above the mean radius [m] and
-  /// its propagator time (every arc sampled from the continuously flown state, the coarse
-  /// minimum refined on its coast interval to 0.1 s).
+  /// Closest approach to the Moon along the re-flight (when asked for): altitude above the mean
+  /// radius [m] and its propagator time (every arc sampled from the continuously flown state, the
+  /// coarse minimum refined on its coast interval to 0.1 s).
   double min_moon_altitude_m = 0.0;
   double min_moon_altitude_t = 0.0;
 };
@@ -194,8 +194,11 @@ struct TeiStage {
 std::vector<TeiStage> solve_tei(const TeiProblem& problem,
                                 const std::function<void(const std::string&)>& progress = {});
 
+/// `closest_approach`: also find the closest approach to the Moon (TeiReflight::
+/// min_moon_altitude_m; one more propagation of every arc, about 3x the re-flight's cost on the
+/// finite plans), else those fields stay 0.
 TeiReflight reflight_tei(const TeiProblem& problem, const TeiStage& stage,
-                         std::shared_ptr<const Ephemeris> ephemeris);
+                         std::shared_ptr<const Ephemeris> ephemeris, bool closest_approach = false);
 
 /// The solve result with maneuvers (ignition epoch, ΔV in ICRF and in the Moon-relative VNB
 /// axes of the pre-burn state, magnitude, propellant), the constraint records and the

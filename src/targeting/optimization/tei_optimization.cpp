@@ -66,7 +66,7 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   if (st.solved.points.empty()) return out;
   const bool converged = out.optimization.status == SolveStatus::Converged;
   try {
-    st.reflight = reflight_tei(problem, st, problem.source_ephemeris);
+    st.reflight = reflight_tei(problem, st, problem.source_ephemeris, true);
   } catch (const NumericalError& e) {
     if (converged) {
       res.status = SolveStatus::ConstraintsNotMet;
