@@ -742,6 +742,7 @@ DescentSolution solve_constant_acceleration(const DescentProblem& p,
       DescentSolution w = build_from_primer(p, a, pn, opt);
       if (w.ok() && certify_solution(p, a, w, tau_lb, vo.direction)) {
         w.certified_minimum = true;
+        w.warm_started = true;
         w.tau_lower_bound = tau_lb;
         w.tau_upper_bound = ub.found ? ub.tau : 0.0;
         finish_solution(w, p, opt.surface_samples);

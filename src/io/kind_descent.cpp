@@ -310,6 +310,11 @@ LandingSpec read_landing(const ScenarioNode& root) {
     }
     c.centripetal_correction = g->boolean_or("centripetal_correction", true);
     s.warm_start = g->boolean_or("warm_start", false);
+    if (s.warm_start && s.bounded) {
+      g->fail("warm_start",
+              "the bounded-thrust guidance (vehicle.min_thrust_accel_mps2) has no warm start; "
+              "set guidance.warm_start: false or remove vehicle.min_thrust_accel_mps2");
+    }
     c.guidance_period_s = g->number_or("period_s", 10.0, Range::closed(1e-3, 1e4));
     c.open_loop_tgo_s = g->number_or("open_loop_time_to_go_s", 10.0, Range::non_negative());
     const std::string frame =
@@ -363,6 +368,13 @@ LandingSpec read_landing(const ScenarioNode& root) {
     root.fail("initial_state", e.what());
   }
   return s;
+}
+
+/// The scenario's guidance law: bounded (vehicle.min_thrust_accel_mps2 given) or constant
+/// acceleration, warm-started when guidance.warm_start is true.
+sim::GuidanceLaw guidance_law(const LandingSpec& s) {
+  if (s.bounded) return sim::bounded_acceleration_guidance();
+  return sim::constant_acceleration_guidance(descent::guidance_default_options(), s.warm_start);
 }
 
 json outcome_json(const sim::LandingOutcome& o) {
@@ -537,7 +549,9 @@ json calls_json(const sim::LandingResult& r) {
                  {"position_m", vec(k.position)},
                  {"velocity_mps", vec(k.velocity)},
                  {"gravity_mps2", vec(k.gravity)},
-                 {"below_surface", k.below_surface}});
+                 {"below_surface", k.below_surface},
+                 {"warm_started", k.warm_started},
+                 {"dual_iterations", k.dual_iterations}});
   }
   return a;
 }
@@ -553,8 +567,7 @@ class LandingSimulationRun final : public ProblemRun {
   explicit LandingSimulationRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext&) override {
     RunOutput out;
-    const auto guidance =
-        s_.bounded ? sim::bounded_acceleration_guidance() : sim::constant_acceleration_guidance();
+    const sim::GuidanceLaw guidance = guidance_law(s_);
     const sim::LandingResult r = sim::simulate_landing(s_.config, guidance);
     const auto& o = r.outcome;
     out.result.status = landing_status(o);
@@ -660,8 +673,7 @@ class LandingMonteCarloRun final : public ProblemRun {
   explicit LandingMonteCarloRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const auto guidance =
-        s_.bounded ? sim::bounded_acceleration_guidance() : sim::constant_acceleration_guidance();
+    const sim::GuidanceLaw guidance = guidance_law(s_);
     const sim::LandingResult nominal = sim::simulate_landing(s_.config, guidance);
     sim::MonteCarloOptions o = s_.mc;
     o.processes = ctx.processes;

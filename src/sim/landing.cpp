@@ -360,6 +360,8 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
       rec.velocity = p.velocity;
       rec.gravity = p.gravity;
       rec.below_surface = ok && s.passes_below_surface;
+      rec.warm_started = s.warm_started;
+      rec.dual_iterations = s.dual_iterations;
       result.calls.push_back(rec);
     }
     if (!ok) {

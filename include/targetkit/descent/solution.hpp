@@ -100,6 +100,9 @@ struct DescentSolution {
   /// (minimum_time.hpp), to 1e-9 relative in tau and rounding in phi.
   bool certified_minimum = false;
   int dual_iterations = 0;  ///< Newton iterations of the reachability margins (Certified method)
+  /// Answered by the warm start (ConstantAccelOptions::warm_start): Newton on the primer from
+  /// the caller's guess, certified; no margin iterations, no section X evaluations.
+  bool warm_started = false;
 
   // Initial state and gravity, kept for the closed-form evaluation below.
   Vec3 initial_position = Vec3::Zero();

@@ -179,6 +179,8 @@ struct GuidanceCallRecord {
   Vec3 velocity = Vec3::Zero();
   Vec3 gravity = Vec3::Zero();  ///< eq 109
   bool below_surface = false;
+  bool warm_started = false;  ///< answered by the warm start (descent::DescentSolution)
+  int dual_iterations = 0;    ///< the call's margin iterations (descent::DescentSolution)
 };
 
 struct LandingResult {
