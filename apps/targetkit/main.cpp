@@ -131,28 +131,6 @@ void print_summary(const Loaded& l, const io::RunOutput& out, double wall,
              oem_written ? fmt::format(" and {}/trajectory.oem", out_dir) : std::string());
 }
 
-/// A solved problem, rendered as result.json.
-struct Solved {
-  io::RunOutput out;
-  nlohmann::json doc;
-  std::vector<std::string> warnings;  ///< non-finite values (the writer adds the trajectory's)
-  double wall_time_s = 0.0;
-};
-
-Solved solve_loaded(Loaded& l, const std::string& path, const std::vector<std::string>& overrides,
-                    const io::RunContext& ctx) {
-  Solved s;
-  const auto t0 = std::chrono::steady_clock::now();
-  s.out = l.run->solve(ctx);
-  flag_unmet_constraints(s.out.result);  // a reported constraint not met is not a success
-  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  io::ResultMeta meta{
-      l.name, path, l.kind, l.epoch, s.wall_time_s, overrides, io::sha256_hex(l.doc.text())};
-  s.doc = io::result_to_json(s.out.result, meta, s.out.block);
-  for (const auto& w : s.doc["warnings"]) s.warnings.push_back(w.get<std::string>());
-  return s;
-}
-
 int exit_code_of(const SolveResult& r) {
   return r.status == SolveStatus::Converged ? kExitSolved : kExitNotSolved;
 }
@@ -197,7 +175,7 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
   if (!quiet && p.root()) {
     ctx.progress = [](const std::string& line) { fmt::print(stderr, "{}\n", line); };
   }
-  Solved result = solve_loaded(l, path, overrides, ctx);
+  io::SolvedScenario result = io::solve_scenario(l, path, overrides, ctx);
   const io::RunOutput& out = result.out;
   if (!p.root()) return exit_code_of(out.result);
   auto warnings = io::write_result_files(out_dir, result.doc, out.result.trajectory);
@@ -273,7 +251,7 @@ io::SweepRow run_point(const std::string& path, const std::vector<std::string>& 
   try {
     Loaded l = load(path, overrides, true);
     io::RunContext ctx;  // no progress, no extra files, one process: the sweep splits points
-    Solved solved = solve_loaded(l, path, overrides, ctx);
+    io::SolvedScenario solved = io::solve_scenario(l, path, overrides, ctx);
     const SolveResult& r = solved.out.result;
     row.status = std::string(to_string(r.status));
     row.exit_code = exit_code_of(r);

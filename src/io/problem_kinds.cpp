@@ -1,11 +1,13 @@
 #include <fmt/format.h>
 
+#include <chrono>
 #include <set>
 
 #include "kinds.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 #include "targetkit/io/problem_kind.hpp"
+#include "targetkit/io/result_writer.hpp"
 
 namespace targetkit::io {
 
@@ -60,6 +62,20 @@ LoadedScenario load_scenario(ScenarioDocument doc, bool in_sweep) {
   l.run = handler.load(root, l.epoch);
   root.finish();
   return l;
+}
+
+SolvedScenario solve_scenario(LoadedScenario& l, const std::string& path,
+                              const std::vector<std::string>& overrides, const RunContext& ctx) {
+  SolvedScenario s;
+  const auto t0 = std::chrono::steady_clock::now();
+  s.out = l.run->solve(ctx);
+  flag_unmet_constraints(s.out.result);  // a reported constraint not met is not a success
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const ResultMeta meta{
+      l.name, path, l.kind, l.epoch, s.wall_time_s, overrides, sha256_hex(l.doc.text())};
+  s.doc = result_to_json(s.out.result, meta, s.out.block);
+  for (const auto& w : s.doc["warnings"]) s.warnings.push_back(w.get<std::string>());
+  return s;
 }
 
 const KindHandler& find_problem_kind(const std::string& name, const ScenarioNode& root) {

@@ -164,7 +164,8 @@ std::string ScenarioNode::relative_file(std::string_view key, std::string_view p
 void ScenarioNode::fail(std::string_view key, const std::string& message) const {
   const std::string full = join_path(impl_->path, key);
   if (impl_->overridden && impl_->overridden->count(full)) {
-    throw InputError(fmt::format("{}: --set {}: {}", impl_->file, full, message));
+    throw InputError(fmt::format("{}: --set {}: {}", impl_->file, full, message), impl_->file, 0,
+                     full);
   }
   int line = impl_->line;
   if (!key.empty()) {
@@ -175,7 +176,8 @@ void ScenarioNode::fail(std::string_view key, const std::string& message) const 
     }
   }
   const std::string where = line > 0 ? fmt::format("{}:{}", impl_->file, line) : impl_->file;
-  throw InputError(fmt::format("{}: {}: {}", where, full.empty() ? "(top level)" : full, message));
+  throw InputError(fmt::format("{}: {}: {}", where, full.empty() ? "(top level)" : full, message),
+                   impl_->file, line, full);
 }
 
 namespace {
@@ -199,7 +201,8 @@ YAML::Node require(const ScenarioNode& self, const ScenarioNode::Impl& impl, std
     }
     const std::string where = line > 0 ? fmt::format("{}:{}", impl.file, line) : impl.file;
     throw InputError(fmt::format("{}: {}: missing required key '{}' in {} (expected {}){}", where,
-                                 join_path(impl.path, key), key, mapping, expected, suffix));
+                                 join_path(impl.path, key), key, mapping, expected, suffix),
+                     impl.file, line, join_path(impl.path, key));
   }
   (void)self;
   return v;
@@ -432,10 +435,13 @@ void ScenarioNode::finish() const {
     const int line = line_of(kv.first);
     const std::string full = join_path(impl_->path, key);
     if (impl_->overridden && impl_->overridden->count(full)) {
-      throw InputError(fmt::format("{}: --set {}: {}", impl_->file, full, msg));
+      throw InputError(fmt::format("{}: --set {}: {}", impl_->file, full, msg), impl_->file, 0,
+                       full);
     }
-    throw InputError(fmt::format(
-        "{}: {}: {}", line > 0 ? fmt::format("{}:{}", impl_->file, line) : impl_->file, full, msg));
+    throw InputError(
+        fmt::format("{}: {}: {}", line > 0 ? fmt::format("{}:{}", impl_->file, line) : impl_->file,
+                    full, msg),
+        impl_->file, std::max(line, 0), full);
   }
   for (const auto& kid : impl_->kids) ScenarioNode(kid).finish();
 }
@@ -505,7 +511,8 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
       idx = std::stoul(digits);
       if (!cur.IsSequence() || idx >= cur.size()) {
         throw InputError(fmt::format("{}: --set {}: '{}{}' does not exist in the scenario", display,
-                                     path, walked, p));
+                                     path, walked, p),
+                         display, 0, path);
       }
       walked += p;
       if (last) {
@@ -517,7 +524,8 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
       const std::string here = walked.empty() ? p : walked + "." + p;
       if (!cur.IsMap()) {
         throw InputError(fmt::format("{}: --set {}: '{}' is not a mapping, so it has no key '{}'",
-                                     display, path, walked, p));
+                                     display, path, walked, p),
+                         display, 0, path);
       }
       bool present = false;
       for (const auto& kv : cur) {
@@ -530,7 +538,8 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
         if (!present) {
           if (parts[i + 1].front() == '[') {
             throw InputError(fmt::format("{}: --set {}: '{}' does not exist in the scenario",
-                                         display, path, here));
+                                         display, path, here),
+                             display, 0, path);
           }
           cur[p] = YAML::Node(YAML::NodeType::Map);
           overridden.insert(here);

@@ -5,6 +5,7 @@
 /// `not_converged` or `infeasible` (exit code 1).
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace targetkit {
 
@@ -19,6 +20,18 @@ class Error : public std::runtime_error {
 class InputError : public Error {
  public:
   using Error::Error;
+  /// Bad input at a place in a scenario: its file, line (0 when unknown, e.g. a --set value)
+  /// and dotted key path; `message` is the whole text (what() is the same as without them).
+  InputError(const std::string& message, std::string file, int line, std::string key)
+      : Error(message), file_(std::move(file)), key_(std::move(key)), line_(line) {}
+  [[nodiscard]] const std::string& file() const { return file_; }  ///< empty when unknown
+  [[nodiscard]] int line() const { return line_; }                 ///< 0 when unknown
+  [[nodiscard]] const std::string& key() const { return key_; }    ///< empty when unknown
+
+ private:
+  std::string file_;
+  std::string key_;
+  int line_ = 0;
 };
 
 /// A numerical method could not do what was asked (e.g. an integrator step-size underflow).

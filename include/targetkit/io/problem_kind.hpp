@@ -75,6 +75,21 @@ struct LoadedScenario {
 /// `sweep:` block is accepted unread (the load of one sweep point).
 LoadedScenario load_scenario(ScenarioDocument doc, bool in_sweep = false);
 
+/// A solved scenario rendered as result.json: what `targetkit run` writes and the Python module
+/// returns.
+struct SolvedScenario {
+  RunOutput out;
+  nlohmann::json doc;                 ///< result.json (result_to_json, docs/results.md)
+  std::vector<std::string> warnings;  ///< non-finite values (the writer adds the trajectory's)
+  double wall_time_s = 0.0;
+};
+
+/// Solves a loaded scenario: its problem's one solve entry, a reported constraint not met made
+/// not a success (flag_unmet_constraints), then result.json with `path` and the --set
+/// `overrides` recorded. Throws what the solve throws (NumericalError, InputError).
+SolvedScenario solve_scenario(LoadedScenario& loaded, const std::string& path,
+                              const std::vector<std::string>& overrides, const RunContext& context);
+
 /// Every registered kind (src/io/problem_kinds.cpp lists them).
 const std::vector<KindHandler>& problem_kinds();
 /// @throws InputError naming the known kinds (with a suggestion).
