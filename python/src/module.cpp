@@ -100,6 +100,32 @@ py::tuple solve(Scenario& s) {
   return py::make_tuple(solved->doc.dump(), t.columns, rows, solved->warnings);
 }
 
+/// Three numbers from a float64 numpy array or any sequence, without building an array first
+/// (the guidance call's arguments: a per-call cost, docs/performance.md "Python module").
+Vec3 vec3_of(py::handle h, const char* name) {
+  Vec3 v;
+  if (py::isinstance<py::array_t<double>>(h)) {
+    const auto a = py::reinterpret_borrow<py::array_t<double>>(h);
+    if (a.ndim() != 1 || a.shape(0) != 3) {
+      throw InputError(std::string(name) + ": expected 3 numbers, found an array of shape " +
+                       std::string(py::str(py::tuple(a.attr("shape")))));
+    }
+    const auto* base = reinterpret_cast<const char*>(a.data());
+    for (int i = 0; i < 3; ++i) v(i) = *reinterpret_cast<const double*>(base + i * a.strides(0));
+    return v;
+  }
+  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(h.ptr(), ""));
+  if (!seq || PySequence_Fast_GET_SIZE(seq.ptr()) != 3) {
+    PyErr_Clear();
+    throw InputError(std::string(name) + ": expected 3 numbers, found " + std::string(py::repr(h)));
+  }
+  for (Py_ssize_t i = 0; i < 3; ++i) {
+    v(i) = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq.ptr(), i));
+    if (v(i) == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+  }
+  return v;
+}
+
 propagation::FixedQuantity fixed_of(const std::string& name) {
   if (name == "x0") return propagation::FixedQuantity::X0;
   if (name == "z0") return propagation::FixedQuantity::Z0;
@@ -395,23 +421,23 @@ target [m], altitude [m], speed [m/s], flight-path angle [deg] (positive up), az
 (from north toward east). Returns (position [m], velocity [m/s]), X east, Y north, Z up.)");
   m.def(
       "descent_guidance",
-      [](const Vec3& position, const Vec3& velocity, const Vec3& target_position,
-         const Vec3& target_velocity, const Vec3& gravity, double thrust_accel,
-         std::optional<double> min_thrust_accel,
-         const std::optional<descent::DescentSolution>& previous, double since_previous) {
+      [](py::handle position, py::handle velocity, py::handle target_position,
+         py::handle target_velocity, py::handle gravity, double thrust_accel,
+         std::optional<double> min_thrust_accel, const descent::DescentSolution* previous,
+         double since_previous) {
         // The closed-loop simulation's own guidance laws (sim/guidance.hpp), called as the
         // simulation calls them.
         static const sim::GuidanceLaw constant =
             sim::constant_acceleration_guidance(descent::guidance_default_options(), true);
         static const sim::GuidanceLaw bounded = sim::bounded_acceleration_guidance();
         descent::DescentProblem p;
-        p.position = position;
-        p.velocity = velocity;
-        p.target_position = target_position;
-        p.target_velocity = target_velocity;
-        p.gravity = gravity;
+        p.position = vec3_of(position, "position");
+        p.velocity = vec3_of(velocity, "velocity");
+        p.target_position = vec3_of(target_position, "target_position");
+        p.target_velocity = vec3_of(target_velocity, "target_velocity");
+        p.gravity = vec3_of(gravity, "gravity");
         p.accel = {min_thrust_accel.value_or(thrust_accel), thrust_accel};
-        const sim::GuidanceContext ctx{previous ? &*previous : nullptr, since_previous};
+        const sim::GuidanceContext ctx{previous, since_previous};
         py::gil_scoped_release release;
         return min_thrust_accel ? bounded(p, ctx) : constant(p, ctx);
       },

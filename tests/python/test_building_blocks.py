@@ -130,3 +130,20 @@ def test_guidance_bad_input():
     with pytest.raises(targetkit.InputError):
         targetkit.descent_guidance([0, 0, math.nan], [0, 0, 0], [0, 0, 0], [0, 0, 0],
                                    [0, 0, -1.6], 5.5)
+    with pytest.raises(targetkit.InputError, match="velocity: expected 3 numbers"):
+        targetkit.descent_guidance([0, 0, 6000], [0, 0], [0, 0, 0], [0, 0, 0], [0, 0, -1.6], 5.5)
+    with pytest.raises(targetkit.InputError, match="gravity: expected 3 numbers"):
+        targetkit.descent_guidance([0, 0, 6000], [0, 0, 0], [0, 0, 0], [0, 0, 0], np.zeros(4), 5.5)
+
+
+def test_guidance_arguments_numpy_or_sequence_alike():
+    r, v = targetkit.topocentric_state(3100.0, -21120.0, 6000.0, 350.0, -18.65, 104.0)
+    a = targetkit.descent_guidance(r, v, np.array([0.0, 0, 100]), [0, 0, -5], (0, 0, -1.635), 5.5)
+    b = targetkit.descent_guidance(tuple(r), list(v), [0, 0, 100], [0, 0, -5],
+                                   np.array([0, 0, -1.635]), 5.5)
+    c = targetkit.descent_guidance(np.array([r, r])[:, 0:3][1], v[::-1][::-1], [0, 0, 100],
+                                   [0, 0, -5], [0, 0, -1.635], 5.5)  # strided views
+    assert a.ok and a.time_of_flight == b.time_of_flight == c.time_of_flight
+    # Rea & Bishop Table 1 state, printed east range, flat model: tau = 96.6614 s with Ipopt
+    # within 0.05 s (docs/validation.md, powered descent)
+    assert abs(a.time_of_flight - 96.6614) < 1e-4
