@@ -18,6 +18,7 @@
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/sim/guidance.hpp"
 #include "targetkit/sim/landing.hpp"
+#include "targetkit/sim/landing_study.hpp"
 #include "targetkit/sim/monte_carlo.hpp"
 
 namespace targetkit::io {
@@ -436,27 +437,16 @@ json config_json(const sim::LandingConfig& c) {
   return j;
 }
 
-/// Guidance optimum of the first call (flat model, the guidance's own prediction).
+/// The guidance's first-call optimum (sim::first_call_optimum) as the report shows it.
 struct FirstCall {
   bool ok = false;
   double tof = 0.0, pi = 0.0;
   Vec3 rf = Vec3::Zero(), vf = Vec3::Zero();
 };
-FirstCall first_call(const sim::LandingResult& r, const sim::LandingConfig& c) {
-  FirstCall f;
-  if (r.calls.empty() || !r.calls.front().ok) return f;
-  descent::DescentProblem p;
-  const auto& k = r.calls.front();
-  p.position = k.position;
-  p.velocity = k.velocity;
-  p.target_position = Vec3(0.0, 0.0, c.primary.altitude_m);
-  p.target_velocity = Vec3(0.0, 0.0, c.primary.altitude_rate_mps);
-  p.gravity = k.gravity;
-  p.accel = c.accel;
-  const auto s = descent::solve_constant_acceleration(p);
-  if (!s.ok()) return f;
-  const auto fin = s.state_at(s.time_of_flight);
-  return {true, s.time_of_flight, s.performance_index, fin.position, fin.velocity};
+FirstCall first_call(const std::optional<descent::DescentSolution>& s) {
+  if (!s) return {};
+  const auto fin = s->state_at(s->time_of_flight);
+  return {true, s->time_of_flight, s->performance_index, fin.position, fin.velocity};
 }
 
 std::string num(double v, int prec = 4) {
@@ -567,8 +557,8 @@ class LandingSimulationRun final : public ProblemRun {
   explicit LandingSimulationRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext&) override {
     RunOutput out;
-    const sim::GuidanceLaw guidance = guidance_law(s_);
-    const sim::LandingResult r = sim::simulate_landing(s_.config, guidance);
+    const sim::LandingStudy study = sim::study_landing(s_.config, guidance_law(s_));
+    const sim::LandingResult& r = study.flight;
     const auto& o = r.outcome;
     out.result.status = landing_status(o);
     out.result.iterations = 0;  // a simulation: the guidance calls are counted in the message
@@ -580,7 +570,7 @@ class LandingSimulationRun final : public ProblemRun {
                         : std::string());
     fill_trajectory(out.result.trajectory, r, -1.0);
     add_constraints(out.result, o, s_);
-    const FirstCall fc = first_call(r, s_.config);
+    const FirstCall fc = first_call(study.first_call);
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
@@ -601,14 +591,8 @@ class LandingSimulationRun final : public ProblemRun {
     if (s_.mass_kg > 0.0 && s_.isp_s > 0.0) out.block["nominal"]["propellant_kg"] = propellant;
     out.result.maneuvers.push_back(
         descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant));
-    std::optional<sim::LandingOutcome> primary_nominal;
-    if (s_.config.divert) {
-      sim::LandingConfig pc = s_.config;
-      pc.divert.reset();
-      pc.sample_interval_s = 0.0;
-      primary_nominal = sim::simulate_landing(pc, guidance).outcome;
-      out.block["nominal_primary"] = outcome_json(*primary_nominal);
-    }
+    const std::optional<sim::LandingOutcome>& primary_nominal = study.primary_nominal;
+    if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);
     out.block["table6_markdown"] =
         table6_markdown(s_.config, fc, o, nullptr, primary_nominal ? &*primary_nominal : nullptr);
     out.summary.push_back(fmt::format(
@@ -673,8 +657,6 @@ class LandingMonteCarloRun final : public ProblemRun {
   explicit LandingMonteCarloRun(LandingSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const sim::GuidanceLaw guidance = guidance_law(s_);
-    const sim::LandingResult nominal = sim::simulate_landing(s_.config, guidance);
     sim::MonteCarloOptions o = s_.mc;
     o.processes = ctx.processes;
     const int ranks = ctx.processes ? ctx.processes->size() : 1;
@@ -691,23 +673,22 @@ class LandingMonteCarloRun final : public ProblemRun {
             100.0 * done / total, el, left));
       };
     }
-    const sim::MonteCarloResult mc = sim::run_monte_carlo(s_.config, guidance, o);
+    const sim::MonteCarloStudy study =
+        sim::study_monte_carlo(s_.config, guidance_law(s_), o, s_.plot_runs);
+    const sim::LandingResult& nominal = study.nominal;
+    const sim::MonteCarloResult& mc = study.campaign;
     const auto& sm = mc.summary;
 
-    // trajectories for the plots: nominal (run -1) and the first plot_runs dispersed runs
+    // trajectories for the plots: nominal (run -1), without the divert (-2) and the first
+    // plot_runs dispersed runs
     fill_trajectory(out.result.trajectory, nominal, -1.0);
     std::optional<sim::LandingOutcome> primary_nominal;
-    if (s_.config.divert) {
-      sim::LandingConfig pc = s_.config;
-      pc.divert.reset();
-      const sim::LandingResult pn = sim::simulate_landing(pc, guidance);
-      primary_nominal = pn.outcome;
-      fill_trajectory(out.result.trajectory, pn, -2.0);
+    if (study.primary_nominal) {
+      primary_nominal = study.primary_nominal->outcome;
+      fill_trajectory(out.result.trajectory, *study.primary_nominal, -2.0);
     }
-    const std::size_t n_plot = std::min(s_.plot_runs, mc.runs.size());
-    for (std::size_t i = 0; i < n_plot; ++i) {
-      const sim::LandingResult rr = sim::simulate_landing(s_.config, mc.runs[i].initial, guidance);
-      fill_trajectory(out.result.trajectory, rr, static_cast<double>(i));
+    for (std::size_t i = 0; i < study.plotted.size(); ++i) {
+      fill_trajectory(out.result.trajectory, study.plotted[i], static_cast<double>(i));
     }
 
     out.result.status = (sm.completed == sm.runs && nominal.outcome.completed())
@@ -732,7 +713,7 @@ class LandingMonteCarloRun final : public ProblemRun {
         {"runs_within_tolerance", static_cast<double>(sm.within_tolerance),
          static_cast<double>(sm.runs), 0.0, sm.within_tolerance == sm.runs, "lower_bound"});
 
-    const FirstCall fc = first_call(nominal, s_.config);
+    const FirstCall fc = first_call(study.first_call);
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
     out.block["config"]["guidance_law"] = s_.bounded ? "bounded" : "constant";
