@@ -14,6 +14,7 @@
 #include <cmath>
 #include <string>
 
+#include "corrected_config.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/sim/guidance.hpp"
 #include "targetkit/sim/landing.hpp"
@@ -22,13 +23,6 @@ using namespace targetkit;
 using namespace targetkit::sim;
 
 namespace {
-
-LandingConfig corrected_config() {
-  LandingConfig c;
-  c.initial.range_east_m = -11120.0;  // ERRATA.md: corrected Table 1 east range
-  c.sample_interval_s = 1.0;
-  return c;
-}
 
 std::string error_of(const std::function<void()>& f) {
   try {

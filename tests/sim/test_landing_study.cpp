@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "corrected_config.hpp"
 #include "targetkit/sim/guidance.hpp"
 #include "targetkit/sim/landing_study.hpp"
 
@@ -13,9 +14,7 @@ using namespace targetkit::sim;
 namespace {
 
 LandingConfig divert_config() {
-  LandingConfig c;
-  c.initial.range_east_m = -11120.0;  // ERRATA.md: corrected Table 1 east range
-  c.sample_interval_s = 1.0;
+  LandingConfig c = corrected_config();
   c.divert = rea_bishop_divert_target();
   return c;
 }
