@@ -12,7 +12,6 @@
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
-#include "targetkit/propagation/propagator.hpp"
 
 namespace targetkit::io {
 
@@ -81,32 +80,20 @@ class PeriodicOrbitRun final : public ProblemRun {
     const double L = s_.system.length_m, T = s_.system.time_s, V = L / T;
 
     // One period sampled in the rotating frame.
-    dynamics::Cr3bp model(mu);
+    const propagation::PeriodicOrbitSamples smp =
+        propagation::sample_periodic_orbit(mu, orbit, s_.samples);
     auto& traj = r.trajectory;
     traj.columns = {"t_s",    "x_m",  "y_m",  "z_m",  "vx_mps", "vy_mps",
                     "vz_mps", "x_nd", "y_nd", "z_nd", "t_nd",   "jacobi"};
-    propagation::IntegratorOptions io = propagation::tight_integrator_options();
-    Vec6 x = orbit.x0;
-    double t = 0.0;
-    auto push = [&](double tt, const Vec6& xx) {
+    for (std::size_t i = 0; i < smp.t.size(); ++i) {
+      const double tt = smp.t[i];
+      const Vec6& xx = smp.x[i];
       traj.rows.push_back({tt * T, xx[0] * L, xx[1] * L, xx[2] * L, xx[3] * V, xx[4] * V, xx[5] * V,
-                           xx[0], xx[1], xx[2], tt, model.jacobi_constant(xx)});
-    };
-    const Vec3 p2(1.0 - mu, 0.0, 0.0);
-    double r2_min = (orbit.x0.head<3>() - p2).norm();
-    push(0.0, x);
-    for (int i = 1; i <= s_.samples; ++i) {
-      const double t1 = orbit.period * i / s_.samples;
-      x = propagation::propagate(model, t, x, t1, io, false).x;
-      t = t1;
-      push(t, x);
-      r2_min = std::min(r2_min, (x.head<3>() - p2).norm());
+                           xx[0], xx[1], xx[2], tt, smp.jacobi[i]});
     }
-    const double closure = (x - orbit.x0).norm();
-    // The other x-z plane crossing (half period): the perilune of a halo started at apolune.
-    const Vec6 x_half =
-        propagation::propagate(model, 0.0, orbit.x0, 0.5 * orbit.period, io, false).x;
-    r2_min = std::min(r2_min, (x_half.head<3>() - p2).norm());
+    const double closure = smp.closure;
+    const Vec6& x_half = smp.half_period_state;
+    const double r2_min = smp.min_secondary_distance;
 
     auto vec = [](const Vec6& v) {
       return nlohmann::json::array({v[0], v[1], v[2], v[3], v[4], v[5]});
@@ -134,10 +121,9 @@ class PeriodicOrbitRun final : public ProblemRun {
     out.block["stability_index"] = orbit.stability_index;
     out.block["corrector_residual"] = orbit.residual;
     out.block["closure_error_nd"] = closure;
-    Eigen::EigenSolver<Mat6> es(orbit.monodromy);
     nlohmann::json eig = nlohmann::json::array();
-    for (int i = 0; i < 6; ++i)
-      eig.push_back({es.eigenvalues()[i].real(), es.eigenvalues()[i].imag()});
+    for (const auto& l : propagation::monodromy_eigenvalues(orbit.monodromy))
+      eig.push_back({l.real(), l.imag()});
     out.block["monodromy_eigenvalues"] = eig;
     out.summary.push_back(
         fmt::format("x0 = [{:.12f}, {:.12f}, {:.12f}, {:.12f}, {:.12f}, {:.12f}] (nondimensional)",

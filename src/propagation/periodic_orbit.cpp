@@ -166,6 +166,53 @@ double stability_index(const Mat6& monodromy) {
   return 0.5 * (lmax + 1.0 / lmax);
 }
 
+std::array<std::complex<double>, 6> monodromy_eigenvalues(const Mat6& monodromy) {
+  Eigen::EigenSolver<Mat6> es(monodromy);
+  std::array<std::complex<double>, 6> out{};
+  for (int i = 0; i < 6; ++i) out[static_cast<std::size_t>(i)] = es.eigenvalues()[i];
+  return out;
+}
+
+PeriodicOrbitSamples sample_periodic_orbit(double mu, const PeriodicOrbit& orbit, int samples,
+                                           const IntegratorOptions& options) {
+  check_mu(mu, "sample_periodic_orbit");
+  if (samples < 1) {
+    throw InputError(fmt::format("sample_periodic_orbit: samples must be >= 1, got {}", samples));
+  }
+  if (!(orbit.period > 0.0) || !std::isfinite(orbit.period)) {
+    throw InputError(
+        fmt::format("sample_periodic_orbit: period must be finite and > 0, got {}", orbit.period));
+  }
+  const Cr3bp model(mu);
+  PeriodicOrbitSamples s;
+  const auto n = static_cast<std::size_t>(samples) + 1;
+  s.t.reserve(n);
+  s.x.reserve(n);
+  s.jacobi.reserve(n);
+  const Vec3 p2(1.0 - mu, 0.0, 0.0);
+  Vec6 x = orbit.x0;
+  double t = 0.0;
+  s.min_secondary_distance = (orbit.x0.head<3>() - p2).norm();
+  auto push = [&](double tt, const Vec6& xx) {
+    s.t.push_back(tt);
+    s.x.push_back(xx);
+    s.jacobi.push_back(model.jacobi_constant(xx));
+  };
+  push(0.0, x);
+  for (int i = 1; i <= samples; ++i) {
+    const double t1 = orbit.period * i / samples;
+    x = propagate(model, t, x, t1, options, false).x;
+    t = t1;
+    push(t, x);
+    s.min_secondary_distance = std::min(s.min_secondary_distance, (x.head<3>() - p2).norm());
+  }
+  s.closure = (x - orbit.x0).norm();
+  s.half_period_state = propagate(model, 0.0, orbit.x0, 0.5 * orbit.period, options, false).x;
+  s.min_secondary_distance =
+      std::min(s.min_secondary_distance, (s.half_period_state.head<3>() - p2).norm());
+  return s;
+}
+
 Mat6 monodromy_matrix(double mu, const Vec6& x0, double period, const IntegratorOptions& options) {
   check_mu(mu, "monodromy_matrix");
   if (!(period > 0.0) || !std::isfinite(period)) {

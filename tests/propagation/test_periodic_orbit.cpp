@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <complex>
+#include <vector>
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
@@ -496,4 +499,60 @@ TEST(PeriodicOrbit, SelectionAndContinuationErrorsSayWhatAndWhere) {
   }
   opt.grow = 1.0;
   EXPECT_THROW(tp::continue_family(kMu, start, true, opt), tk::InputError);
+}
+
+// One period sampled (what the periodic_orbit kind writes): the catalog halo closes, keeps its
+// Jacobi constant, crosses the x-z plane perpendicularly at half period, and the closest
+// approach to the Moon is the smallest distance over the samples and that crossing.
+TEST(PeriodicOrbit, SamplesOfOnePeriod) {
+  const auto& e = kL2SouthHalo;
+  tp::PeriodicOrbitGuess g{plane_state(e.x, e.z, e.vy), e.period};
+  const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, false);
+  const int n = 300;
+  const auto s = tp::sample_periodic_orbit(kMu, o, n);
+  ASSERT_EQ(s.t.size(), static_cast<std::size_t>(n + 1));
+  ASSERT_EQ(s.x.size(), s.t.size());
+  ASSERT_EQ(s.jacobi.size(), s.t.size());
+  EXPECT_EQ(s.t.front(), 0.0);
+  EXPECT_EQ(s.t.back(), o.period);
+  EXPECT_EQ(s.x.front(), o.x0);
+  EXPECT_LT(s.closure, 1e-9);
+  EXPECT_NEAR(s.closure, (s.x.back() - o.x0).norm(), 0.0);
+  for (double c : s.jacobi) EXPECT_NEAR(c, e.jacobi, 1e-9);
+  EXPECT_LT(std::abs(s.half_period_state[1]), 1e-9);            // y
+  EXPECT_LT(std::abs(s.half_period_state[3]), 1e-9);            // vx
+  EXPECT_LT(std::abs(s.half_period_state[5]), 1e-9);            // vz
+  EXPECT_GT(std::abs(s.half_period_state[0] - o.x0[0]), 0.05);  // the other crossing
+  const Eigen::Vector3d moon(1.0 - kMu, 0.0, 0.0);
+  double dmin = (s.half_period_state.head<3>() - moon).norm();
+  for (const auto& x : s.x) dmin = std::min(dmin, (x.head<3>() - moon).norm());
+  EXPECT_EQ(s.min_secondary_distance, dmin);
+  EXPECT_THROW((void)tp::sample_periodic_orbit(kMu, o, 0), tk::InputError);
+}
+
+// The monodromy's eigenvalues: det = 1 (their product), the pair at 1, and the largest
+// modulus gives the catalog's stability index.
+TEST(PeriodicOrbit, MonodromyEigenvalues) {
+  const auto& e = kL2SouthHalo;
+  tp::PeriodicOrbitGuess g{plane_state(e.x, e.z, e.vy), e.period};
+  const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, false);
+  const auto ev = tp::monodromy_eigenvalues(o.monodromy);
+  std::complex<double> prod = 1.0;
+  double lmax = 0.0;
+  int near_one = 0;
+  for (const auto& l : ev) {
+    prod *= l;
+    lmax = std::max(lmax, std::abs(l));
+    near_one += std::abs(l - 1.0) < 1e-4 ? 1 : 0;
+  }
+  EXPECT_NEAR(prod.real(), 1.0, 1e-6);
+  EXPECT_NEAR(prod.imag(), 0.0, 1e-6);
+  EXPECT_EQ(near_one, 2);
+  EXPECT_NEAR(0.5 * (lmax + 1.0 / lmax), e.stability, 1e-4 * e.stability);
+  Mat6 d = Mat6::Zero();
+  d.diagonal() << 4.0, 0.25, 1.0, 1.0, -1.0, -1.0;
+  std::vector<double> got;
+  for (const auto& l : tp::monodromy_eigenvalues(d)) got.push_back(l.real());
+  std::sort(got.begin(), got.end());
+  EXPECT_EQ(got, (std::vector<double>{-1.0, -1.0, 0.25, 1.0, 1.0, 4.0}));
 }

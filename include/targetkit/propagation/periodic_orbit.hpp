@@ -24,6 +24,8 @@
 ///
 /// Everything here is nondimensional: lengths in L*, times in T* (1/mean motion).
 #include <Eigen/Core>
+#include <array>
+#include <complex>
 #include <vector>
 
 #include "targetkit/core/types.hpp"
@@ -113,6 +115,30 @@ Mat6 monodromy_matrix(double mu, const Vec6& x0, double period,
 /// monodromy matrix of largest modulus (the definition of the JPL Three-Body Periodic Orbits
 /// catalog: nu = 1 for linearly stable orbits, nu > 1 unstable).
 double stability_index(const Mat6& monodromy);
+
+/// The six eigenvalues of a monodromy matrix (Eigen's EigenSolver order), as result.json's
+/// periodic_orbit.monodromy_eigenvalues lists them: a reciprocal pair lambda, 1/lambda, the
+/// pair at 1 of the periodic direction and the energy, and a pair on or off the unit circle.
+std::array<std::complex<double>, 6> monodromy_eigenvalues(const Mat6& monodromy);
+
+/// One period of a periodic orbit in the rotating frame, as the periodic_orbit kind reports it.
+struct PeriodicOrbitSamples {
+  std::vector<double> t;       ///< [T*], samples + 1 equally spaced times 0 .. period
+  std::vector<Vec6> x;         ///< the state at each time (each propagated from the previous)
+  std::vector<double> jacobi;  ///< the Jacobi constant at each time (constant but for the
+                               ///< integration error)
+  Vec6 half_period_state = Vec6::Zero();  ///< x(T/2), propagated from x0: the other crossing
+  /// Smallest distance to the second primary (1 - mu, 0, 0) over the samples and x(T/2) [L*].
+  double min_secondary_distance = 0.0;
+  double closure = 0.0;  ///< |x(T) - x0| (2-norm, nondimensional)
+};
+
+/// Samples `orbit` over one period (`samples` steps, >= 1) with `options`.
+/// @throws InputError for mu out of range, samples < 1 or a period <= 0
+/// @throws NumericalError if a propagation fails
+PeriodicOrbitSamples sample_periodic_orbit(
+    double mu, const PeriodicOrbit& orbit, int samples,
+    const IntegratorOptions& options = tight_integrator_options());
 
 /// Settings of pseudo-arclength continuation. Step control: a step is rejected and ds halved
 /// when the corrector fails or the tangent turns by more than max_turn_deg; after an accepted
