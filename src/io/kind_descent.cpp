@@ -255,13 +255,13 @@ LandingSpec read_landing(const ScenarioNode& root) {
   LandingSpec s;
   sim::LandingConfig& c = s.config;
   if (auto m = root.child_opt("moon")) {
-    c.planet.radius = m->number_or("radius_km", 1737.4, Range::positive()) * 1e3;
-    c.planet.gm = m->number_or("gm_km3ps2", 4.9028e3, Range::positive()) * 1e9;
-    const double period_h = m->number_or("rotation_period_h", 655.728, Range::any());
-    if (period_h == 0.0) {
-      c.planet.rotation_rate = 0.0;
-    } else {
-      c.planet.rotation_rate = constants::kTwoPi / (period_h * 3600.0);
+    // Defaults: the library's Moon (LandingConfig::planet, sim::rea_bishop_moon()).
+    const sim::Planet moon = c.planet;
+    c.planet.radius = m->number_or("radius_km", moon.radius / 1e3, Range::positive()) * 1e3;
+    c.planet.gm = m->number_or("gm_km3ps2", moon.gm / 1e9, Range::positive()) * 1e9;
+    if (m->has("rotation_period_h")) {
+      const double period_h = m->number("rotation_period_h", Range::any());
+      c.planet.rotation_rate = period_h == 0.0 ? 0.0 : constants::kTwoPi / (period_h * 3600.0);
     }
   }
   const auto st = root.child("initial_state");

@@ -1,13 +1,16 @@
 // The descent kinds' spec mapping: what the scenario says reaches the guidance.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/io/scenario.hpp"
+#include "targetkit/sim/planet.hpp"
 
 namespace {
 
@@ -70,5 +73,36 @@ TEST(DescentKinds, WarmStartWithTheBoundedLawIsBadInput) {
   } catch (const targetkit::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("guidance.warm_start"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("no warm start"), std::string::npos) << e.what();
+  }
+}
+
+// The moon block's defaults are the library's Moon (sim::rea_bishop_moon(), Rea & Bishop Table
+// 4): a scenario without the keys flies the scenario that gives Table 4's values.
+TEST(DescentKinds, MoonDefaultsAreTheLibrarysMoon) {
+  std::ifstream in(kLanding);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string full = ss.str();
+  const std::string block =
+      "moon:                      # Table 4\n"
+      "  radius_km: 1737.4\n"
+      "  gm_km3ps2: 4902.8\n"
+      "  rotation_period_h: 655.728\n";
+  ASSERT_NE(full.find(block), std::string::npos);
+  auto solve_text = [](const std::string& text) {
+    auto l = load_scenario(ScenarioDocument::parse(text, "landing.yaml"));
+    return l.run->solve(RunContext{});
+  };
+  const auto given = solve_text(full);
+  for (const std::string& moon : {std::string(), std::string("moon: {radius_km: 1737.4}\n")}) {
+    std::string text = full;
+    text.replace(text.find(block), block.size(), moon);
+    const auto dflt = solve_text(text);
+    const auto& m = dflt.block.at("config").at("moon");
+    const targetkit::sim::Planet lib = targetkit::sim::rea_bishop_moon();
+    EXPECT_EQ(m.at("radius_m").get<double>(), lib.radius) << moon;
+    EXPECT_EQ(m.at("gm_m3ps2").get<double>(), lib.gm) << moon;
+    EXPECT_EQ(m.at("rotation_rate_radps").get<double>(), lib.rotation_rate) << moon;
+    EXPECT_EQ(dflt.block.at("nominal"), given.block.at("nominal")) << moon;
   }
 }
