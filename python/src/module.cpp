@@ -60,18 +60,29 @@ struct Scenario {
   bool solved = false;
 };
 
+/// A sweep runs its points through `targetkit run`; from Python, loop over them.
+io::ScenarioDocument no_sweep(io::ScenarioDocument doc) {
+  const auto root = doc.root();
+  if (root.has("sweep")) {
+    root.fail("sweep",
+              "a scenario with a sweep: block runs through `targetkit run`; from Python, solve "
+              "each point with load(..., overrides={...}) (docs/python.md)");
+  }
+  return doc;
+}
+
 std::unique_ptr<Scenario> load_file(const std::string& path,
                                     const std::vector<std::string>& overrides) {
-  auto s = std::make_unique<Scenario>(Scenario{
-      io::load_scenario(io::ScenarioDocument::load(path, overrides)), path, overrides, false});
-  return s;
+  return std::make_unique<Scenario>(
+      Scenario{io::load_scenario(no_sweep(io::ScenarioDocument::load(path, overrides))), path,
+               overrides, false});
 }
 
 std::unique_ptr<Scenario> load_text(const std::string& text, const std::string& name,
                                     const std::vector<std::string>& overrides) {
   return std::make_unique<Scenario>(
-      Scenario{io::load_scenario(io::ScenarioDocument::parse(text, name, overrides)), name,
-               overrides, false});
+      Scenario{io::load_scenario(no_sweep(io::ScenarioDocument::parse(text, name, overrides))),
+               name, overrides, false});
 }
 
 /// Solves (GIL released) and returns (result.json text, trajectory columns, trajectory rows as

@@ -86,3 +86,10 @@ def test_check_and_resolve():
 
 def test_version():
     assert targetkit.__version__.count(".") == 2
+
+
+def test_a_sweep_is_for_the_command_line():
+    with pytest.raises(targetkit.InputError) as e:
+        targetkit.load(scenario("geo-transfer-sweep.yaml"))
+    assert e.value.key == "sweep"
+    assert "runs through `targetkit run`" in str(e.value)
