@@ -14,6 +14,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
+#include "targetkit/io/oem.hpp"
 #include "targetkit/io/patch_point_file.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/targeting/constraints.hpp"
@@ -864,13 +865,33 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     }
   } else {
     // Patch points from a CSV file (io/patch_point_file.hpp), settings by point name.
+    // Or from a CCSDS OEM (io/oem.hpp): its states, maneuvers where segments meet at one epoch.
     const auto pp = root.child("patch_points");
-    const std::string file = pp.file_path("file");
     std::vector<PatchPointRow> rows;
-    try {
-      rows = read_patch_point_csv(file, cr3bp);
-    } catch (const InputError& e) {
-      pp.fail("file", e.what());
+    std::string file;
+    if (pp.has("oem")) {
+      if (pp.has("file")) pp.fail("oem", "give `file` (a patch-point CSV) or `oem`, not both");
+      if (cr3bp)
+        pp.fail("oem",
+                "an OEM holds inertial states; the CR3BP model takes its rotating-frame patch "
+                "points from a CSV file (`file`)");
+      file = pp.file_path("oem");
+      const int count = pp.integer_or("points", 0, 0, 100000);
+      if (count == 1) pp.fail("points", "give 0 (every sample) or at least 2");
+      try {
+        rows = oem_patch_point_rows(read_oem(file), std::string(to_string(m.central)), epoch, count,
+                                    file);
+      } catch (const InputError& e) {
+        pp.fail("oem", e.what());
+      }
+      for (auto& r : rows) r.name.clear();
+    } else {
+      file = pp.file_path("file");
+      try {
+        rows = read_patch_point_csv(file, cr3bp);
+      } catch (const InputError& e) {
+        pp.fail("file", e.what());
+      }
     }
     for (std::size_t i = 0; i < rows.size(); ++i) {
       const auto& row = rows[i];

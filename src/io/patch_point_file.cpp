@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/frames.hpp"
 
 namespace targetkit::io {
 
@@ -292,6 +294,86 @@ void write_patch_point_csv(const std::string& path, const std::vector<PatchPoint
   if (!f) throw Error(fmt::format("cannot write '{}'", path));
   f << format_patch_point_csv(rows, nd, comments);
   if (!f) throw Error(fmt::format("cannot write '{}'", path));
+}
+
+std::vector<PatchPointRow> oem_patch_point_rows(const StateHistory& history,
+                                                const std::string& center, const Epoch& t0,
+                                                int count, const std::string& source) {
+  const auto upper = [](std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+    return s;
+  };
+  std::vector<PatchPointRow> all;
+  for (std::size_t si = 0; si < history.segments.size(); ++si) {
+    const auto& seg = history.segments[si];
+    if (upper(seg.center_name) != upper(center)) {
+      throw InputError(fmt::format(
+          "{}: segment {} is centred on {}, the model on {} (states are used as they are, not "
+          "re-centred)",
+          source, si + 1, seg.center_name, upper(center)));
+    }
+    try {
+      if (parse_frame(seg.ref_frame) != FrameId::Icrf) throw InputError("");
+    } catch (const InputError&) {
+      throw InputError(
+          fmt::format("{}: segment {} has REF_FRAME {}; patch points need inertial "
+                      "axes (ICRF, EME2000, J2000, GCRF)",
+                      source, si + 1, seg.ref_frame));
+    }
+    for (std::size_t k = 0; k < seg.samples.size(); ++k) {
+      const auto& smp = seg.samples[k];
+      const double t = smp.epoch.tdb_seconds() - t0.tdb_seconds();
+      const Vec3 r = smp.state.head<3>() / 1000.0, v = smp.state.tail<3>() / 1000.0;
+      if (k == 0 && !all.empty() && all.back().t < t) {
+        // A segment that starts after the previous one ended: trajectory.oem's form of an
+        // impulsive maneuver (the state after the impulse is not written). The previous
+        // segment's last state is the maneuver point; its v⁺ guess is this segment's first
+        // velocity (Level I then finds v⁺).
+        all.back().maneuver = true;
+        all.back().velocity_out = v;
+      }
+      if (k == 0 && !all.empty() && all.back().t == t) {
+        // A segment boundary at one epoch: the maneuver's before and after states.
+        auto& prev = all.back();
+        if ((prev.position - r).norm() > 1e-6) {
+          throw InputError(
+              fmt::format("{}: segments {} and {} meet at one epoch {:.17g} s but {:.6g} km apart",
+                          source, si, si + 1, t, (prev.position - r).norm()));
+        }
+        if ((prev.velocity - v).norm() > 1e-12) {
+          prev.maneuver = true;
+          prev.velocity_out = v;
+        }
+        continue;
+      }
+      PatchPointRow row;
+      row.line = static_cast<int>(all.size()) + 1;  // the row's sample number
+      row.t = t;
+      row.position = r;
+      row.velocity = v;
+      all.push_back(row);
+    }
+  }
+  if (all.size() < 2) {
+    throw InputError(
+        fmt::format("{}: {} state(s) after joining the segments; patch points need "
+                    "at least two",
+                    source, all.size()));
+  }
+  if (count <= 0 || static_cast<std::size_t>(count) >= all.size()) return all;
+  std::vector<std::size_t> keep;
+  for (int i = 0; i < count; ++i) {
+    keep.push_back(static_cast<std::size_t>(
+        std::lround(static_cast<double>(i) * static_cast<double>(all.size() - 1) / (count - 1))));
+  }
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all[i].maneuver) keep.push_back(i);
+  std::sort(keep.begin(), keep.end());
+  keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
+  std::vector<PatchPointRow> out;
+  for (const auto i : keep) out.push_back(all[i]);
+  return out;
 }
 
 }  // namespace targetkit::io

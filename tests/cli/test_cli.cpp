@@ -590,6 +590,57 @@ TEST_F(CliTest, UserWrittenTargetingProblemRuns) {
 // Patch points read from a CSV file (issue 12): the same problem as the inline walk-through,
 // its point-wise constraints named by point, gives the same answer; a bad file, a setting for
 // a point the file does not have and a constraint on an unknown point name are input errors.
+// An answer's trajectory.oem as the next problem's patch points (issue 12): the LEO-GEO
+// answer, read back from its OEM (segments meeting at one epoch are its two impulses), sampled
+// at 12 points and re-targeted with the same model, needs no change: the same two impulses.
+TEST_F(CliTest, PatchPointsFromAnOem) {
+  Outcome a, b;
+  const auto first = run_scenario("leo-geo-two-burn-j2.yaml", dir_ / "first", a);
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_TRUE(fs::exists(dir_ / "first" / "trajectory.oem"));
+  const fs::path scenario = dir_ / "from-oem.yaml";
+  std::ofstream(scenario) << "name: leo-geo-from-oem\n"
+                             "problem: two_level_targeter\n"
+                             "case: custom\n"
+                             "epoch: 2025-03-20T00:00:00 UTC\n"
+                             "model: {type: two_body_j2, central_body: earth, rel_tol: 1.0e-12, "
+                             "abs_tol_m: 1.0e-6}\n"
+                             "vehicle: {mass_kg: 2000, isp_s: 320}\n"
+                             "patch_points:\n"
+                             "  oem: "
+                          << (dir_ / "first" / "trajectory.oem").string()
+                          << "\n"
+                             "  points: 12\n"
+                             "  settings:\n"
+                             "    P0: {hold: [position, epoch]}\n"
+                             "constraints:\n"
+                             "  - {type: fixed_velocity, point: 0}\n"
+                             "solver: {velocity_tolerance_mps: 1.0e-4, "
+                             "level1_position_tolerance_m: 1.0e-3}\n";
+  b = run_cli("run '" + scenario.string() + "' --out '" + (dir_ / "second").string() + "'");
+  ASSERT_EQ(b.code, 0) << b.out;
+  std::ifstream in(dir_ / "second" / "result.json");
+  const auto second = nlohmann::json::parse(in);
+  ASSERT_EQ(second.at("maneuvers").size(), first.at("maneuvers").size());
+  for (std::size_t i = 0; i < second.at("maneuvers").size(); ++i) {
+    EXPECT_NEAR(second.at("maneuvers")[i].at("dv_mps").get<double>(),
+                first.at("maneuvers")[i].at("dv_mps").get<double>(), 1e-3);
+  }
+  // Both a CSV and an OEM is bad input, named.
+  const fs::path both = dir_ / "both.yaml";
+  {
+    std::ifstream src(scenario);
+    std::stringstream ss;
+    ss << src.rdbuf();
+    std::string text = ss.str();
+    text.replace(text.find("  points: 12\n"), 13, "  points: 12\n  file: x.csv\n");
+    std::ofstream(both) << text;
+  }
+  const auto bad = run_cli("check '" + both.string() + "'");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("not both"), std::string::npos) << bad.out;
+}
+
 TEST_F(CliTest, PatchPointsFromAFileGiveTheInlineAnswer) {
   Outcome a, b;
   const auto inline_j = run_scenario("leo-geo-two-burn-j2.yaml", dir_ / "inline", a);

@@ -198,3 +198,70 @@ TEST(PatchPointFile, BurnColumns) {
   EXPECT_EQ(*back[1].burn->duration, *rows[1].burn->duration);
   EXPECT_FALSE(back[2].burn.has_value());
 }
+
+// Patch points from an OEM state history (issue 12): segments that meet at one epoch with two
+// velocities are one maneuver row; `count` keeps the first, the last and every maneuver; a
+// wrong centre or non-inertial axes are named.
+TEST(OemPatchPoints, SegmentsMeetingAtOneEpochAreAManeuver) {
+  using targetkit::Epoch;
+  using targetkit::StateHistory;
+  using targetkit::StateSegment;
+  const Epoch t0 = Epoch::from_tdb_seconds(1000.0);
+  StateHistory h;
+  StateSegment a, b;
+  for (int i = 0; i <= 10; ++i) {
+    targetkit::Vec6 x;
+    x << 7000e3 + i, 0.0, 0.0, 0.0, 7500.0, 0.0;
+    a.samples.push_back({Epoch::from_tdb_seconds(1000.0 + 60.0 * i), x});
+  }
+  b = a;
+  b.samples.clear();
+  for (int i = 10; i <= 20; ++i) {
+    targetkit::Vec6 x;
+    x << 7000e3 + i, 0.0, 0.0, 0.0, 7600.0, 0.0;
+    if (i == 10) x[0] = 7000e3 + 10;  // same position at the boundary
+    b.samples.push_back({Epoch::from_tdb_seconds(1000.0 + 60.0 * i), x});
+  }
+  h.segments = {a, b};
+  const auto all = targetkit::io::oem_patch_point_rows(h, "earth", t0, 0, "x.oem");
+  ASSERT_EQ(all.size(), 21u);
+  int maneuvers = 0;
+  for (const auto& r : all) maneuvers += r.maneuver;
+  EXPECT_EQ(maneuvers, 1);
+  EXPECT_TRUE(all[10].maneuver);
+  EXPECT_DOUBLE_EQ(all[10].t, 600.0);
+  EXPECT_DOUBLE_EQ(all[10].velocity.y(), 7.5);  // km/s, before
+  ASSERT_TRUE(all[10].velocity_out);
+  EXPECT_DOUBLE_EQ(all[10].velocity_out->y(), 7.6);  // after
+  EXPECT_DOUBLE_EQ(all[3].position.x(), 7000.003);   // km
+  const auto few = targetkit::io::oem_patch_point_rows(h, "EARTH", t0, 4, "x.oem");
+  ASSERT_EQ(few.size(), 5u);  // 4 evenly by sample (0, 7, 13, 20) and the maneuver (10)
+  EXPECT_DOUBLE_EQ(few.front().t, 0.0);
+  EXPECT_DOUBLE_EQ(few.back().t, 1200.0);
+  EXPECT_TRUE(few[2].maneuver);
+  const auto fails_with = [&](const StateHistory& bad, const char* center, const char* what) {
+    try {
+      (void)targetkit::io::oem_patch_point_rows(bad, center, t0, 0, "x.oem");
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const targetkit::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  fails_with(h, "moon", "centred on EARTH");
+  StateHistory itrf = h;
+  itrf.segments[1].ref_frame = "ITRF";
+  fails_with(itrf, "earth", "REF_FRAME ITRF");
+  // A gap between the segments (trajectory.oem's impulses): the last state before it is the
+  // maneuver, with the next segment's first velocity as the v⁺ guess.
+  StateHistory gap = h;
+  gap.segments[1].samples.erase(gap.segments[1].samples.begin());
+  const auto g = targetkit::io::oem_patch_point_rows(gap, "earth", t0, 0, "x.oem");
+  ASSERT_EQ(g.size(), 21u);
+  EXPECT_TRUE(g[10].maneuver);
+  ASSERT_TRUE(g[10].velocity_out);
+  EXPECT_DOUBLE_EQ(g[10].velocity_out->y(), 7.6);
+  EXPECT_DOUBLE_EQ(g[11].t, 660.0);
+  StateHistory apart = h;
+  apart.segments[1].samples[0].state[0] += 5000.0;
+  fails_with(apart, "earth", "km apart");
+}

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "targetkit/core/state_history.hpp"
 #include "targetkit/core/types.hpp"
 
 namespace targetkit::io {
@@ -65,5 +66,19 @@ std::string format_patch_point_csv(const std::vector<PatchPointRow>& rows, bool 
 /// Writes that text to `path`. @throws Error if the file cannot be written.
 void write_patch_point_csv(const std::string& path, const std::vector<PatchPointRow>& rows,
                            bool nondimensional, const std::vector<std::string>& comments = {});
+
+/// Patch-point rows from an OEM's state history (io/oem.hpp): times in seconds from `t0`,
+/// positions in km and velocities in km/s. Where one segment ends and the next starts at the same
+/// epoch with another velocity, the two samples become one maneuver row (v⁻ from the first, v⁺
+/// from the second); where the next starts later (trajectory.oem's impulsive maneuvers: the state
+/// after the impulse is not written), the first segment's last sample is a maneuver row whose v⁺
+/// guess is the next segment's first velocity. Same epoch and velocity (a burn boundary): one row. `count` rows are
+/// taken evenly by sample (0: every sample), always with the first, the last and every maneuver.
+/// @throws InputError naming `source` when a segment's CENTER_NAME is not `center` (e.g.
+/// "EARTH") or its REF_FRAME is not inertial (ICRF, EME2000, J2000, GCRF), or fewer than two rows
+/// remain.
+std::vector<PatchPointRow> oem_patch_point_rows(const StateHistory& history,
+                                                const std::string& center, const Epoch& t0,
+                                                int count, const std::string& source);
 
 }  // namespace targetkit::io
