@@ -104,7 +104,7 @@ def plot_low_thrust(d, res, block):
     return written
 
 
-def plot_primer(d, primer):
+def plot_primer(d, primer, status="converged"):
     s = primer["samples"]
     t = [v / 3600.0 for v in s["t_s"]]
     n = s["norm"]
@@ -137,7 +137,8 @@ def plot_primer(d, primer):
     if inside:
         az.set_ylim(min(inside) - 0.02, max(max(inside), 1.0) + 0.02)
     az.set_title("impulses close up", fontsize=9)
-    fig.suptitle("Lawden primer vector of the optimized impulsive plan")
+    fig.suptitle("Lawden primer vector of the optimized impulsive plan" if status == "converged"
+                 else f"Lawden primer vector of the optimizer's last iterate ({status}: not an optimum)")
     fig.tight_layout()
     p = os.path.join(d, "primer.png")
     fig.savefig(p, dpi=110)
@@ -270,7 +271,7 @@ def plot(d, res, cols):
     written = []
     primer = block.get("optimization", {}).get("primer")
     if primer:
-        written += plot_primer(d, primer)
+        written += plot_primer(d, primer, block.get("optimization", {}).get("status", "converged"))
     burns = [m for m in block.get("maneuvers", []) if m.get("duration_s", 0.0) > 0.0]
     if not burns or "moon_x_m" not in cols or "epoch_tdb_s" not in cols:
         return written
