@@ -70,12 +70,16 @@ def plot(d, res, cols):
                     label="not solved: " + ", ".join(sorted({r[status_col] for r in bad})))
         ax.set_ylabel(head[c], fontsize=8)
         ax.grid(True, lw=0.3)
-        ax.legend(fontsize=7)
+        if ax.get_legend_handles_labels()[0]:  # one curve and no failures: no legend
+            ax.legend(fontsize=7)
     last = axs[-1][0]
     last.set_xlabel(axes[0])
     if not numeric_x:
         last.set_xticks(range(len(categories)))
-        last.set_xticklabels(categories)
+        # Long values (epochs) are turned so that they do not overlap.
+        long_labels = max((len(str(c)) for c in categories), default=0) > 10
+        last.set_xticklabels(categories, rotation=25 if long_labels else 0,
+                             ha="right" if long_labels else "center", fontsize=8)
     solved = block.get("solved", 0)
     fig.suptitle(f"{name}: sweep over {', '.join(axes)} ({solved}/{len(rows)} points solved)")
     fig.tight_layout()
