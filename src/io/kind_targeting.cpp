@@ -399,6 +399,20 @@ void read_cr3bp_case_vehicle(const ScenarioNode& root, Options& o) {
   }
 }
 
+// The `solver` block of the CR3BP cases: global iterations and the nondimensional velocity and
+// Level I position tolerances; the block (if any) for a case's own keys.
+std::optional<ScenarioNode> read_cr3bp_case_solver(const ScenarioNode& root, TargeterOptions& t) {
+  auto s = root.child_opt("solver");
+  if (s) {
+    t.max_iterations = s->integer_or("max_iterations", t.max_iterations, 0, 10000);
+    t.velocity_tolerance =
+        s->number_or("velocity_tolerance_nd", t.velocity_tolerance, Range::positive());
+    t.level1.position_tolerance = s->number_or("level1_position_tolerance_nd",
+                                               t.level1.position_tolerance, Range::positive());
+  }
+  return s;
+}
+
 // ------------------------------------------------------------ case: l1_l2_low_thrust
 class LowThrustRun final : public ProblemRun {
  public:
@@ -555,14 +569,7 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
     o.initial_gamma =
         gs->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
   }
-  if (auto s = root.child_opt("solver")) {
-    auto& t = o.targeter;
-    t.max_iterations = s->integer_or("max_iterations", t.max_iterations, 0, 10000);
-    t.velocity_tolerance =
-        s->number_or("velocity_tolerance_nd", t.velocity_tolerance, Range::positive());
-    t.level1.position_tolerance = s->number_or("level1_position_tolerance_nd",
-                                               t.level1.position_tolerance, Range::positive());
-  }
+  read_cr3bp_case_solver(root, o.targeter);
   int samples = 20;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", samples, 2, 10000);
@@ -1304,13 +1311,7 @@ std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epo
     o.initial_gamma =
         g->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
   }
-  if (auto s = root.child_opt("solver")) {
-    auto& t = o.targeter;
-    t.max_iterations = s->integer_or("max_iterations", t.max_iterations, 0, 10000);
-    t.velocity_tolerance =
-        s->number_or("velocity_tolerance_nd", t.velocity_tolerance, Range::positive());
-    t.level1.position_tolerance = s->number_or("level1_position_tolerance_nd",
-                                               t.level1.position_tolerance, Range::positive());
+  if (auto s = read_cr3bp_case_solver(root, o.targeter)) {
     o.apse_tolerance_deg =
         s->number_or("apse_tolerance_deg", o.apse_tolerance_deg, Range{0.0, 1.0, true, true});
   }

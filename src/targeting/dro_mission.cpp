@@ -83,11 +83,6 @@ std::optional<double> first_root(F&& f, double lo, double hi, int n) {
 Vec3 mirror_r(const Vec3& r) { return Vec3(r.x(), -r.y(), r.z()); }
 Vec3 mirror_v(const Vec3& v) { return Vec3(-v.x(), v.y(), -v.z()); }
 
-Vec3 throttle_angles(double gamma, const Vec3& dir) {
-  const Vec3 d = dir.norm() > 0.0 ? Vec3(dir.normalized()) : Vec3::UnitX();
-  return Vec3(gamma, std::atan2(d.y(), d.x()), std::asin(std::clamp(d.z(), -1.0, 1.0)));
-}
-
 }  // namespace
 
 TargeterOptions DroMissionOptions::default_targeter_options() {
@@ -369,7 +364,7 @@ CustomProblemSpec dro_finite_burn_problem(const DroMissionOptions& o,
     b.engine_parameters = engine;
     b.controls = BurnControls::ThrottleAngles;
     b.axes.axes = dynamics::ThrustAxes::Model;  // arc-constant in the rotating frame
-    b.angles = throttle_angles(o.initial_gamma, dv);
+    b.angles = throttle_angles_along(o.initial_gamma, dv);
     // Eq. 42 with m⁺ = 1: t_T = m⁺ c / T⁺ (1 - exp(-|Δv| / c)), T⁺ = T_max sin²γ.
     const double c = engine.exhaust_velocity;
     b.duration = c / b.thrust() * (1.0 - std::exp(-dv.norm() / c));
@@ -720,8 +715,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       const Vec3 d =
           dynamics::FiniteThrustAngles<Cr3bp>::direction_in_axes(b.angles[1], b.angles[2]);
       const Vec3 dv = vnb_to_icrf_matrix(make_state(p.r - moon, p.v_plus)).transpose() * d;
-      b.angles[1] = std::atan2(dv.y(), dv.x());
-      b.angles[2] = std::asin(std::clamp(dv.z(), -1.0, 1.0));
+      b.angles = throttle_angles_along(b.angles[0], dv);
       b.axes.axes = dynamics::ThrustAxes::Vnb;
       b.axes.vnb_center = moon;
     }

@@ -91,14 +91,6 @@ std::vector<Cut> manifold_cuts(const Cr3bp& model, const PeriodicOrbit& orbit, b
   return cuts;
 }
 
-Vec3 unit_or_x(const Vec3& v) { return v.norm() > 0.0 ? Vec3(v / v.norm()) : Vec3::UnitX(); }
-
-// Throttle angles (γ, α, β) for thrust along `dir` (rotating frame).
-Vec3 angles_along(double gamma, const Vec3& dir) {
-  const Vec3 d = unit_or_x(dir);
-  return Vec3(gamma, std::atan2(d.y(), d.x()), std::asin(std::clamp(d.z(), -1.0, 1.0)));
-}
-
 void require(bool ok, const char* name, const std::string& what) {
   if (!ok) throw InputError(fmt::format("L1-L2 low-thrust transfer: {} {}", name, what));
 }
@@ -217,7 +209,7 @@ LowThrustTransferProblem build_l1_l2_transfer(const LowThrustTransferOptions& o)
     b.whole_arc = true;
     b.velocity_design = true;
     b.duration = hb;
-    b.angles = angles_along(o.initial_gamma, gap_dir);
+    b.angles = throttle_angles_along(o.initial_gamma, gap_dir);
   }
   const auto fly_bridge = [&](const std::vector<Burn>& bs, MatX* jac) {
     Vec6 x = xa;

@@ -72,8 +72,9 @@ void write_patch_point_csv(const std::string& path, const std::vector<PatchPoint
 /// epoch with another velocity, the two samples become one maneuver row (v⁻ from the first, v⁺
 /// from the second); where the next starts later (trajectory.oem's impulsive maneuvers: the state
 /// after the impulse is not written), the first segment's last sample is a maneuver row whose v⁺
-/// guess is the next segment's first velocity. Same epoch and velocity (a burn boundary): one row. `count` rows are
-/// taken evenly by sample (0: every sample), always with the first, the last and every maneuver.
+/// guess is the next segment's first velocity. Same epoch and velocity (a burn boundary): one row.
+/// `count` rows are taken evenly by sample (0: every sample), always with the first, the last and
+/// every maneuver.
 /// @throws InputError naming `source` when a segment's CENTER_NAME is not `center` (e.g.
 /// "EARTH") or its REF_FRAME is not inertial (ICRF, EME2000, J2000, GCRF), or fewer than two rows
 /// remain.

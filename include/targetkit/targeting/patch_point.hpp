@@ -11,6 +11,7 @@
 ///
 /// Units and frame are those of the arc propagator that flies the arcs (SI and ICRF axes for
 /// the ephemeris and two-body models; nondimensional rotating frame for the CR3BP).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -126,5 +127,13 @@ struct PatchPoint {
 
 /// Impulsive ΔV at patch point `point`: v_plus - v_minus.
 [[nodiscard]] inline Vec3 delta_v(const PatchPoint& point) { return point.v_plus - point.v_minus; }
+
+/// Throttle angles (γ, α, β) for thrust along `direction` in the burn's axes: the inverse of
+/// FiniteThrustAngles::direction_in_axes (α = atan2(d_y, d_x), β = asin d_z of the unit
+/// direction; +x for a zero direction).
+[[nodiscard]] inline Vec3 throttle_angles_along(double gamma, const Vec3& direction) {
+  const Vec3 d = direction.norm() > 0.0 ? Vec3(direction.normalized()) : Vec3::UnitX();
+  return Vec3(gamma, std::atan2(d.y(), d.x()), std::asin(std::clamp(d.z(), -1.0, 1.0)));
+}
 
 }  // namespace targetkit::targeting
