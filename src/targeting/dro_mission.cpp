@@ -715,7 +715,10 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       const Vec3 d =
           dynamics::FiniteThrustAngles<Cr3bp>::direction_in_axes(b.angles[1], b.angles[2]);
       const Vec3 dv = vnb_to_icrf_matrix(make_state(p.r - moon, p.v_plus)).transpose() * d;
-      b.angles = throttle_angles_along(b.angles[0], dv);
+      // (α, β) of the rotated unit vector as it is: renormalizing it moves β by an ulp, and the
+      // family's lowest thrust moves with it (74.74 N as is, 78.80 N renormalized).
+      b.angles[1] = std::atan2(dv.y(), dv.x());
+      b.angles[2] = std::asin(std::clamp(dv.z(), -1.0, 1.0));
       b.axes.axes = dynamics::ThrustAxes::Vnb;
       b.axes.vnb_center = moon;
     }
