@@ -30,4 +30,15 @@ std::shared_ptr<const Ephemeris> read_ephemeris(const ScenarioNode& model, const
   }
 }
 
+double read_cache_step(const ScenarioNode& model, double default_step) {
+  const double step =
+      model.number_or("ephemeris_cache_step_s", default_step, Range::closed(0.0, 86400.0));
+  if (step != 0.0 && step < 60.0) {
+    model.fail(
+        "ephemeris_cache_step_s",
+        fmt::format("expected 0 (no cache) or a spacing in [60, 86400] s, found {:g}", step));
+  }
+  return step;
+}
+
 }  // namespace targetkit::io

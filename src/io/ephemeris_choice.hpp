@@ -15,4 +15,10 @@ namespace targetkit::io {
 std::shared_ptr<const Ephemeris> read_ephemeris(const ScenarioNode& model, const Epoch& epoch,
                                                 double span_s);
 
+/// Reads `model.ephemeris_cache_step_s`, the node spacing of the Hermite cache of the ephemeris
+/// (ephemeris/hermite_cache.hpp): 0 (no cache) or [60, 86400] s; `default_step` when absent.
+/// A spacing below a minute only costs memory and time, and a denormal one never ends.
+/// @throws InputError naming the file, line and key.
+double read_cache_step(const ScenarioNode& model, double default_step);
+
 }  // namespace targetkit::io

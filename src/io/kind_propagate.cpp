@@ -14,8 +14,10 @@
 #include "targetkit/dynamics/ephemeris_model.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/propagator.hpp"
+#include "targetkit/propagation/sampling.hpp"
 
 namespace targetkit::io {
 
@@ -36,7 +38,7 @@ struct PropagateSpec {
   Body central = Body::Earth;
   bool j2 = false;
   std::vector<Body> third_bodies;
-  std::shared_ptr<const Ephemeris> ephemeris;  // for the ephemeris model
+  std::shared_ptr<const Ephemeris> ephemeris;  // for the ephemeris model (cached when asked)
   std::string cr3bp_system;
   double cr3bp_mu = 0.0;
   Epoch epoch;
@@ -47,34 +49,28 @@ struct PropagateSpec {
   IntegratorOptions integrator;
 };
 
-/// Propagates in `samples` legs and records every sample; returns the final STM.
+/// Propagates once over the whole duration and records `samples` + 1 uniformly spaced states
+/// from the integrator's dense output (the step sequence does not depend on `samples`); returns
+/// the final STM.
 template <class Model>
-Mat6 run_legs(const Model& model, double t0, const PropagateSpec& s, double length_scale,
-              double time_scale, double vel_scale, SolveResult& result,
-              propagation::IntegrationStats& stats) {
-  typename Model::State x = s.x0;
-  Mat6 phi = Mat6::Identity();
+Mat6 run_samples(const Model& model, double t0, const PropagateSpec& s, double length_scale,
+                 double time_scale, double vel_scale, SolveResult& result,
+                 propagation::IntegrationStats& stats) {
   auto& traj = result.trajectory;
   traj.columns = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "r_m"};
-  auto push = [&](double t, const Vec6& xx) {
-    traj.rows.push_back({(t - t0) * time_scale, xx[0] * length_scale, xx[1] * length_scale,
+  const auto run = propagation::propagate_uniform(
+      model, t0, typename Model::State(s.x0), t0 + s.duration, s.samples + 1, s.integrator, s.stm);
+  traj.rows.reserve(run.samples.size());
+  for (const auto& p : run.samples) {
+    const Vec6& xx = p.x;
+    traj.rows.push_back({(p.t - t0) * time_scale, xx[0] * length_scale, xx[1] * length_scale,
                          xx[2] * length_scale, xx[3] * vel_scale, xx[4] * vel_scale,
                          xx[5] * vel_scale, xx.head<3>().norm() * length_scale});
-  };
-  push(t0, x);
-  double t = t0;
-  for (int i = 1; i <= s.samples; ++i) {
-    const double t1 = t0 + s.duration * static_cast<double>(i) / s.samples;
-    auto r = propagation::propagate(model, t, x, t1, s.integrator, s.stm);
-    if (s.stm) phi = r.stm * phi;
-    x = r.x;
-    t = t1;
-    stats.steps += r.stats.steps;
-    stats.rejected += r.stats.rejected;
-    stats.evaluations += r.stats.evaluations;
-    push(t, x);
   }
-  return phi;
+  stats.steps += run.final.stats.steps;
+  stats.rejected += run.final.stats.rejected;
+  stats.evaluations += run.final.stats.evaluations;
+  return s.stm ? Mat6(run.final.stm) : Mat6(Mat6::Identity());
 }
 
 /// Locates the requested events over the whole duration; shortens `s.duration` at a terminal one.
@@ -140,7 +136,7 @@ class PropagateRun final : public ProblemRun {
       dynamics::Cr3bp model(sys.mu);
       if (!s_.events.empty())
         out.block["events"] = run_events(model, 0.0, s_, 0.0, 1.0, ts, s_.epoch);
-      phi = run_legs(model, 0.0, s_, ls, ts, ls / ts, r, stats);
+      phi = run_samples(model, 0.0, s_, ls, ts, ls / ts, r, stats);
       out.block["jacobi_initial"] = model.jacobi_constant(s_.x0);
     } else if (s_.model == "two_body") {
       const auto& b = body_data(s_.central);
@@ -148,7 +144,7 @@ class PropagateRun final : public ProblemRun {
           s_.j2 ? dynamics::TwoBody(b.gm, b.j2, b.radius) : dynamics::TwoBody(b.gm);
       if (!s_.events.empty())
         out.block["events"] = run_events(model, 0.0, s_, b.radius, 1.0, 1.0, s_.epoch);
-      phi = run_legs(model, 0.0, s_, 1.0, 1.0, 1.0, r, stats);
+      phi = run_samples(model, 0.0, s_, 1.0, 1.0, 1.0, r, stats);
     } else {
       dynamics::EphemerisModelOptions o;
       o.central = s_.central;
@@ -159,7 +155,7 @@ class PropagateRun final : public ProblemRun {
         out.block["events"] = run_events(model, s_.epoch.tdb_seconds(), s_,
                                          body_data(s_.central).radius, 1.0, 1.0, s_.epoch);
       }
-      phi = run_legs(model, s_.epoch.tdb_seconds(), s_, 1.0, 1.0, 1.0, r, stats);
+      phi = run_samples(model, s_.epoch.tdb_seconds(), s_, 1.0, 1.0, 1.0, r, stats);
     }
     const auto& last = r.trajectory.rows.back();
     r.status = SolveStatus::Converged;
@@ -257,7 +253,25 @@ std::unique_ptr<ProblemRun> load_propagate(const ScenarioNode& root, const Epoch
     s.x0.tail<3>() = st.vec3("velocity_kmps") * 1000.0;
     require_outside_body(st, "position_km", s.x0.head<3>(), s.central);
     s.duration = root.number("duration_s", Range{0.0, 1e10, true, false});
-    if (s.model == "ephemeris") s.ephemeris = read_ephemeris(model, s.epoch, s.duration);
+    if (s.model == "ephemeris") {
+      s.ephemeris = read_ephemeris(model, s.epoch, s.duration);
+      const double step = read_cache_step(model, HermiteEphemerisCache::kDefaultStep);
+      if (step > 0.0) {
+        // The cache spans the flight and a day on either side (for the integrator's trial
+        // steps); its node count is bounded, as every allocation sized from input.
+        constexpr double kMargin = 86400.0;
+        constexpr double kMaxNodes = 1e6;
+        const double t0 = s.epoch.tdb_seconds() - kMargin;
+        const double t1 = s.epoch.tdb_seconds() + s.duration + kMargin;
+        if ((t1 - t0) / step > kMaxNodes) {
+          model.fail("ephemeris_cache_step_s",
+                     fmt::format("a cache over {:.0f} days at {:g} s spacing would hold more than "
+                                 "{:.0e} nodes; give a larger spacing, or 0 for no cache",
+                                 (t1 - t0) / 86400.0, step, kMaxNodes));
+        }
+        s.ephemeris = std::make_shared<HermiteEphemerisCache>(s.ephemeris, t0, t1, step);
+      }
+    }
   }
   s.stm = root.boolean_or("stm", false);
   if (root.has("events")) {

@@ -581,18 +581,6 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   return std::make_unique<LowThrustRun>(o, samples);
 }
 
-// Node spacing of the Hermite ephemeris cache: 0 (no cache) or [60, 86400] s (a spacing below a
-// minute only costs memory and time; a denormal one never ends).
-double read_cache_step(const ScenarioNode& model) {
-  const double step = model.number_or("ephemeris_cache_step_s", 900.0, Range::closed(0.0, 86400.0));
-  if (step != 0.0 && step < 60.0) {
-    model.fail(
-        "ephemeris_cache_step_s",
-        fmt::format("expected 0 (no cache) or a spacing in [60, 86400] s, found {:g}", step));
-  }
-  return step;
-}
-
 // Entry-interface targets (TEI case and the custom entry_interface constraint): geodetic
 // altitude, east longitude, azimuth and flight-path angle, the velocity they refer to, and the
 // tolerances.
@@ -793,7 +781,7 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
     m.central = parse_body(model.string_or("central_body", "earth", {"earth", "moon"}));
     m.sun = model.boolean_or("sun", true);
     model.accept({"ephemeris"});  // read once the patch points' span is known
-    m.ephemeris_cache_step_s = read_cache_step(model);
+    m.ephemeris_cache_step_s = read_cache_step(model, m.ephemeris_cache_step_s);
     m.time_origin = epoch.tdb_seconds();
     m.integrator.rel_tol = model.number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model.number_or("abs_tol_m", 1e-7, Range::positive());
@@ -1383,7 +1371,7 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
     m.central = parse_body(model->string_or("central_body", "moon", {"moon", "earth"}));
     m.sun = model->boolean_or("sun", true);
     model->accept({"ephemeris"});  // read below, once the maneuver times are known
-    m.ephemeris_cache_step_s = read_cache_step(*model);
+    m.ephemeris_cache_step_s = read_cache_step(*model, m.ephemeris_cache_step_s);
     m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
     m.integrator.abs_tol = model->number_or("abs_tol_m", 1e-7, Range::positive());
   }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "spawn.hpp"
 #include "temp_dir_test.hpp"
 
 namespace fs = std::filesystem;
@@ -23,16 +24,24 @@ struct Outcome {
   std::string out;  // stdout + stderr
 };
 
-Outcome run_cli(const std::string& args) {
-  const std::string cmd = std::string("'") + TK_CLI_PATH + "' " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return o;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) o.out += buf.data();
-  const int status = pclose(p);
-  o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
+using Args = std::vector<std::string>;
+
+/// Runs targetkit with `args` (an argument vector, no shell), stdout and stderr together.
+Outcome run_cli(const Args& args) {
+  static int count = 0;
+  Args argv = {TK_CLI_PATH};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const auto log = fs::temp_directory_path() /
+                   ("targetkit-cli-" + std::to_string(getpid()) + "-" + std::to_string(count++));
+  const Proc p = spawn(argv, log);
+  fs::remove(log);
+  return {p.code, p.out};
+}
+
+std::string joined(const Args& args) {
+  std::string s;
+  for (const auto& a : args) s += (s.empty() ? "" : " ") + a;
+  return s;
 }
 
 class CliTest : public TempDirTest {
@@ -40,9 +49,12 @@ class CliTest : public TempDirTest {
   // Runs scenarios/<file> into `out` with further arguments `extra` (--set ...; exit code
   // checked by the caller) and parses result.json.
   nlohmann::json run_scenario(const std::string& file, const fs::path& out, Outcome& o,
-                              const std::string& extra = "") {
+                              const Args& extra = {}) {
     const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/" + file;
-    o = run_cli("run '" + scenario + "' " + extra + " --out '" + out.string() + "'");
+    Args args = {"run", scenario};
+    args.insert(args.end(), extra.begin(), extra.end());
+    args.insert(args.end(), {"--out", out.string()});
+    o = run_cli(args);
     std::ifstream in(out / "result.json");
     return in ? nlohmann::json::parse(in) : nlohmann::json::object();
   }
@@ -70,27 +82,27 @@ const char* kLeo =
 }  // namespace
 
 TEST_F(CliTest, VersionExitsZero) {
-  const auto o = run_cli("--version");
+  const auto o = run_cli({"--version"});
   EXPECT_EQ(o.code, 0);
   EXPECT_NE(o.out.find("targetkit 0."), std::string::npos) << o.out;
 }
 
 TEST_F(CliTest, MissingFileIsBadInput) {
-  const auto o = run_cli("check " + (dir_ / "nope.yaml").string());
+  const auto o = run_cli({"check", (dir_ / "nope.yaml").string()});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("nope.yaml: cannot open the scenario file"), std::string::npos) << o.out;
 }
 
 TEST_F(CliTest, BinaryJunkIsBadInput) {
   const auto p = write("junk.yaml", std::string("\x00\x01\x02\xff\xfe", 5));
-  const auto o = run_cli("check " + p);
+  const auto o = run_cli({"check", p});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("not a text file"), std::string::npos) << o.out;
 }
 
 TEST_F(CliTest, UnknownProblemKindSuggests) {
   const auto p = write("k.yaml", "name: k\nproblem: propagte\n");
-  const auto o = run_cli("check " + p);
+  const auto o = run_cli({"check", p});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("k.yaml:2: problem: unknown problem kind 'propagte'"), std::string::npos)
       << o.out;
@@ -101,7 +113,7 @@ TEST_F(CliTest, MisspelledKeyInScenario) {
   std::string text = kLeo;
   text.replace(text.find("samples"), 7, "sampels");
   const auto p = write("m.yaml", text);
-  const auto o = run_cli("check " + p);
+  const auto o = run_cli({"check", p});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("m.yaml:12: sampels: unknown key 'sampels': did you mean 'samples'?"),
             std::string::npos)
@@ -110,8 +122,7 @@ TEST_F(CliTest, MisspelledKeyInScenario) {
 
 TEST_F(CliTest, SetOnMissingPathIsBadInput) {
   const auto p = write("s.yaml", kLeo);
-  const auto o =
-      run_cli("run " + p + " --out " + (dir_ / "out").string() + " --set model.mass_kg=3");
+  const auto o = run_cli({"run", p, "--out", (dir_ / "out").string(), "--set", "model.mass_kg=3"});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("--set model.mass_kg: unknown key 'mass_kg'"), std::string::npos) << o.out;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
@@ -124,14 +135,14 @@ TEST_F(CliTest, SetReachesDocumentedKeysTheFileLacks) {
   const auto p = write("s.yaml", kLeo);
   for (const auto& [file, set] : std::vector<std::pair<std::string, std::string>>{
            {p, "model.j2=true"},
-           {p, "'events=[{type: periapsis, terminal: true}]'"},
+           {p, "events=[{type: periapsis, terminal: true}]"},
            {s + "orion-tei-impulsive.yaml", "solver.max_backtracks=5"},
            {s + "lunar-landing.yaml", "vehicle.isp_s=300"}}) {
-    const auto o = run_cli("check " + file + " --set " + set);
+    const auto o = run_cli({"check", file, "--set", set});
     EXPECT_EQ(o.code, 0) << set << ": " << o.out;
   }
   // A key no loader reads is still unknown, with the nearest known key.
-  const auto o = run_cli("check " + p + " --set model.j3=true");
+  const auto o = run_cli({"check", p, "--set", "model.j3=true"});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("--set model.j3: unknown key 'j3': did you mean 'j2'?"), std::string::npos)
       << o.out;
@@ -140,7 +151,7 @@ TEST_F(CliTest, SetReachesDocumentedKeysTheFileLacks) {
 TEST_F(CliTest, DuplicateKeyIsBadInput) {
   // Appending duration_s: 60 used to be valid and propagate the first value, 86400 s.
   const std::string text = std::string(kLeo) + "duration_s: 60\n";
-  const auto o = run_cli("check " + write("d.yaml", text));
+  const auto o = run_cli({"check", write("d.yaml", text)});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("d.yaml:13: duration_s: duplicate key 'duration_s' (first at line 10, "
                        "again at line 13)"),
@@ -152,37 +163,39 @@ TEST_F(CliTest, DuplicateKeyIsBadInput) {
 // seconds (they ended as internal errors, hung or allocated without bound).
 TEST_F(CliTest, FuzzReproducersAreBadInput) {
   const std::string landing = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing.yaml";
-  const std::string out = " --out " + (dir_ / "out").string();
+  const std::string out = (dir_ / "out").string();
   struct Case {
-    std::string args, message;
+    Args args;
+    std::string message;
   };
   const std::vector<Case> cases = {
-      {"run " + landing + out + " --set simulation.max_time_s=9223372036854775808",
+      {{"run", landing, "--out", out, "--set", "simulation.max_time_s=9223372036854775808"},
        "simulation.max_time_s: expected a number in (0, 86400] seconds"},
-      {"run " + landing + out + " --set simulation.step_s=1e-320",
+      {{"run", landing, "--out", out, "--set", "simulation.step_s=1e-320"},
        "simulation.step_s: expected a number in [0.001, 10] seconds"},
-      {"run " + landing + out + " --set simulation.sample_interval_s=4.9e-324",
+      {{"run", landing, "--out", out, "--set", "simulation.sample_interval_s=4.9e-324"},
        "simulation.sample_interval_s: expected a number in [0.001, 1e+06] seconds"},
-      {"run " + landing + out + " --set guidance.period_s=1 --set simulation.step_s=2",
+      {{"run", landing, "--out", out, "--set", "guidance.period_s=1", "--set",
+        "simulation.step_s=2"},
        "--set simulation.step_s: expected a step <= guidance.period_s = 1 s, found 2"},
-      {"check " + landing + " --set guidance.period_s=0.01",
+      {{"check", landing, "--set", "guidance.period_s=0.01"},
        "--set guidance.period_s: expected a period >= simulation.step_s = 0.05 s, found 0.01"},
-      {"check " + landing + " --set 'burns[0]={'", "--set burns[0]: value '{' is not valid YAML"},
-      {"check " + landing + " --set vehicle.thrust_accel_mps2=",
+      {{"check", landing, "--set", "burns[0]={"}, "--set burns[0]: value '{' is not valid YAML"},
+      {{"check", landing, "--set", "vehicle.thrust_accel_mps2="},
        "--set vehicle.thrust_accel_mps2: no value given (null)"},
-      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing-mc.yaml" +
-           " --set monte_carlo.runs=100000001",
+      {{"check", std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing-mc.yaml", "--set",
+        "monte_carlo.runs=100000001"},
        "expected an integer in [1, 100000000], found 100000001"},
-      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml" +
-           " --set central_body.gm_m3ps2=1e30",
+      {{"check", std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml", "--set",
+        "central_body.gm_m3ps2=1e30"},
        "--set central_body.gm_m3ps2: expected a number in (0, 2e+20]"},
-      {"check " + std::string(TK_SOURCE_DIR) + "/scenarios", "scenarios: is a directory"},
-      {"check /dev/zero", "/dev/zero: not a regular file"},
+      {{"check", std::string(TK_SOURCE_DIR) + "/scenarios"}, "scenarios: is a directory"},
+      {{"check", "/dev/zero"}, "/dev/zero: not a regular file"},
   };
   for (const auto& c : cases) {
     const auto o = run_cli(c.args);
-    EXPECT_EQ(o.code, 2) << c.args << ": " << o.out;
-    EXPECT_NE(o.out.find(c.message), std::string::npos) << c.args << ": " << o.out;
+    EXPECT_EQ(o.code, 2) << joined(c.args) << ": " << o.out;
+    EXPECT_NE(o.out.find(c.message), std::string::npos) << joined(c.args) << ": " << o.out;
     EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
   }
   EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
@@ -191,8 +204,8 @@ TEST_F(CliTest, FuzzReproducersAreBadInput) {
 // A 1 mm target altitude reached the landing report as "internal error: negative precision".
 TEST_F(CliTest, TinyTargetAltitudeIsReported) {
   const std::string landing = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing.yaml";
-  const auto o = run_cli("run " + landing + " --quiet --out " + (dir_ / "out").string() +
-                         " --set primary_target.altitude_m=0.001");
+  const auto o = run_cli({"run", landing, "--quiet", "--out", (dir_ / "out").string(), "--set",
+                          "primary_target.altitude_m=0.001"});
   EXPECT_TRUE(o.code == 0 || o.code == 1) << o.out;
   EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
   EXPECT_TRUE(fs::exists(dir_ / "out" / "result.json"));
@@ -201,7 +214,7 @@ TEST_F(CliTest, TinyTargetAltitudeIsReported) {
 TEST_F(CliTest, InvalidUtf8NameIsBadInputAndWritesNothing) {
   std::string text = kLeo;
   text.replace(0, 8, "name: l\xe9o\n");  // Latin-1, not UTF-8
-  const auto o = run_cli("run " + write("u.yaml", text) + " --out " + (dir_ / "out").string());
+  const auto o = run_cli({"run", write("u.yaml", text), "--out", (dir_ / "out").string()});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("u.yaml:1: invalid UTF-8 (byte 0xe9)"), std::string::npos) << o.out;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "result.json"));
@@ -210,16 +223,16 @@ TEST_F(CliTest, InvalidUtf8NameIsBadInputAndWritesNothing) {
 TEST_F(CliTest, FrameAliasesAndTheBodyRadius) {
   const std::string moon = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-orbit-propagate.yaml";
   for (const char* f : {"J2000", "eme2000", "GCRF", "ICRF"}) {
-    const auto o = run_cli("check " + moon + " --set initial_state.frame=" + f);
+    const auto o = run_cli({"check", moon, "--set", std::string("initial_state.frame=") + f});
     EXPECT_EQ(o.code, 0) << f << ": " << o.out;
   }
-  const auto itrf = run_cli("check " + moon + " --set initial_state.frame=itrf");
+  const auto itrf = run_cli({"check", moon, "--set", "initial_state.frame=itrf"});
   EXPECT_EQ(itrf.code, 2);
   EXPECT_NE(itrf.out.find("expected an inertial frame (ICRF, J2000, EME2000, GCRF), found 'itrf'"),
             std::string::npos)
       << itrf.out;
   // 900 km from the Moon's centre is 837 km under its surface (radius 1737.4 km).
-  const auto inside = run_cli("check " + moon + " --set 'initial_state.position_km=[900, 0, 0]'");
+  const auto inside = run_cli({"check", moon, "--set", "initial_state.position_km=[900, 0, 0]"});
   EXPECT_EQ(inside.code, 2);
   EXPECT_NE(inside.out.find("initial_state.position_km: the position is 900.000 km from the centre "
                             "of the moon, on or inside the body (radius 1737.4 km)"),
@@ -227,9 +240,8 @@ TEST_F(CliTest, FrameAliasesAndTheBodyRadius) {
       << inside.out;
   // The Orion targeter reads the same frame names and the same check.
   const std::string tei = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive.yaml";
-  EXPECT_EQ(run_cli("check " + tei + " --set initial_state.frame=EME2000").code, 0);
-  const auto tei_inside =
-      run_cli("check " + tei + " --set 'initial_state.position_km=[900, 0, 0]'");
+  EXPECT_EQ(run_cli({"check", tei, "--set", "initial_state.frame=EME2000"}).code, 0);
+  const auto tei_inside = run_cli({"check", tei, "--set", "initial_state.position_km=[900, 0, 0]"});
   EXPECT_EQ(tei_inside.code, 2);
   EXPECT_NE(tei_inside.out.find("on or inside the body (radius 1737.4 km)"), std::string::npos)
       << tei_inside.out;
@@ -237,18 +249,18 @@ TEST_F(CliTest, FrameAliasesAndTheBodyRadius) {
 
 TEST_F(CliTest, EpochOutsideTheEphemerisSpanWarns) {
   const std::string moon = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-orbit-propagate.yaml";
-  const auto o = run_cli("check " + moon + " --set 'epoch=2400-01-01T00:00:00 TDB'");
+  const auto o = run_cli({"check", moon, "--set", "epoch=2400-01-01T00:00:00 TDB"});
   EXPECT_EQ(o.code, 0) << o.out;
   EXPECT_NE(o.out.find("warning: " + moon + ": epoch 2400-01-01T00:00:00 TDB is outside 1950-2100"),
             std::string::npos)
       << o.out;
-  EXPECT_EQ(run_cli("check " + moon).out.find("warning"), std::string::npos);
+  EXPECT_EQ(run_cli({"check", moon}).out.find("warning"), std::string::npos);
 }
 
 TEST_F(CliTest, PlotOfAMalformedResultIsBadInput) {
   write("result.json", "{\"problem\": \"propagate\", \"history\": [");
   write("trajectory.csv", "t_s\n0\n");
-  const auto o = run_cli("plot " + dir_.string());
+  const auto o = run_cli({"plot", dir_.string()});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("result.json: not a readable result.json"), std::string::npos) << o.out;
   EXPECT_EQ(o.out.find("internal error"), std::string::npos) << o.out;
@@ -256,7 +268,7 @@ TEST_F(CliTest, PlotOfAMalformedResultIsBadInput) {
 
 TEST_F(CliTest, PositionInsideTheBodyIsBadInput) {
   const auto p = write("s.yaml", kLeo);
-  const auto o = run_cli("check " + p + " --set initial_state.position_km=[100,0,0]");
+  const auto o = run_cli({"check", p, "--set", "initial_state.position_km=[100,0,0]"});
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("inside the body"), std::string::npos) << o.out;
 }
@@ -268,7 +280,7 @@ TEST_F(CliTest, PositionInsideTheBodyIsBadInput) {
 TEST_F(CliTest, RunWritesResultFiles) {
   const auto p = write("leo.yaml", kLeo);
   const auto out = dir_ / "out";
-  const auto o = run_cli("run " + p + " --out " + out.string());
+  const auto o = run_cli({"run", p, "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.out;
   ASSERT_TRUE(fs::exists(out / "result.json"));
   ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
@@ -321,7 +333,7 @@ std::string leo_with(const std::string& from, const std::string& to) {
 TEST_P(CliBadInput, ExitsTwoWithExactMessage) {
   const auto& c = GetParam();
   const auto p = write("bad.yaml", c.text);
-  const auto o = run_cli("check " + p);
+  const auto o = run_cli({"check", p});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_EQ(o.out, "error: " + replaced(c.expected, "FILE", p) + "\n");
 }
@@ -380,7 +392,7 @@ TEST_F(CliTest, EventsAreLocatedAndTerminalEventStops) {
   {
     const auto p = write("ev1.yaml", head + "duration_s: 5000\nevents:\n  - type: apoapsis\n");
     const auto out = dir_ / "out1";
-    const auto o = run_cli("run " + p + " --out " + out.string());
+    const auto o = run_cli({"run", p, "--out", out.string()});
     ASSERT_EQ(o.code, 0) << o.out;
     std::ifstream in(out / "result.json");
     const auto doc = nlohmann::json::parse(in);
@@ -395,7 +407,7 @@ TEST_F(CliTest, EventsAreLocatedAndTerminalEventStops) {
                                          "duration_s: 5000\nevents:\n  - type: altitude\n"
                                          "    altitude_km: 2000\n    terminal: true\n");
     const auto out = dir_ / "out2";
-    const auto o = run_cli("run " + p + " --out " + out.string());
+    const auto o = run_cli({"run", p, "--out", out.string()});
     ASSERT_EQ(o.code, 0) << o.out;
     std::ifstream in(out / "result.json");
     const auto doc = nlohmann::json::parse(in);
@@ -415,8 +427,7 @@ TEST_F(CliTest, EventsAreLocatedAndTerminalEventStops) {
 TEST_F(CliTest, GeoTransferBurnPlanIsSelectedBySet) {
   const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/geo-transfer.yaml";
   const auto out = dir_ / "geo3";
-  const auto o =
-      run_cli("run '" + scenario + "' --set burn_plan=three_burn --out '" + out.string() + "'");
+  const auto o = run_cli({"run", scenario, "--set", "burn_plan=three_burn", "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.out;
   std::ifstream in(out / "result.json");
   const auto j = nlohmann::json::parse(in);
@@ -424,7 +435,7 @@ TEST_F(CliTest, GeoTransferBurnPlanIsSelectedBySet) {
   const auto& b = j.at("multiburn_optimization");
   ASSERT_EQ(b.at("burns").size(), 3u);
   EXPECT_NEAR(b.at("total_dv_mps").get<double>(), 4255.0, 3.0);  // Table V, three burns
-  const auto bad = run_cli("check '" + scenario + "' --set burn_plan=four_burn");
+  const auto bad = run_cli({"check", scenario, "--set", "burn_plan=four_burn"});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("burn_plan"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("two_burn, three_burn"), std::string::npos) << bad.out;
@@ -437,8 +448,7 @@ TEST_F(CliTest, GeoTransferBurnPlanIsSelectedBySet) {
 TEST_F(CliTest, FiniteBurnResultIsConsistent) {
   const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-main.yaml";
   const auto out = dir_ / "fm";
-  const auto o =
-      run_cli("run '" + scenario + "' --set reflight=false --out '" + out.string() + "'");
+  const auto o = run_cli({"run", scenario, "--set", "reflight=false", "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.out;
   std::ifstream in(out / "result.json");
   const auto j = nlohmann::json::parse(in);
@@ -507,10 +517,8 @@ TEST_F(CliTest, FiniteBurnResultIsConsistent) {
 TEST_F(CliTest, PropellantBudgetShortfallIsInfeasible) {
   const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-main.yaml";
   const auto out = dir_ / "fi";
-  const auto o = run_cli("run '" + scenario +
-                         "' --set reflight=false --set constraints.propellant_budget_kg=6000 "
-                         "--out '" +
-                         out.string() + "'");
+  const auto o = run_cli({"run", scenario, "--set", "reflight=false", "--set",
+                          "constraints.propellant_budget_kg=6000", "--out", out.string()});
   EXPECT_EQ(o.code, 1) << o.out;
   std::ifstream in(out / "result.json");
   const auto j = nlohmann::json::parse(in);
@@ -532,7 +540,7 @@ TEST_F(CliTest, PropellantBudgetShortfallIsInfeasible) {
 TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
   const std::string scenario =
       std::string(TK_SOURCE_DIR) + "/scenarios/earth-moon-l1-l2-low-thrust.yaml";
-  EXPECT_EQ(run_cli("check '" + scenario + "'").code, 0);
+  EXPECT_EQ(run_cli({"check", scenario}).code, 0);
   const auto out = dir_ / "ll";
   Outcome o;
   const auto j = run_scenario("earth-moon-l1-l2-low-thrust.yaml", out, o);
@@ -558,10 +566,10 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
   EXPECT_GT(thrusting, 100);
   // An option out of range is named, and so is one that only the problem builder can judge
   // (more bridge arcs than the patch points hold): `check` finds what `run` would reject.
-  const auto bad = run_cli("check '" + scenario + "' --set guess.bridge_arcs=0");
+  const auto bad = run_cli({"check", scenario, "--set", "guess.bridge_arcs=0"});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("bridge_arcs"), std::string::npos) << bad.out;
-  const auto many = run_cli("check '" + scenario + "' --set guess.bridge_arcs=60");
+  const auto many = run_cli({"check", scenario, "--set", "guess.bridge_arcs=60"});
   EXPECT_EQ(many.code, 2) << many.out;
   EXPECT_NE(many.out.find("bridge_arcs must be in [1, patch_points - 3 = 50], got 60"),
             std::string::npos)
@@ -581,7 +589,7 @@ TEST_F(CliTest, UserWrittenTargetingProblemRuns) {
   EXPECT_LT(b.at("reflight").at("max_position_gap_km").get<double>(), 1e-3);
   for (const auto& c : j.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
   ASSERT_EQ(j.at("maneuvers").size(), 2u);
-  const auto bad = run_cli("check '" + scenario + "' --set constraints[1].type=apsis");
+  const auto bad = run_cli({"check", scenario, "--set", "constraints[1].type=apsis"});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("apsis"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("apse"), std::string::npos) << bad.out;
@@ -617,7 +625,7 @@ TEST_F(CliTest, PatchPointsFromAnOem) {
                              "  - {type: fixed_velocity, point: 0}\n"
                              "solver: {velocity_tolerance_mps: 1.0e-4, "
                              "level1_position_tolerance_m: 1.0e-3}\n";
-  b = run_cli("run '" + scenario.string() + "' --out '" + (dir_ / "second").string() + "'");
+  b = run_cli({"run", scenario.string(), "--out", (dir_ / "second").string()});
   ASSERT_EQ(b.code, 0) << b.out;
   std::ifstream in(dir_ / "second" / "result.json");
   const auto second = nlohmann::json::parse(in);
@@ -636,7 +644,7 @@ TEST_F(CliTest, PatchPointsFromAnOem) {
     text.replace(text.find("  points: 12\n"), 13, "  points: 12\n  file: x.csv\n");
     std::ofstream(both) << text;
   }
-  const auto bad = run_cli("check '" + both.string() + "'");
+  const auto bad = run_cli({"check", both.string()});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("not both"), std::string::npos) << bad.out;
 }
@@ -673,11 +681,11 @@ TEST_F(CliTest, PatchPointsFromAFileGiveTheInlineAnswer) {
                  "file: " + std::string(TK_SOURCE_DIR) + "/scenarios/data/");
     std::ofstream(misspelled) << text;
   }
-  const auto unknown = run_cli("check '" + misspelled.string() + "'");
+  const auto unknown = run_cli({"check", misspelled.string()});
   EXPECT_EQ(unknown.code, 2) << unknown.out;
   EXPECT_NE(unknown.out.find("LOE"), std::string::npos) << unknown.out;
   EXPECT_NE(unknown.out.find("no patch point of that name"), std::string::npos) << unknown.out;
-  const auto bad_point = run_cli("check '" + scenario + "' --set constraints[1].point=burn-3");
+  const auto bad_point = run_cli({"check", scenario, "--set", "constraints[1].point=burn-3"});
   EXPECT_EQ(bad_point.code, 2) << bad_point.out;
   EXPECT_NE(bad_point.out.find("no patch point is named 'burn-3'"), std::string::npos)
       << bad_point.out;
@@ -693,7 +701,7 @@ TEST_F(CliTest, PatchPointsFromAFileGiveTheInlineAnswer) {
       out << line << "\n";
     }
   }
-  const auto bad_file = run_cli("check '" + scenario + "' --set patch_points.file=" + csv.string());
+  const auto bad_file = run_cli({"check", scenario, "--set", "patch_points.file=" + csv.string()});
   EXPECT_EQ(bad_file.code, 2) << bad_file.out;
   EXPECT_NE(
       bad_file.out.find("bad.csv:6: column 't_s': expected a finite number, found '12OO.000'"),
@@ -801,8 +809,8 @@ TEST_F(CliTest, DroContinuationReportsItsMilestone) {
   Outcome a;
   const auto res =
       run_scenario("earth-moon-dro-continuation.yaml", dir_ / "cont", a,
-                   "--set continuation.thrust_milestone_N=5000 --set "
-                   "continuation.thrust_floor_N=5000 --set 'continuation.isp_s=[1000]'");
+                   {"--set", "continuation.thrust_milestone_N=5000", "--set",
+                    "continuation.thrust_floor_N=5000", "--set", "continuation.isp_s=[1000]"});
   ASSERT_EQ(a.code, 0) << a.out;
   const auto& c = res.at("two_level_targeter").at("continuation");
   EXPECT_TRUE(c.at("reached_milestone").get<bool>());
@@ -810,7 +818,7 @@ TEST_F(CliTest, DroContinuationReportsItsMilestone) {
   Outcome b;
   const auto low =
       run_scenario("earth-moon-dro-continuation.yaml", dir_ / "low", b,
-                   "--set continuation.max_members=4 --set 'continuation.isp_s=[1000]'");
+                   {"--set", "continuation.max_members=4", "--set", "continuation.isp_s=[1000]"});
   EXPECT_EQ(b.code, 1) << b.out;
   EXPECT_FALSE(low.at("two_level_targeter").at("continuation").at("reached_milestone").get<bool>());
 }
@@ -846,7 +854,7 @@ TEST_F(CliTest, OrionCaseWrittenAsACustomProblem) {
   EXPECT_TRUE(fs::exists(dir_ / "custom" / "patch_points.csv"));
   // The entry constraint needs the ephemeris model.
   const std::string lg = std::string(TK_SOURCE_DIR) + "/scenarios/leo-geo-two-burn-j2.yaml";
-  const auto bad = run_cli("check '" + lg + "' --set constraints[0].type=entry_interface");
+  const auto bad = run_cli({"check", lg, "--set", "constraints[0].type=entry_interface"});
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("needs model.type: ephemeris"), std::string::npos) << bad.out;
 }
@@ -864,7 +872,7 @@ TEST_F(CliTest, PlotDirectoryNameIsNotAShellCommand) {
   fs::copy_file(src / "trajectory.csv", evil / "trajectory.csv");
   const fs::path here = fs::current_path();
   fs::current_path(dir_);
-  const auto p = run_cli("plot \"" + evil.string() + "\"");
+  const auto p = run_cli({"plot", evil.string()});
   fs::current_path(here);
   EXPECT_EQ(p.code, 0) << p.out;
   EXPECT_FALSE(fs::exists(dir_ / "PWNED"));
@@ -889,7 +897,7 @@ TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
     ASSERT_NE(text.find(line), std::string::npos);
     text.replace(text.find(line), line.size(), line + "  spare: {thrust_N: 400, isp_s: 300}\n");
     std::ofstream(dir_ / "two-engines.yaml") << text;
-    const auto two = run_cli("check '" + (dir_ / "two-engines.yaml").string() + "'");
+    const auto two = run_cli({"check", (dir_ / "two-engines.yaml").string()});
     EXPECT_EQ(two.code, 0) << two.out;
   }
   EXPECT_EQ(j.at("status"), "converged");
@@ -911,7 +919,7 @@ TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
 // An unwritable --out is bad input found before the solve (issue 17): exit 2, named.
 TEST_F(CliTest, UnwritableOutputDirectoryIsBadInputBeforeSolving) {
   const auto p = write("leo.yaml", kLeo);
-  const auto o = run_cli("run " + p + " --out /proc/targetkit-out");
+  const auto o = run_cli({"run", p, "--out", "/proc/targetkit-out"});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("--out '/proc/targetkit-out'"), std::string::npos) << o.out;
   EXPECT_EQ(o.out.find("converged"), std::string::npos) << o.out;  // nothing was solved
@@ -938,7 +946,7 @@ TEST_F(CliTest, ReusedOutputDirectoryKeepsOnlyThisRunsFiles) {
   std::ofstream(out / "runs.csv") << "old\n";
   std::ofstream(out / "figure1.png") << "old";
   std::ofstream(out / "notes.txt") << "mine";
-  const auto o = run_cli("run " + p + " --out " + out.string());
+  const auto o = run_cli({"run", p, "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.out;
   EXPECT_FALSE(fs::exists(out / "runs.csv"));
   EXPECT_FALSE(fs::exists(out / "figure1.png"));
@@ -987,9 +995,9 @@ const nlohmann::json* find_constraint(const nlohmann::json& j, const std::string
 TEST_F(CliTest, OpburnTrajectoryBelowTheSurfaceIsNotASuccess) {
   const auto out = dir_ / "aoa";
   Outcome o;
-  const auto j = run_scenario(
-      "shuttle-aoa.yaml", out, o,
-      "--set vehicle.isp_s=265.45378774705 --set initial_state.speed_mps=5224.680731578094");
+  const auto j = run_scenario("shuttle-aoa.yaml", out, o,
+                              {"--set", "vehicle.isp_s=265.45378774705", "--set",
+                               "initial_state.speed_mps=5224.680731578094"});
   EXPECT_EQ(o.code, 1) << o.out;
   EXPECT_EQ(j.at("status"), "constraints_not_met");
   const auto* c = find_constraint(j, "minimum_radius_m");
@@ -1018,7 +1026,7 @@ TEST_F(CliTest, OpburnTrajectoryBelowTheSurfaceIsNotASuccess) {
 TEST_F(CliTest, OpburnTargetBelowTheSurfaceIsBadInput) {
   const std::string scenario =
       std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa-constrained.yaml";
-  const auto o = run_cli("check '" + scenario + "' --set final_state.radius_m=3371726.860683002");
+  const auto o = run_cli({"check", scenario, "--set", "final_state.radius_m=3371726.860683002"});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("final_state.radius_m: must be at least the central body's radius "
                        "6378137 m (the state lies below the surface), got 3371727"),
@@ -1031,8 +1039,9 @@ TEST_F(CliTest, OpburnTargetBelowTheSurfaceIsBadInput) {
 TEST_F(CliTest, CheckRejectsWhatRunRejects) {
   const std::string scenario = std::string(TK_SOURCE_DIR) + "/scenarios/shuttle-aoa.yaml";
   for (const std::string cmd : {"check", "run"}) {
-    const std::string out = cmd == "run" ? " --out '" + (dir_ / "m").string() + "'" : "";
-    const auto o = run_cli(cmd + " '" + scenario + "' --set vehicle.mass_kg=100" + out);
+    Args args = {cmd, scenario, "--set", "vehicle.mass_kg=100"};
+    if (cmd == "run") args.insert(args.end(), {"--out", (dir_ / "m").string()});
+    const auto o = run_cli(args);
     EXPECT_EQ(o.code, 2) << cmd << ": " << o.out;
     EXPECT_NE(o.out.find("shuttle-aoa.yaml:"), std::string::npos) << o.out;
     EXPECT_NE(o.out.find("vehicle.mass_kg: must exceed the"), std::string::npos) << o.out;
@@ -1041,24 +1050,64 @@ TEST_F(CliTest, CheckRejectsWhatRunRejects) {
   }
 }
 
+// propagate (issue 17, section 4) integrates once and samples the dense output: the step count
+// and the final state do not depend on `samples` (it restarted the integrator at every sample:
+// 1440 steps for 60 s at 720 samples, and a final state 0.1 mm away). The Moon-centred
+// ephemeris run uses the Hermite ephemeris cache by default; 0 turns it off.
+TEST_F(CliTest, PropagateStepsDoNotDependOnSamples) {
+  const std::string moon = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-orbit-propagate.yaml";
+  std::vector<nlohmann::json> runs;
+  for (const std::string samples : {"2", "720"}) {
+    const auto out = dir_ / ("s" + samples);
+    const auto o = run_cli({"run", moon, "--set", "duration_s=600", "--set", "samples=" + samples,
+                            "--out", out.string()});
+    ASSERT_EQ(o.code, 0) << o.out;
+    std::ifstream in(out / "result.json");
+    runs.push_back(nlohmann::json::parse(in));
+    std::ifstream csv(out / "trajectory.csv");
+    std::string line;
+    int rows = -1;  // the header
+    while (std::getline(csv, line)) ++rows;
+    EXPECT_EQ(rows, std::stoi(samples) + 1);
+  }
+  const auto& a = runs[0].at("propagate");
+  const auto& b = runs[1].at("propagate");
+  EXPECT_EQ(a.at("integrator").at("steps"), b.at("integrator").at("steps"));
+  EXPECT_EQ(a.at("final_state"), b.at("final_state"));
+  EXPECT_EQ(a.at("stm"), b.at("stm"));
+  EXPECT_NE(a.at("ephemeris").get<std::string>().find("cubic Hermite cache (900 s"),
+            std::string::npos);
+  const auto direct = run_cli({"run", moon, "--set", "duration_s=600", "--set",
+                               "model.ephemeris_cache_step_s=0", "--out", (dir_ / "d").string()});
+  ASSERT_EQ(direct.code, 0) << direct.out;
+  std::ifstream in(dir_ / "d" / "result.json");
+  const auto d = nlohmann::json::parse(in).at("propagate");
+  EXPECT_EQ(d.at("ephemeris").get<std::string>().find("cache"), std::string::npos);
+  for (int i = 0; i < 3; ++i) {  // the cache moves the Moon by < 1 mm: the orbit by far less here
+    EXPECT_NEAR(d.at("final_state").at("position_m")[i].get<double>(),
+                a.at("final_state").at("position_m")[i].get<double>(), 1e-3);
+  }
+  const auto tiny = run_cli({"check", moon, "--set", "model.ephemeris_cache_step_s=1"});
+  EXPECT_EQ(tiny.code, 2) << tiny.out;
+  EXPECT_NE(tiny.out.find("model.ephemeris_cache_step_s: expected 0 (no cache) or a spacing in "
+                          "[60, 86400] s, found 1"),
+            std::string::npos)
+      << tiny.out;
+}
+
 // result.json records the --set overrides and the SHA-256 of the scenario text (issue 17); the
 // hash is compared with coreutils' sha256sum of the same file.
 TEST_F(CliTest, ResultRecordsOverridesAndScenarioHash) {
   const auto p = write("leo.yaml", kLeo);
   const auto out = dir_ / "h";
   const auto o =
-      run_cli("run " + p + " --set samples=20 --set duration_s=600 --out " + out.string());
+      run_cli({"run", p, "--set", "samples=20", "--set", "duration_s=600", "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.out;
   std::ifstream in(out / "result.json");
   const auto j = nlohmann::json::parse(in);
   const auto& s = j.at("scenario");
   EXPECT_EQ(s.at("overrides"), nlohmann::json::array({"samples=20", "duration_s=600"}));
-  std::string sum;
-  if (FILE* f = popen(("sha256sum '" + p + "'").c_str(), "r")) {
-    std::array<char, 256> buf{};
-    while (fgets(buf.data(), buf.size(), f)) sum += buf.data();
-    pclose(f);
-  }
+  const std::string sum = spawn({"sha256sum", p}, dir_ / "sha256.log").out;
   const std::string hex = sum.substr(0, 64);
   ASSERT_EQ(hex.size(), 64u) << sum;
   EXPECT_EQ(s.at("sha256"), hex);
@@ -1070,7 +1119,7 @@ TEST_F(CliTest, ResultRecordsOverridesAndScenarioHash) {
 TEST_F(CliTest, NegativeCoastKeepsTrajectoryTimeIncreasing) {
   const auto out = dir_ / "geo3";
   Outcome o;
-  const auto j = run_scenario("geo-transfer.yaml", out, o, "--set burn_plan=three_burn");
+  const auto j = run_scenario("geo-transfer.yaml", out, o, {"--set", "burn_plan=three_burn"});
   ASSERT_EQ(o.code, 0) << o.out;
   const auto& b = j.at("multiburn_optimization");
   const auto& sw = b.at("switch_times_s");
@@ -1178,7 +1227,7 @@ TEST_F(CliTest, TargeterConsoleSaysEachThingOnce) {
 TEST_F(CliTest, PoweredDescentBelowTheSurfaceIsNotASuccess) {
   Outcome o;
   const auto j = run_scenario("powered-descent-corrected.yaml", dir_ / "pd", o,
-                              "--set initial_state.altitude_m=3000");
+                              {"--set", "initial_state.altitude_m=3000"});
   EXPECT_EQ(o.code, 1) << o.out;
   EXPECT_EQ(j.at("status"), "constraints_not_met");
   ASSERT_TRUE(j.at("powered_descent").at("passes_below_surface").get<bool>());
@@ -1200,7 +1249,7 @@ TEST_F(CliTest, PoweredDescentBelowTheSurfaceIsNotASuccess) {
 TEST_F(CliTest, FailingSolvePrintsSummaryAndLastIterations) {
   Outcome o;
   const auto j =
-      run_scenario("geo-transfer.yaml", dir_ / "geof", o, "--set vehicle.thrust_N=88964");
+      run_scenario("geo-transfer.yaml", dir_ / "geof", o, {"--set", "vehicle.thrust_N=88964"});
   EXPECT_EQ(o.code, 1) << o.out;
   EXPECT_EQ(j.at("status"), "not_converged");
   const std::size_t entries = j.at("history").size();
@@ -1224,7 +1273,7 @@ TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {
   const std::string body = text.str();
   const auto lines = static_cast<int>(std::count(body.begin(), body.end(), '\n'));
   const auto p = write("opt.yaml", body + "optimization:\n  min_lunar_altitude_km: -2000\n");
-  const auto o = run_cli("check " + p);
+  const auto o = run_cli({"check", p});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("opt.yaml:" + std::to_string(lines + 2) +
                        ": optimization.min_lunar_altitude_km: expected a number in (-1737.4, "

@@ -30,6 +30,9 @@ class HermiteEphemerisCache final : public Ephemeris {
   /// check (tests/targeting, Level I tolerance 0.3 mm, at the round-off floor of the Moon-centred
   /// return arc) passes; that check changes outcome with ~1 cm changes of the Sun (docs/frames.md).
   static constexpr double kDefaultSunStep = 2700.0;
+  /// Default spacing of the Moon's nodes [s] (position error < 1 mm, see above); the default of
+  /// every model option that caches the ephemeris.
+  static constexpr double kDefaultStep = 900.0;
 
   /// Cache of `source` over [t0, t1] (TDB seconds since J2000; t1 is rounded up to a whole
   /// number of Moon steps), Moon nodes every `step` s, Sun nodes every `sun_step` s. Moon node
@@ -42,7 +45,7 @@ class HermiteEphemerisCache final : public Ephemeris {
   /// @throws InputError if source is null, t1 <= t0 (or either is not finite), or step or
   /// sun_step is not > 0.
   HermiteEphemerisCache(std::shared_ptr<const Ephemeris> source, double t0, double t1,
-                        double step = 900.0, double sun_step = kDefaultSunStep);
+                        double step = kDefaultStep, double sun_step = kDefaultSunStep);
 
   /// State [m, m/s] of `target` relative to `center`, ICRF axes; interpolated inside the span,
   /// from the source outside it. No allocation. Thread-safe.

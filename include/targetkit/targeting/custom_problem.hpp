@@ -14,6 +14,7 @@
 #include "targetkit/core/result.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/ephemeris/ephemeris.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
 #include "targetkit/targeting/entry_interface_constraint.hpp"
@@ -36,7 +37,7 @@ struct CustomModelSpec {
   /// Hermite cache over the patch points' span +- 2 days (0: the source directly).
   std::shared_ptr<const Ephemeris> ephemeris;
   bool sun = true;
-  double ephemeris_cache_step_s = 900.0;
+  double ephemeris_cache_step_s = HermiteEphemerisCache::kDefaultStep;
   /// Patch-point time at the scenario's epoch: 0, except for the Ephemeris type, whose
   /// patch-point epochs are TDB seconds since J2000 (the epoch's TDB seconds).
   double time_origin = 0.0;

@@ -16,6 +16,7 @@
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/core/result.hpp"
 #include "targetkit/ephemeris/ephemeris.hpp"
+#include "targetkit/ephemeris/hermite_cache.hpp"
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/targeting/entry_interface_constraint.hpp"
 #include "targetkit/targeting/targeter.hpp"
@@ -94,7 +95,7 @@ struct TeiMission {
   bool sun = true;  ///< include the Sun as a third body
   /// Node spacing of the Hermite cache of the ephemeris over [epoch - 2 d, epoch + 20 d]
   /// (ephemeris/hermite_cache.hpp); 0 evaluates the given ephemeris directly.
-  double ephemeris_cache_step_s = 900.0;
+  double ephemeris_cache_step_s = HermiteEphemerisCache::kDefaultStep;
   propagation::IntegratorOptions integrator = {1e-12, 1e-7, 0.0, 0.0, 1000000, false};
   TargeterOptions targeter = default_targeter_options();
   static TargeterOptions default_targeter_options();
