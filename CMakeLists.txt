@@ -33,8 +33,7 @@ foreach(mod IN LISTS TK_MODULES)
   if(mod_src)
     add_library(tk_${mod} STATIC ${mod_src})
     target_include_directories(tk_${mod} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-    target_compile_definitions(tk_${mod} PUBLIC TARGETKIT_VERSION="${PROJECT_VERSION}"
-                               TARGETKIT_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    target_compile_definitions(tk_${mod} PUBLIC TARGETKIT_VERSION="${PROJECT_VERSION}")
     target_link_libraries(tk_${mod} PUBLIC Eigen3::Eigen fmt::fmt ${TK_PREVIOUS}
                           PRIVATE tk::erfa yaml-cpp nlohmann_json::nlohmann_json)
     target_compile_options(tk_${mod} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
@@ -90,6 +89,13 @@ if(TARGETKIT_HAVE_MPI)
 endif()
 target_link_libraries(targetkit PRIVATE targetkit::targetkit CLI11::CLI11 fmt::fmt)
 target_compile_options(targetkit PRIVATE -Wall -Wextra -Wpedantic)
+
+# `cmake --install build [--prefix P]`: the program in P/bin and its plot scripts in
+# P/share/targetkit/scripts, where `targetkit plot` looks for them (next to the executable).
+include(GNUInstallDirs)
+install(TARGETS targetkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/targetkit/scripts
+        FILES_MATCHING PATTERN "*.py")
 
 if(TARGETKIT_BUILD_TESTS)
   enable_testing()

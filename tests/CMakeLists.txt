@@ -27,10 +27,18 @@ foreach(mod IN LISTS TK_TEST_MODULES)
         TK_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
         TK_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
       if(mod STREQUAL "cli")
-        target_compile_definitions(test_${mod} PRIVATE TK_CLI_PATH="$<TARGET_FILE:targetkit>")
+        target_compile_definitions(test_${mod} PRIVATE TK_CLI_PATH="$<TARGET_FILE:targetkit>"
+                                   TK_BUILD_DIR="${CMAKE_BINARY_DIR}"
+                                   TK_CMAKE_COMMAND="${CMAKE_COMMAND}")
         add_dependencies(test_${mod} targetkit)
         if(TARGETKIT_HAVE_MPI)
           target_compile_definitions(test_${mod} PRIVATE TK_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+          # One rank aborting while another waits in a collective (test_campaigns).
+          add_executable(mpi_abort_probe ${CMAKE_CURRENT_SOURCE_DIR}/cli/probes/mpi_abort_probe.cpp)
+          target_link_libraries(mpi_abort_probe PRIVATE tk_sim_mpi)
+          target_compile_definitions(test_${mod} PRIVATE
+                                     TK_MPI_ABORT_PROBE="$<TARGET_FILE:mpi_abort_probe>")
+          add_dependencies(test_${mod} mpi_abort_probe)
         endif()
       endif()
       gtest_discover_tests(test_${mod} DISCOVERY_TIMEOUT 120

@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -96,9 +97,29 @@ int agree(const Process& p, F&& f) {
   return worst;
 }
 
+/// The plot script: $TARGETKIT_PLOT_SCRIPT when set, else found from the executable's own
+/// location, so that the program works wherever it and its scripts are: an installed tree
+/// (<prefix>/bin/targetkit, <prefix>/share/targetkit/scripts/plot.py) or the build directory of
+/// a checkout (<checkout>/build/targetkit, <checkout>/scripts/plot.py).
+/// @throws Error naming the places looked in.
 std::string plot_script() {
-  if (const char* env = std::getenv("TARGETKIT_PLOT_SCRIPT")) return env;
-  return std::string(TARGETKIT_SOURCE_DIR) + "/scripts/plot.py";
+  if (const char* env = std::getenv("TARGETKIT_PLOT_SCRIPT"); env && *env) return env;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec)
+    throw Error(fmt::format("plot: cannot locate the targetkit executable: {}", ec.message()));
+  const fs::path bin = exe.parent_path();
+  const std::array<fs::path, 2> candidates = {bin / "../share/targetkit/scripts/plot.py",
+                                              bin / "../scripts/plot.py"};
+  for (const auto& c : candidates) {
+    if (fs::is_regular_file(c, ec)) return fs::weakly_canonical(c).string();
+  }
+  throw Error(fmt::format(
+      "plot: cannot find plot.py: looked in '{}' and '{}' (next to the executable {}); install "
+      "with 'cmake --install', or set TARGETKIT_PLOT_SCRIPT to the script's path",
+      candidates[0].lexically_normal().string(), candidates[1].lexically_normal().string(),
+      exe.string()));
 }
 
 constexpr std::size_t kFailedTail = 10;  // history entries printed after a failed solve

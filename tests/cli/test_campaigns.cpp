@@ -146,6 +146,18 @@ TEST_F(Campaigns, BadInputUnderMpiIsReportedOnceAndExitsTwo) {
   EXPECT_EQ(r.out.find("error: ", first + 1), std::string::npos) << r.out;  // not once per rank
 }
 
+// An error on one rank after the ranks agreed ends the whole job with the rank's exit code
+// (MPI_Abort) instead of leaving the others waiting in a collective: the probe's rank 1 aborts
+// with 3 while rank 0 waits for it. coreutils' timeout turns a hang into 124: with abort()
+// ending its rank normally (MPI_Finalize, exit) instead, rank 0 waits and the test fails so.
+TEST_F(Campaigns, AbortOnOneRankEndsTheJob) {
+  const Proc r = spawn({"timeout", "60", TK_MPIEXEC, "--oversubscribe", "--allow-run-as-root", "-n",
+                        "2", TK_MPI_ABORT_PROBE},
+                       dir_ / "abort.log");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_EQ(r.out.find("rank 0 left the collective"), std::string::npos) << r.out;
+}
+
 #endif  // TK_MPIEXEC
 
 namespace {

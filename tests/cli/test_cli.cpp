@@ -880,6 +880,50 @@ TEST_F(CliTest, PlotDirectoryNameIsNotAShellCommand) {
   EXPECT_TRUE(fs::exists(evil / "trajectory.png")) << p.out;
 }
 
+// The plot scripts are found next to the executable, not through a path compiled into the
+// program (issue 17, section 2): `cmake --install` into a fresh prefix gives a targetkit that
+// plots with the installed scripts; the same executable without its scripts says where it
+// looked, and TARGETKIT_PLOT_SCRIPT overrides the search.
+TEST_F(CliTest, InstalledProgramFindsItsPlotScripts) {
+  Outcome o;
+  const auto res = dir_ / "res";
+  (void)run_scenario("leo-geo-two-burn-j2.yaml", res, o);
+  ASSERT_EQ(o.code, 0) << o.out;
+  const auto prefix = dir_ / "prefix";
+  const auto inst = spawn({TK_CMAKE_COMMAND, "--install", TK_BUILD_DIR, "--prefix", prefix.string(),
+                           "--component", "Unspecified"},
+                          dir_ / "install.log");
+  ASSERT_EQ(inst.code, 0) << inst.out;
+  const std::string exe = (prefix / "bin" / "targetkit").string();
+  ASSERT_TRUE(fs::exists(prefix / "share/targetkit/scripts/plot.py"));
+  const char* saved = std::getenv("TARGETKIT_PLOT_SCRIPT");
+  const std::string saved_value = saved ? saved : "";
+  unsetenv("TARGETKIT_PLOT_SCRIPT");
+  const auto plotted = spawn({exe, "plot", res.string()}, dir_ / "plot.log");
+  EXPECT_EQ(plotted.code, 0) << plotted.out;
+  EXPECT_TRUE(fs::exists(res / "trajectory.png"));
+  // Without its scripts (another copy of the executable alone) it names both places.
+  fs::create_directories(dir_ / "bare" / "bin");
+  fs::copy_file(exe, dir_ / "bare" / "bin" / "targetkit");
+  const auto bare =
+      spawn({(dir_ / "bare/bin/targetkit").string(), "plot", res.string()}, dir_ / "bare.log");
+  EXPECT_NE(bare.code, 0);
+  EXPECT_NE(bare.out.find("cannot find plot.py: looked in '" +
+                          (dir_ / "bare/share/targetkit/scripts/plot.py").string() + "' and '" +
+                          (dir_ / "bare/scripts/plot.py").string() + "'"),
+            std::string::npos)
+      << bare.out;
+  setenv("TARGETKIT_PLOT_SCRIPT", (prefix / "share/targetkit/scripts/plot.py").c_str(), 1);
+  const auto overridden =
+      spawn({(dir_ / "bare/bin/targetkit").string(), "plot", res.string()}, dir_ / "over.log");
+  EXPECT_EQ(overridden.code, 0) << overridden.out;
+  if (saved) {
+    setenv("TARGETKIT_PLOT_SCRIPT", saved_value.c_str(), 1);
+  } else {
+    unsetenv("TARGETKIT_PLOT_SCRIPT");
+  }
+}
+
 // The same walk-through with finite burns on a named engine: converged, and each burn's
 // propellant is ṁΔt and its ΔV the rocket equation on the mass left by the burn before it.
 TEST_F(CliTest, UserWrittenProblemWithFiniteBurns) {
