@@ -15,6 +15,14 @@ option(TARGETKIT_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TARGETKIT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(TARGETKIT_BUILD_PYTHON "Build the Python module targetkit (pybind11)" ON)
 option(TARGETKIT_WITH_MPI "Split Monte Carlo campaigns and sweeps over MPI ranks (OpenMPI)" ON)
+option(TARGETKIT_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer"
+       OFF)
+if(TARGETKIT_SANITIZE)
+  # scripts/sanitize.sh: a Debug build at -O1 with both sanitizers, any report fatal.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TargetkitDependencies)

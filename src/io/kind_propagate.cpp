@@ -55,9 +55,13 @@ struct PropagateSpec {
 template <class Model>
 Mat6 run_samples(const Model& model, double t0, const PropagateSpec& s, double length_scale,
                  double time_scale, double vel_scale, SolveResult& result,
-                 propagation::IntegrationStats& stats) {
+                 propagation::IntegrationStats& stats, bool nondimensional = false) {
   auto& traj = result.trajectory;
-  traj.columns = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps", "r_m"};
+  // A CR3BP given by mu alone has no l*, t*: its rows stay nondimensional, and say so.
+  traj.columns = nondimensional ? std::vector<std::string>{"t_nd",  "x_nd",  "y_nd",  "z_nd",
+                                                           "vx_nd", "vy_nd", "vz_nd", "r_nd"}
+                                : std::vector<std::string>{"t_s",    "x_m",    "y_m",    "z_m",
+                                                           "vx_mps", "vy_mps", "vz_mps", "r_m"};
   const auto run = propagation::propagate_uniform(
       model, t0, typename Model::State(s.x0), t0 + s.duration, s.samples + 1, s.integrator, s.stm);
   traj.rows.reserve(run.samples.size());
@@ -135,9 +139,15 @@ class PropagateRun final : public ProblemRun {
       ts = sys.time_s;
       dynamics::Cr3bp model(sys.mu);
       if (!s_.events.empty())
-        out.block["events"] = run_events(model, 0.0, s_, 0.0, 1.0, ts, s_.epoch);
-      phi = run_samples(model, 0.0, s_, ls, ts, ls / ts, r, stats);
+        out.block["events"] = run_events(model, 0.0, s_, 0.0, ls, ts, s_.epoch);
+      phi = run_samples(model, 0.0, s_, ls, ts, ls / ts, r, stats, s_.cr3bp_system.empty());
       out.block["jacobi_initial"] = model.jacobi_constant(s_.x0);
+      // The system the rows are in (the figures draw the primaries and L1..L5 from it).
+      out.block["system"] = {{"name", sys.name}, {"mu", sys.mu}};
+      if (!s_.cr3bp_system.empty()) {
+        out.block["system"]["length_m"] = sys.length_m;
+        out.block["system"]["time_s"] = sys.time_s;
+      }
     } else if (s_.model == "two_body") {
       const auto& b = body_data(s_.central);
       const dynamics::TwoBody model =
@@ -158,18 +168,22 @@ class PropagateRun final : public ProblemRun {
       phi = run_samples(model, s_.epoch.tdb_seconds(), s_, 1.0, 1.0, 1.0, r, stats);
     }
     const auto& last = r.trajectory.rows.back();
+    // A CR3BP given by mu alone is propagated and reported nondimensional (no l*, t*).
+    const bool nd = s_.model == "cr3bp" && s_.cr3bp_system.empty();
+    const std::string tu = nd ? "nd" : "s", lu = nd ? "nd" : "m", vu = nd ? "nd" : "mps";
     r.status = SolveStatus::Converged;
     r.iterations = 0;
-    r.message = fmt::format("propagated {} s in {} steps ({} rejected, {} evaluations)",
-                            s_.duration * ts, stats.steps, stats.rejected, stats.evaluations);
-    nlohmann::json fin = {{"t_s", last[0]},
-                          {"position_m", {last[1], last[2], last[3]}},
-                          {"velocity_mps", {last[4], last[5], last[6]}}};
+    r.message = fmt::format("propagated {} {} in {} steps ({} rejected, {} evaluations)",
+                            s_.duration * ts, tu, stats.steps, stats.rejected, stats.evaluations);
+    nlohmann::json fin = {{"t_" + tu, last[0]},
+                          {"position_" + lu, {last[1], last[2], last[3]}},
+                          {"velocity_" + vu, {last[4], last[5], last[6]}}};
     out.block["model"] = s_.model;
     if (s_.ephemeris) out.block["ephemeris"] = s_.ephemeris->name();
     out.block["central_body"] = std::string(to_string(s_.central));
     out.block["final_state"] = fin;
-    out.block["final_epoch"] = format_epoch(s_.epoch + s_.duration * ts, TimeScale::TDB, 3);
+    if (!nd)
+      out.block["final_epoch"] = format_epoch(s_.epoch + s_.duration * ts, TimeScale::TDB, 3);
     out.block["integrator"] = {{"rel_tol", s_.integrator.rel_tol},
                                {"abs_tol", s_.integrator.abs_tol},
                                {"steps", stats.steps},
@@ -185,24 +199,26 @@ class PropagateRun final : public ProblemRun {
       out.block["stm"] = rows;
       out.block["stm_determinant"] = phi.determinant();
     }
-    out.summary.push_back(
-        fmt::format("final position [m]: {:.6f} {:.6f} {:.6f}", last[1], last[2], last[3]));
-    out.summary.push_back(
-        fmt::format("final velocity [m/s]: {:.9f} {:.9f} {:.9f}", last[4], last[5], last[6]));
+    out.summary.push_back(fmt::format("final position [{}]: {:.6f} {:.6f} {:.6f}", nd ? "nd" : "m",
+                                      last[1], last[2], last[3]));
+    out.summary.push_back(fmt::format("final velocity [{}]: {:.9f} {:.9f} {:.9f}",
+                                      nd ? "nd" : "m/s", last[4], last[5], last[6]));
+    if (nd) {
+      out.no_ephemeris_reason = "a CR3BP given by mu alone has no l*, t* (name a model.system)";
+      return out;
+    }
     const auto samples = table_samples(r.trajectory, s_.epoch);
     if (s_.model != "cr3bp") {
       attach_ephemeris(out, [&] {
         return inertial_history(samples, r.maneuvers, s_.central, "ICRF",
                                 {"targetkit propagate: " + s_.model + " model"});
       });
-    } else if (!s_.cr3bp_system.empty()) {
+    } else {
       const auto sys = dynamics::cr3bp_system(s_.cr3bp_system);
       attach_ephemeris(out, [&] {
         return cr3bp_earth_history(samples, r.maneuvers, {sys.mu, sys.length_m, sys.time_s},
                                    s_.cr3bp_system, s_.epoch, {"targetkit propagate: cr3bp model"});
       });
-    } else {
-      out.no_ephemeris_reason = "a CR3BP given by mu alone has no l*, t* (name a model.system)";
     }
     return out;
   }

@@ -1,4 +1,4 @@
-// Validation run (disabled by default; run with
+// A 20-state smoke runs with the suite. Validation run (disabled by default; run with
 //   ./build/tests/test_descent --gtest_also_run_disabled_tests --gtest_filter=*Thousand*
 // ): 1000 seeded random states, Table 5 dispersions widened three times around both east
 // ranges of Table 1 (ERRATA), analytic constant-acceleration solution (Rea & Bishop section X,
@@ -34,13 +34,14 @@ struct StateResult {
   double tau = 0.0, j = 0.0, tau_ipopt = 0.0, j_ipopt = 0.0;
 };
 
-}  // namespace
-
-TEST(DescentValidation, DISABLED_ThousandSeededStatesAnalyticVersusIpopt) {
+/// The first `n` states of the seeded draw, analytic against Ipopt; `n` = 1000 is the
+/// validation run, 20 the smoke that runs with the suite. At least the fraction `min_compared` of
+/// this shard's states must reach the comparison (Ipopt converged), so that a run comparing
+/// nothing fails.
+void validate_seeded_states(int n, double min_compared) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   std::mt19937 rng(20260101);
   std::uniform_real_distribution<double> un(-1.0, 1.0);
-  const int n = 1000;
   std::vector<DescentProblem> problems(n);
   for (int i = 0; i < n; ++i) {
     const double east0 = i % 2 == 0 ? -21120.0 : -11120.0;
@@ -138,4 +139,15 @@ TEST(DescentValidation, DISABLED_ThousandSeededStatesAnalyticVersusIpopt) {
       worst_dtau, worst_i, worst_dj, shard, shards, wall);
   EXPECT_EQ(disagree, 0);
   EXPECT_EQ(analytic_infeasible, 0);
+  EXPECT_GE(agree + disagree, min_compared * m);
+}
+
+}  // namespace
+
+// The smoke, with the suite: the first 20 states (even states near the -21 120 m east range, odd
+// near -11 120 m), each compared, in a few seconds.
+TEST(DescentValidation, TwentySeededStatesAnalyticVersusIpopt) { validate_seeded_states(20, 0.9); }
+
+TEST(DescentValidation, DISABLED_ThousandSeededStatesAnalyticVersusIpopt) {
+  validate_seeded_states(1000, 0.9);
 }

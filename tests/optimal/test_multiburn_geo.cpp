@@ -79,13 +79,8 @@ TEST(MultiburnGeo, TwoBurnInverseSquareReproducesTableV) {
   EXPECT_GT(r.total_dv_mps, 4249.9);
 }
 
-// Table V second burn: 20 250 / 20 521 s. Measured 20 227.7 / 20 498.1 s (costate, dV, first
-// burn and orbits all agree); run with --gtest_also_run_disabled_tests.
-TEST(MultiburnGeo, DISABLED_TwoBurnSecondBurnTimesOfTableV) {
-  const auto& r = two_burn();
-  EXPECT_NEAR(r.switch_times_s[3], 20250.0, 10.0);
-  EXPECT_NEAR(r.switch_times_s[4], 20521.0, 10.0);
-}
+// Table V's second-burn times (20 250 / 20 521 s) are not reproduced: 20 227.7 / 20 498.1 s
+// (docs/validation.md, "GEO 2 burns, T/W 0.3", with the direct-shooting check of the gap).
 
 TEST(MultiburnGeo, ThreeBurnInverseSquareReproducesTableVDvAndPlaneSplit) {
   const auto& r = three_burn();
@@ -102,11 +97,6 @@ TEST(MultiburnGeo, ThreeBurnInverseSquareReproducesTableVDvAndPlaneSplit) {
   EXPECT_LT(r.total_dv_mps, two_burn().total_dv_mps);
 }
 
-// Table V: 10 654 / 10 944 / 29 756 / 29 848 s. The split of the perigee dV between burns 1
-// and 2 is nearly free (dV changes < 0.2 m/s along it); measured 10 474.7 / 10 774.4 /
-// 29 474.7 / 29 746.5 s.
-TEST(MultiburnGeo, DISABLED_ThreeBurnLaterSwitchTimesOfTableV) {
-  const auto& r = three_burn();
-  const double t[4] = {10654, 10944, 29756, 29848};
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(r.switch_times_s[k + 3], t[k], 10.0);
-}
+// Table V's later three-burn times (10 654 / 10 944 / 29 756 / 29 848 s) are not reproduced:
+// the split of the perigee ΔV between burns 1 and 2 is nearly free (docs/validation.md, "GEO 3
+// burns, T/W 0.3").

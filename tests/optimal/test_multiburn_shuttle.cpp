@@ -80,18 +80,9 @@ TEST(MultiburnShuttle, InverseSquareMatchesIndependentSolution) {
   EXPECT_NEAR(st.total_dv_mps, 68.6, 0.3);
 }
 
-// Table II switch times and dV with the tolerances. With the corrected inputs they are
-// not reproduced (t1 88.99 vs 87.8 s, t3 2718.3 vs 2711.6 s, dV1 38.88 vs 38.5 m/s); the errata's
-// independent solution differs from Table II in the same way. Kept to show the gap; run with
-// --gtest_also_run_disabled_tests.
-TEST(MultiburnShuttle, DISABLED_SwitchTimesAndDvOfTableII) {
-  const auto& st = stage(example1(), to::Stage::InverseSquare);
-  const double t[4] = {87.8, 166.9, 2711.6, 2771.8};
-  for (int k = 0; k < 4; ++k) EXPECT_NEAR(st.switch_times_s[k + 1], t[k], 1.0);
-  EXPECT_NEAR(st.burns[0].dv_mps, 38.5, 0.3);
-  EXPECT_NEAR(st.burns[1].dv_mps, 29.7, 0.3);
-  EXPECT_NEAR(st.total_dv_mps, 68.2, 0.3);
-}
+// Table II's switch times and burn ΔV are not reproduced with the corrected metric inputs
+// (t1 88.99 vs 87.8 s, t3 2718.3 vs 2711.6 s, dV1 38.88 vs 38.5 m/s), nor by the errata's
+// independent solution: docs/validation.md, "AOA, inverse square, metric".
 
 // Table I gives the speeds in both units; the metric column (7833, 7818 m/s) is the English one
 // (25 700, 25 650 ft/s) rounded to 1 m/s, and the paper computed in English units. With the

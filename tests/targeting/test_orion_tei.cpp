@@ -4,8 +4,10 @@
 // independent re-flight of the answer through the uncached ephemeris model.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "orion_mission.hpp"
 #include "targetkit/core/constants.hpp"
@@ -51,13 +53,25 @@ TEST(OrionTei, ConvergesFromGeneratedGuessAndMeetsEntryTargets) {
                 (*m.dv_vector_vnb)[0], (*m.dv_vector_vnb)[1], (*m.dv_vector_vnb)[2]);
     EXPECT_NEAR(m.dv_vector_vnb->norm(), m.dv_mps, 1e-9 * m.dv_mps);
   }
-  // Issue acceptance: EI altitude to 10 m, each angle to 1e-3 deg; ΔV sum <= 1.40 km/s.
+  // Issue acceptance: EI altitude to 10 m, each angle to 1e-3 deg; ΔV sum <= 1.40 km/s. Each
+  // target is the paper's (Scarritt et al. sec. IV), each record must be present (a renamed one
+  // fails), and each is met within the solver's own tolerance, which is tighter than the
+  // acceptance bounds.
   EXPECT_LE(rep.total_dv_mps(), 1400.0 + 1e-3);
-  for (const auto& c : rep.constraints) {
-    if (c.name == "entry_altitude_km") EXPECT_NEAR(c.achieved, 121.92, 0.010);
-    if (c.name == "entry_longitude_deg") EXPECT_NEAR(c.achieved, 175.6365, 1e-3);
-    if (c.name == "entry_azimuth_deg") EXPECT_NEAR(c.achieved, 49.3291, 1e-3);
-    if (c.name == "entry_flight_path_angle_deg") EXPECT_NEAR(c.achieved, -5.86, 1e-3);
+  const std::vector<std::tuple<std::string, double, double>> targets = {
+      {"entry_altitude_km", 121.92, 0.010},
+      {"entry_longitude_deg", 175.6365, 1e-3},
+      {"entry_azimuth_deg", 49.3291, 1e-3},
+      {"entry_flight_path_angle_deg", -5.86, 1e-3}};
+  for (const auto& [name, value, acceptance] : targets) {
+    const auto it = std::find_if(rep.constraints.begin(), rep.constraints.end(),
+                                 [&](const ConstraintRecord& c) { return c.name == name; });
+    ASSERT_NE(it, rep.constraints.end()) << name << " is not reported";
+    EXPECT_DOUBLE_EQ(it->target, value) << name;
+    EXPECT_GT(it->tolerance, 0.0) << name;
+    EXPECT_LE(it->tolerance, acceptance) << name;
+    EXPECT_TRUE(it->satisfied) << name;
+    EXPECT_LE(std::abs(it->achieved - value), it->tolerance) << name;
   }
   EXPECT_FALSE(rep.trajectory.rows.empty());
 }

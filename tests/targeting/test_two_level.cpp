@@ -117,17 +117,38 @@ TEST(LevelOne, ReachesTargetAndAgreesWithLambert) {
 }
 
 TEST(LevelOne, LineSearchReducesErrorMonotonically) {
-  // With line search every accepted step lowers the error: the final error is below the first.
+  // With line search every accepted step lowers the error. The iterates are read by running
+  // Level I for 1, 2, ... iterations (each run repeats the shorter one). From this far guess
+  // (8500 m/s on a 1500 s arc) the full Newton step raises the error at least once, so the
+  // same sequence without line search is not monotonic: the test fails if the line search is
+  // switched off or does nothing.
   KeplerArcPropagator prop(kGm);
   const Vec3 r1(7000e3, 0, 0), r2(0, 7100e3, 300e3);
   PatchPoint from;
   from.r = r1;
-  Vec3 v(0, 8500.0, 0);
-  Level1Options opt;
-  opt.position_tolerance = 1e-2;
-  const auto rep = correct_arc(prop, from, v, 1500.0, r2, opt);
-  ASSERT_TRUE(rep.converged) << rep.message;
-  EXPECT_LT(rep.final_error, rep.initial_error);
+  auto errors = [&](bool line_search) {
+    std::vector<double> e;
+    for (int k = 1; k <= 30; ++k) {
+      Vec3 v(0, 8500.0, 0);
+      Level1Options opt;
+      opt.position_tolerance = 1e-2;
+      opt.line_search = line_search;
+      opt.max_iterations = k;
+      const auto rep = correct_arc(prop, from, v, 1500.0, r2, opt);
+      if (k == 1) e.push_back(rep.initial_error);
+      e.push_back(rep.final_error);
+      if (rep.converged) break;
+    }
+    return e;
+  };
+  const auto with = errors(true);
+  ASSERT_LE(with.back(), 1e-2);  // converged
+  for (std::size_t i = 1; i < with.size(); ++i) EXPECT_LT(with[i], with[i - 1]) << "iterate " << i;
+  const auto without = errors(false);
+  bool rose = false;
+  for (std::size_t i = 1; i < without.size(); ++i) rose = rose || without[i] > without[i - 1];
+  EXPECT_TRUE(rose) << "the full Newton step never raised the error: the case does not test the "
+                       "line search";
 }
 
 // Level I solved to 1e-7 m gives the map X = (r_p, t_p, r_f, t_f) -> (v_p^+, v_f^-).

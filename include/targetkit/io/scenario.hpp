@@ -14,7 +14,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/types.hpp"
 
-namespace YAML {
+namespace YAML {  // NOLINT(readability-identifier-naming): yaml-cpp's namespace
 class Node;
 }
 

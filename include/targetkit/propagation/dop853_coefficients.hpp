@@ -5,6 +5,8 @@
 /// distributed with the book. Stage numbering 1..16 as in the book: stages 1-12 give the
 /// 8th-order solution, stage 13 is f(t+h, y1) (first stage of the next step), stages 14-16 serve
 /// the dense output only. Verified by order conditions in tests/propagation/test_integrator.cpp.
+// The names are the book's (c2, a21, b1, er1, d71, ...), not kCamelCase constants.
+// NOLINTBEGIN(readability-identifier-naming)
 namespace targetkit::propagation::dop853 {
 
 inline constexpr double c2 = 0.526001519587677318785587544488e-01;
@@ -174,3 +176,4 @@ inline constexpr double d715 = -0.39177261675615439165231486172e+02;
 inline constexpr double d716 = -0.14972683625798562581422125276e+03;
 
 }  // namespace targetkit::propagation::dop853
+// NOLINTEND(readability-identifier-naming)
