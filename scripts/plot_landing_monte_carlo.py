@@ -4,27 +4,21 @@ dispersed runs written to trajectory.csv (blue), plus histograms of the final er
 runs.csv. Called by scripts/plot.py as plot(dir, result_json_dict, columns_dict).
 """
 import csv
-import importlib.util
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def _figure1_module():
-    here = os.path.dirname(os.path.abspath(__file__))
-    spec = importlib.util.spec_from_file_location(
-        "plot_landing_simulation", os.path.join(here, "plot_landing_simulation.py"))
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
-    return mod
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 
 def plot(d, res, cols):
     name = res.get("scenario", {}).get("name", "")
-    out = [_figure1_module().draw_figure1(
+    out = [pl.load_sibling("plot_landing_simulation").draw_figure1(
         d, res, cols, "figure1", f"{name}: dispersed closed-loop landings (Rea & Bishop Fig. 1)")]
     path = os.path.join(d, "runs.csv")
     if os.path.exists(path):
@@ -44,9 +38,6 @@ def plot(d, res, cols):
                 ax.set_ylabel("runs")
                 ax.grid(True, lw=0.3)
             fig.suptitle(f"{name}: final state of {len(rows)} completed runs")
-            fig.tight_layout()
-            p = os.path.join(d, "final_errors.png")
-            fig.savefig(p, dpi=110)
-            plt.close(fig)
+            p = pl.save_figure(fig, os.path.join(d, "final_errors.png"), suptitle=True)
             out.append(p)
     return out

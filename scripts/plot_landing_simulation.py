@@ -7,13 +7,16 @@ Panels: (a) geocentric altitude vs total range to the target, (b) planet-relativ
 red line; in a divert run the nominal flight to the primary target is the dashed cyan line; each
 dispersed run (landing_monte_carlo) is a thin blue line.
 """
-import math
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 PANELS = [
     ("range_m", "altitude_m", "total range to target [m]", "geocentric altitude [m]",
@@ -30,47 +33,52 @@ PANELS = [
 ]
 
 
-def split_runs(cols):
-    """{run id: {column: [values]}}; a result without a `run` column is one nominal run (-1)."""
-    n = len(cols.get("t_s", []))
-    runs = cols.get("run", [-1.0] * n)
-    out = {}
-    for i in range(n):
-        r = int(runs[i]) if not math.isnan(runs[i]) else -1
-        d = out.setdefault(r, {})
-        for k, v in cols.items():
-            d.setdefault(k, []).append(v[i])
+def figure1_lines(cols, panels=PANELS):
+    """What each Figure 1 panel draws: [(panel, [(run id, x values, y values)])], one line per
+    run (plotlib.split_runs), the thrust azimuth unwrapped through 0/360 deg."""
+    runs = pl.split_runs(cols)
+    out = []
+    for panel in panels:
+        x, y = panel[0], panel[1]
+        if x not in cols or y not in cols:
+            out.append((panel, []))
+            continue
+        lines = []
+        for r, c in sorted(runs.items()):
+            ys = pl.unwrap_deg(c[y]) if y == "thrust_azimuth_deg" else c[y]
+            lines.append((r, c[x], ys))
+        out.append((panel, lines))
     return out
 
 
 def draw_figure1(d, res, cols, stem, title, panels=PANELS):
-    runs = split_runs(cols)
+    drawn = figure1_lines(cols, panels)
     fig, axes = plt.subplots(4, 2, figsize=(11, 14))
-    for ax, (x, y, xl, yl, name) in zip(axes.flat, panels):
-        if x not in cols or y not in cols:
+    dispersed = False
+    for ax, ((x, y, xl, yl, name), lines) in zip(axes.flat, drawn):
+        if not lines:
             ax.set_visible(False)
             continue
-        for r, c in sorted(runs.items()):
+        for r, xs, ys in lines:
             if r >= 0:
-                ax.plot(c[x], c[y], color="tab:blue", lw=0.4, alpha=0.5)
-        if -2 in runs:
-            ax.plot(runs[-2][x], runs[-2][y], "c--", lw=1.2, label="nominal, primary target")
-        if -1 in runs:
-            label = "nominal, divert target" if -2 in runs else "nominal"
-            ax.plot(runs[-1][x], runs[-1][y], "r-", lw=1.2, label=label)
+                dispersed = True
+                ax.plot(xs, ys, color="tab:blue", lw=0.4, alpha=0.5)
+        for r, xs, ys in lines:
+            if r == -2:
+                ax.plot(xs, ys, "c--", lw=1.2, label="nominal, primary target")
+            elif r == -1:
+                label = "nominal, divert target" if any(q[0] == -2 for q in lines) else "nominal"
+                ax.plot(xs, ys, "r-", lw=1.2, label=label)
         ax.set_xlabel(xl)
         ax.set_ylabel(yl)
         ax.set_title(name, fontsize=9)
         ax.grid(True, lw=0.3)
-    axes.flat[0].legend(fontsize=7)
-    if any(r >= 0 for r in runs):
+        pl.readable_ticks(ax)
+    if dispersed:
         axes.flat[0].plot([], [], color="tab:blue", lw=0.6, label="dispersed runs")
-        axes.flat[0].legend(fontsize=7)
+    axes.flat[0].legend(fontsize=7)
     fig.suptitle(title)
-    fig.tight_layout()
-    p = os.path.join(d, stem + ".png")
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    p = pl.save_figure(fig, os.path.join(d, stem + ".png"), suptitle=True)
     return p
 
 

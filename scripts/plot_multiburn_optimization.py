@@ -4,11 +4,15 @@ thrust-to-weight. The altitude / primer profile and the iteration history come f
 Called by scripts/plot.py as plot(dir, result_json_dict, columns_dict).
 """
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 
 def plot(d, res, cols):
@@ -35,9 +39,6 @@ def plot(d, res, cols):
         a2.set_xlabel("thrust-to-weight T/(m0 g0)")
         a2.grid(True, lw=0.3)
         fig.suptitle(f"{name}: continuation in thrust")
-        fig.tight_layout()
-        p = os.path.join(d, "continuation.png")
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
+        p = pl.save_figure(fig, os.path.join(d, "continuation.png"), suptitle=True)
         written.append(p)
     return written

@@ -3,16 +3,15 @@ frame, drawn as the Figure 1 set: (a) altitude vs range, (b) speed, (c) ground t
 east), (d) flight-path angle, (e) thrust pitch, (f) thrust azimuth, (g) total angle of attack,
 (h) time-to-go. Called by scripts/plot.py as plot(dir, result_json_dict, columns_dict).
 """
-import importlib.util
 import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 
 def plot(d, res, cols):
-    here = os.path.dirname(os.path.abspath(__file__))
-    spec = importlib.util.spec_from_file_location(
-        "plot_landing_simulation", os.path.join(here, "plot_landing_simulation.py"))
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    mod = pl.load_sibling("plot_landing_simulation")
     panels = list(mod.PANELS)
     panels[0] = ("range_m", "altitude_m", "range to target [m]", "altitude Z [m]",
                  "(a) altitude vs range")

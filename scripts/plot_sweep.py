@@ -6,11 +6,15 @@ are marked with a red cross on the axis. Called by scripts/plot.py as plot(dir, 
 import csv
 import math
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 
 def _number(text):
@@ -82,8 +86,5 @@ def plot(d, res, cols):
                              ha="right" if long_labels else "center", fontsize=8)
     solved = block.get("solved", 0)
     fig.suptitle(f"{name}: sweep over {', '.join(axes)} ({solved}/{len(rows)} points solved)")
-    fig.tight_layout()
-    p = os.path.join(d, "sweep.png")
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    p = pl.save_figure(fig, os.path.join(d, "sweep.png"), suptitle=True)
     return [p]

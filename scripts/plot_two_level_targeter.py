@@ -20,11 +20,15 @@ Optimized impulsive plans (block `optimization.primer`): primer.png, Lawden's pr
 magnitude against time with the impulses marked, the |p| = 1 line and the largest value between
 impulses; the coasts before the first and after the last impulse dashed (extrapolated costate)."""
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import plotlib as pl  # noqa: E402
 
 
 def runs_of(flags):
@@ -39,6 +43,19 @@ def runs_of(flags):
     if cur:
         runs.append(cur)
     return runs
+
+
+def draw_l1_l2(ax, mu, l_km):
+    """L1 and L2 of the system (plotlib.libration_points) as purple diamonds, x in km."""
+    if not mu:
+        return
+    lp = pl.libration_points(mu)
+    for k, n in enumerate(("L1", "L2")):
+        x = lp[n][0] * l_km
+        ax.plot([x], [0.0], "d", color="tab:purple", ms=5,
+                label="L1, L2" if k == 0 else None)
+        ax.annotate(n, (x, 0.0), textcoords="offset points", xytext=(4, 5), fontsize=8,
+                    color="tab:purple")
 
 
 def plot_low_thrust(d, res, block):
@@ -74,6 +91,7 @@ def plot_low_thrust(d, res, block):
                       [a[2] * a[4] * sc for a in arrows], [a[3] * a[4] * sc for a in arrows],
                       angles="xy", scale_units="xy", scale=1, color="tab:red", width=0.003)
         ax.plot([(1 - mu) * l_km], [0.0], "o", color="0.4", ms=6, label="Moon")
+        draw_l1_l2(ax, mu, l_km)
         ax.set_aspect("equal", adjustable="datalim")
         ax.set_xlabel("x [km] (rotating)")
         ax.set_ylabel("y [km]")
@@ -83,10 +101,7 @@ def plot_low_thrust(d, res, block):
         ax.legend(fontsize=7, loc="best")
     fig.suptitle(f"{name}: transfer, thrust direction arc-constant in the rotating frame "
                  "(arrows: direction at each thrust arc's start, length by throttle)", fontsize=10)
-    fig.tight_layout()
-    out = os.path.join(d, "transfer.png")
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    out = pl.save_figure(fig, os.path.join(d, "transfer.png"), suptitle=True)
     written.append(out)
     lle = stages.get("rotating-lle", {}).get("lle_weights", [])
     if lle:
@@ -96,10 +111,7 @@ def plot_low_thrust(d, res, block):
         ax.set_ylabel("Λ_i / Λ_min")
         ax.set_title(f"{name}: normalized local-Lyapunov-exponent weights (LLE answer)")
         ax.grid(True, axis="y", lw=0.3)
-        fig.tight_layout()
-        out = os.path.join(d, "lle_weights.png")
-        fig.savefig(out, dpi=110)
-        plt.close(fig)
+        out = pl.save_figure(fig, os.path.join(d, "lle_weights.png"))
         written.append(out)
     return written
 
@@ -139,10 +151,7 @@ def plot_primer(d, primer, status="converged"):
     az.set_title("impulses close up", fontsize=9)
     fig.suptitle("Lawden primer vector of the optimized impulsive plan" if status == "converged"
                  else f"Lawden primer vector of the optimizer's last iterate ({status}: not an optimum)")
-    fig.tight_layout()
-    p = os.path.join(d, "primer.png")
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
+    p = pl.save_figure(fig, os.path.join(d, "primer.png"), suptitle=True)
     return [p]
 
 
@@ -175,6 +184,7 @@ def plot_dro(d, res, block):
             ax.add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
             ax.annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
         ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
+        draw_l1_l2(ax, mu, l_km)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, lw=0.3)
         ax.set_xlabel("x [km], rotating frame, barycentric")
@@ -201,10 +211,7 @@ def plot_dro(d, res, block):
                             textcoords="offset points", xytext=(8, 4 if n % 2 == 0 else -12),
                             fontsize=8, color="tab:red")
     axes[1].set_title("around the Moon")
-    fig.tight_layout()
-    out = os.path.join(d, "mission.png")
-    fig.savefig(out, dpi=110)
-    plt.close(fig)
+    out = pl.save_figure(fig, os.path.join(d, "mission.png"))
     written.append(out)
 
     cont = block.get("continuation")
@@ -230,10 +237,7 @@ def plot_dro(d, res, block):
         ax.set_ylabel("y [km]")
         ax.set_title(f"{name}: thrust continuation at Isp {mem[-1]['isp_s']:.0f} s, "
                      f"{max(thrusts):.0f} N down to {min(thrusts):.4g} N")
-        fig.tight_layout()
-        out = os.path.join(d, "family.png")
-        fig.savefig(out, dpi=110)
-        plt.close(fig)
+        out = pl.save_figure(fig, os.path.join(d, "family.png"))
         written.append(out)
 
         fig, ax = plt.subplots(figsize=(8, 5))
@@ -254,10 +258,7 @@ def plot_dro(d, res, block):
         reached = "reached" if cont.get("reached_milestone") else "NOT reached"
         ax.set_title(f"{name}: propellant along the family\n(milestone {reached}; lowest T_max "
                      f"{cont.get('lowest_thrust_N', 0):.4g} N)")
-        fig.tight_layout()
-        out = os.path.join(d, "family_propellant.png")
-        fig.savefig(out, dpi=110)
-        plt.close(fig)
+        out = pl.save_figure(fig, os.path.join(d, "family_propellant.png"))
         written.append(out)
     return written
 
@@ -302,9 +303,6 @@ def plot(d, res, cols):
             ax.legend(fontsize=7)
         fig.suptitle(f"{b['name']}: {b.get('engine', '')} engine, {dur:.1f} s, "
                      f"ΔV {b['delta_v_mps'] / 1e3:.4f} km/s, propellant {b['propellant_kg']:.1f} kg")
-        fig.tight_layout()
-        p = os.path.join(d, f"burn_{b['name']}.png")
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
+        p = pl.save_figure(fig, os.path.join(d, f"burn_{b['name']}.png"), suptitle=True)
         written.append(p)
     return written

@@ -40,3 +40,19 @@ foreach(mod IN LISTS TK_TEST_MODULES)
 endforeach()
 
 add_subdirectory(fuzz)  # the scenario-loader fuzzer and its smoke run (not a GoogleTest module)
+
+# The plot scripts' data preparation (tests/plots, pytest on hand-made results; no build needed).
+if(DEFINED Python_EXECUTABLE)
+  set(TK_PLOTS_PYTHON ${Python_EXECUTABLE})
+elseif(EXISTS /usr/bin/python3)
+  set(TK_PLOTS_PYTHON /usr/bin/python3)
+else()
+  find_program(TK_PLOTS_PYTHON python3)
+endif()
+if(TK_PLOTS_PYTHON)
+  add_test(NAME plots_pytest
+           COMMAND ${TK_PLOTS_PYTHON} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/plots
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(plots_pytest PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 300)
+endif()
