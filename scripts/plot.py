@@ -20,6 +20,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib as pl  # noqa: E402
@@ -250,7 +251,9 @@ def draw_history(d, name, hist):
         if nstages > 6:  # the legend names the quantities; the stages are written on the axis
             ax.plot([], [], "o-", color="0.3", label="constraint-error norm")
             ax.plot([], [], "s--", color="0.3", label="step norm")
+        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
         if data["boundaries"]:
+            ax.set_xlim(-0.5, data["boundaries"][-1][1] + 0.5)  # stages without points too
             for x0, _, _ in data["boundaries"][1:]:
                 ax.axvline(x0 - 0.5, color="0.6", lw=0.6, ls=":")
             # Stage names on a top axis, at the middle of each stage.

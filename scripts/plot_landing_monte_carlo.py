@@ -11,9 +11,33 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib as pl  # noqa: E402
+
+
+FINAL_STATE = [("total_range_m", "final total range [m]"),
+               ("altitude_m", "final geocentric altitude [m]"),
+               ("altitude_rate_mps", "final altitude rate [m/s]"),
+               ("horizontal_speed_mps", "final horizontal speed [m/s]"),
+               ("time_of_flight_s", "time of flight [s]"),
+               ("performance_index_mps", "performance index [m/s]")]
+
+
+def draw_final_errors(d, name, rows):
+    """final_errors.png: a histogram per final-state column of the completed runs of runs.csv,
+    with few enough ticks that long numbers do not run into each other."""
+    fig, axes = plt.subplots(3, 2, figsize=(10, 10))
+    for ax, (k, label) in zip(axes.flat, FINAL_STATE):
+        ax.hist([float(r[k]) for r in rows], bins=30, color="tab:blue")
+        ax.set_xlabel(label)
+        ax.set_ylabel("runs")
+        ax.grid(True, lw=0.3)
+        pl.readable_ticks(ax, nbins=4, which="x")
+        ax.yaxis.set_major_locator(MaxNLocator(integer=True))  # run counts
+    fig.suptitle(f"{name}: final state of {len(rows)} completed runs")
+    return pl.save_figure(fig, os.path.join(d, "final_errors.png"), suptitle=True)
 
 
 def plot(d, res, cols):
@@ -25,19 +49,5 @@ def plot(d, res, cols):
         with open(path, newline="") as f:
             rows = [r for r in csv.DictReader(f) if r["status"] == "completed"]
         if rows:
-            keys = [("total_range_m", "final total range [m]"),
-                    ("altitude_m", "final geocentric altitude [m]"),
-                    ("altitude_rate_mps", "final altitude rate [m/s]"),
-                    ("horizontal_speed_mps", "final horizontal speed [m/s]"),
-                    ("time_of_flight_s", "time of flight [s]"),
-                    ("performance_index_mps", "performance index [m/s]")]
-            fig, axes = plt.subplots(3, 2, figsize=(10, 10))
-            for ax, (k, label) in zip(axes.flat, keys):
-                ax.hist([float(r[k]) for r in rows], bins=30, color="tab:blue")
-                ax.set_xlabel(label)
-                ax.set_ylabel("runs")
-                ax.grid(True, lw=0.3)
-            fig.suptitle(f"{name}: final state of {len(rows)} completed runs")
-            p = pl.save_figure(fig, os.path.join(d, "final_errors.png"), suptitle=True)
-            out.append(p)
+            out.append(draw_final_errors(d, name, rows))
     return out

@@ -56,9 +56,10 @@ def history_series(hist):
 
     Returns {"text": str or None, "series": [...], "boundaries": [...]}. With one entry the
     figure is a text (one value has no trend). Otherwise one series per stage and quantity:
-    {"stage", "key", "label", "x", "y"} with x the running entry index over all stages (stages
-    side by side, in the order the solver ran them) and only the positive values of y (a log
-    axis); "boundaries" are (first x, last x, label) of each stage when there are several."""
+    {"stage", "key", "label", "x", "y"} with x the iteration (several stages: the running entry
+    index over all stages, side by side in the order the solver ran them) and only the positive
+    values of y (a log axis); "boundaries" are (first x, last x, label) of each stage when there
+    are several."""
     if not hist:
         return {"text": None, "series": [], "boundaries": []}
     if len(hist) == 1:
@@ -77,15 +78,21 @@ def history_series(hist):
     series, boundaries = [], []
     x0 = 0
     for k, s in enumerate(stages):
-        xs = list(range(x0, x0 + len(s["entries"])))
-        if len(stages) > 1:
-            boundaries.append((xs[0], xs[-1], s["label"]))
+        # One stage: its own iteration numbers; several: side by side.
+        xs = ([h["iteration"] for h in s["entries"]] if len(stages) == 1 else
+              list(range(x0, x0 + len(s["entries"]))))
+        drawn = 0
         for key, label in HISTORY_KEYS:
             x, y = positive_points(xs, [h.get(key) for h in s["entries"]])
             if x:
+                drawn += 1
                 series.append({"stage": k, "key": key,
                                "label": f"{label}, {s['label']}" if len(stages) > 1 else label,
                                "x": x, "y": y})
+        if len(stages) > 1:
+            # A stage without a positive norm (OPBURN's costate estimate writes zeros) is named
+            # on the axis and said to have nothing on the log scale.
+            boundaries.append((xs[0], xs[-1], s["label"] if drawn else s["label"] + " (norms 0)"))
         x0 += len(s["entries"])
     return {"text": None, "series": series, "boundaries": boundaries}
 
@@ -165,12 +172,12 @@ def is_planar(zs, xs, ys, rel=1e-9):
     return max(zf) <= rel * span
 
 
-def readable_ticks(ax, nbins=5):
+def readable_ticks(ax, nbins=5, which="xy"):
     """At most about nbins labelled ticks per axis and no offset text, so that long numbers
     (hundreds of thousands of km, a Moon radius in m) do not run into each other."""
     from matplotlib.ticker import MaxNLocator, ScalarFormatter
 
-    for axis in (ax.xaxis, ax.yaxis):
+    for axis in [a for n, a in (("x", ax.xaxis), ("y", ax.yaxis)) if n in which]:
         if axis.get_scale() != "linear":
             continue
         axis.set_major_locator(MaxNLocator(nbins=nbins))

@@ -253,3 +253,68 @@ def test_plot_main_writes_every_generic_figure(tmp_path):
         sys.argv = argv
     for f in ("trajectory.png", "history.png", "profile.png"):
         assert (tmp_path / f).stat().st_size > 0
+
+
+def overlapping_tick_labels(fig):
+    """Pairs of tick labels of one axis whose boxes overlap once the figure is drawn."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    bad = []
+    for ax in fig.axes:
+        if not ax.get_visible():
+            continue
+        for axis in (ax.xaxis, ax.yaxis):
+            boxes = [(t.get_text(), t.get_window_extent(renderer))
+                     for t in axis.get_ticklabels() if t.get_visible() and t.get_text()]
+            for i in range(len(boxes)):
+                for j in range(i + 1, len(boxes)):
+                    if boxes[i][1].overlaps(boxes[j][1]):
+                        bad.append((boxes[i][0], boxes[j][0]))
+    return bad
+
+
+def tick_overlaps_of(draw, *args):
+    found = {}
+    orig = plotlib.save_figure
+
+    def check(fig, path, **kw):
+        fig.tight_layout()
+        found["pairs"] = overlapping_tick_labels(fig)
+        return orig(fig, path, **kw)
+
+    plotlib.save_figure = check
+    try:
+        draw(*args)
+    finally:
+        plotlib.save_figure = orig
+    return found["pairs"]
+
+
+def test_monte_carlo_final_errors_tick_labels_do_not_overlap(tmp_path):
+    mc = plotlib.load_sibling("plot_landing_monte_carlo")
+    rows = [{"total_range_m": 0.025 + 0.0003 * i, "altitude_m": 100.76 + 0.003 * i,
+             "altitude_rate_mps": -4.8755 + 0.0002 * i, "horizontal_speed_mps": 0.0025 + 3e-5 * i,
+             "time_of_flight_s": 102.0 + 0.025 * i, "performance_index_mps": 561.0 + 0.13 * i}
+            for i in range(100)]
+    assert tick_overlaps_of(mc.draw_final_errors, str(tmp_path), "t", rows) == []
+
+
+def test_orion_earth_centred_tick_labels_do_not_overlap(tmp_path):
+    mans = [{"name": "TEI-1", "start_s": 1200.0, "duration_s": 0.0}]
+    res = result("two_level_targeter", {"central_body": "earth"}, maneuvers=mans)
+    views = plot.trajectory_views(res, tei_cols())
+    assert tick_overlaps_of(plot.draw_trajectory, str(tmp_path), "t", "converged", views) == []
+
+
+def test_cr3bp_mission_view_draws_earth_and_moon_with_readable_ticks(tmp_path):
+    # Earth to beyond the Moon and out of plane: long km labels on both panels
+    n = 80
+    cols = {"t_s": [1000.0 * i for i in range(n + 1)],
+            "x_m": [(0.05 + 1.1 * i / n) * L_M for i in range(n + 1)],
+            "y_m": [0.6 * math.sin(math.pi * i / n) * L_M for i in range(n + 1)],
+            "z_m": [0.1 * math.sin(2 * math.pi * i / n) * L_M for i in range(n + 1)]}
+    res = result("two_level_targeter", {"case": "custom", "model": "CR3BP earth-moon",
+                                        "system": {"mu": MU, "length_km": L_M / 1e3}})
+    views = plot.trajectory_views(res, cols)
+    assert [b[0] for b in views[0]["bodies"]] == ["Earth", "Moon"]
+    assert tick_overlaps_of(plot.draw_trajectory, str(tmp_path), "t", "converged", views) == []

@@ -37,6 +37,14 @@ def test_history_stages_are_separate_series_in_solver_order():
     assert cons[2]["x"] == [4, 5]
 
 
+def test_a_stage_with_only_zero_norms_is_named_but_not_drawn():
+    hist = [entry(2, 0.0, 0.0, "costate_estimate"), entry(0, 1.0, 0.0, "omega"),
+            entry(1, 0.1, 0.2, "omega")]
+    d = plotlib.history_series(hist)
+    assert {s["stage"] for s in d["series"]} == {1}
+    assert d["boundaries"][0] == (0, 0, "costate_estimate (norms 0)")
+
+
 def test_two_restarts_without_stage_notes_are_two_stages():
     hist = [entry(0, 1.0, 0.0, "level I converged"), entry(1, 0.1, 0.2, "step scaled by 0.5"),
             entry(0, 2.0, 0.0, "level I converged"), entry(1, 0.2, 0.1, "")]
