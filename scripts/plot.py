@@ -3,12 +3,17 @@
 
 Usage: plot.py DIR   (run by `targetkit plot DIR`; needs python3-matplotlib and python3-numpy)
 
-Figures written to DIR:
-  trajectory.png  projections of the trajectory (every kind with x/y/z columns);
-                  kinds with Moon-centred columns get a Moon-centred and an Earth-centred view
-  history.png     constraint-error and step norms per iteration (when there is a history)
-  profile.png     kind-specific time histories (altitude, primer magnitude, speed, ...)
-  sweep.png       a sweep's result columns against its first axis (plot_sweep.py)
+Figures written to DIR (docs/results.md, "Figures"):
+  trajectory.png  projections of the trajectory in each frame trajectory.csv has (x-z left out
+                  for a planar one), maneuvers and the entry interface marked; CR3BP results
+                  in the rotating frame with the Earth, the Moon and L1..L5 (from mu)
+  history.png     constraint-error and step norms per iteration on a log axis, one series per
+                  solver stage, non-positive values left out; one entry as text
+  profile.png     kind-specific time histories (altitude, primer magnitude, speed, ...), one
+                  line per Monte Carlo run, azimuth unwrapped
+  plot_<kind>.py  the kind's own figures (figure1.png, burn_<name>.png, sweep.png, ...)
+The numbers each figure draws come from functions that do not draw (trajectory_views,
+profile_panels, plotlib.history_series), tested in tests/plots.
 """
 import csv
 import json

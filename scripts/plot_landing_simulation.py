@@ -76,7 +76,8 @@ def draw_figure1(d, res, cols, stem, title, panels=PANELS):
         pl.readable_ticks(ax)
     if dispersed:
         axes.flat[0].plot([], [], color="tab:blue", lw=0.6, label="dispersed runs")
-    axes.flat[0].legend(fontsize=7)
+    if len(axes.flat[0].get_legend_handles_labels()[0]) > 1:  # one nominal line needs no legend
+        axes.flat[0].legend(fontsize=7)
     fig.suptitle(title)
     p = pl.save_figure(fig, os.path.join(d, stem + ".png"), suptitle=True)
     return p

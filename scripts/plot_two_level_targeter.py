@@ -19,6 +19,7 @@ propellant against T_max (log axis) with the Isp steps marked.
 Optimized impulsive plans (block `optimization.primer`): primer.png, Lawden's primer-vector
 magnitude against time with the impulses marked, the |p| = 1 line and the largest value between
 impulses; the coasts before the first and after the last impulse dashed (extrapolated costate)."""
+import math
 import os
 import sys
 
@@ -29,6 +30,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import plotlib as pl  # noqa: E402
+
+
+def moon_in_view(x, y, radius_km):
+    """True when a Moon of radius_km at the origin lies within (or next to) the extent of the
+    samples x, y [km], so that drawing it does not shrink a close-up to a dot."""
+    span = max(max(x) - min(x), max(y) - min(y))
+    return (min(x) - span - radius_km <= 0.0 <= max(x) + span + radius_km and
+            min(y) - span - radius_km <= 0.0 <= max(y) + span + radius_km)
 
 
 def runs_of(flags):
@@ -216,7 +225,6 @@ def plot_dro(d, res, block):
 
     cont = block.get("continuation")
     if cont and cont.get("members"):
-        import math
         mem = cont["members"]
         thrusts = [m["thrust_N"] for m in mem]
         lo, hi = math.log10(min(thrusts)), math.log10(max(thrusts))
@@ -295,8 +303,13 @@ def plot(d, res, cols):
                 rr = [r[0] - 1] + r if r[0] > 0 else r
                 ax.plot([x[k] for k in rr], [y[k] for k in rr], lw=2.5, color="tab:red",
                         label="burn" if n == 0 else None)
-            ax.add_patch(plt.Circle((0, 0), 1737.4, color="0.75", alpha=0.4, zorder=0))
+            if moon_in_view(x, y, 1737.4):
+                ax.add_patch(plt.Circle((0, 0), 1737.4, color="0.75", alpha=0.4, zorder=0))
+            else:  # far from the Moon: the close-up stays on the burn
+                ax.text(0.02, 0.02, f"Moon's centre {min(math.hypot(u, v) for u, v in zip(x, y)):.0f}"
+                        " km away (not drawn)", transform=ax.transAxes, fontsize=7, color="0.4")
             ax.set_aspect("equal", adjustable="datalim")
+            pl.readable_ticks(ax)
             ax.grid(True, lw=0.3)
             ax.set_xlabel(a.replace("moon_", "").replace("_m", "") + " [km], Moon-centred ICRF")
             ax.set_ylabel(c.replace("moon_", "").replace("_m", "") + " [km]")

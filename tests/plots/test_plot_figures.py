@@ -318,3 +318,12 @@ def test_cr3bp_mission_view_draws_earth_and_moon_with_readable_ticks(tmp_path):
     views = plot.trajectory_views(res, cols)
     assert [b[0] for b in views[0]["bodies"]] == ["Earth", "Moon"]
     assert tick_overlaps_of(plot.draw_trajectory, str(tmp_path), "t", "converged", views) == []
+
+
+def test_burn_close_up_leaves_out_a_far_moon():
+    # TEI-2 of the auxiliary-engine plan: ~25000 km from the Moon, a few hundred km of samples
+    x = [22200.0 + 10.0 * i for i in range(20)]
+    y = [-12100.0 - 12.0 * i for i in range(20)]
+    assert not targeter.moon_in_view(x, y, 1737.4)
+    # TEI-1 passes over the Moon
+    assert targeter.moon_in_view([-1400.0, 0.0, 1200.0], [2300.0, -700.0, -1400.0], 1737.4)
