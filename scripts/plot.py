@@ -45,6 +45,7 @@ def load_csv(path):
 
 
 BODY_RADIUS_M = {"earth": 6378137.0, "moon": 1737400.0}
+MAX_NAMED_MANEUVERS = 8  # more maneuvers than this are not marked one by one on trajectory.png
 
 
 def scale_of(values):
@@ -155,8 +156,10 @@ def trajectory_views(res, cols):
             v["note"] = "primaries and L points not drawn:\nresult.json gives no system (mu, L*)"
         if tei:
             v["end_label"] = "entry interface"
-        # Maneuvers at their start (impulses have no thrust arc to show them).
-        for m in res.get("maneuvers", []):
+        # Maneuvers at their start (impulses have no thrust arc to show them); a low-thrust
+        # plan of many thrust arcs is left to its red arcs.
+        mans = res.get("maneuvers", [])
+        for m in mans if len(mans) <= MAX_NAMED_MANEUVERS else []:
             ts = [t[i] for i in idx]
             if not isinstance(m, dict) or not pl.finite(m.get("start_s")) or not ts:
                 continue

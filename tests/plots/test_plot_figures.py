@@ -327,3 +327,11 @@ def test_burn_close_up_leaves_out_a_far_moon():
     assert not targeter.moon_in_view(x, y, 1737.4)
     # TEI-1 passes over the Moon
     assert targeter.moon_in_view([-1400.0, 0.0, 1200.0], [2300.0, -700.0, -1400.0], 1737.4)
+
+
+def test_a_low_thrust_plan_of_many_arcs_is_not_named_arc_by_arc():
+    mans = [{"name": f"P{i}", "start_s": 1000.0 * i, "duration_s": 500.0} for i in range(1, 25)]
+    res = result("two_level_targeter", {"case": "custom", "model": "CR3BP earth-moon"},
+                 maneuvers=mans)
+    (v,) = plot.trajectory_views(res, lyapunov_cols())
+    assert v["marks"] == []
