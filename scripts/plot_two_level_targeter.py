@@ -309,8 +309,9 @@ def plot(d, res, cols):
             if moon_in_view(x, y, 1737.4):
                 ax.add_patch(plt.Circle((0, 0), 1737.4, color="0.75", alpha=0.4, zorder=0))
             else:  # far from the Moon: the close-up stays on the burn
-                ax.text(0.02, 0.02, f"Moon's centre {min(math.hypot(u, v) for u, v in zip(x, y)):.0f}"
-                        " km away (not drawn)", transform=ax.transAxes, fontsize=7, color="0.4")
+                far = min(math.hypot(u, v) for u, v in zip(x, y))
+                ax.text(0.02, 0.02, f"Moon's centre {far:.0f} km away (not drawn)",
+                        transform=ax.transAxes, fontsize=7, color="0.4")
             ax.set_aspect("equal", adjustable="datalim")
             pl.readable_ticks(ax)
             ax.grid(True, lw=0.3)

@@ -335,3 +335,39 @@ def test_a_low_thrust_plan_of_many_arcs_is_not_named_arc_by_arc():
                  maneuvers=mans)
     (v,) = plot.trajectory_views(res, lyapunov_cols())
     assert v["marks"] == []
+
+
+def suptitle_overlaps(draw, *args):
+    """Axes (with their titles and tick labels) that reach into the suptitle once saved."""
+    found = {}
+    orig = plotlib.save_figure
+
+    def check(fig, path, **kw):
+        out = orig(fig, path, **kw)
+        renderer = fig.canvas.get_renderer()
+        title = fig._suptitle.get_window_extent(renderer)
+        found["axes"] = [ax.get_title() or "axes" for ax in fig.axes
+                         if ax.get_visible() and ax.get_tightbbox(renderer).overlaps(title)]
+        return out
+
+    plotlib.save_figure = check
+    try:
+        draw(*args)
+    finally:
+        plotlib.save_figure = orig
+    return found["axes"]
+
+
+def test_suptitle_is_not_drawn_over_the_first_panel(tmp_path):
+    # the seven panels of a landing Monte Carlo profile.png
+    cols = three_runs_and_the_nominal()
+    for c in ("flight_path_angle_deg", "thrust_pitch_deg", "thrust_azimuth_deg",
+              "angle_of_attack_deg", "time_to_go_s", "thrust_accel_mps2"):
+        cols[c] = [float(i % 10) for i in range(len(cols["t_s"]))]
+    panels, tlabel = plot.profile_panels(result("landing_monte_carlo", {}), cols)
+    assert len(panels) == 7
+    assert suptitle_overlaps(plot.draw_profile, str(tmp_path), "t", panels, tlabel) == []
+    # and a figure whose panels have titles of their own
+    views = plot.trajectory_views(result("two_level_targeter", {"central_body": "earth"}),
+                                  tei_cols())
+    assert suptitle_overlaps(plot.draw_trajectory, str(tmp_path), "t", "converged", views) == []
