@@ -176,24 +176,35 @@ def test_jacobi_is_drawn_as_its_change():
     assert tlabel == "t [h]"
 
 
-def capture(draw, *args):
-    """The lines and texts of the first axes of the figure draw(*args) saves."""
-    captured = {}
+def measured(measure, draw, *args):
+    """measure(fig) of the figure draw(*args) saves, taken once plotlib.save_figure has laid it
+    out and written it."""
+    found = {}
     orig = plotlib.save_figure
 
-    def grab(fig, path, **kw):
-        captured["ax"] = fig.axes[0]
-        captured["lines"] = [(list(ln.get_xdata()), list(ln.get_ydata()), ln.get_label())
-                             for ln in fig.axes[0].lines]
-        captured["texts"] = [t.get_text() for t in fig.axes[0].texts]
-        return orig(fig, path, **kw)
+    def save(fig, path, **kw):
+        out = orig(fig, path, **kw)
+        found["m"] = measure(fig)
+        return out
 
-    plot.pl.save_figure = grab
+    plotlib.save_figure = save
     try:
         draw(*args)
     finally:
-        plot.pl.save_figure = orig
-    return captured
+        plotlib.save_figure = orig
+    return found["m"]
+
+
+def lines_and_texts(fig):
+    ax = fig.axes[0]
+    return {"lines": [(list(ln.get_xdata()), list(ln.get_ydata()), ln.get_label())
+                      for ln in ax.lines],
+            "texts": [t.get_text() for t in ax.texts]}
+
+
+def capture(draw, *args):
+    """The lines and texts of the first axes of the figure draw(*args) saves."""
+    return measured(lines_and_texts, draw, *args)
 
 
 def history_png(tmp_path, hist):
@@ -274,20 +285,7 @@ def overlapping_tick_labels(fig):
 
 
 def tick_overlaps_of(draw, *args):
-    found = {}
-    orig = plotlib.save_figure
-
-    def check(fig, path, **kw):
-        fig.tight_layout()
-        found["pairs"] = overlapping_tick_labels(fig)
-        return orig(fig, path, **kw)
-
-    plotlib.save_figure = check
-    try:
-        draw(*args)
-    finally:
-        plotlib.save_figure = orig
-    return found["pairs"]
+    return measured(overlapping_tick_labels, draw, *args)
 
 
 def test_monte_carlo_final_errors_tick_labels_do_not_overlap(tmp_path):
@@ -337,25 +335,16 @@ def test_a_low_thrust_plan_of_many_arcs_is_not_named_arc_by_arc():
     assert v["marks"] == []
 
 
+def axes_under_the_suptitle(fig):
+    """Axes (with their titles and tick labels) that reach into the suptitle."""
+    renderer = fig.canvas.get_renderer()
+    title = fig._suptitle.get_window_extent(renderer)
+    return [ax.get_title() or "axes" for ax in fig.axes
+            if ax.get_visible() and ax.get_tightbbox(renderer).overlaps(title)]
+
+
 def suptitle_overlaps(draw, *args):
-    """Axes (with their titles and tick labels) that reach into the suptitle once saved."""
-    found = {}
-    orig = plotlib.save_figure
-
-    def check(fig, path, **kw):
-        out = orig(fig, path, **kw)
-        renderer = fig.canvas.get_renderer()
-        title = fig._suptitle.get_window_extent(renderer)
-        found["axes"] = [ax.get_title() or "axes" for ax in fig.axes
-                         if ax.get_visible() and ax.get_tightbbox(renderer).overlaps(title)]
-        return out
-
-    plotlib.save_figure = check
-    try:
-        draw(*args)
-    finally:
-        plotlib.save_figure = orig
-    return found["axes"]
+    return measured(axes_under_the_suptitle, draw, *args)
 
 
 def test_suptitle_is_not_drawn_over_the_first_panel(tmp_path):
