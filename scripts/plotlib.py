@@ -112,9 +112,12 @@ def split_runs(cols):
     return out
 
 
-def unwrap_deg(values):
-    """An angle in degrees made continuous: a step of more than 180 deg between neighbours is
-    taken as a wrap through 0/360 and removed. NaN samples stay NaN and do not break the chain."""
+def unwrap_deg(values, wrap_step_deg=270.0):
+    """An angle in degrees made continuous through 0/360: a step of more than wrap_step_deg
+    between neighbouring samples is taken as a wrap and removed. A step near 180 deg (a thrust
+    azimuth when the thrust passes through the vertical and the azimuth flips) is a real jump
+    and kept, so that runs flipping by 175 and by 185 deg end at the same azimuth. NaN samples
+    stay NaN and do not break the chain."""
     out, prev, shift = [], None, 0.0
     for v in values:
         if not finite(v):
@@ -122,9 +125,9 @@ def unwrap_deg(values):
             continue
         if prev is not None:
             d = v - prev
-            if d > 180.0:
+            if d > wrap_step_deg:
                 shift -= 360.0
-            elif d < -180.0:
+            elif d < -wrap_step_deg:
                 shift += 360.0
         prev = v
         out.append(v + shift)

@@ -70,6 +70,13 @@ def test_unwrap_deg_makes_an_azimuth_through_360_continuous():
     assert math.isnan(u[5])
 
 
+def test_unwrap_deg_keeps_a_flip_through_the_vertical():
+    # two landings whose thrust passes the vertical: the azimuth flips by 185 and by 175 deg
+    a = plotlib.unwrap_deg([283.0, 285.0, 100.0, 101.0])
+    b = plotlib.unwrap_deg([283.0, 285.0, 110.0, 111.0])
+    assert a[-1] == 101.0 and b[-1] == 111.0
+
+
 def test_libration_points_are_equilibria_of_the_rotating_frame():
     mu = 0.012150585609624  # Earth-Moon
     pts = plotlib.libration_points(mu)
