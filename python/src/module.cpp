@@ -10,6 +10,7 @@
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -17,8 +18,13 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/descent/guidance.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
+#include "targetkit/ephemeris/factory.hpp"
+#include "targetkit/io/kind_outputs.hpp"
 #include "targetkit/io/problem_kind.hpp"
+#include "targetkit/io/result_writer.hpp"
 #include "targetkit/io/scenario.hpp"
+#include "targetkit/optimal/multiburn.hpp"
+#include "targetkit/propagation/chosen_model.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
@@ -85,17 +91,8 @@ std::unique_ptr<Scenario> load_text(const std::string& text, const std::string& 
                name, overrides, false});
 }
 
-/// Solves (GIL released) and returns (result.json text, trajectory columns, trajectory rows as
-/// a 2-D float64 array, warnings).
-py::tuple solve(Scenario& s) {
-  if (s.solved) throw InputError("this scenario was solved already: load it again to re-solve");
-  s.solved = true;
-  std::optional<io::SolvedScenario> solved;
-  {
-    py::gil_scoped_release release;
-    solved.emplace(io::solve_scenario(s.loaded, s.path, s.overrides, io::RunContext{}));
-  }
-  const TrajectoryTable& t = solved->out.result.trajectory;
+/// A trajectory table's rows as a 2-D float64 array (rows x columns).
+py::array_t<double> table_rows(const TrajectoryTable& t) {
   const auto n = static_cast<py::ssize_t>(t.rows.size());
   const auto m = static_cast<py::ssize_t>(t.columns.size());
   py::array_t<double> rows({n, m});
@@ -108,7 +105,21 @@ py::tuple solve(Scenario& s) {
     }
     for (py::ssize_t j = 0; j < m; ++j) w(i, j) = r[static_cast<std::size_t>(j)];
   }
-  return py::make_tuple(solved->doc.dump(), t.columns, rows, solved->warnings);
+  return rows;
+}
+
+/// Solves (GIL released) and returns (result.json text, trajectory columns, trajectory rows as
+/// a 2-D float64 array, warnings).
+py::tuple solve(Scenario& s) {
+  if (s.solved) throw InputError("this scenario was solved already: load it again to re-solve");
+  s.solved = true;
+  std::optional<io::SolvedScenario> solved;
+  {
+    py::gil_scoped_release release;
+    solved.emplace(io::solve_scenario(s.loaded, s.path, s.overrides, io::RunContext{}));
+  }
+  return py::make_tuple(solved->doc.dump(), solved->out.result.trajectory.columns,
+                        table_rows(solved->out.result.trajectory), solved->warnings);
 }
 
 /// Three numbers from a float64 numpy array or any sequence, without building an array first
@@ -170,6 +181,183 @@ propagation::CorrectorOptions corrector(double tolerance, int max_iterations) {
   return c;
 }
 
+/// The keys of a dict argument, read once each; finish() names any key nobody read.
+class DictArg {
+ public:
+  DictArg(py::handle h, std::string name) : name_(std::move(name)) {
+    if (!py::isinstance<py::dict>(h)) {
+      throw InputError(name_ + ": expected a dict, found " + std::string(py::repr(h)));
+    }
+    d_ = py::reinterpret_borrow<py::dict>(h);
+  }
+  [[nodiscard]] bool has(const char* key) const { return d_.contains(key); }
+  /// Sets `value` from the key when present (the caller's default stays otherwise).
+  template <class T>
+  void get(const char* key, T& value) {
+    if (!d_.contains(key)) return;
+    used_.insert(key);
+    try {
+      value = d_[key].template cast<T>();
+    } catch (const py::cast_error&) {
+      throw InputError(name_ + "." + key + ": cannot read " + std::string(py::repr(d_[key])));
+    }
+  }
+  template <class T>
+  T required(const char* key) {
+    if (!d_.contains(key)) throw InputError(name_ + ": missing key '" + key + "'");
+    T value{};
+    get(key, value);
+    return value;
+  }
+  void finish(const std::vector<std::string>& known) const {
+    for (const auto& item : d_) {
+      const auto k = py::str(item.first).cast<std::string>();
+      if (!used_.count(k)) {
+        std::string list;
+        for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+        throw InputError(name_ + ": unknown key '" + k + "'; expected one of " + list);
+      }
+    }
+  }
+
+ private:
+  py::dict d_;
+  std::string name_;
+  std::set<std::string> used_;
+};
+
+/// A multiburn state: 6 numbers [m, m/s], or a dict of optimal::SphericalState's fields (its
+/// defaults for the keys left out).
+Vec6 multiburn_state_of(py::handle h, const char* name) {
+  if (py::isinstance<py::dict>(h)) {
+    DictArg a(h, name);
+    optimal::SphericalState s;
+    s.radius_m = a.required<double>("radius_m");
+    s.speed_mps = a.required<double>("speed_mps");
+    a.get("right_ascension_deg", s.right_ascension_deg);
+    a.get("declination_deg", s.declination_deg);
+    a.get("flight_path_angle_deg", s.flight_path_angle_deg);
+    a.get("azimuth_deg", s.azimuth_deg);
+    a.finish({"radius_m", "speed_mps", "right_ascension_deg", "declination_deg",
+              "flight_path_angle_deg", "azimuth_deg"});
+    return optimal::spherical_to_cartesian(s);
+  }
+  Vec6 x;
+  try {
+    x = h.cast<Vec6>();
+  } catch (const py::cast_error&) {
+    throw InputError(std::string(name) +
+                     ": expected 6 numbers [m, m/s] or a dict of radius_m, "
+                     "speed_mps, right_ascension_deg, declination_deg, flight_path_angle_deg, "
+                     "azimuth_deg; found " +
+                     std::string(py::repr(h)));
+  }
+  return x;
+}
+
+/// The multiburn problem and options from the Python arguments (defaults: the library's
+/// MultiburnProblem, BurnEstimate, ThrustContinuation and MultiburnOptions).
+std::pair<optimal::MultiburnProblem, optimal::MultiburnOptions> multiburn_of(
+    py::handle initial_state, py::handle final_state, double thrust_N, double isp_s, double mass_kg,
+    const py::list& burns, std::optional<double> gm, std::optional<double> body_radius_m,
+    std::optional<double> g0, std::optional<std::vector<std::string>> stages,
+    std::optional<double> final_time_estimate_s, const std::vector<int>& nonnegative_arcs,
+    std::optional<Vec6> initial_costate, const std::vector<double>& initial_switch_times_s,
+    py::handle thrust_continuation, py::handle options, const std::string& name) {
+  optimal::MultiburnProblem p;
+  optimal::MultiburnOptions o;
+  p.name = name;
+  if (gm) p.mu = *gm;
+  if (body_radius_m) p.body_radius_m = *body_radius_m;
+  if (g0) p.g0 = *g0;
+  p.initial_state = multiburn_state_of(initial_state, "initial_state");
+  p.final_state = multiburn_state_of(final_state, "final_state");
+  p.thrust_N = thrust_N;
+  p.isp_s = isp_s;
+  p.mass_kg = mass_kg;
+  for (std::size_t i = 0; i < burns.size(); ++i) {
+    DictArg a(burns[i], "burns[" + std::to_string(i) + "]");
+    optimal::BurnEstimate b;
+    b.ignition_s = a.required<double>("ignition_estimate_s");
+    b.cutoff_s = a.required<double>("cutoff_estimate_s");
+    std::string direction = optimal::to_string(b.direction);
+    a.get("direction", direction);
+    b.direction = optimal::burn_direction_from_string(direction);
+    a.get("vector", b.vector);
+    a.finish({"ignition_estimate_s", "cutoff_estimate_s", "direction", "vector"});
+    p.burns.push_back(b);
+  }
+  if (stages) {
+    p.stages.clear();
+    for (const auto& st : *stages) p.stages.push_back(optimal::stage_from_string(st));
+  }
+  p.final_time_estimate_s = final_time_estimate_s;
+  p.nonnegative_arcs = nonnegative_arcs;
+  p.initial_costate = initial_costate;
+  p.initial_switch_times_s = initial_switch_times_s;
+  if (!thrust_continuation.is_none()) {
+    DictArg a(thrust_continuation, "thrust_continuation");
+    optimal::ThrustContinuation c;
+    c.start_thrust_N = a.required<double>("start_thrust_N");
+    a.get("step_ratio", c.step_ratio);
+    a.get("min_step_ratio", c.min_step_ratio);
+    a.get("max_steps", c.max_steps);
+    std::string stage = optimal::to_string(c.stage);
+    a.get("stage", stage);
+    c.stage = optimal::stage_from_string(stage);
+    a.finish({"start_thrust_N", "step_ratio", "min_step_ratio", "max_steps", "stage"});
+    p.thrust_continuation = c;
+  }
+  if (!options.is_none()) {
+    DictArg a(options, "options");
+    a.get("max_iterations", o.max_iterations);
+    a.get("tolerance", o.tolerance);
+    a.get("gamma0", o.gamma0);
+    a.get("max_time_step", o.max_time_step);
+    a.get("max_costate_step", o.max_costate_step);
+    a.get("geodesic_acceleration", o.geodesic_acceleration);
+    a.get("constrain_burns_and_interior_coasts", o.constrain_burns_and_interior_coasts);
+    a.get("direction_tolerance_rad", o.direction_tolerance_rad);
+    a.get("estimation_max_iterations", o.estimation_max_iterations);
+    a.get("penalty_k", o.penalty_k);
+    a.get("penalty_j", o.penalty_j);
+    a.get("omega_segments", o.omega_segments);
+    a.get("omega_fallback_segments", o.omega_fallback_segments);
+    a.get("integration_tolerance", o.integration_tolerance);
+    a.get("samples_per_arc", o.samples_per_arc);
+    a.finish({"max_iterations", "tolerance", "gamma0", "max_time_step", "max_costate_step",
+              "geodesic_acceleration", "constrain_burns_and_interior_coasts",
+              "direction_tolerance_rad", "estimation_max_iterations", "penalty_k", "penalty_j",
+              "omega_segments", "omega_fallback_segments", "integration_tolerance",
+              "samples_per_arc"});
+  }
+  return {p, o};
+}
+
+/// The model of propagate() from its arguments.
+propagation::ModelChoice model_of(const std::string& model, const std::string& central_body,
+                                  bool j2, const std::vector<std::string>& third_bodies,
+                                  const std::string& ephemeris, std::optional<double> mu,
+                                  const std::optional<std::string>& system) {
+  propagation::ModelChoice m;
+  m.type = propagation::model_type_from_string(model);
+  if (m.type == propagation::ModelType::Cr3bp) {
+    if (mu.has_value() == system.has_value()) {
+      throw InputError("model 'cr3bp': give exactly one of mu and system");
+    }
+    m.cr3bp_mu = mu ? *mu : dynamics::cr3bp_system(*system).mu;
+    if (j2 || !third_bodies.empty()) {
+      throw InputError("model 'cr3bp': j2 and third_bodies belong to two_body / ephemeris");
+    }
+    return m;
+  }
+  if (mu || system) throw InputError("mu and system belong to the cr3bp model");
+  m.central = parse_body(central_body);
+  m.j2 = j2;
+  for (const auto& b : third_bodies) m.third_bodies.push_back(parse_body(b));
+  if (m.type == propagation::ModelType::Ephemeris) m.ephemeris = make_ephemeris(ephemeris);
+  return m;
+}
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
@@ -365,6 +553,143 @@ passage along the family). Same dict as correct_periodic_orbit. GIL released.)")
       py::arg("mu"), py::arg("fixed"), py::arg("value"), py::arg("occurrence") = 1,
       "A planar distant retrograde orbit about P2 with 'x0' (> 1 - mu), 'jacobi' or 'period' "
       "equal to value (nondimensional). Same dict as correct_periodic_orbit. GIL released.");
+
+  // ---- propagation in a chosen model -----------------------------------------------------------
+  m.def(
+      "propagate",
+      [](const Vec6& x0, double duration, const std::string& model, const std::string& central_body,
+         bool j2, const std::vector<std::string>& third_bodies, const std::string& ephemeris,
+         const std::string& epoch, std::optional<double> mu, std::optional<std::string> system,
+         bool stm, std::optional<int> samples, std::optional<std::vector<double>> times,
+         std::optional<double> rel_tol, std::optional<double> abs_tol) {
+        const propagation::ModelChoice mc =
+            model_of(model, central_body, j2, third_bodies, ephemeris, mu, system);
+        if (samples && times) throw InputError("propagate: give samples or times, not both");
+        if (samples && *samples < 1) {
+          throw InputError("samples: expected at least 1, got " + std::to_string(*samples));
+        }
+        // Model time: TDB seconds since J2000 for the ephemeris model, else from 0.
+        const double t0 =
+            mc.type == propagation::ModelType::Ephemeris ? parse_epoch(epoch).tdb_seconds() : 0.0;
+        std::vector<double> rel;
+        if (times) {
+          rel = *times;
+        } else {
+          const int n = samples.value_or(1);
+          rel.push_back(0.0);
+          for (int i = 1; i <= n; ++i) rel.push_back(duration * static_cast<double>(i) / n);
+        }
+        std::vector<double> at;
+        at.reserve(rel.size());
+        for (const double t : rel) at.push_back(t0 + t);
+        propagation::IntegratorOptions io;
+        if (rel_tol) io.rel_tol = *rel_tol;
+        if (abs_tol) io.abs_tol = *abs_tol;
+        propagation::ChosenModelPropagation r;
+        {
+          py::gil_scoped_release release;
+          r = propagation::propagate_chosen_model(mc, t0, x0, t0 + duration, at, io, stm);
+        }
+        const auto n = static_cast<py::ssize_t>(r.x.size());
+        py::array_t<double> xs({n, py::ssize_t{6}});
+        auto w = xs.mutable_unchecked<2>();
+        for (py::ssize_t i = 0; i < n; ++i)
+          for (py::ssize_t j = 0; j < 6; ++j) w(i, j) = r.x[static_cast<std::size_t>(i)](j);
+        py::dict d;
+        d["t"] = py::array_t<double>(static_cast<py::ssize_t>(rel.size()), rel.data());
+        d["x"] = xs;
+        if (stm) {
+          py::array_t<double> phis({n, py::ssize_t{6}, py::ssize_t{6}});
+          auto p = phis.mutable_unchecked<3>();
+          for (py::ssize_t i = 0; i < n; ++i)
+            for (py::ssize_t j = 0; j < 6; ++j)
+              for (py::ssize_t k = 0; k < 6; ++k)
+                p(i, j, k) = r.stm[static_cast<std::size_t>(i)](j, k);
+          d["stm"] = phis;
+          d["final_stm"] = Eigen::Matrix<double, 6, 6>(r.final_stm);
+        } else {
+          d["stm"] = py::none();
+          d["final_stm"] = py::none();
+        }
+        d["final_state"] = Eigen::Matrix<double, 6, 1>(r.final_state);
+        d["model"] = propagation::to_string(mc.type);
+        d["steps"] = r.stats.steps;
+        d["rejected_steps"] = r.stats.rejected;
+        d["evaluations"] = r.stats.evaluations;
+        return d;
+      },
+      py::arg("x0"), py::arg("duration"), py::arg("model") = "two_body",
+      py::arg("central_body") = "earth", py::arg("j2") = false,
+      py::arg("third_bodies") = std::vector<std::string>{}, py::arg("ephemeris") = "analytic",
+      py::arg("epoch") = "2000-01-01T12:00:00 TDB", py::arg("mu") = py::none(),
+      py::arg("system") = py::none(), py::arg("stm") = false, py::arg("samples") = py::none(),
+      py::arg("times") = py::none(), py::arg("rel_tol") = py::none(),
+      py::arg("abs_tol") = py::none(),
+      R"(Propagates a state in a chosen force model (DOP853, one propagation; states between steps
+from its 7th-order dense output; the GIL is released). The models of the scenario kind
+`propagate` (docs/scenarios.md):
+
+model='two_body': point mass of central_body ('earth' or 'moon', DE440 GM), with j2=True its J2
+  about the ICRF z axis. x0 [x, y, z, vx, vy, vz] [m, m/s] in inertial axes centred on the body,
+  duration [s].
+model='ephemeris': Sun-Earth-Moon point masses: central_body 'earth' or 'moon' plus third_bodies
+  (a list of the other bodies' names) from ephemeris ('analytic', the embedded default, or
+  'spk:PATH' of a JPL SPK kernel), optional j2; x0 [m, m/s] in ICRF centred on the central body
+  at epoch (ISO-8601 with its scale, e.g. '2024-04-04T15:30:00 TDT'), duration [s].
+model='cr3bp': circular restricted three-body problem of system ('earth-moon') or of mass ratio
+  mu; x0 and duration nondimensional (L*, T*), barycentric rotating frame, x from P1 to P2.
+
+samples: n uniform intervals (n + 1 states, the ends included); times: the sample times from the
+start instead (model units, ordered, within [0, duration]); neither: the two ends. stm=True also
+integrates the state transition matrix. rel_tol, abs_tol: the integrator's tolerances (default:
+the library's IntegratorOptions, 1e-12 and 1e-12 in the model's units).
+Returns a dict {t (from the start), x (n x 6), stm (n x 6 x 6 or None), final_state,
+final_stm (6 x 6 or None), model, steps, rejected_steps, evaluations}.
+Raises InputError for bad input, NumericalError when the integrator fails.)");
+
+  // ---- OPBURN ------------------------------------------------------------------------------
+  m.def(
+      "multiburn",
+      [](py::handle initial_state, py::handle final_state, double thrust_N, double isp_s,
+         double mass_kg, const py::list& burns, std::optional<double> gm,
+         std::optional<double> body_radius_m, std::optional<double> g0,
+         std::optional<std::vector<std::string>> stages,
+         std::optional<double> final_time_estimate_s, const std::vector<int>& nonnegative_arcs,
+         std::optional<Vec6> initial_costate, const std::vector<double>& initial_switch_times_s,
+         py::handle thrust_continuation, py::handle options, const std::string& name,
+         const std::string& epoch) {
+        const auto [p, o] = multiburn_of(
+            initial_state, final_state, thrust_N, isp_s, mass_kg, burns, gm, body_radius_m, g0,
+            stages, final_time_estimate_s, nonnegative_arcs, initial_costate,
+            initial_switch_times_s, thrust_continuation, options, name);
+        const Epoch e = parse_epoch(epoch);
+        std::optional<io::RunOutput> out;
+        double wall = 0.0;
+        {
+          py::gil_scoped_release release;
+          const auto t0 = std::chrono::steady_clock::now();
+          out.emplace(io::multiburn_output(p, optimal::solve_multiburn(p, o), e));
+          flag_unmet_constraints(out->result);  // as io::solve_scenario
+          wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        const io::ResultMeta meta{name, "", "multiburn_optimization", e, wall, {}, ""};
+        nlohmann::json doc = io::result_to_json(out->result, meta, out->block);
+        doc["scenario"] = {{"name", name}, {"epoch", doc["scenario"]["epoch"]}};
+        std::vector<std::string> warnings;
+        for (const auto& w : doc["warnings"]) warnings.push_back(w.get<std::string>());
+        return py::make_tuple(doc.dump(), out->result.trajectory.columns,
+                              table_rows(out->result.trajectory), warnings);
+      },
+      py::arg("initial_state"), py::arg("final_state"), py::arg("thrust_N"), py::arg("isp_s"),
+      py::arg("mass_kg"), py::arg("burns"), py::arg("gm") = py::none(),
+      py::arg("body_radius_m") = py::none(), py::arg("g0") = py::none(),
+      py::arg("stages") = py::none(), py::arg("final_time_estimate_s") = py::none(),
+      py::arg("nonnegative_arcs") = std::vector<int>{}, py::arg("initial_costate") = py::none(),
+      py::arg("initial_switch_times_s") = std::vector<double>{},
+      py::arg("thrust_continuation") = py::none(), py::arg("options") = py::none(),
+      py::arg("name") = "multiburn", py::arg("epoch") = "2000-01-01T12:00:00 TDB",
+      "OPBURN's chain (optimal::solve_multiburn); targetkit.multiburn documents it. Returns "
+      "(result.json text, trajectory columns, trajectory rows, warnings).");
 
   // ---- powered-descent guidance ---------------------------------------------------------------
   py::class_<descent::DescentSolution>(

@@ -31,6 +31,7 @@ from ._core import (  # noqa: F401  (the building blocks, documented in their do
     kepler_propagate_with_stm,
     lambert,
     lyapunov_orbit,
+    propagate,
     topocentric_state,
 )
 
@@ -54,6 +55,8 @@ __all__ = [
     "kepler_propagate_with_stm",
     "lambert",
     "lyapunov_orbit",
+    "multiburn",
+    "propagate",
     "topocentric_state",
 ]
 
@@ -227,3 +230,51 @@ def load(source, overrides=None, name=None):
     Returns a Problem. Raises InputError (a ValueError with .file, .line, .key) with the
     command line's message for bad input."""
     return Problem(source, overrides, name)
+
+
+def multiburn(initial_state, final_state, thrust_N, isp_s, mass_kg, burns, *, gm=None,
+              body_radius_m=None, g0=None, stages=None, final_time_estimate_s=None,
+              nonnegative_arcs=(), initial_costate=None, initial_switch_times_s=(),
+              thrust_continuation=None, options=None, name="multiburn",
+              epoch="2000-01-01T12:00:00 TDB"):
+    """OPBURN's chain (McAdoo, Jezewski & Dawkins, NASA TN D-7882; docs/methods-opburn.md): an
+    optimal multiple-burn transfer by primer-vector theory, full thrust or coast, through the
+    stages named (default: the costate estimate, the omega program, the inverse-square program),
+    then, with thrust_continuation, thrust steps down (or up) to thrust_N. The GIL is released.
+
+    Inverse-square gravity of gm [m^3/s^2] about a body of radius body_radius_m [m] (altitudes
+    only); inertial axes of the states' right ascension and declination.
+    initial_state, final_state: 6 numbers [x, y, z, vx, vy, vz] [m, m/s], or a dict of the
+        paper's quantities: radius_m, speed_mps (required), right_ascension_deg,
+        declination_deg, flight_path_angle_deg (above the local horizontal), azimuth_deg (of
+        the velocity from north; 90 = east).
+    thrust_N [N], isp_s [s], mass_kg [kg] at t0; g0 [m/s^2] for c = isp g0.
+    burns: one dict per burn in time order: ignition_estimate_s, cutoff_estimate_s [s from t0],
+        direction ('posigrade', 'retrograde', 'orbit_normal', 'anti_normal' or 'vector'),
+        vector (inertial direction, with 'vector').
+    stages: names from 'costate_estimate', 'omega', 'inverse_square', run in order.
+    final_time_estimate_s [s]; nonnegative_arcs: arc indices kept >= 0 by the penalty of eq A1
+        (0 = initial coast, 2n = final coast); initial_costate: lambda(t0) (6 numbers, the
+        paper's units) instead of the estimate, with initial_switch_times_s t1..t2n+1 [s].
+    thrust_continuation: dict start_thrust_N [N] (required), step_ratio, min_step_ratio,
+        max_steps, stage ('inverse_square' or 'omega').
+    options: dict of the iteration settings (max_iterations, tolerance, omega_segments,
+        omega_fallback_segments, samples_per_arc, integration_tolerance, penalty_k, ...:
+        optimal::MultiburnOptions' fields).
+    Every default is the library's (optimal::MultiburnProblem, BurnEstimate, ThrustContinuation,
+    MultiburnOptions), so the same values give the scenario kind multiburn_optimization's answer.
+
+    Returns a Result like Problem.solve()'s: status, message, iterations, total_dv_mps, history
+    (every stage's iterations, and each continuation solve's), maneuvers (start_epoch from
+    epoch, an ISO-8601 time with its scale), constraints, trajectory (columns as trajectory.csv:
+    t_s, position [m], velocity [m/s], mass [kg], primer...), and block: result.json's
+    multiburn_optimization block (switch_times_s, costate, burns, intermediate_orbits, stages,
+    primer_samples, negative_coasts, thrust_continuation). Not converging is a status, not an
+    exception. Raises InputError for an invalid problem."""
+    text, columns, rows, warnings = _core.multiburn(
+        initial_state, final_state, thrust_N, isp_s, mass_kg, list(burns), gm=gm,
+        body_radius_m=body_radius_m, g0=g0, stages=None if stages is None else list(stages),
+        final_time_estimate_s=final_time_estimate_s, nonnegative_arcs=list(nonnegative_arcs),
+        initial_costate=initial_costate, initial_switch_times_s=list(initial_switch_times_s),
+        thrust_continuation=thrust_continuation, options=options, name=name, epoch=epoch)
+    return Result(_json.loads(text), columns, rows, warnings)

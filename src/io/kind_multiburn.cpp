@@ -9,6 +9,7 @@
 #include "kinds.hpp"
 #include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
+#include "targetkit/io/kind_outputs.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
 namespace targetkit::io {
@@ -49,6 +50,115 @@ Vec6 read_state(const ScenarioNode& n, double body_radius_m) {
   return optimal::spherical_to_cartesian(s);
 }
 
+}  // namespace
+
+RunOutput multiburn_output(const optimal::MultiburnProblem& p, const optimal::MultiburnResult& r,
+                           const Epoch& epoch) {
+  RunOutput out;
+  out.result = r.solve;
+  for (auto& m : out.result.maneuvers) m.start_epoch = epoch + m.start_s;
+  auto& b = out.block;
+  b["switch_times_s"] = r.switch_times_s;
+  b["costate"] = std::vector<double>(r.costate.data(), r.costate.data() + 6);
+  b["costate_units"] = "P dimensionless, Pdot per sqrt(R_body^3/mu); |lambda(t0)| = 1";
+  b["total_dv_mps"] = r.total_dv_mps;
+  nlohmann::json burns = nlohmann::json::array();
+  for (const auto& x : r.burns) {
+    burns.push_back({{"ignition_s", x.ignition_s},
+                     {"cutoff_s", x.cutoff_s},
+                     {"duration_s", x.duration_s},
+                     {"dv_mps", x.dv_mps},
+                     {"propellant_kg", x.propellant_kg},
+                     {"inclination_change_deg", x.inclination_change_deg}});
+  }
+  b["burns"] = burns;
+  nlohmann::json orbits = nlohmann::json::array();
+  for (const auto& o : r.intermediate_orbits) {
+    orbits.push_back({{"perigee_altitude_km", o.perigee_altitude_km},
+                      {"apogee_altitude_km", o.apogee_altitude_km},
+                      {"inclination_deg", o.inclination_deg}});
+  }
+  b["intermediate_orbits"] = orbits;
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : r.stages) {
+    stages.push_back({{"stage", optimal::to_string(s.stage)},
+                      {"status", std::string(to_string(s.solve.status))},
+                      {"iterations", s.solve.iterations},
+                      {"message", s.solve.message},
+                      {"switch_times_s", s.switch_times_s},
+                      {"costate", std::vector<double>(s.costate.data(), s.costate.data() + 6)},
+                      {"total_dv_mps", s.total_dv_mps},
+                      {"max_boundary_error", s.max_boundary_error}});
+  }
+  b["stages"] = stages;
+  nlohmann::json prim = nlohmann::json::array();
+  for (const auto& s : r.samples) {
+    prim.push_back({{"t_s", s.t_s},
+                    {"primer_magnitude", s.primer_magnitude},
+                    {"switching_function", s.switching_function},
+                    {"hamiltonian", s.hamiltonian},
+                    {"thrusting", s.thrusting}});
+  }
+  b["primer_samples"] = prim;
+  if (std::isfinite(r.min_radius_m)) {  // not computed when the trajectory was not
+    b["minimum_radius_m"] = r.min_radius_m;
+    b["minimum_altitude_km"] = (r.min_radius_m - p.body_radius_m) / 1000.0;
+    b["minimum_radius_arc"] = r.min_radius_arc;
+  }
+  nlohmann::json negative = nlohmann::json::array();
+  for (const auto& c : r.negative_coasts) {
+    negative.push_back({{"arc", c.name}, {"duration_s", c.duration_s}});  // and in message
+  }
+  b["negative_coasts"] = negative;
+  if (!r.continuation.empty()) {
+    nlohmann::json cont = nlohmann::json::array();
+    for (const auto& c : r.continuation) {
+      cont.push_back({{"thrust_N", c.thrust_N},
+                      {"thrust_to_weight", c.thrust_to_weight},
+                      {"status", std::string(to_string(c.status))},
+                      {"iterations", c.iterations},
+                      {"total_dv_mps", c.total_dv_mps}});
+    }
+    b["thrust_continuation"] = cont;
+    int ok = 0;
+    for (const auto& c : r.continuation) ok += c.status == SolveStatus::Converged;
+    out.summary.push_back(
+        fmt::format("thrust continuation: {} solves ({} converged), T/W {:.4f} to {:.4f}",
+                    r.continuation.size(), ok, r.continuation.front().thrust_to_weight,
+                    r.continuation.back().thrust_to_weight));
+  }
+  for (const auto& s : r.stages) {
+    out.summary.push_back(fmt::format(
+        "{:<16} {:<13} {:>3} iterations, sum dV {:.2f} m/s", optimal::to_string(s.stage),
+        std::string(to_string(s.solve.status)), s.solve.iterations, s.total_dv_mps));
+  }
+  for (const auto& o : r.intermediate_orbits) {
+    out.summary.push_back(fmt::format("intermediate orbit: perigee {:.1f} km, apogee {:.1f} km",
+                                      o.perigee_altitude_km, o.apogee_altitude_km));
+  }
+  if (std::isfinite(r.min_radius_m)) {
+    out.summary.push_back(fmt::format("lowest point {:.1f} km altitude ({})",
+                                      (r.min_radius_m - p.body_radius_m) / 1000.0,
+                                      r.min_radius_arc));
+  }
+  // The transfer is posed about one body by its GM: the Earth's (to 1e-4) makes it Earth-centred.
+  if (std::abs(p.mu / constants::kGmEarth - 1.0) < 1e-4) {
+    attach_ephemeris(out, [&] {
+      return inertial_history(
+          table_samples(out.result.trajectory, epoch), out.result.maneuvers, Body::Earth, "ICRF",
+          {"targetkit multiburn_optimization (OPBURN): inverse-square gravity about the Earth; "
+           "the "
+           "axes are the inertial axes the scenario's states are given in, taken as ICRF"});
+    });
+  } else {
+    out.no_ephemeris_reason = fmt::format(
+        "the central body (GM {} m^3/s^2) is not the Earth, so the OEM has no CENTER_NAME", p.mu);
+  }
+  return out;
+}
+
+namespace {
+
 class MultiburnRun final : public ProblemRun {
  public:
   MultiburnRun(MultiburnProblem p, MultiburnOptions o, Epoch epoch)
@@ -57,109 +167,7 @@ class MultiburnRun final : public ProblemRun {
   RunOutput solve(const RunContext& ctx) override {
     optimal::MultiburnOptions opts = o_;
     if (ctx.progress) opts.progress = ctx.progress;
-    const auto r = optimal::solve_multiburn(p_, opts);
-    RunOutput out;
-    out.result = r.solve;
-    for (auto& m : out.result.maneuvers) m.start_epoch = epoch_ + m.start_s;
-    auto& b = out.block;
-    b["switch_times_s"] = r.switch_times_s;
-    b["costate"] = std::vector<double>(r.costate.data(), r.costate.data() + 6);
-    b["costate_units"] = "P dimensionless, Pdot per sqrt(R_body^3/mu); |lambda(t0)| = 1";
-    b["total_dv_mps"] = r.total_dv_mps;
-    nlohmann::json burns = nlohmann::json::array();
-    for (const auto& x : r.burns) {
-      burns.push_back({{"ignition_s", x.ignition_s},
-                       {"cutoff_s", x.cutoff_s},
-                       {"duration_s", x.duration_s},
-                       {"dv_mps", x.dv_mps},
-                       {"propellant_kg", x.propellant_kg},
-                       {"inclination_change_deg", x.inclination_change_deg}});
-    }
-    b["burns"] = burns;
-    nlohmann::json orbits = nlohmann::json::array();
-    for (const auto& o : r.intermediate_orbits) {
-      orbits.push_back({{"perigee_altitude_km", o.perigee_altitude_km},
-                        {"apogee_altitude_km", o.apogee_altitude_km},
-                        {"inclination_deg", o.inclination_deg}});
-    }
-    b["intermediate_orbits"] = orbits;
-    nlohmann::json stages = nlohmann::json::array();
-    for (const auto& s : r.stages) {
-      stages.push_back({{"stage", optimal::to_string(s.stage)},
-                        {"status", std::string(to_string(s.solve.status))},
-                        {"iterations", s.solve.iterations},
-                        {"message", s.solve.message},
-                        {"switch_times_s", s.switch_times_s},
-                        {"costate", std::vector<double>(s.costate.data(), s.costate.data() + 6)},
-                        {"total_dv_mps", s.total_dv_mps},
-                        {"max_boundary_error", s.max_boundary_error}});
-    }
-    b["stages"] = stages;
-    nlohmann::json prim = nlohmann::json::array();
-    for (const auto& s : r.samples) {
-      prim.push_back({{"t_s", s.t_s},
-                      {"primer_magnitude", s.primer_magnitude},
-                      {"switching_function", s.switching_function},
-                      {"hamiltonian", s.hamiltonian},
-                      {"thrusting", s.thrusting}});
-    }
-    b["primer_samples"] = prim;
-    if (std::isfinite(r.min_radius_m)) {  // not computed when the trajectory was not
-      b["minimum_radius_m"] = r.min_radius_m;
-      b["minimum_altitude_km"] = (r.min_radius_m - p_.body_radius_m) / 1000.0;
-      b["minimum_radius_arc"] = r.min_radius_arc;
-    }
-    nlohmann::json negative = nlohmann::json::array();
-    for (const auto& c : r.negative_coasts) {
-      negative.push_back({{"arc", c.name}, {"duration_s", c.duration_s}});  // and in message
-    }
-    b["negative_coasts"] = negative;
-    if (!r.continuation.empty()) {
-      nlohmann::json cont = nlohmann::json::array();
-      for (const auto& c : r.continuation) {
-        cont.push_back({{"thrust_N", c.thrust_N},
-                        {"thrust_to_weight", c.thrust_to_weight},
-                        {"status", std::string(to_string(c.status))},
-                        {"iterations", c.iterations},
-                        {"total_dv_mps", c.total_dv_mps}});
-      }
-      b["thrust_continuation"] = cont;
-      int ok = 0;
-      for (const auto& c : r.continuation) ok += c.status == SolveStatus::Converged;
-      out.summary.push_back(
-          fmt::format("thrust continuation: {} solves ({} converged), T/W {:.4f} to {:.4f}",
-                      r.continuation.size(), ok, r.continuation.front().thrust_to_weight,
-                      r.continuation.back().thrust_to_weight));
-    }
-    for (const auto& s : r.stages) {
-      out.summary.push_back(fmt::format(
-          "{:<16} {:<13} {:>3} iterations, sum dV {:.2f} m/s", optimal::to_string(s.stage),
-          std::string(to_string(s.solve.status)), s.solve.iterations, s.total_dv_mps));
-    }
-    for (const auto& o : r.intermediate_orbits) {
-      out.summary.push_back(fmt::format("intermediate orbit: perigee {:.1f} km, apogee {:.1f} km",
-                                        o.perigee_altitude_km, o.apogee_altitude_km));
-    }
-    if (std::isfinite(r.min_radius_m)) {
-      out.summary.push_back(fmt::format("lowest point {:.1f} km altitude ({})",
-                                        (r.min_radius_m - p_.body_radius_m) / 1000.0,
-                                        r.min_radius_arc));
-    }
-    // The transfer is posed about one body by its GM: the Earth's (to 1e-4) makes it Earth-centred.
-    if (std::abs(p_.mu / constants::kGmEarth - 1.0) < 1e-4) {
-      attach_ephemeris(out, [&] {
-        return inertial_history(
-            table_samples(out.result.trajectory, epoch_), out.result.maneuvers, Body::Earth, "ICRF",
-            {"targetkit multiburn_optimization (OPBURN): inverse-square gravity about the Earth; "
-             "the "
-             "axes are the inertial axes the scenario's states are given in, taken as ICRF"});
-      });
-    } else {
-      out.no_ephemeris_reason = fmt::format(
-          "the central body (GM {} m^3/s^2) is not the Earth, so the OEM has no CENTER_NAME",
-          p_.mu);
-    }
-    return out;
+    return multiburn_output(p_, optimal::solve_multiburn(p_, opts), epoch_);
   }
 
  private:
