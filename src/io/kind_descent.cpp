@@ -14,6 +14,7 @@
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/descent/constant_accel.hpp"
+#include "targetkit/descent/flight_angles.hpp"
 #include "targetkit/descent/problem.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/sim/guidance.hpp"
@@ -42,56 +43,6 @@ struct PoweredDescentSpec {
   descent::DescentProblem problem;
   int samples = 201;
 };
-
-const std::vector<std::string>& descent_columns() {
-  static const std::vector<std::string> c = {"t_s",
-                                             "east_m",
-                                             "north_m",
-                                             "altitude_m",
-                                             "range_m",
-                                             "speed_mps",
-                                             "flight_path_angle_deg",
-                                             "thrust_pitch_deg",
-                                             "thrust_azimuth_deg",
-                                             "angle_of_attack_deg",
-                                             "time_to_go_s",
-                                             "thrust_accel_mps2",
-                                             "vx_mps",
-                                             "vy_mps",
-                                             "vz_mps"};
-  return c;
-}
-
-/// Flight-path, thrust pitch / azimuth and angle of attack in the flat frame (Z up).
-std::vector<double> flat_row(double t, const Vec3& r, const Vec3& v, const Vec3& a, double tgo) {
-  auto pitch = [](const Vec3& d) {
-    return std::atan2(d.z(), std::hypot(d.x(), d.y())) * kRadToDeg;
-  };
-  auto azimuth = [](const Vec3& d) {
-    if (std::hypot(d.x(), d.y()) == 0.0) return 0.0;
-    double az = std::atan2(d.x(), d.y()) * kRadToDeg;
-    return az < 0.0 ? az + 360.0 : az;
-  };
-  double aoa = 0.0;
-  if (a.norm() > 0.0 && v.norm() > 0.0) {
-    aoa = std::acos(std::clamp(-a.dot(v) / (a.norm() * v.norm()), -1.0, 1.0)) * kRadToDeg;
-  }
-  return {t,
-          r.x(),
-          r.y(),
-          r.z(),
-          std::hypot(r.x(), r.y()),
-          v.norm(),
-          v.norm() > 0.0 ? pitch(v) : 0.0,
-          a.norm() > 0.0 ? pitch(a) : 0.0,
-          a.norm() > 0.0 ? azimuth(a) : 0.0,
-          aoa,
-          tgo,
-          a.norm(),
-          v.x(),
-          v.y(),
-          v.z()};
-}
 
 json solution_json(const descent::DescentSolution& s) {
   json phases = json::array();
@@ -160,12 +111,9 @@ class PoweredDescentRun final : public ProblemRun {
         "performance index {:.4f} m/s{}",
         s_.problem.accel.max, sol.time_of_flight, sol.performance_index,
         sol.passes_below_surface ? " (the arc passes below the surface)" : "");
-    r.trajectory.columns = descent_columns();
-    for (int i = 0; i < s_.samples; ++i) {
-      const double t = sol.time_of_flight * i / (s_.samples - 1);
-      const auto smp = sol.state_at(t);
-      r.trajectory.rows.push_back(
-          flat_row(t, smp.position, smp.velocity, smp.thrust_accel, sol.time_of_flight - t));
+    r.trajectory.columns = descent::flat_sample_columns();
+    for (const auto& smp : descent::flat_samples(sol, s_.samples)) {
+      r.trajectory.rows.push_back(descent::to_row(smp));
     }
     const auto fin = sol.state_at(sol.time_of_flight);
     r.constraints.push_back({"final_position_miss_m", sol.position_miss, 0.0, 1e-3,

@@ -8,6 +8,7 @@
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/descent/flight_angles.hpp"
 
 namespace targetkit::sim {
 
@@ -123,22 +124,11 @@ Vec6 initial_fixed_state(const LandingConfig& config, const ApproachState& s) {
 }
 
 const std::vector<std::string>& landing_sample_columns() {
-  static const std::vector<std::string> c = {"t_s",
-                                             "east_m",
-                                             "north_m",
-                                             "altitude_m",
-                                             "range_m",
-                                             "speed_mps",
-                                             "flight_path_angle_deg",
-                                             "thrust_pitch_deg",
-                                             "thrust_azimuth_deg",
-                                             "angle_of_attack_deg",
-                                             "time_to_go_s",
-                                             "thrust_accel_mps2",
-                                             "latitude_deg",
-                                             "longitude_deg",
-                                             "altitude_rate_mps",
-                                             "target"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> v = descent::flight_sample_columns();
+    v.insert(v.end(), {"latitude_deg", "longitude_deg", "altitude_rate_mps", "target"});
+    return v;
+  }();
   return c;
 }
 
@@ -288,11 +278,7 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
     const LocalMotion lm = local_motion(xf);
     const Vec3 a = fl.command_fixed(ts, xf.head<3>());
     const LocalAngles la = local_angles(xf.head<3>(), a);
-    const double an = a.norm(), vn = xf.tail<3>().norm();
-    double aoa = 0.0;
-    if (an > 0.0 && vn > 0.0) {
-      aoa = std::acos(std::clamp(-a.dot(xf.tail<3>()) / (an * vn), -1.0, 1.0)) * kRadToDeg;
-    }
+    const double an = a.norm();
     LandingSample s{};
     s.t_s = ts;
     s.east_m = topo[0];
@@ -303,7 +289,7 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
     s.flight_path_angle_deg = lm.flight_path_rad * kRadToDeg;
     s.thrust_pitch_deg = la.pitch_rad * kRadToDeg;
     s.thrust_azimuth_deg = la.azimuth_rad * kRadToDeg;
-    s.angle_of_attack_deg = aoa;
+    s.angle_of_attack_deg = descent::angle_of_attack_rad(a, xf.tail<3>()) * kRadToDeg;
     s.time_to_go_s = fl.have_solution ? std::max(0.0, fl.t_final - ts) : 0.0;
     s.thrust_accel_mps2 = an;
     s.latitude_deg = sp.latitude_rad * kRadToDeg;

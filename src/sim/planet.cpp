@@ -139,21 +139,15 @@ LocalMotion local_motion(const Vec6& x) {
 }
 
 LocalAngles local_angles(const Vec3& r, const Vec3& d) {
-  LocalAngles out;
   const double rn = r.norm(), dn = d.norm();
-  if (!(rn > 0.0) || !(dn > 0.0)) return out;
+  if (!(rn > 0.0) || !(dn > 0.0)) return {};
   const Vec3 up = r / rn;
   // local east / north at the vehicle; at a pole east is taken along +y
   Vec3 east = Vec3::UnitZ().cross(up);
   if (east.norm() < 1e-12) east = Vec3::UnitY();
   east.normalize();
   const Vec3 north = up.cross(east);
-  const double du = d.dot(up), de = d.dot(east), dnn = d.dot(north);
-  out.pitch_rad = std::atan2(du, std::hypot(de, dnn));
-  double az = std::atan2(de, dnn);
-  if (az < 0.0) az += kTwoPi;
-  out.azimuth_rad = (std::hypot(de, dnn) > 1e-12 * dn) ? az : 0.0;
-  return out;
+  return descent::enu_direction_angles(Vec3(d.dot(east), d.dot(north), d.dot(up)));
 }
 
 Vec6 fixed_frame_derivative(const Vec6& x, const Vec3& a_t, const Planet& planet) {

@@ -10,6 +10,7 @@
 /// Latitudes are geocentric (selenographic on a sphere), longitudes east-positive. SI units,
 /// angles in radians unless a name says `_deg`.
 #include "targetkit/core/types.hpp"
+#include "targetkit/descent/flight_angles.hpp"
 
 namespace targetkit::sim {
 
@@ -87,11 +88,9 @@ struct LocalMotion {
 LocalMotion local_motion(const Vec6& x_fixed);
 
 /// Pitch above the local horizontal [rad] and azimuth from local north toward east [rad] of a
-/// planet-fixed direction `d` at position `r_fixed`; (0, 0) for d = 0.
-struct LocalAngles {
-  double pitch_rad = 0.0;
-  double azimuth_rad = 0.0;
-};
+/// planet-fixed direction `d` at position `r_fixed` (descent::enu_direction_angles of its
+/// east, north, up components at the vehicle); (0, 0) for d = 0.
+using LocalAngles = descent::DirectionAngles;
 LocalAngles local_angles(const Vec3& r_fixed, const Vec3& d_fixed);
 
 /// Rotating-frame equations of motion of a point mass in the inverse-square field:
