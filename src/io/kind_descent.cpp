@@ -16,6 +16,7 @@
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/flight_angles.hpp"
 #include "targetkit/descent/problem.hpp"
+#include "targetkit/io/kind_specs.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/sim/guidance.hpp"
 #include "targetkit/sim/landing.hpp"
@@ -38,11 +39,6 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 // ---------------------------------------------------------------------------------------
 // powered_descent
-
-struct PoweredDescentSpec {
-  descent::DescentProblem problem;
-  int samples = 201;
-};
 
 json solution_json(const descent::DescentSolution& s) {
   json phases = json::array();
@@ -154,7 +150,9 @@ Vec6 read_flat_state(const ScenarioNode& st) {
   return descent::topocentric_state(north, east, alt, speed, fpa * kDegToRad, az * kDegToRad);
 }
 
-std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const Epoch&) {
+}  // namespace
+
+PoweredDescentSpec parse_powered_descent(const ScenarioNode& root) {
   PoweredDescentSpec s;
   const Vec6 x = read_flat_state(root.child("initial_state"));
   s.problem.position = x.head<3>();
@@ -171,24 +169,17 @@ std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const
   s.problem.surface_z = root.number_or("surface_z_m", 0.0);
   s.samples = root.integer_or("samples", 201, 2, 100000);
   descent::validate(s.problem, true);
-  return std::make_unique<PoweredDescentRun>(s);
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const Epoch&) {
+  return std::make_unique<PoweredDescentRun>(parse_powered_descent(root));
 }
 
 // ---------------------------------------------------------------------------------------
 // landing_simulation / landing_monte_carlo: shared configuration
-
-struct LandingSpec {
-  sim::LandingConfig config;
-  bool divert = false;
-  double position_tol = 1.0, velocity_tol = 0.5;
-  double mass_kg = 0.0, isp_s = 0.0;
-  bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
-  bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
-  bool warm_start = false;     ///< guidance.warm_start: each call from the previous solution
-  // Monte Carlo only
-  sim::MonteCarloOptions mc;
-  std::size_t plot_runs = 100;
-};
 
 sim::LandingTarget read_target(const ScenarioNode& n, const sim::LandingTarget& d) {
   sim::LandingTarget t;
@@ -561,8 +552,14 @@ class LandingSimulationRun final : public ProblemRun {
   LandingSpec s_;
 };
 
+}  // namespace
+
+LandingSpec parse_landing_simulation(const ScenarioNode& root) { return read_landing(root); }
+
+namespace {
+
 std::unique_ptr<ProblemRun> load_landing_simulation(const ScenarioNode& root, const Epoch&) {
-  return std::make_unique<LandingSimulationRun>(read_landing(root));
+  return std::make_unique<LandingSimulationRun>(parse_landing_simulation(root));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -744,7 +741,9 @@ class LandingMonteCarloRun final : public ProblemRun {
   LandingSpec s_;
 };
 
-std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, const Epoch&) {
+}  // namespace
+
+LandingSpec parse_landing_monte_carlo(const ScenarioNode& root) {
   LandingSpec s = read_landing(root);
   const auto m = root.child("monte_carlo");
   s.mc.runs = static_cast<std::size_t>(m.integer_or("runs", 100, 1, 100000000));
@@ -764,7 +763,13 @@ std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, c
   s.mc.initial_mass_kg = s.mass_kg;
   s.mc.isp_s = s.isp_s;
   s.mc.progress_interval_s = 0.5;
-  return std::make_unique<LandingMonteCarloRun>(s);
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, const Epoch&) {
+  return std::make_unique<LandingMonteCarloRun>(parse_landing_monte_carlo(root));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/io/kind_outputs.hpp"
+#include "targetkit/io/kind_specs.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
 namespace targetkit::io {
@@ -161,22 +162,25 @@ namespace {
 
 class MultiburnRun final : public ProblemRun {
  public:
-  MultiburnRun(MultiburnProblem p, MultiburnOptions o, Epoch epoch)
-      : p_(std::move(p)), o_(o), epoch_(epoch) {}
+  explicit MultiburnRun(MultiburnSpec spec) : s_(std::move(spec)) {}
 
   RunOutput solve(const RunContext& ctx) override {
-    optimal::MultiburnOptions opts = o_;
+    optimal::MultiburnOptions opts = s_.options;
     if (ctx.progress) opts.progress = ctx.progress;
-    return multiburn_output(p_, optimal::solve_multiburn(p_, opts), epoch_);
+    return multiburn_output(s_.problem, optimal::solve_multiburn(s_.problem, opts), s_.epoch);
   }
 
  private:
-  MultiburnProblem p_;
-  MultiburnOptions o_;
-  Epoch epoch_;
+  MultiburnSpec s_;
 };
 
 std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch& epoch) {
+  return std::make_unique<MultiburnRun>(parse_multiburn(root, epoch));
+}
+
+}  // namespace
+
+MultiburnSpec parse_multiburn(const ScenarioNode& root, const Epoch& epoch) {
   MultiburnProblem p;
   MultiburnOptions o;
   p.name = root.string_or("name", "multiburn");
@@ -301,10 +305,8 @@ std::unique_ptr<ProblemRun> load_multiburn(const ScenarioNode& root, const Epoch
                          p.thrust_continuation ? " (thrust_continuation.start_thrust_N)" : "",
                          p.isp_s, p.mass_kg));
   }
-  return std::make_unique<MultiburnRun>(std::move(p), o, epoch);
+  return {std::move(p), o, epoch};
 }
-
-}  // namespace
 
 KindHandler kind_multiburn_optimization() {
   return {

@@ -10,6 +10,7 @@
 #include "oem_export.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
+#include "targetkit/io/kind_specs.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 
@@ -19,29 +20,14 @@ namespace {
 
 using propagation::FixedQuantity;
 
-struct OrbitSpec {
-  dynamics::Cr3bpSystem system;
-  std::string family;  // lyapunov | halo | dro
-  propagation::LibrationPoint point = propagation::LibrationPoint::L1;
-  propagation::HaloBranch branch = propagation::HaloBranch::Northern;
-  FixedQuantity fixed = FixedQuantity::X0;
-  double value = 0.0;
-  std::string fixed_key;
-  int occurrence = 1;
-  int samples = 400;
-  double tolerance = 1e-11;
-  Epoch epoch;  ///< the scenario's epoch (J2000 when it has none): t = 0 of trajectory.oem
-};
-
 class PeriodicOrbitRun final : public ProblemRun {
  public:
-  explicit PeriodicOrbitRun(OrbitSpec s) : s_(std::move(s)) {}
+  explicit PeriodicOrbitRun(PeriodicOrbitSpec s) : s_(std::move(s)) {}
 
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
     auto& r = out.result;
-    propagation::CorrectorOptions opt;
-    opt.tolerance = s_.tolerance;
+    const propagation::CorrectorOptions& opt = s_.corrector;
     propagation::PeriodicOrbit orbit;
     const double mu = s_.system.mu;
     if (ctx.progress)
@@ -142,11 +128,13 @@ class PeriodicOrbitRun final : public ProblemRun {
   }
 
  private:
-  OrbitSpec s_;
+  PeriodicOrbitSpec s_;
 };
 
-std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const Epoch& epoch) {
-  OrbitSpec s;
+}  // namespace
+
+PeriodicOrbitSpec parse_periodic_orbit(const ScenarioNode& root, const Epoch& epoch) {
+  PeriodicOrbitSpec s;
   s.epoch = epoch;
   s.system = dynamics::cr3bp_system(root.string("system", {"earth-moon"}));
   s.family = root.string("family", {"lyapunov", "halo", "dro"});
@@ -189,8 +177,15 @@ std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const 
   }
   s.occurrence = root.integer_or("occurrence", 1, 1, 1000);
   s.samples = root.integer_or("samples", 400, 10, 100000);
-  s.tolerance = root.number_or("tolerance_nd", 1e-11, Range{1e-14, 1e-4, false, false});
-  return std::make_unique<PeriodicOrbitRun>(s);
+  s.corrector.tolerance =
+      root.number_or("tolerance_nd", s.corrector.tolerance, Range{1e-14, 1e-4, false, false});
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_periodic_orbit(const ScenarioNode& root, const Epoch& epoch) {
+  return std::make_unique<PeriodicOrbitRun>(parse_periodic_orbit(root, epoch));
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
+#include "targetkit/io/kind_specs.hpp"
 #include "targetkit/io/oem.hpp"
 #include "targetkit/io/patch_point_file.hpp"
 #include "targetkit/io/problem_kind.hpp"
@@ -548,7 +549,9 @@ class LowThrustRun final : public ProblemRun {
   int samples_;
 };
 
-std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoch) {
+}  // namespace
+
+LowThrustSpec parse_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoch) {
   LowThrustTransferOptions o;
   // t = 0 of the reports: the scenario's epoch if it gives one, else J2000.
   if (root.has("epoch")) o.epoch_tdb_s = epoch.tdb_seconds();
@@ -578,7 +581,14 @@ std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, cons
   } catch (const InputError& e) {
     root.fail("guess", e.what());
   }
-  return std::make_unique<LowThrustRun>(o, samples);
+  return {o, samples};
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoch) {
+  auto s = parse_l1_l2_low_thrust(root, epoch);
+  return std::make_unique<LowThrustRun>(std::move(s.options), s.samples_per_arc);
 }
 
 // Node spacing of the Hermite ephemeris cache: 0 (no cache) or [60, 86400] s (a spacing below a
@@ -776,7 +786,9 @@ Burn custom_burn_from_row(const std::optional<ScenarioNode>& engines, const Burn
   return b;
 }
 
-std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& epoch) {
+}  // namespace
+
+CustomTargetingSpec parse_custom_targeting(const ScenarioNode& root, const Epoch& epoch) {
   CustomProblemSpec spec;
   auto& m = spec.model;
   const auto model = root.child("model");
@@ -1059,7 +1071,14 @@ std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& e
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", 40, 2, 10000);
   const double epoch_s = root.has("epoch") ? epoch.tdb_seconds() : 0.0;
-  return std::make_unique<CustomRun>(std::move(spec), epoch_s, samples);
+  return {std::move(spec), epoch_s, samples};
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_custom(const ScenarioNode& root, const Epoch& epoch) {
+  auto s = parse_custom_targeting(root, epoch);
+  return std::make_unique<CustomRun>(std::move(s.problem), s.epoch_tdb_s, s.samples_per_arc);
 }
 
 // The `optimization:` block (docs/methods-optimization.md).
@@ -1289,7 +1308,9 @@ class DroMissionRun final : public ProblemRun {
   int samples_;
 };
 
-std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
+}  // namespace
+
+DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
   DroMissionOptions o;
   if (root.has("epoch")) o.epoch_tdb_s = epoch.tdb_seconds();
   read_cr3bp_case_vehicle(root, o);
@@ -1364,7 +1385,15 @@ std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epo
   } catch (const InputError& e) {
     root.fail("mission", e.what());
   }
-  return std::make_unique<DroMissionRun>(o, co, samples);
+  return {o, co, samples};
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
+  auto s = parse_dro_mission(root, epoch);
+  return std::make_unique<DroMissionRun>(std::move(s.options), std::move(s.continuation),
+                                         s.samples_per_arc);
 }
 
 // ------------------------------------------------------------ case: trans_earth_injection
@@ -1374,6 +1403,14 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   if (which == "l1_l2_low_thrust") return load_l1_l2_low_thrust(root, epoch);
   if (which == "dro_mission") return load_dro_mission(root, epoch);
   if (which == "custom") return load_custom(root, epoch);
+  auto s = parse_trans_earth_injection(root, epoch);
+  return std::make_unique<TargeterRun>(std::move(s.mission), s.samples_per_arc,
+                                       std::move(s.ephemeris));
+}
+
+}  // namespace
+
+TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch) {
   TeiMission m;
   if (!root.has("epoch")) root.fail("epoch", "the two-level targeter needs an epoch");
   m.epoch = epoch;
@@ -1488,10 +1525,8 @@ std::unique_ptr<ProblemRun> load_targeter(const ScenarioNode& root, const Epoch&
   const double span_s = m.tei1_delay_s + m.tei1_search_s + 2.0 * m.return_tof_s + 2.0 * 86400.0;
   std::shared_ptr<const Ephemeris> eph = std::make_shared<AnalyticEphemeris>();
   if (model_node) eph = read_ephemeris(*model_node, m.epoch, span_s);
-  return std::make_unique<TargeterRun>(m, samples, std::move(eph));
+  return {std::move(m), samples, std::move(eph)};
 }
-
-}  // namespace
 
 KindHandler kind_two_level_targeter() {
   return {"two_level_targeter",
