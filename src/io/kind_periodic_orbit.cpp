@@ -27,27 +27,18 @@ class PeriodicOrbitRun final : public ProblemRun {
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
     auto& r = out.result;
-    const propagation::CorrectorOptions& opt = s_.corrector;
-    propagation::PeriodicOrbit orbit;
     const double mu = s_.system.mu;
+    const std::string family = propagation::to_string(s_.request.family);
     if (ctx.progress)
-      ctx.progress(fmt::format("correcting {} orbit ({} = {}, occurrence {})", s_.family,
-                               s_.fixed_key, s_.value, s_.occurrence));
-    try {
-      if (s_.family == "lyapunov") {
-        orbit = propagation::correct_lyapunov(mu, s_.point, s_.fixed, s_.value, std::nullopt, opt,
-                                              s_.occurrence);
-      } else if (s_.family == "halo") {
-        orbit = propagation::correct_halo(mu, s_.point, s_.branch, s_.fixed, s_.value, std::nullopt,
-                                          opt, s_.occurrence);
-      } else {
-        orbit = propagation::correct_dro(mu, s_.fixed, s_.value, std::nullopt, opt, s_.occurrence);
-      }
-    } catch (const NumericalError& e) {
+      ctx.progress(fmt::format("correcting {} orbit ({} = {}, occurrence {})", family, s_.fixed_key,
+                               s_.request.value, s_.request.occurrence));
+    const propagation::FamilyMemberReport rep = propagation::family_member_report(mu, s_.request);
+    if (!rep.found) {
       r.status = SolveStatus::NotConverged;
-      r.message = e.what();
+      r.message = rep.message;
       return out;
     }
+    const propagation::PeriodicOrbit& orbit = rep.orbit;
     r.status = SolveStatus::Converged;
     r.iterations = orbit.iterations;
     r.message =
@@ -66,8 +57,7 @@ class PeriodicOrbitRun final : public ProblemRun {
     const double L = s_.system.length_m, T = s_.system.time_s, V = L / T;
 
     // One period sampled in the rotating frame.
-    const propagation::PeriodicOrbitSamples smp =
-        propagation::sample_periodic_orbit(mu, orbit, s_.samples);
+    const propagation::PeriodicOrbitSamples& smp = rep.samples;
     auto& traj = r.trajectory;
     traj.columns = {"t_s",    "x_m",  "y_m",  "z_m",  "vx_mps", "vy_mps",
                     "vz_mps", "x_nd", "y_nd", "z_nd", "t_nd",   "jacobi"};
@@ -86,14 +76,15 @@ class PeriodicOrbitRun final : public ProblemRun {
     };
     out.block["system"] = {
         {"name", std::string(s_.system.name)}, {"mu", mu}, {"length_m", L}, {"time_s", T}};
-    out.block["family"] = s_.family;
-    if (s_.family != "dro")
-      out.block["libration_point"] = s_.point == propagation::LibrationPoint::L1 ? "L1" : "L2";
-    if (s_.family == "halo")
+    out.block["family"] = family;
+    if (s_.request.family != propagation::OrbitFamily::Dro)
+      out.block["libration_point"] =
+          s_.request.point == propagation::LibrationPoint::L1 ? "L1" : "L2";
+    if (s_.request.family == propagation::OrbitFamily::Halo)
       out.block["branch"] =
-          s_.branch == propagation::HaloBranch::Northern ? "northern" : "southern";
+          s_.request.branch == propagation::HaloBranch::Northern ? "northern" : "southern";
     out.block["fixed"] = {
-        {"key", s_.fixed_key}, {"value", s_.value}, {"occurrence", s_.occurrence}};
+        {"key", s_.fixed_key}, {"value", s_.request.value}, {"occurrence", s_.request.occurrence}};
     out.block["half_period_state_nd"] = vec(x_half);
     out.block["min_secondary_distance_km"] = r2_min * L / 1000.0;
     out.block["initial_state_nd"] = vec(orbit.x0);
@@ -108,8 +99,7 @@ class PeriodicOrbitRun final : public ProblemRun {
     out.block["corrector_residual"] = orbit.residual;
     out.block["closure_error_nd"] = closure;
     nlohmann::json eig = nlohmann::json::array();
-    for (const auto& l : propagation::monodromy_eigenvalues(orbit.monodromy))
-      eig.push_back({l.real(), l.imag()});
+    for (const auto& l : rep.eigenvalues) eig.push_back({l.real(), l.imag()});
     out.block["monodromy_eigenvalues"] = eig;
     out.summary.push_back(
         fmt::format("x0 = [{:.12f}, {:.12f}, {:.12f}, {:.12f}, {:.12f}, {:.12f}] (nondimensional)",
@@ -122,7 +112,7 @@ class PeriodicOrbitRun final : public ProblemRun {
     attach_ephemeris(out, [&] {
       return cr3bp_earth_history(
           table_samples(r.trajectory, s_.epoch), {}, {mu, L, T}, std::string(s_.system.name),
-          s_.epoch, {"targetkit periodic_orbit: one period of the " + s_.family + " orbit"});
+          s_.epoch, {"targetkit periodic_orbit: one period of the " + family + " orbit"});
     });
     return out;
   }
@@ -134,17 +124,22 @@ class PeriodicOrbitRun final : public ProblemRun {
 }  // namespace
 
 PeriodicOrbitSpec parse_periodic_orbit(const ScenarioNode& root, const Epoch& epoch) {
+  using propagation::OrbitFamily;
   PeriodicOrbitSpec s;
+  auto& q = s.request;
   s.epoch = epoch;
   s.system = dynamics::cr3bp_system(root.string("system", {"earth-moon"}));
-  s.family = root.string("family", {"lyapunov", "halo", "dro"});
-  if (s.family != "dro") {
-    s.point = root.string("libration_point", {"L1", "L2"}) == "L1"
+  const std::string family = root.string("family", {"lyapunov", "halo", "dro"});
+  q.family = family == "halo"  ? OrbitFamily::Halo
+             : family == "dro" ? OrbitFamily::Dro
+                               : OrbitFamily::Lyapunov;
+  if (q.family != OrbitFamily::Dro) {
+    q.point = root.string("libration_point", {"L1", "L2"}) == "L1"
                   ? propagation::LibrationPoint::L1
                   : propagation::LibrationPoint::L2;
   }
-  if (s.family == "halo") {
-    s.branch = root.string_or("branch", "northern", {"northern", "southern"}) == "northern"
+  if (q.family == OrbitFamily::Halo) {
+    q.branch = root.string_or("branch", "northern", {"northern", "southern"}) == "northern"
                    ? propagation::HaloBranch::Northern
                    : propagation::HaloBranch::Southern;
   }
@@ -158,27 +153,29 @@ PeriodicOrbitSpec parse_periodic_orbit(const ScenarioNode& root, const Epoch& ep
                               given));
   }
   if (root.has("x0_nd")) {
-    s.fixed = FixedQuantity::X0;
+    q.fixed = FixedQuantity::X0;
     s.fixed_key = "x0_nd";
-    s.value = root.number("x0_nd", Range{-2.0, 2.0, false, false});
+    q.value = root.number("x0_nd", Range{-2.0, 2.0, false, false});
   } else if (root.has("z0_nd")) {
-    if (s.family != "halo") root.fail("z0_nd", "z0_nd selects a member of a halo family only");
-    s.fixed = FixedQuantity::Z0;
+    if (q.family != OrbitFamily::Halo) {
+      root.fail("z0_nd", "z0_nd selects a member of a halo family only");
+    }
+    q.fixed = FixedQuantity::Z0;
     s.fixed_key = "z0_nd";
-    s.value = root.number("z0_nd", Range{-1.0, 1.0, false, false});
+    q.value = root.number("z0_nd", Range{-1.0, 1.0, false, false});
   } else if (root.has("period_nd")) {
-    s.fixed = FixedQuantity::Period;
+    q.fixed = FixedQuantity::Period;
     s.fixed_key = "period_nd";
-    s.value = root.number("period_nd", Range{0.0, 100.0, true, false});
+    q.value = root.number("period_nd", Range{0.0, 100.0, true, false});
   } else {
-    s.fixed = FixedQuantity::Jacobi;
+    q.fixed = FixedQuantity::Jacobi;
     s.fixed_key = "jacobi_constant";
-    s.value = root.number("jacobi_constant", Range{0.0, 10.0, true, false});
+    q.value = root.number("jacobi_constant", Range{0.0, 10.0, true, false});
   }
-  s.occurrence = root.integer_or("occurrence", 1, 1, 1000);
-  s.samples = root.integer_or("samples", 400, 10, 100000);
-  s.corrector.tolerance =
-      root.number_or("tolerance_nd", s.corrector.tolerance, Range{1e-14, 1e-4, false, false});
+  q.occurrence = root.integer_or("occurrence", q.occurrence, 1, 1000);
+  q.samples = root.integer_or("samples", q.samples, 10, 100000);
+  q.corrector.tolerance =
+      root.number_or("tolerance_nd", q.corrector.tolerance, Range{1e-14, 1e-4, false, false});
   return s;
 }
 

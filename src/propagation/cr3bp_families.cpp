@@ -235,4 +235,42 @@ PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
                      walk_options(options));
 }
 
+std::string to_string(OrbitFamily family) {
+  switch (family) {
+    case OrbitFamily::Lyapunov:
+      return "lyapunov";
+    case OrbitFamily::Halo:
+      return "halo";
+    case OrbitFamily::Dro:
+      return "dro";
+  }
+  return "lyapunov";
+}
+
+FamilyMemberReport family_member_report(double mu, const FamilyMemberRequest& q) {
+  FamilyMemberReport r;
+  try {
+    switch (q.family) {
+      case OrbitFamily::Lyapunov:
+        r.orbit = correct_lyapunov(mu, q.point, q.fixed, q.value, std::nullopt, q.corrector,
+                                   q.occurrence);
+        break;
+      case OrbitFamily::Halo:
+        r.orbit = correct_halo(mu, q.point, q.branch, q.fixed, q.value, std::nullopt, q.corrector,
+                               q.occurrence);
+        break;
+      case OrbitFamily::Dro:
+        r.orbit = correct_dro(mu, q.fixed, q.value, std::nullopt, q.corrector, q.occurrence);
+        break;
+    }
+  } catch (const NumericalError& e) {
+    r.message = e.what();
+    return r;
+  }
+  r.found = true;
+  r.samples = sample_periodic_orbit(mu, r.orbit, q.samples);
+  r.eigenvalues = monodromy_eigenvalues(r.orbit.monodromy);
+  return r;
+}
+
 }  // namespace targetkit::propagation

@@ -93,25 +93,30 @@ occurrence: 2
 samples: 123
 )");
   const auto s = io::parse_periodic_orbit(p.root(), p.epoch);
+  const auto& q = s.request;
   EXPECT_EQ(s.system.mu, dynamics::cr3bp_system("earth-moon").mu);
-  EXPECT_EQ(s.family, "halo");
-  EXPECT_EQ(s.point, propagation::LibrationPoint::L2);
-  EXPECT_EQ(s.branch, propagation::HaloBranch::Southern);
-  EXPECT_EQ(s.fixed, propagation::FixedQuantity::Jacobi);
+  EXPECT_EQ(q.family, propagation::OrbitFamily::Halo);
+  EXPECT_EQ(q.point, propagation::LibrationPoint::L2);
+  EXPECT_EQ(q.branch, propagation::HaloBranch::Southern);
+  EXPECT_EQ(q.fixed, propagation::FixedQuantity::Jacobi);
   EXPECT_EQ(s.fixed_key, "jacobi_constant");
-  EXPECT_EQ(s.value, 3.05);
-  EXPECT_EQ(s.occurrence, 2);
-  EXPECT_EQ(s.samples, 123);
+  EXPECT_EQ(q.value, 3.05);
+  EXPECT_EQ(q.occurrence, 2);
+  EXPECT_EQ(q.samples, 123);
   const propagation::CorrectorOptions dc;
-  EXPECT_EQ(s.corrector.tolerance, dc.tolerance);  // tolerance_nd left out
-  EXPECT_EQ(s.corrector.max_iterations, dc.max_iterations);
-  const auto q = parse(
+  EXPECT_EQ(q.corrector.tolerance, dc.tolerance);  // tolerance_nd left out
+  EXPECT_EQ(q.corrector.max_iterations, dc.max_iterations);
+  const auto r = parse(
       "name: d\nproblem: periodic_orbit\nsystem: earth-moon\nfamily: dro\n"
       "x0_nd: 1.1\ntolerance_nd: 1.0e-9\n");
-  const auto t = io::parse_periodic_orbit(q.root(), q.epoch);
-  EXPECT_EQ(t.fixed, propagation::FixedQuantity::X0);
-  EXPECT_EQ(t.value, 1.1);
-  EXPECT_EQ(t.corrector.tolerance, 1e-9);
+  const auto t = io::parse_periodic_orbit(r.root(), r.epoch);
+  EXPECT_EQ(t.request.family, propagation::OrbitFamily::Dro);
+  EXPECT_EQ(t.request.fixed, propagation::FixedQuantity::X0);
+  EXPECT_EQ(t.request.value, 1.1);
+  EXPECT_EQ(t.request.corrector.tolerance, 1e-9);
+  // occurrence and samples left out: the library's request
+  EXPECT_EQ(t.request.occurrence, propagation::FamilyMemberRequest{}.occurrence);
+  EXPECT_EQ(t.request.samples, propagation::FamilyMemberRequest{}.samples);
 }
 
 TEST(KindSpecs, PoweredDescent) {

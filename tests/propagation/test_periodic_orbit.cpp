@@ -556,3 +556,32 @@ TEST(PeriodicOrbit, MonodromyEigenvalues) {
   std::sort(got.begin(), got.end());
   EXPECT_EQ(got, (std::vector<double>{-1.0, -1.0, 0.25, 1.0, 1.0, 4.0}));
 }
+
+// The periodic_orbit kind's one solve: the member from the built-in start, one period sampled
+// and the monodromy's eigenvalues. Catalog L1 Lyapunov (kL1Lyapunov) selected by its x0.
+TEST(PeriodicOrbit, FamilyMemberReportOfTheCatalogL1Lyapunov) {
+  const auto& e = kL1Lyapunov;
+  tp::FamilyMemberRequest q;
+  q.family = tp::OrbitFamily::Lyapunov;
+  q.point = tp::LibrationPoint::L1;
+  q.fixed = tp::FixedQuantity::X0;
+  q.value = e.x;
+  q.samples = 50;
+  const auto r = tp::family_member_report(kMu, q);
+  ASSERT_TRUE(r.found) << r.message;
+  EXPECT_NEAR(r.orbit.period, e.period, 1e-8);
+  EXPECT_NEAR(r.orbit.x0[4], e.vy, 1e-8);
+  ASSERT_EQ(r.samples.t.size(), 51U);
+  EXPECT_DOUBLE_EQ(r.samples.t.back(), r.orbit.period);
+  EXPECT_LT(r.samples.closure, 1e-9);
+  double lmax = 0.0;
+  for (const auto& l : r.eigenvalues) lmax = std::max(lmax, std::abs(l));
+  EXPECT_NEAR(0.5 * (lmax + 1.0 / lmax), e.stability, 1e-5 * e.stability);
+  EXPECT_EQ(tp::to_string(q.family), "lyapunov");
+  // a member the corrector cannot reach is reported, not thrown
+  q.corrector.max_iterations = 1;
+  q.corrector.tolerance = 1e-14;
+  const auto bad = tp::family_member_report(kMu, q);
+  EXPECT_FALSE(bad.found);
+  EXPECT_FALSE(bad.message.empty());
+}

@@ -38,16 +38,10 @@ MultiburnSpec parse_multiburn(const ScenarioNode& root, const Epoch& epoch);
 // ---- periodic_orbit --------------------------------------------------------------------------
 struct PeriodicOrbitSpec {
   dynamics::Cr3bpSystem system;
-  std::string family;  ///< lyapunov | halo | dro
-  propagation::LibrationPoint point = propagation::LibrationPoint::L1;
-  propagation::HaloBranch branch = propagation::HaloBranch::Northern;
-  propagation::FixedQuantity fixed = propagation::FixedQuantity::X0;
-  double value = 0.0;
-  std::string fixed_key;  ///< the scenario key that gave `value` (x0_nd, jacobi_constant, ...)
-  int occurrence = 1;
-  int samples = 400;
-  /// The corrector's settings: the library's, tolerance from tolerance_nd.
-  propagation::CorrectorOptions corrector;
+  /// Which member; the library's FamilyMemberRequest defaults for occurrence, samples and the
+  /// corrector (tolerance from tolerance_nd).
+  propagation::FamilyMemberRequest request;
+  std::string fixed_key;  ///< the scenario key that gave request.value (x0_nd, jacobi_constant..)
   Epoch epoch;  ///< the scenario's epoch (J2000 when it has none): t = 0 of trajectory.oem
 };
 PeriodicOrbitSpec parse_periodic_orbit(const ScenarioNode& root, const Epoch& epoch);

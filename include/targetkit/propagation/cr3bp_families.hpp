@@ -18,7 +18,10 @@
 /// the bifurcation, DRO close to P2): values that repeat along a family (C and z0 of the L2 halos
 /// on both sides of their extrema) select each member that has them. Nondimensional CR3BP units
 /// throughout (see periodic_orbit.hpp).
+#include <array>
+#include <complex>
 #include <optional>
+#include <string>
 
 #include "targetkit/propagation/periodic_orbit.hpp"
 
@@ -76,5 +79,37 @@ PeriodicOrbitGuess lyapunov_linear_guess(double mu, LibrationPoint point, double
 /// @throws NumericalError if no crossing is found
 PeriodicOrbit halo_bifurcation(double mu, LibrationPoint point,
                                const CorrectorOptions& options = {});
+
+/// The named families, as the periodic_orbit kind names them.
+enum class OrbitFamily { Lyapunov, Halo, Dro };
+/// "lyapunov", "halo", "dro".
+std::string to_string(OrbitFamily family);
+
+/// Which member of which family: the periodic_orbit kind's problem (docs/scenarios.md).
+struct FamilyMemberRequest {
+  OrbitFamily family = OrbitFamily::Lyapunov;
+  LibrationPoint point = LibrationPoint::L1;  ///< Lyapunov and halo
+  HaloBranch branch = HaloBranch::Northern;   ///< halo
+  FixedQuantity fixed = FixedQuantity::X0;
+  double value = 0.0;  ///< of the fixed quantity (nondimensional)
+  int occurrence = 1;  ///< which passage of `value` along the family
+  CorrectorOptions corrector;
+  int samples = 400;  ///< steps of the period sampled (sample_periodic_orbit)
+};
+
+/// A family member and what the periodic_orbit kind reports of it.
+struct FamilyMemberReport {
+  bool found = false;   ///< false: the correction or continuation failed (message says why)
+  std::string message;  ///< the NumericalError's text when not found
+  PeriodicOrbit orbit;
+  PeriodicOrbitSamples samples;                     ///< one period in the rotating frame
+  std::array<std::complex<double>, 6> eigenvalues;  ///< of the monodromy matrix
+};
+
+/// Finds the member (correct_lyapunov, correct_halo or correct_dro from the built-in start),
+/// then samples one period and takes the monodromy's eigenvalues.
+/// @throws InputError for a bad request; NumericalError if sampling the found orbit fails
+/// (a member not found is reported, not thrown).
+FamilyMemberReport family_member_report(double mu, const FamilyMemberRequest& request);
 
 }  // namespace targetkit::propagation
