@@ -16,6 +16,7 @@
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/flight_angles.hpp"
 #include "targetkit/descent/problem.hpp"
+#include "targetkit/descent/report.hpp"
 #include "targetkit/io/kind_specs.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/sim/guidance.hpp"
@@ -69,58 +70,22 @@ json solution_json(const descent::DescentSolution& s) {
           {"dual_iterations", s.dual_iterations}};
 }
 
-// The powered descent as one maneuver: from the start for the time of flight, ΔV = the
-// performance index (the integral of the thrust acceleration, eq 2). A steered burn has no
-// single direction: dv_vector is zero in frame "none".
-ManeuverRecord descent_maneuver(double time_of_flight_s, double performance_index_mps,
-                                double propellant_kg) {
-  ManeuverRecord m;
-  m.name = "powered descent";
-  m.start_epoch = Epoch::from_tdb_seconds(0.0);
-  m.duration_s = time_of_flight_s;
-  m.dv_mps = performance_index_mps;
-  m.dv_frame = "none";
-  m.propellant_kg = propellant_kg;
-  return m;
-}
+using descent::descent_maneuver;
 
 class PoweredDescentRun final : public ProblemRun {
  public:
   explicit PoweredDescentRun(PoweredDescentSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext&) override {
     RunOutput out;
-    const descent::DescentSolution sol = descent::solve_constant_acceleration(s_.problem);
+    auto rep = descent::solve_powered_descent(s_.problem, s_.samples);
+    const descent::DescentSolution& sol = rep.solution;
     out.block = solution_json(sol);
     out.block["frame"] = "topocentric (X east, Y north, Z up), flat, uniform gravity";
     out.block["gravity_mps2"] = vec(s_.problem.gravity);
     out.block["thrust_accel_mps2"] = s_.problem.accel.max;
-    auto& r = out.result;
-    if (!sol.ok()) {
-      r.status = SolveStatus::Infeasible;
-      r.message = fmt::format("infeasible: {}", descent::to_string(sol.reason));
-      return out;
-    }
-    r.status = SolveStatus::Converged;
-    r.iterations = sol.function_evaluations + sol.dual_iterations;
-    r.message = fmt::format(
-        "constant thrust acceleration {} m/s^2: time of flight {:.4f} s, "
-        "performance index {:.4f} m/s{}",
-        s_.problem.accel.max, sol.time_of_flight, sol.performance_index,
-        sol.passes_below_surface ? " (the arc passes below the surface)" : "");
-    r.trajectory.columns = descent::flat_sample_columns();
-    for (const auto& smp : descent::flat_samples(sol, s_.samples)) {
-      r.trajectory.rows.push_back(descent::to_row(smp));
-    }
-    const auto fin = sol.state_at(sol.time_of_flight);
-    r.constraints.push_back({"final_position_miss_m", sol.position_miss, 0.0, 1e-3,
-                             sol.position_miss <= 1e-3, "upper_bound"});
-    r.constraints.push_back({"final_velocity_miss_mps", sol.velocity_miss, 0.0, 1e-5,
-                             sol.velocity_miss <= 1e-5, "upper_bound"});
-    // The optimum of the flat problem may dip below the surface on its way (a trajectory no
-    // vehicle can fly): the lowest Z of the arc against surface_z_m.
-    r.constraints.push_back({"minimum_z_m", sol.min_z, s_.problem.surface_z, 0.0,
-                             !sol.passes_below_surface, "lower_bound"});
-    r.maneuvers.push_back(descent_maneuver(sol.time_of_flight, sol.performance_index, 0.0));
+    out.result = std::move(rep.result);
+    if (!sol.ok()) return out;
+    const auto& fin = rep.final_state;
     out.block["final_position_m"] = vec(fin.position);
     out.block["final_velocity_mps"] = vec(fin.velocity);
     out.summary.push_back(fmt::format("time of flight {:.4f} s  (bracket [{:.3f}, {:.3f}] s)",

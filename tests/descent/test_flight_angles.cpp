@@ -8,6 +8,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/flight_angles.hpp"
+#include "targetkit/descent/report.hpp"
 
 using namespace targetkit;
 using namespace targetkit::descent;
@@ -79,6 +80,39 @@ TEST(FlightAngles, FlatSamplesOfTheTable1Descent) {
   EXPECT_EQ(row[9], samples[2].angle_of_attack_deg);
   EXPECT_EQ(row[14], samples[2].velocity_mps.z());
   EXPECT_THROW(flat_samples(sol, 1), InputError);
+}
+
+}  // namespace
+
+namespace {
+
+// The powered_descent kind's solve and report: Table 1 state (east range as printed), Table 2
+// target, Table 3 gravity and thrust acceleration.
+TEST(PoweredDescentReport, Table1DescentAndAnInfeasibleOne) {
+  const auto p = descent_cases::table1();
+  const auto rep = solve_powered_descent(p, 21);
+  ASSERT_TRUE(rep.solution.ok());
+  const auto& r = rep.result;
+  EXPECT_EQ(r.status, SolveStatus::Converged);
+  EXPECT_EQ(r.iterations, rep.solution.function_evaluations + rep.solution.dual_iterations);
+  EXPECT_EQ(r.trajectory.rows.size(), 21U);
+  EXPECT_EQ(r.trajectory.columns, flat_sample_columns());
+  ASSERT_EQ(r.constraints.size(), 3U);
+  for (const auto& c : r.constraints) EXPECT_TRUE(c.satisfied) << c.name;
+  EXPECT_EQ(r.constraints[2].target, p.surface_z);
+  ASSERT_EQ(r.maneuvers.size(), 1U);
+  EXPECT_EQ(r.maneuvers[0].duration_s, rep.solution.time_of_flight);
+  EXPECT_EQ(r.maneuvers[0].dv_mps, rep.solution.performance_index);
+  EXPECT_LT((rep.final_state.position - p.target_position).norm(), 1e-3);
+  EXPECT_LT((rep.final_state.velocity - p.target_velocity).norm(), 1e-5);
+  // a thrust acceleration below lunar gravity cannot stop the descent
+  auto weak = p;
+  weak.accel = {1.0, 1.0};
+  const auto bad = solve_powered_descent(weak, 21);
+  EXPECT_EQ(bad.result.status, SolveStatus::Infeasible);
+  EXPECT_EQ(bad.result.message.rfind("infeasible: ", 0), 0U) << bad.result.message;
+  EXPECT_TRUE(bad.result.trajectory.rows.empty());
+  EXPECT_TRUE(bad.result.maneuvers.empty());
 }
 
 }  // namespace
