@@ -14,7 +14,10 @@
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/descent/constant_accel.hpp"
+#include "targetkit/descent/flight_angles.hpp"
 #include "targetkit/descent/problem.hpp"
+#include "targetkit/descent/report.hpp"
+#include "targetkit/io/kind_specs.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/sim/guidance.hpp"
 #include "targetkit/sim/landing.hpp"
@@ -37,61 +40,6 @@ json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 // ---------------------------------------------------------------------------------------
 // powered_descent
-
-struct PoweredDescentSpec {
-  descent::DescentProblem problem;
-  int samples = 201;
-};
-
-const std::vector<std::string>& descent_columns() {
-  static const std::vector<std::string> c = {"t_s",
-                                             "east_m",
-                                             "north_m",
-                                             "altitude_m",
-                                             "range_m",
-                                             "speed_mps",
-                                             "flight_path_angle_deg",
-                                             "thrust_pitch_deg",
-                                             "thrust_azimuth_deg",
-                                             "angle_of_attack_deg",
-                                             "time_to_go_s",
-                                             "thrust_accel_mps2",
-                                             "vx_mps",
-                                             "vy_mps",
-                                             "vz_mps"};
-  return c;
-}
-
-/// Flight-path, thrust pitch / azimuth and angle of attack in the flat frame (Z up).
-std::vector<double> flat_row(double t, const Vec3& r, const Vec3& v, const Vec3& a, double tgo) {
-  auto pitch = [](const Vec3& d) {
-    return std::atan2(d.z(), std::hypot(d.x(), d.y())) * kRadToDeg;
-  };
-  auto azimuth = [](const Vec3& d) {
-    if (std::hypot(d.x(), d.y()) == 0.0) return 0.0;
-    double az = std::atan2(d.x(), d.y()) * kRadToDeg;
-    return az < 0.0 ? az + 360.0 : az;
-  };
-  double aoa = 0.0;
-  if (a.norm() > 0.0 && v.norm() > 0.0) {
-    aoa = std::acos(std::clamp(-a.dot(v) / (a.norm() * v.norm()), -1.0, 1.0)) * kRadToDeg;
-  }
-  return {t,
-          r.x(),
-          r.y(),
-          r.z(),
-          std::hypot(r.x(), r.y()),
-          v.norm(),
-          v.norm() > 0.0 ? pitch(v) : 0.0,
-          a.norm() > 0.0 ? pitch(a) : 0.0,
-          a.norm() > 0.0 ? azimuth(a) : 0.0,
-          aoa,
-          tgo,
-          a.norm(),
-          v.x(),
-          v.y(),
-          v.z()};
-}
 
 json solution_json(const descent::DescentSolution& s) {
   json phases = json::array();
@@ -122,61 +70,22 @@ json solution_json(const descent::DescentSolution& s) {
           {"dual_iterations", s.dual_iterations}};
 }
 
-// The powered descent as one maneuver: from the start for the time of flight, ΔV = the
-// performance index (the integral of the thrust acceleration, eq 2). A steered burn has no
-// single direction: dv_vector is zero in frame "none".
-ManeuverRecord descent_maneuver(double time_of_flight_s, double performance_index_mps,
-                                double propellant_kg) {
-  ManeuverRecord m;
-  m.name = "powered descent";
-  m.start_epoch = Epoch::from_tdb_seconds(0.0);
-  m.duration_s = time_of_flight_s;
-  m.dv_mps = performance_index_mps;
-  m.dv_frame = "none";
-  m.propellant_kg = propellant_kg;
-  return m;
-}
+using descent::descent_maneuver;
 
 class PoweredDescentRun final : public ProblemRun {
  public:
   explicit PoweredDescentRun(PoweredDescentSpec s) : s_(std::move(s)) {}
   RunOutput solve(const RunContext&) override {
     RunOutput out;
-    const descent::DescentSolution sol = descent::solve_constant_acceleration(s_.problem);
+    auto rep = descent::solve_powered_descent(s_.problem, s_.samples);
+    const descent::DescentSolution& sol = rep.solution;
     out.block = solution_json(sol);
     out.block["frame"] = "topocentric (X east, Y north, Z up), flat, uniform gravity";
     out.block["gravity_mps2"] = vec(s_.problem.gravity);
     out.block["thrust_accel_mps2"] = s_.problem.accel.max;
-    auto& r = out.result;
-    if (!sol.ok()) {
-      r.status = SolveStatus::Infeasible;
-      r.message = fmt::format("infeasible: {}", descent::to_string(sol.reason));
-      return out;
-    }
-    r.status = SolveStatus::Converged;
-    r.iterations = sol.function_evaluations + sol.dual_iterations;
-    r.message = fmt::format(
-        "constant thrust acceleration {} m/s^2: time of flight {:.4f} s, "
-        "performance index {:.4f} m/s{}",
-        s_.problem.accel.max, sol.time_of_flight, sol.performance_index,
-        sol.passes_below_surface ? " (the arc passes below the surface)" : "");
-    r.trajectory.columns = descent_columns();
-    for (int i = 0; i < s_.samples; ++i) {
-      const double t = sol.time_of_flight * i / (s_.samples - 1);
-      const auto smp = sol.state_at(t);
-      r.trajectory.rows.push_back(
-          flat_row(t, smp.position, smp.velocity, smp.thrust_accel, sol.time_of_flight - t));
-    }
-    const auto fin = sol.state_at(sol.time_of_flight);
-    r.constraints.push_back({"final_position_miss_m", sol.position_miss, 0.0, 1e-3,
-                             sol.position_miss <= 1e-3, "upper_bound"});
-    r.constraints.push_back({"final_velocity_miss_mps", sol.velocity_miss, 0.0, 1e-5,
-                             sol.velocity_miss <= 1e-5, "upper_bound"});
-    // The optimum of the flat problem may dip below the surface on its way (a trajectory no
-    // vehicle can fly): the lowest Z of the arc against surface_z_m.
-    r.constraints.push_back({"minimum_z_m", sol.min_z, s_.problem.surface_z, 0.0,
-                             !sol.passes_below_surface, "lower_bound"});
-    r.maneuvers.push_back(descent_maneuver(sol.time_of_flight, sol.performance_index, 0.0));
+    out.result = std::move(rep.result);
+    if (!sol.ok()) return out;
+    const auto& fin = rep.final_state;
     out.block["final_position_m"] = vec(fin.position);
     out.block["final_velocity_mps"] = vec(fin.velocity);
     out.summary.push_back(fmt::format("time of flight {:.4f} s  (bracket [{:.3f}, {:.3f}] s)",
@@ -206,7 +115,9 @@ Vec6 read_flat_state(const ScenarioNode& st) {
   return descent::topocentric_state(north, east, alt, speed, fpa * kDegToRad, az * kDegToRad);
 }
 
-std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const Epoch&) {
+}  // namespace
+
+PoweredDescentSpec parse_powered_descent(const ScenarioNode& root) {
   PoweredDescentSpec s;
   const Vec6 x = read_flat_state(root.child("initial_state"));
   s.problem.position = x.head<3>();
@@ -223,24 +134,17 @@ std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const
   s.problem.surface_z = root.number_or("surface_z_m", 0.0);
   s.samples = root.integer_or("samples", 201, 2, 100000);
   descent::validate(s.problem, true);
-  return std::make_unique<PoweredDescentRun>(s);
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_powered_descent(const ScenarioNode& root, const Epoch&) {
+  return std::make_unique<PoweredDescentRun>(parse_powered_descent(root));
 }
 
 // ---------------------------------------------------------------------------------------
 // landing_simulation / landing_monte_carlo: shared configuration
-
-struct LandingSpec {
-  sim::LandingConfig config;
-  bool divert = false;
-  double position_tol = 1.0, velocity_tol = 0.5;
-  double mass_kg = 0.0, isp_s = 0.0;
-  bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
-  bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
-  bool warm_start = false;     ///< guidance.warm_start: each call from the previous solution
-  // Monte Carlo only
-  sim::MonteCarloOptions mc;
-  std::size_t plot_runs = 100;
-};
 
 sim::LandingTarget read_target(const ScenarioNode& n, const sim::LandingTarget& d) {
   sim::LandingTarget t;
@@ -613,8 +517,14 @@ class LandingSimulationRun final : public ProblemRun {
   LandingSpec s_;
 };
 
+}  // namespace
+
+LandingSpec parse_landing_simulation(const ScenarioNode& root) { return read_landing(root); }
+
+namespace {
+
 std::unique_ptr<ProblemRun> load_landing_simulation(const ScenarioNode& root, const Epoch&) {
-  return std::make_unique<LandingSimulationRun>(read_landing(root));
+  return std::make_unique<LandingSimulationRun>(parse_landing_simulation(root));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -796,7 +706,9 @@ class LandingMonteCarloRun final : public ProblemRun {
   LandingSpec s_;
 };
 
-std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, const Epoch&) {
+}  // namespace
+
+LandingSpec parse_landing_monte_carlo(const ScenarioNode& root) {
   LandingSpec s = read_landing(root);
   const auto m = root.child("monte_carlo");
   s.mc.runs = static_cast<std::size_t>(m.integer_or("runs", 100, 1, 100000000));
@@ -816,7 +728,13 @@ std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, c
   s.mc.initial_mass_kg = s.mass_kg;
   s.mc.isp_s = s.isp_s;
   s.mc.progress_interval_s = 0.5;
-  return std::make_unique<LandingMonteCarloRun>(s);
+  return s;
+}
+
+namespace {
+
+std::unique_ptr<ProblemRun> load_landing_monte_carlo(const ScenarioNode& root, const Epoch&) {
+  return std::make_unique<LandingMonteCarloRun>(parse_landing_monte_carlo(root));
 }
 
 }  // namespace
