@@ -119,9 +119,9 @@ TEST(LevelOne, ReachesTargetAndAgreesWithLambert) {
 TEST(LevelOne, LineSearchReducesErrorMonotonically) {
   // With line search every accepted step lowers the error. The iterates are read by running
   // Level I for 1, 2, ... iterations (each run repeats the shorter one). From this far guess
-  // (8500 m/s on a 1500 s arc) the full Newton step raises the error at least once, so the
-  // same sequence without line search is not monotonic: the test fails if the line search is
-  // switched off or does nothing.
+  // (7000 m/s on a 3000 s arc) the full Newton step raises the error (12 200 km -> 29 100 km)
+  // and then oscillates, so the same sequence without line search is not monotonic: the test
+  // fails if the line search is switched off or does nothing.
   KeplerArcPropagator prop(kGm);
   const Vec3 r1(7000e3, 0, 0), r2(0, 7100e3, 300e3);
   PatchPoint from;
@@ -129,12 +129,12 @@ TEST(LevelOne, LineSearchReducesErrorMonotonically) {
   auto errors = [&](bool line_search) {
     std::vector<double> e;
     for (int k = 1; k <= 30; ++k) {
-      Vec3 v(0, 8500.0, 0);
+      Vec3 v(0, 7000.0, 0);
       Level1Options opt;
       opt.position_tolerance = 1e-2;
       opt.line_search = line_search;
       opt.max_iterations = k;
-      const auto rep = correct_arc(prop, from, v, 1500.0, r2, opt);
+      const auto rep = correct_arc(prop, from, v, 3000.0, r2, opt);
       if (k == 1) e.push_back(rep.initial_error);
       e.push_back(rep.final_error);
       if (rep.converged) break;
