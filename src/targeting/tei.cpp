@@ -49,36 +49,31 @@ struct ReturnConic {
   double residual = std::numeric_limits<double>::infinity();
 };
 
-// Earth orientation for the guess: the full ICRF -> ITRF rotation at the start of the TDB day
-// (days counted from J2000) holding t, moved to t by the Earth rotation angle rate only
-// (precession-nutation and polar motion change by < 1 arcsec per day, far below the accuracy of
-// a patched-conic guess). The value depends on t alone, never on which epochs were asked before
-// (a guess does not depend on which guesses its thread generated first); the last day's
-// reference rotation is remembered because the full rotation costs ~40 us.
-class FastEarthRotation {
- public:
+// Earth orientation for the guess: the full ICRF -> ITRF rotation at a reference epoch, moved
+// to nearby epochs by the Earth rotation angle rate only (precession-nutation and polar motion
+// change by < 1 arcsec per day, far below the accuracy of a patched-conic guess).
+struct FastEarthRotation {
+  EarthRotation ref;
+  double t_ref = 0.0;
+  bool set = false;
   EarthRotation at(double t) {
-    const double day = std::floor(t / 86400.0) * 86400.0;
-    if (!(day == t_ref_)) {
-      ref_ = earth_rotation(Epoch::from_tdb_seconds(day));
-      t_ref_ = day;
+    if (!set) {
+      ref = earth_rotation(Epoch::from_tdb_seconds(t));
+      t_ref = t;
+      set = true;
     }
-    const double era = ref_.earth_rotation_angle_rad + kEarthRotationAngleRate * (t - t_ref_);
+    const double era = ref.earth_rotation_angle_rad + kEarthRotationAngleRate * (t - t_ref);
     const double c = std::cos(era), s = std::sin(era);
     Mat3 r3;
     r3 << c, s, 0, -s, c, 0, 0, 0, 1;
     Mat3 wx;
     wx << 0, -kEarthRotationAngleRate, 0, kEarthRotationAngleRate, 0, 0, 0, 0, 0;
-    EarthRotation out = ref_;
+    EarthRotation out = ref;
     out.earth_rotation_angle_rad = era;
-    out.icrf_to_itrf = ref_.polar_motion * r3 * ref_.celestial_to_intermediate;
-    out.rate_term = ref_.polar_motion * wx * r3 * ref_.celestial_to_intermediate;
+    out.icrf_to_itrf = ref.polar_motion * r3 * ref.celestial_to_intermediate;
+    out.rate_term = ref.polar_motion * wx * r3 * ref.celestial_to_intermediate;
     return out;
   }
-
- private:
-  EarthRotation ref_;
-  double t_ref_ = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Earth-centred Lambert arc from the Moon's centre at t3 to an entry point at the target
@@ -86,7 +81,8 @@ class FastEarthRotation {
 bool return_residual(const TeiMission& m, const Ephemeris& /*eph*/, double t3, const Vec3& r_start,
                      double lat, double tof, ReturnConic& out, Vec2& res) {
   if (!(std::abs(lat) < 1.4) || !(tof > 0.25 * 86400.0)) return false;
-  static thread_local FastEarthRotation fast;  // a memo: at(t) is a function of t alone
+  static thread_local FastEarthRotation fast;
+  if (fast.set && std::abs(t3 + tof - fast.t_ref) > 20.0 * 86400.0) fast.set = false;
   const EarthRotation rot = fast.at(t3 + tof);
   const Vec3 r_itrf = geodetic_to_itrf({m.entry.longitude_rad, lat, m.entry.altitude_m});
   const Vec3 r_entry = rot.icrf_to_itrf.transpose() * r_itrf;

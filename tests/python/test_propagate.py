@@ -28,9 +28,10 @@ def assert_cli_final(block, r):
 
 
 def test_ephemeris_model_is_the_clis_lunar_orbit(tmp_path):
-    # one leg (samples=1): the whole day in one propagation, as propagate() does it
-    code, doc, _, out = run_cli([scenario("lunar-orbit-propagate.yaml"), "--set", "samples=1"],
-                                tmp_path)
+    # the whole day in one propagation, as propagate() does it; propagate() evaluates the
+    # ephemeris directly, the CLI through its Hermite cache unless told not to
+    code, doc, _, out = run_cli([scenario("lunar-orbit-propagate.yaml"), "--set", "samples=1",
+                                 "--set", "model.ephemeris_cache_step_s=0"], tmp_path)
     assert code == 0, out
     r = targetkit.propagate(np.concatenate([LUNAR_R_KM * 1000.0, LUNAR_V_KMPS * 1000.0]), 86400.0,
                             model="ephemeris", central_body="moon", third_bodies=["earth", "sun"],
