@@ -119,7 +119,10 @@ TEST(Spk, TypeThreeSegmentsCarryTheirOwnVelocity) {
 std::vector<std::string> run_jplephem(const std::string& kernel, const std::vector<double>& t) {
   const std::string py = "/usr/bin/python3";
   const std::string script = std::string(TK_SOURCE_DIR) + "/tests/ephemeris/spk_jplephem.py";
-  const std::string out = (fs::temp_directory_path() / "tk_spk_jplephem.txt").string();
+  // One output file per kernel and process: ctest runs the type 2 and type 3 cases at once.
+  const std::string out = (fs::temp_directory_path() / (fs::path(kernel).stem().string() + "-" +
+                                                        std::to_string(getpid()) + ".jplephem.txt"))
+                              .string();
   std::vector<std::string> args = {py, script, kernel};
   for (double x : t) {
     std::ostringstream s;
@@ -144,6 +147,8 @@ std::vector<std::string> run_jplephem(const std::string& kernel, const std::vect
   std::ifstream in(out);
   std::vector<std::string> lines;
   for (std::string l; std::getline(in, l);) lines.push_back(l);
+  in.close();
+  fs::remove(out);
   fs::remove(out);
   return lines;
 }
