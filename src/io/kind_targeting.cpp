@@ -635,6 +635,13 @@ class CustomRun final : public ProblemRun {
     auto& b = out.block;
     b["case"] = "custom";
     b["model"] = sol.model_description;
+    if (cr3bp) {  // the system the dimensional rows are in (the figures draw L1..L5 from it)
+      const auto& sys = spec_.model.system;
+      b["system"] = {{"length_km", sys.length_m / 1000.0},
+                     {"time_days", sys.time_s / 86400.0},
+                     {"mu", sys.mu},
+                     {"velocity_mps", sys.velocity_mps()}};
+    }
     b["patch_points"] = sol.solved.points.size();
     b["iterations"] = out.result.iterations;
     b["delta_v_sum_mps"] = out.result.total_dv_mps();
