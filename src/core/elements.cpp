@@ -25,13 +25,6 @@ std::string num(double v) {
   return buf;
 }
 
-double wrap_2pi(double a) {
-  double w = std::fmod(a, kTwoPi);
-  if (w < 0.0) w += kTwoPi;
-  if (w >= kTwoPi) w = 0.0;
-  return w;
-}
-
 void check_finite(const char* fn, const Vec6& x) {
   if (!x.allFinite())
     throw InputError(std::string(fn) + ": state must be finite, got (" + num(x(0)) + ", " +
@@ -329,6 +322,20 @@ MatN<6, 7> icrf_to_entry_jacobian(const Vec6& x, const EarthRotation& rot, Entry
 MatN<6, 7> icrf_to_entry_jacobian(const Vec6& x, const Epoch& epoch, EntryVelocity kind,
                                   const EarthOrientation& eop) {
   return icrf_to_entry_jacobian(x, earth_rotation(epoch, eop), kind);
+}
+
+double wrap_pi(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a <= -kPi) a += kTwoPi;
+  if (a > kPi) a -= kTwoPi;
+  return a;
+}
+
+double wrap_2pi(double a) {
+  double w = std::fmod(a, kTwoPi);
+  if (w < 0.0) w += kTwoPi;
+  if (w >= kTwoPi) w = 0.0;
+  return w;
 }
 
 }  // namespace targetkit

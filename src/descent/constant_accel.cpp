@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/descent/bounds.hpp"
 #include "targetkit/descent/minimum_time.hpp"
 #include "targetkit/descent/polynomial.hpp"
@@ -13,13 +15,7 @@ namespace targetkit::descent {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap_angle(double a) {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a < -kPi) a += 2.0 * kPi;
-  return a;
-}
+using constants::kPi;
 
 /// ln[(SS + rho tau + Phi)/(1 + Phi)] without cancellation when Phi or rho tau + Phi is
 /// negative (both factors rationalized with 1 - Phi^2 = sin^2(theta_CV - theta_CR)).
@@ -107,7 +103,7 @@ SectionXEvaluation evaluate_section_x(const Vec3& r0, const Vec3& v0, const Vec3
       double thcr = std::atan2(num, den);
       double sd = std::sin(thR - thcr);
       if (sd * s < 0.0) {
-        thcr = wrap_angle(thcr + kPi);
+        thcr = wrap_pi(thcr + kPi);
         sd = -sd;
       }
       if (sd == 0.0) continue;
@@ -207,16 +203,15 @@ DescentSolution build_from_candidate(const Ctx& ctx, double tau, const SectionXC
 }
 
 double candidate_distance(const SectionXCandidate& x, const SectionXCandidate& y) {
-  return std::abs(wrap_angle(x.theta_cv - y.theta_cv)) +
-         std::abs(wrap_angle(x.theta_cr - y.theta_cr));
+  return std::abs(wrap_pi(x.theta_cv - y.theta_cv)) + std::abs(wrap_pi(x.theta_cr - y.theta_cr));
 }
 
 int nearest_candidate(const SectionXEvaluation& e, double theta_cv, double theta_cr) {
   int best = -1;
   double bd = 1e300;
   for (int i = 0; i < e.count; ++i) {
-    const double d = std::abs(wrap_angle(e.candidates[i].theta_cv - theta_cv)) +
-                     std::abs(wrap_angle(e.candidates[i].theta_cr - theta_cr));
+    const double d = std::abs(wrap_pi(e.candidates[i].theta_cv - theta_cv)) +
+                     std::abs(wrap_pi(e.candidates[i].theta_cr - theta_cr));
     if (d < bd) {
       bd = d;
       best = i;
@@ -233,8 +228,7 @@ bool refine_branch(Ctx& ctx, double ta, SectionXCandidate ca, double tb, Section
   int side = 0;
   const double width0 = tb - ta;
   auto dist = [](const SectionXCandidate& x, const SectionXCandidate& y) {
-    return std::abs(wrap_angle(x.theta_cv - y.theta_cv)) +
-           std::abs(wrap_angle(x.theta_cr - y.theta_cr));
+    return std::abs(wrap_pi(x.theta_cv - y.theta_cv)) + std::abs(wrap_pi(x.theta_cr - y.theta_cr));
   };
   for (int it = 0; it < 80; ++it) {
     // A branch that ends inside the bracket (quartic roots merging) shows as endpoints that
@@ -243,8 +237,8 @@ bool refine_branch(Ctx& ctx, double ta, SectionXCandidate ca, double tb, Section
     double t = (ta * fb - tb * fa) / (fb - fa);
     if (!(t > ta && t < tb)) t = 0.5 * (ta + tb);
     const double frac = (t - ta) / (tb - ta);
-    const double pcv = ca.theta_cv + wrap_angle(cb.theta_cv - ca.theta_cv) * frac;
-    const double pcr = ca.theta_cr + wrap_angle(cb.theta_cr - ca.theta_cr) * frac;
+    const double pcv = ca.theta_cv + wrap_pi(cb.theta_cv - ca.theta_cv) * frac;
+    const double pcr = ca.theta_cr + wrap_pi(cb.theta_cr - ca.theta_cr) * frac;
     const SectionXEvaluation e = ctx.eval(t);
     const int k = nearest_candidate(e, pcv, pcr);
     if (k < 0) return false;

@@ -291,7 +291,7 @@ MultiburnSpec parse_multiburn(const ScenarioNode& root, const Epoch& epoch) {
     o.penalty_k = opt->integer_or("penalty_k", o.penalty_k, 1, 100001);
     if (o.penalty_k % 2 == 0) opt->fail("penalty_k", "must be odd (eq A1)");
     o.direction_tolerance_rad = opt->number_or("direction_tolerance_rad", o.direction_tolerance_rad,
-                                               Range{0.0, M_PI, true, false});
+                                               Range{0.0, constants::kPi, true, false});
     o.geodesic_acceleration = opt->boolean_or("geodesic_acceleration", o.geodesic_acceleration);
   }
   // The solver's own check that needs more than one key, made here so that check rejects what

@@ -570,7 +570,7 @@ LowThrustSpec parse_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoc
     o.bridge_arcs = gs->integer_or("bridge_arcs", o.bridge_arcs, 1, 1000);
     o.bridge_time = gs->number_or("bridge_time_nd", o.bridge_time, Range::positive());
     o.initial_gamma =
-        gs->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
+        gs->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, constants::kPi, true, true});
   }
   read_cr3bp_case_solver(root, o.targeter);
   int samples = 20;
@@ -1325,7 +1325,7 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
     o.transfer_arcs = g->integer_or("transfer_arcs", o.transfer_arcs, 1, 200);
     o.dro_arcs = g->integer_or("dro_arcs", o.dro_arcs, 1, 200);
     o.initial_gamma =
-        g->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, M_PI, true, true});
+        g->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, constants::kPi, true, true});
   }
   if (auto s = read_cr3bp_case_solver(root, o.targeter)) {
     o.apse_tolerance_deg =

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/jet.hpp"
 
@@ -84,7 +85,7 @@ double solve_chi(double mu, double r0, double sig0, double alpha, double dt) {
     double step = F / dF;
     // Keep the elliptic iteration inside one period's worth of change (Newton safeguard).
     if (alpha > 1e-12) {
-      const double lim = 2.0 * M_PI / std::sqrt(alpha);
+      const double lim = 2.0 * constants::kPi / std::sqrt(alpha);
       if (std::abs(step) > lim) step = step > 0 ? lim : -lim;
     }
     chi -= step;

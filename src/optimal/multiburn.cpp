@@ -11,6 +11,7 @@
 #include <tuple>
 
 #include "multiburn_internal.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
@@ -80,7 +81,7 @@ Vec6 spherical_to_cartesian(const SphericalState& s) {
     throw InputError(
         fmt::format("spherical_to_cartesian: speed_mps must be > 0, got {}", s.speed_mps));
   }
-  const double d2r = M_PI / 180.0;
+  const double d2r = constants::kPi / 180.0;
   const double ra = s.right_ascension_deg * d2r, de = s.declination_deg * d2r;
   const double ga = s.flight_path_angle_deg * d2r, az = s.azimuth_deg * d2r;
   const Vec3 up(std::cos(de) * std::cos(ra), std::cos(de) * std::sin(ra), std::sin(de));
@@ -102,7 +103,7 @@ double impulsive_hohmann_plane_change(double mu, double r1, double r2, double di
   const double vc1 = std::sqrt(mu / r1), vc2 = std::sqrt(mu / r2);
   const double vp = std::sqrt(mu * (2.0 / r1 - 1.0 / a));  // vis-viva
   const double va = std::sqrt(mu * (2.0 / r2 - 1.0 / a));
-  const double d2r = M_PI / 180.0;
+  const double d2r = constants::kPi / 180.0;
   auto total = [&](double s) {
     const double dv1 = std::sqrt(vc1 * vc1 + vp * vp - 2.0 * vc1 * vp * std::cos(s * d2r));
     const double dv2 =
@@ -532,7 +533,7 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
 
 double inclination_deg(const Vec6& x) {
   const Vec3 h = x.head<3>().cross(x.tail<3>());
-  return std::acos(std::clamp(h.z() / h.norm(), -1.0, 1.0)) * 180.0 / M_PI;
+  return std::acos(std::clamp(h.z() / h.norm(), -1.0, 1.0)) * 180.0 / constants::kPi;
 }
 
 // Burns and intermediate orbits of the trajectory at alpha (SI report).

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "multiburn_internal.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
@@ -398,7 +399,7 @@ EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options)
       return E - e * std::sin(E);
     };
     double dM = mean_anomaly(nu_f) - mean_anomaly(nu_f - theta);
-    dM = std::remainder(dM, 2.0 * M_PI);
+    dM = std::remainder(dM, 2.0 * constants::kPi);
     dt = dM * std::sqrt(a * a * a);
   } else {
     dt = theta * rf.norm() / vf.norm();

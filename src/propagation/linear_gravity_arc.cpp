@@ -7,6 +7,7 @@
 #include <mutex>
 #include <vector>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 
 namespace targetkit::propagation {
@@ -24,7 +25,7 @@ GaussRule make_gauss_rule(int n) {
   rule.x.resize(n);
   rule.w.resize(n);
   for (int i = 0; i < n; ++i) {
-    double x = std::cos(M_PI * (i + 0.75) / (n + 0.5));
+    double x = std::cos(constants::kPi * (i + 0.75) / (n + 0.5));
     double dp = 0.0;
     for (int it = 0; it < 100; ++it) {
       double p0 = 1.0, p1 = x;

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "targetkit/core/body.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
@@ -116,7 +117,7 @@ void validate(const DroMissionOptions& o) {
         std::pair{"dro_arcs", o.dro_arcs}}) {
     require(n >= 1 && n <= 200, name, fmt::format("must be in [1, 200], got {}", n));
   }
-  require(o.initial_gamma > 0.0 && o.initial_gamma < M_PI, "initial_gamma",
+  require(o.initial_gamma > 0.0 && o.initial_gamma < constants::kPi, "initial_gamma",
           fmt::format("must be in (0, pi), got {}", o.initial_gamma));
   require(o.apse_tolerance_deg > 0.0 && o.apse_tolerance_deg < 1.0, "apse_tolerance_deg",
           fmt::format("must be in (0, 1) deg, got {}", o.apse_tolerance_deg));
@@ -316,7 +317,7 @@ DroImpulsiveReference build_dro_reference(const DroMissionOptions& o) {
   fv.outgoing = true;
   fv.tolerance = o.targeter.velocity_tolerance;
   spec.constraints.push_back(fv);
-  const double sin_fpa = std::sin(o.apse_tolerance_deg * M_PI / 180.0);
+  const double sin_fpa = std::sin(o.apse_tolerance_deg * constants::kPi / 180.0);
   for (const int k : {ref.events.opf, ref.events.rpf}) {
     const auto& p = spec.points[static_cast<std::size_t>(k)];
     CustomConstraintSpec apse;
@@ -542,7 +543,7 @@ std::vector<std::string> refine_burn_arcs(CustomProblemSpec& spec, const ArcProp
     if ((halve_all || turn > max_turn) && burn >= 2.0 * min_arc) {
       cut_arc(spec, prop, k, pts[k].t + 0.5 * burn, "+");
       notes.push_back(fmt::format("{}: burn halved by a patch point (velocity turns {:.0f} deg)",
-                                  pts[k].name, turn * 180.0 / M_PI));
+                                  pts[k].name, turn * 180.0 / constants::kPi));
       --k;  // look at the first half again
       continue;
     }
@@ -772,8 +773,9 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       CustomProblemSpec refined_spec = out.problem;
       refined_spec.points = out.members.back().points;
       auto rnotes = simplify_arcs(refined_spec, min_arc);
-      const auto more = refine_burn_arcs(refined_spec, *prop, co.max_patch_points,
-                                         co.max_burn_turn_deg * M_PI / 180.0, min_arc, false);
+      const auto more =
+          refine_burn_arcs(refined_spec, *prop, co.max_patch_points,
+                           co.max_burn_turn_deg * constants::kPi / 180.0, min_arc, false);
       rnotes.insert(rnotes.end(), more.begin(), more.end());
       if (!rnotes.empty()) {
         out.problem.constraints = refined_spec.constraints;
@@ -803,7 +805,8 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     // Refine the last member's burn arcs and retry from a small step.
     CustomProblemSpec refined_spec = out.problem;
     refined_spec.points = out.members.back().points;
-    auto rnotes = refine_burn_arcs(refined_spec, *prop, co.max_patch_points, M_PI, min_arc, true);
+    auto rnotes =
+        refine_burn_arcs(refined_spec, *prop, co.max_patch_points, constants::kPi, min_arc, true);
     if (rnotes.empty()) {
       out.stop_reason = fmt::format(
           "at T_max {:.6g} N no step of at least {:.3g} % converged and no arc could be refined",

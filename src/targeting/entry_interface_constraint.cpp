@@ -5,16 +5,10 @@
 #include <cmath>
 
 #include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
 
 namespace targetkit::targeting {
-
-double wrap_angle(double a) {
-  a = std::fmod(a, constants::kTwoPi);
-  if (a <= -constants::kPi) a += constants::kTwoPi;
-  if (a > constants::kPi) a -= constants::kTwoPi;
-  return a;
-}
 
 EntryInterfaceConstraint::EntryInterfaceConstraint(int point, EntryTargets targets,
                                                    BodyTrack origin)
@@ -61,8 +55,8 @@ void EntryInterfaceConstraint::evaluate(const ConstraintContext& c, Eigen::Ref<V
   const EntryState e = icrf_to_entry(x, rot, targets_.velocity);
   const MatN<6, 7> j = icrf_to_entry_jacobian(x, rot, targets_.velocity);
   f[0] = e.altitude_m - targets_.altitude_m;
-  f[1] = wrap_angle(e.longitude_rad - targets_.longitude_rad);
-  f[2] = wrap_angle(e.azimuth_rad - targets_.azimuth_rad);
+  f[1] = wrap_pi(e.longitude_rad - targets_.longitude_rad);
+  f[2] = wrap_pi(e.azimuth_rad - targets_.azimuth_rad);
   f[3] = e.flight_path_angle_rad - targets_.flight_path_angle_rad;
   // Rows of the entry Jacobian in the order of F: altitude 0, longitude 1, azimuth 5, fpa 4.
   const int rows[4] = {0, 1, 5, 4};
@@ -96,7 +90,7 @@ std::vector<ConstraintRecord> EntryInterfaceConstraint::records(const Constraint
   const EntryState e = achieved(p);
   const double d = constants::kRadToDeg;
   const double at = targets_.angle_tolerance_rad * d;
-  auto wrap_near = [](double value, double target) { return target + wrap_angle(value - target); };
+  auto wrap_near = [](double value, double target) { return target + wrap_pi(value - target); };
   const double lon = wrap_near(e.longitude_rad, targets_.longitude_rad) * d;
   const double az = wrap_near(e.azimuth_rad, targets_.azimuth_rad) * d;
   return {

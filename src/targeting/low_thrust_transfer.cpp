@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/events.hpp"
@@ -126,7 +127,7 @@ void validate(const LowThrustTransferOptions& o) {
                       o.bridge_arcs));
   require(o.bridge_time > 0.0 && std::isfinite(o.bridge_time), "bridge_time",
           fmt::format("must be > 0, got {}", o.bridge_time));
-  require(o.initial_gamma > 0.0 && o.initial_gamma < M_PI, "initial_gamma",
+  require(o.initial_gamma > 0.0 && o.initial_gamma < constants::kPi, "initial_gamma",
           fmt::format("must be in (0, pi), got {}", o.initial_gamma));
 }
 

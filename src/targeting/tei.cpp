@@ -7,6 +7,7 @@
 #include <random>
 
 #include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/frames.hpp"
 #include "targetkit/core/geodesy.hpp"
@@ -91,7 +92,7 @@ bool return_residual(const TeiMission& m, const Ephemeris& /*eph*/, double t3, c
         propagation::solve_lambert_single(r_start, r_entry, tof, kGmEarth, true, 0, true);
     const EntryState es = icrf_to_entry(make_state(r_entry, lam.v2), rot, m.entry.velocity);
     res[0] = es.flight_path_angle_rad - m.entry.flight_path_angle_rad;
-    res[1] = wrap_angle(es.azimuth_rad - m.entry.azimuth_rad);
+    res[1] = wrap_pi(es.azimuth_rad - m.entry.azimuth_rad);
     out.latitude = lat;
     out.tof = tof;
     out.r_start = r_start;
@@ -750,8 +751,8 @@ TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
   const auto& e = out.achieved;
   constexpr double kDeg = constants::kDegToRad;
   out.altitude_error_m = e.altitude_m - m.entry.altitude_m;
-  out.longitude_error_deg = wrap_angle(e.longitude_rad - m.entry.longitude_rad) / kDeg;
-  out.azimuth_error_deg = wrap_angle(e.azimuth_rad - m.entry.azimuth_rad) / kDeg;
+  out.longitude_error_deg = wrap_pi(e.longitude_rad - m.entry.longitude_rad) / kDeg;
+  out.azimuth_error_deg = wrap_pi(e.azimuth_rad - m.entry.azimuth_rad) / kDeg;
   out.flight_path_angle_error_deg =
       (e.flight_path_angle_rad - m.entry.flight_path_angle_rad) / kDeg;
   return out;

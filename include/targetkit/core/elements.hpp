@@ -9,6 +9,11 @@
 
 namespace targetkit {
 
+/// Angle wrapped to (-pi, pi] [rad] (an angle difference).
+double wrap_pi(double a);
+/// Angle wrapped to [0, 2 pi) [rad].
+double wrap_2pi(double a);
+
 /// Classical orbital elements of a conic (elliptic or hyperbolic; parabolic is not represented).
 /// Limits: equatorial orbits (sin i < 1e-11) have raan = 0 and argp measured from the x axis
 /// (longitude of periapsis); circular orbits (e < 1e-11) have argp = 0 and the true anomaly is

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/targeting/custom_problem.hpp"
@@ -49,10 +50,10 @@ struct DroMissionOptions {
   double max_leg_days = 12.0;          ///< longest DRI -> OPF and OPF -> perigee arcs searched
   int dro_extra_revolutions = 0;       ///< whole DRO revolutions added to the DRI -> DRD coast
   /// Arcs of each leg of the patch-point discretization.
-  int outbound_arcs = 6;               ///< departure -> OPF
-  int transfer_arcs = 6;               ///< OPF -> DRI
-  int dro_arcs = 6;                    ///< DRI -> DRD (per half revolution)
-  double initial_gamma = 0.45 * M_PI;  ///< throttle angle of the finite-burn guess
+  int outbound_arcs = 6;                         ///< departure -> OPF
+  int transfer_arcs = 6;                         ///< OPF -> DRI
+  int dro_arcs = 6;                              ///< DRI -> DRD (per half revolution)
+  double initial_gamma = 0.45 * constants::kPi;  ///< throttle angle of the finite-burn guess
   /// Apse tolerance as a flight-path angle (the row holds sin γ_fpa |ρ||v|) [deg].
   double apse_tolerance_deg = 0.001;
   TargeterOptions targeter = default_targeter_options();

@@ -49,7 +49,4 @@ class EntryInterfaceConstraint final : public Constraint {
   BodyTrack origin_;
 };
 
-/// Angle difference wrapped to (-pi, pi].
-double wrap_angle(double a);
-
 }  // namespace targetkit::targeting
