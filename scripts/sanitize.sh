@@ -2,7 +2,8 @@
 # The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (any report fails
 # its test): a Debug build at -O1 in build-sanitize/, without the benchmarks and the Python
 # module (a sanitized extension would need the runtime preloaded into python3). Run after
-# scripts/setup.sh (the packages). On 2 cores: about 25 min to build, 5 min to test.
+# scripts/setup.sh (the packages). Not yet part of the README's test command: see
+# docs/dependencies.md "Development tools" for its status.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-sanitize"

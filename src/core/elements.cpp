@@ -19,22 +19,18 @@ using constants::kTwoPi;
 constexpr double kSmall = 1e-11;      // circular / equatorial thresholds
 constexpr double kParabolic = 1e-10;  // |e - 1| below this is treated as parabolic
 
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 void check_finite(const char* fn, const Vec6& x) {
   if (!x.allFinite())
-    throw InputError(std::string(fn) + ": state must be finite, got (" + num(x(0)) + ", " +
-                     num(x(1)) + ", " + num(x(2)) + ", " + num(x(3)) + ", " + num(x(4)) + ", " +
-                     num(x(5)) + ")");
+    throw InputError(std::string(fn) + ": state must be finite, got (" + message_number(x(0)) +
+                     ", " + message_number(x(1)) + ", " + message_number(x(2)) + ", " +
+                     message_number(x(3)) + ", " + message_number(x(4)) + ", " +
+                     message_number(x(5)) + ")");
 }
 
 void check_gm(const char* fn, double gm) {
   if (!std::isfinite(gm) || !(gm > 0.0))
-    throw InputError(std::string(fn) + ": gm must be finite and > 0 m^3/s^2, got " + num(gm));
+    throw InputError(std::string(fn) + ": gm must be finite and > 0 m^3/s^2, got " +
+                     message_number(gm));
 }
 
 /// Signed angle from a to b about the unit axis n.
@@ -103,7 +99,7 @@ KeplerianElements cartesian_to_keplerian(const Vec6& x, double gm) {
   const double e = evec.norm();
   if (std::abs(e - 1.0) < kParabolic)
     throw InputError("cartesian_to_keplerian: parabolic orbit (|e - 1| = " +
-                     num(std::abs(e - 1.0)) + " < 1e-10); semi-major axis undefined");
+                     message_number(std::abs(e - 1.0)) + " < 1e-10); semi-major axis undefined");
   KeplerianElements el;
   el.eccentricity = e;
   el.semi_major_axis_m = hn * hn / gm / (1.0 - e * e);
@@ -125,21 +121,22 @@ Vec6 keplerian_to_cartesian(const KeplerianElements& el, double gm) {
       !std::isfinite(el.raan_rad) || !std::isfinite(el.arg_periapsis_rad) ||
       !std::isfinite(el.true_anomaly_rad))
     throw InputError("keplerian_to_cartesian: all elements must be finite");
-  if (e < 0.0) throw InputError("keplerian_to_cartesian: eccentricity must be >= 0, got " + num(e));
+  if (e < 0.0)
+    throw InputError("keplerian_to_cartesian: eccentricity must be >= 0, got " + message_number(e));
   if (std::abs(e - 1.0) < kParabolic)
-    throw InputError("keplerian_to_cartesian: eccentricity " + num(e) +
+    throw InputError("keplerian_to_cartesian: eccentricity " + message_number(e) +
                      " is parabolic (|e - 1| < 1e-10); not representable with a semi-major axis");
   if (e < 1.0 && !(a > 0.0))
     throw InputError("keplerian_to_cartesian: semi_major_axis_m must be > 0 for e < 1, got " +
-                     num(a));
+                     message_number(a));
   if (e > 1.0 && !(a < 0.0))
     throw InputError("keplerian_to_cartesian: semi_major_axis_m must be < 0 for e > 1, got " +
-                     num(a));
+                     message_number(a));
   const double p = a * (1.0 - e * e);
   const double cn = std::cos(el.true_anomaly_rad), sn = std::sin(el.true_anomaly_rad);
   const double denom = 1.0 + e * cn;
   if (!(denom > 1e-12))
-    throw InputError("keplerian_to_cartesian: true anomaly " + num(el.true_anomaly_rad) +
+    throw InputError("keplerian_to_cartesian: true anomaly " + message_number(el.true_anomaly_rad) +
                      " rad is beyond the hyperbola's asymptote (1 + e cos nu <= 0)");
   const double rmag = p / denom;
   const double k = std::sqrt(gm / p);
@@ -165,10 +162,10 @@ SphericalState cartesian_to_spherical(const Vec6& x) {
 Vec6 spherical_to_cartesian(const SphericalState& s) {
   if (!std::isfinite(s.radius_m) || !(s.radius_m > 0.0))
     throw InputError("spherical_to_cartesian: radius_m must be finite and > 0, got " +
-                     num(s.radius_m));
+                     message_number(s.radius_m));
   if (!std::isfinite(s.speed_mps) || s.speed_mps < 0.0)
     throw InputError("spherical_to_cartesian: speed_mps must be finite and >= 0, got " +
-                     num(s.speed_mps));
+                     message_number(s.speed_mps));
   if (!std::isfinite(s.right_ascension_rad) || !std::isfinite(s.declination_rad) ||
       !std::isfinite(s.flight_path_angle_rad) || !std::isfinite(s.azimuth_rad))
     throw InputError("spherical_to_cartesian: angles must be finite");
@@ -235,12 +232,12 @@ Vec6 entry_to_icrf(const EntryState& e, const EarthRotation& rot, EntryVelocity 
   if (!to_vector(e).allFinite()) throw InputError("entry_to_icrf: all fields must be finite");
   if (std::abs(e.latitude_rad) > kPi / 2.0)
     throw InputError("entry_to_icrf: latitude_rad must be in [-pi/2, pi/2], got " +
-                     num(e.latitude_rad));
+                     message_number(e.latitude_rad));
   if (e.speed_mps < 0.0)
-    throw InputError("entry_to_icrf: speed_mps must be >= 0, got " + num(e.speed_mps));
+    throw InputError("entry_to_icrf: speed_mps must be >= 0, got " + message_number(e.speed_mps));
   if (std::abs(e.flight_path_angle_rad) > kPi / 2.0)
     throw InputError("entry_to_icrf: flight_path_angle_rad must be in [-pi/2, pi/2], got " +
-                     num(e.flight_path_angle_rad));
+                     message_number(e.flight_path_angle_rad));
   const Vec3 rho = geodetic_to_itrf({e.longitude_rad, e.latitude_rad, e.altitude_m});
   const Vec3 u = velocity_from_angles(rho, e.speed_mps, e.flight_path_angle_rad, e.azimuth_rad);
   const Mat3 rt = rot.icrf_to_itrf.transpose();

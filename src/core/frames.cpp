@@ -14,12 +14,6 @@
 namespace targetkit {
 namespace {
 
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 Mat3 from_erfa(const double r[3][3]) {
   Mat3 m;
   for (int i = 0; i < 3; ++i)
@@ -37,9 +31,10 @@ Mat3 r3(double angle) {
 
 void check_state(const char* fn, const Vec6& x) {
   if (!x.allFinite())
-    throw InputError(std::string(fn) + ": state must be finite, got (" + num(x(0)) + ", " +
-                     num(x(1)) + ", " + num(x(2)) + ", " + num(x(3)) + ", " + num(x(4)) + ", " +
-                     num(x(5)) + ")");
+    throw InputError(std::string(fn) + ": state must be finite, got (" + message_number(x(0)) +
+                     ", " + message_number(x(1)) + ", " + message_number(x(2)) + ", " +
+                     message_number(x(3)) + ", " + message_number(x(4)) + ", " +
+                     message_number(x(5)) + ")");
 }
 
 struct Axes {
@@ -66,20 +61,20 @@ EarthRotation earth_rotation(const Epoch& epoch, const EarthOrientation& eop) {
   if (!std::isfinite(epoch.tdb_seconds())) throw InputError("earth_rotation: epoch is not finite");
   if (!std::isfinite(eop.ut1_minus_utc_s) || std::abs(eop.ut1_minus_utc_s) >= 1.0)
     throw InputError("earth_rotation: ut1_minus_utc_s must be in (-1, 1) s, got " +
-                     num(eop.ut1_minus_utc_s));
+                     message_number(eop.ut1_minus_utc_s));
   if (!std::isfinite(eop.xp_rad) || !std::isfinite(eop.yp_rad) || std::abs(eop.xp_rad) > 1e-4 ||
       std::abs(eop.yp_rad) > 1e-4)
     throw InputError(
         "earth_rotation: polar motion xp_rad, yp_rad must be finite and within "
         "1e-4 rad (20 arcsec), got " +
-        num(eop.xp_rad) + ", " + num(eop.yp_rad));
+        message_number(eop.xp_rad) + ", " + message_number(eop.yp_rad));
   double tt1 = 0.0, tt2 = 0.0;
   epoch.julian_date(TimeScale::TT, tt1, tt2);
   double tai1 = 0.0, tai2 = 0.0, utc1 = 0.0, utc2 = 0.0, ut11 = 0.0, ut12 = 0.0;
   eraTttai(tt1, tt2, &tai1, &tai2);
   if (eraTaiutc(tai1, tai2, &utc1, &utc2) < 0 ||
       eraUtcut1(utc1, utc2, eop.ut1_minus_utc_s, &ut11, &ut12) < 0)
-    throw InputError("earth_rotation: epoch TDB seconds " + num(epoch.tdb_seconds()) +
+    throw InputError("earth_rotation: epoch TDB seconds " + message_number(epoch.tdb_seconds()) +
                      " has no UTC/UT1 (ERFA)");
   double rc2i[3][3], rpom[3][3];
   eraC2i06a(tt1, tt2, rc2i);
@@ -174,12 +169,13 @@ Mat3 icrf_to_rtn_matrix(const Vec6& x) { return rtn_to_icrf_matrix(x).transpose(
 
 Cr3bpSystem Cr3bpSystem::from_primaries(double gm1, double gm2, double length_m) {
   if (!std::isfinite(gm1) || !(gm1 > 0.0))
-    throw InputError("Cr3bpSystem: gm1 must be finite and > 0 m^3/s^2, got " + num(gm1));
+    throw InputError("Cr3bpSystem: gm1 must be finite and > 0 m^3/s^2, got " + message_number(gm1));
   if (!std::isfinite(gm2) || !(gm2 > 0.0) || gm2 > gm1)
-    throw InputError("Cr3bpSystem: gm2 must be finite, > 0 and <= gm1 = " + num(gm1) +
-                     " m^3/s^2, got " + num(gm2));
+    throw InputError("Cr3bpSystem: gm2 must be finite, > 0 and <= gm1 = " + message_number(gm1) +
+                     " m^3/s^2, got " + message_number(gm2));
   if (!std::isfinite(length_m) || !(length_m > 0.0))
-    throw InputError("Cr3bpSystem: length_m must be finite and > 0 m, got " + num(length_m));
+    throw InputError("Cr3bpSystem: length_m must be finite and > 0 m, got " +
+                     message_number(length_m));
   Cr3bpSystem s;
   s.mu = gm2 / (gm1 + gm2);
   s.length_m = length_m;
@@ -189,11 +185,12 @@ Cr3bpSystem Cr3bpSystem::from_primaries(double gm1, double gm2, double length_m)
 
 void Cr3bpSystem::validate() const {
   if (!std::isfinite(mu) || !(mu > 0.0) || mu > 0.5)
-    throw InputError("Cr3bpSystem: mu must be in (0, 0.5], got " + num(mu));
+    throw InputError("Cr3bpSystem: mu must be in (0, 0.5], got " + message_number(mu));
   if (!std::isfinite(length_m) || !(length_m > 0.0))
-    throw InputError("Cr3bpSystem: length_m must be finite and > 0 m, got " + num(length_m));
+    throw InputError("Cr3bpSystem: length_m must be finite and > 0 m, got " +
+                     message_number(length_m));
   if (!std::isfinite(time_s) || !(time_s > 0.0))
-    throw InputError("Cr3bpSystem: time_s must be finite and > 0 s, got " + num(time_s));
+    throw InputError("Cr3bpSystem: time_s must be finite and > 0 s, got " + message_number(time_s));
 }
 
 Vec6 cr3bp_rotating_to_inertial(const Vec6& x, double t) {

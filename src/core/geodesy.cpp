@@ -15,12 +15,6 @@
 namespace targetkit {
 namespace {
 
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 constexpr double kA = constants::kEarthEquatorialRadius;
 constexpr double kF = constants::kEarthFlattening;
 constexpr double kE2 = kF * (2.0 - kF);
@@ -31,26 +25,28 @@ Vec3 geodetic_to_itrf(const Geodetic& p) {
   if (!std::isfinite(p.longitude_rad) || !std::isfinite(p.latitude_rad) ||
       !std::isfinite(p.height_m))
     throw InputError("geodetic_to_itrf: longitude, latitude and height must be finite, got " +
-                     num(p.longitude_rad) + ", " + num(p.latitude_rad) + ", " + num(p.height_m));
+                     message_number(p.longitude_rad) + ", " + message_number(p.latitude_rad) +
+                     ", " + message_number(p.height_m));
   if (std::abs(p.latitude_rad) > constants::kPi / 2.0 + 1e-15)
     throw InputError("geodetic_to_itrf: latitude must be in [-pi/2, pi/2] rad, got " +
-                     num(p.latitude_rad));
+                     message_number(p.latitude_rad));
   double xyz[3];
   const double lat = std::clamp(p.latitude_rad, -constants::kPi / 2.0, constants::kPi / 2.0);
   if (eraGd2gc(ERFA_WGS84, p.longitude_rad, lat, p.height_m, xyz) != 0)
-    throw InputError("geodetic_to_itrf: ERFA eraGd2gc rejected height " + num(p.height_m) + " m");
+    throw InputError("geodetic_to_itrf: ERFA eraGd2gc rejected height " +
+                     message_number(p.height_m) + " m");
   return {xyz[0], xyz[1], xyz[2]};
 }
 
 Geodetic itrf_to_geodetic(const Vec3& r) {
   if (!r.allFinite())
-    throw InputError("itrf_to_geodetic: position must be finite, got (" + num(r.x()) + ", " +
-                     num(r.y()) + ", " + num(r.z()) + ") m");
+    throw InputError("itrf_to_geodetic: position must be finite, got (" + message_number(r.x()) +
+                     ", " + message_number(r.y()) + ", " + message_number(r.z()) + ") m");
   double xyz[3] = {r.x(), r.y(), r.z()};
   Geodetic g;
   if (eraGc2gd(ERFA_WGS84, xyz, &g.longitude_rad, &g.latitude_rad, &g.height_m) != 0)
-    throw InputError("itrf_to_geodetic: position (" + num(r.x()) + ", " + num(r.y()) + ", " +
-                     num(r.z()) +
+    throw InputError("itrf_to_geodetic: position (" + message_number(r.x()) + ", " +
+                     message_number(r.y()) + ", " + message_number(r.z()) +
                      ") m is too close to the Earth's center for geodetic coordinates");
   return g;
 }
@@ -58,7 +54,8 @@ Geodetic itrf_to_geodetic(const Vec3& r) {
 double geocentric_latitude(const Vec3& r) {
   const double n = r.norm();
   if (!(n > 0.0) || !std::isfinite(n))
-    throw InputError("geocentric_latitude: |r| must be finite and > 0, got " + num(n) + " m");
+    throw InputError("geocentric_latitude: |r| must be finite and > 0, got " + message_number(n) +
+                     " m");
   return std::asin(std::clamp(r.z() / n, -1.0, 1.0));
 }
 

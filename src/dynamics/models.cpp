@@ -16,16 +16,10 @@
 namespace targetkit::dynamics {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(15);
-  s << v;
-  return s.str();
-}
-
 void require_positive(const char* where, const char* name, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw InputError(std::string(where) + ": " + name + " must be finite and > 0, got " + num(v));
+    throw InputError(std::string(where) + ": " + name + " must be finite and > 0, got " +
+                     message_number(v));
   }
 }
 
@@ -63,10 +57,11 @@ TwoBody::TwoBody(double gm, double j2, double radius, const Vec3& pole)
     : gm_(gm), j2_(j2), radius_(radius), has_j2_(true) {
   require_positive("TwoBody", "gm", gm);
   require_positive("TwoBody", "radius", radius);
-  if (!std::isfinite(j2)) throw InputError("TwoBody: j2 must be finite, got " + num(j2));
+  if (!std::isfinite(j2)) throw InputError("TwoBody: j2 must be finite, got " + message_number(j2));
   const double n = pole.norm();
   if (!(n > 0.0) || !std::isfinite(n)) {
-    throw InputError("TwoBody: pole must be a finite non-zero vector, got norm " + num(n));
+    throw InputError("TwoBody: pole must be a finite non-zero vector, got norm " +
+                     message_number(n));
   }
   pole_ = pole / n;
 }
@@ -75,7 +70,7 @@ TwoBody::TwoBody(double gm, double j2, double radius, const Vec3& pole)
 
 UniformGravity::UniformGravity(double g) : g_(g) {
   if (!(g >= 0.0) || !std::isfinite(g)) {
-    throw InputError("UniformGravity: g must be finite and >= 0 m/s^2, got " + num(g));
+    throw InputError("UniformGravity: g must be finite and >= 0 m/s^2, got " + message_number(g));
   }
 }
 
@@ -104,7 +99,7 @@ Cr3bpSystem cr3bp_system(std::string_view name) {
 
 Cr3bp::Cr3bp(double mu) : mu_(mu), one_minus_mu_(1.0 - mu) {
   if (!(mu > 0.0 && mu <= 0.5)) {
-    throw InputError("Cr3bp: mu must be in (0, 0.5], got " + num(mu));
+    throw InputError("Cr3bp: mu must be in (0, 0.5], got " + message_number(mu));
   }
 }
 
@@ -212,7 +207,7 @@ EphemerisModel::EphemerisModel(const Ephemeris* ephemeris, const EphemerisModelO
     const double n = options.j2_pole.norm();
     if (!(n > 0.0) || !std::isfinite(n)) {
       throw InputError("EphemerisModel: j2_pole must be a finite non-zero vector, got norm " +
-                       num(n));
+                       message_number(n));
     }
     pole_ = options.j2_pole / n;
     if (central_ == Body::Earth) {
@@ -230,7 +225,7 @@ EphemerisModel::EphemerisModel(const Ephemeris* ephemeris, const EphemerisModelO
 EngineParameters EngineParameters::from_si(double thrust_n, double isp_s, double g0) {
   if (!(thrust_n >= 0.0) || !std::isfinite(thrust_n)) {
     throw InputError("EngineParameters::from_si: thrust_n must be finite and >= 0 N, got " +
-                     num(thrust_n));
+                     message_number(thrust_n));
   }
   require_positive("EngineParameters::from_si", "isp_s", isp_s);
   require_positive("EngineParameters::from_si", "g0", g0);
@@ -250,15 +245,16 @@ EngineParameters cr3bp_engine(const Cr3bpSystem& system, double thrust_n, double
 namespace detail {
 void check_engine(const EngineParameters& e) {
   if (!(e.thrust >= 0.0) || !std::isfinite(e.thrust)) {
-    throw InputError("finite thrust: engine.thrust must be finite and >= 0, got " + num(e.thrust));
+    throw InputError("finite thrust: engine.thrust must be finite and >= 0, got " +
+                     message_number(e.thrust));
   }
   if (!(e.exhaust_velocity > 0.0) || !std::isfinite(e.exhaust_velocity)) {
     throw InputError("finite thrust: engine.exhaust_velocity must be finite and > 0, got " +
-                     num(e.exhaust_velocity));
+                     message_number(e.exhaust_velocity));
   }
 }
 void throw_nonpositive_mass(double m) {
-  throw NumericalError("finite thrust: mass must stay > 0, got " + num(m) +
+  throw NumericalError("finite thrust: mass must stay > 0, got " + message_number(m) +
                        " (burn longer than the propellant allows?)");
 }
 void throw_zero_direction() {

@@ -13,12 +13,6 @@ namespace {
 
 constexpr int kN = ChebyshevEphemeris::kCoefficients;
 
-std::string num(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
-}
-
 std::size_t index(int segment, int body, int component) {
   return ((static_cast<std::size_t>(segment) * 2 + static_cast<std::size_t>(body)) * 6 +
           static_cast<std::size_t>(component)) *
@@ -33,13 +27,13 @@ ChebyshevEphemeris::ChebyshevEphemeris(const Ephemeris& source, const Epoch& sta
   t1_ = end.tdb_seconds();
   if (!std::isfinite(t0_) || !std::isfinite(t1_) || !(t1_ > t0_))
     throw InputError("ChebyshevEphemeris: end must be after start, got a span of " +
-                     num(t1_ - t0_) + " s");
+                     message_number(t1_ - t0_) + " s");
   if (t1_ - t0_ > 200.0 * 365.25 * 86400.0)
     throw InputError("ChebyshevEphemeris: span must be at most 200 years, got " +
-                     num((t1_ - t0_) / (365.25 * 86400.0)) + " years");
+                     message_number((t1_ - t0_) / (365.25 * 86400.0)) + " years");
   if (!std::isfinite(segment_s) || segment_s < 3600.0 || segment_s > 8.0 * 86400.0)
     throw InputError("ChebyshevEphemeris: segment_s must be in [3600, 691200] s, got " +
-                     num(segment_s));
+                     message_number(segment_s));
   segment_s_ = segment_s;
   segments_ = static_cast<int>(std::ceil((t1_ - t0_) / segment_s_));
   if (segments_ < 1) segments_ = 1;
@@ -94,8 +88,9 @@ Vec6 ChebyshevEphemeris::geocentric(int which, double t) const {
 Vec6 ChebyshevEphemeris::state(Body target, Body center, const Epoch& epoch) const {
   const double t = epoch.tdb_seconds();
   if (!(t >= t0_ && t <= t1_))
-    throw InputError("ChebyshevEphemeris: epoch TDB seconds " + num(t) +
-                     " outside the fitted span [" + num(t0_) + ", " + num(t1_) + "]");
+    throw InputError("ChebyshevEphemeris: epoch TDB seconds " + message_number(t) +
+                     " outside the fitted span [" + message_number(t0_) + ", " +
+                     message_number(t1_) + "]");
   if (target == center) return Vec6::Zero();
   const bool need_moon = target == Body::Moon || center == Body::Moon;
   const bool need_sun = target == Body::Sun || center == Body::Sun;

@@ -9,6 +9,10 @@
 
 namespace targetkit {
 
+/// A number as messages write it: up to 15 significant digits in the shorter of fixed and
+/// scientific notation ("0.1", "200", "1e-12", "764121600.5", "nan", "inf").
+std::string message_number(double v);
+
 /// Base of every exception Targetkit throws.
 class Error : public std::runtime_error {
  public:

@@ -153,7 +153,7 @@ EventPropagationResult<Model> propagate_with_events(const Model& model, double t
   }
   if (!(event_options.time_tol >= 0.0) || event_options.interior_checks < 0) {
     throw InputError("propagate_with_events: time_tol must be >= 0 and interior_checks >= 0, got " +
-                     detail::real(event_options.time_tol) + " and " +
+                     message_number(event_options.time_tol) + " and " +
                      std::to_string(event_options.interior_checks));
   }
   detail::check_times(t0, t1);

@@ -133,13 +133,6 @@ class Dop853 {
 };
 
 namespace detail {
-/// A number for messages: up to 15 significant digits ("0.1", "200", "1e-12", "nan").
-inline std::string real(double v) {
-  std::ostringstream s;
-  s.precision(15);
-  s << v;
-  return s.str();
-}
 /// DOP853 combined error norm of one block (Hairer's err with the 5th and 3rd-order estimates).
 template <class E5, class E3, class Ya, class Yb>
 double dop853_block_error(const E5& e5, const E3& e3, const Ya& ya, const Yb& yb, double abs_h,
@@ -283,7 +276,7 @@ double Dop853<System>::integrate(double t0, Y& y, double t1, Observer&& observer
   for (;;) {
     if (stats_.steps + stats_.rejected >= opt_.max_steps) {
       throw NumericalError("integrate: more than max_steps = " + std::to_string(opt_.max_steps) +
-                           " steps before reaching t1; stopped at t = " + detail::real(t_));
+                           " steps before reaching t1; stopped at t = " + message_number(t_));
     }
     bool last = false;
     const double remaining = std::abs(t1 - t_);
@@ -291,8 +284,8 @@ double Dop853<System>::integrate(double t0, Y& y, double t1, Observer&& observer
       h = remaining;  // the final step may be as short as the arc requires
       last = true;
     } else if (h < 16.0 * eps * std::max(std::abs(t_), span)) {
-      throw NumericalError("integrate: step size underflow (|h| = " + detail::real(h) +
-                           ") at t = " + detail::real(t_));
+      throw NumericalError("integrate: step size underflow (|h| = " + message_number(h) +
+                           ") at t = " + message_number(t_));
     }
     const double hs = dir * h;
     const double err = attempt(t_, hs);

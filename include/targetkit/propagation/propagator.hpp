@@ -19,15 +19,17 @@ struct PropagationResult {
 
 namespace detail {
 inline void check_times(double t0, double t1) {
-  if (!std::isfinite(t0)) throw InputError("propagate: t0 must be finite, got " + detail::real(t0));
-  if (!std::isfinite(t1)) throw InputError("propagate: t1 must be finite, got " + detail::real(t1));
+  if (!std::isfinite(t0))
+    throw InputError("propagate: t0 must be finite, got " + message_number(t0));
+  if (!std::isfinite(t1))
+    throw InputError("propagate: t1 must be finite, got " + message_number(t1));
 }
 template <class State>
 void check_state(const State& x0) {
   for (int i = 0; i < x0.size(); ++i) {
     if (!std::isfinite(x0[i])) {
       throw InputError("propagate: initial state component " + std::to_string(i) +
-                       " must be finite, got " + detail::real(x0[i]));
+                       " must be finite, got " + message_number(x0[i]));
     }
   }
 }

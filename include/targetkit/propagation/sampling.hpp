@@ -42,13 +42,13 @@ SampledPropagation<Model> propagate_sampled(const Model& model, double t0,
     const bool inside = std::isfinite(ti) && (ti - t0) * dir >= 0.0 && (t1 - ti) * dir >= 0.0;
     if (!inside) {
       throw InputError("propagate_sampled: times[" + std::to_string(i) +
-                       "] must lie between t0 = " + detail::real(t0) +
-                       " and t1 = " + detail::real(t1) + ", got " + detail::real(ti));
+                       "] must lie between t0 = " + message_number(t0) +
+                       " and t1 = " + message_number(t1) + ", got " + message_number(ti));
     }
     if (i > 0 && (ti - times[i - 1]) * dir < 0.0) {
       throw InputError("propagate_sampled: times must be ordered from t0 towards t1; times[" +
-                       std::to_string(i) + "] = " + detail::real(ti) + " comes after " +
-                       detail::real(times[i - 1]));
+                       std::to_string(i) + "] = " + message_number(ti) + " comes after " +
+                       message_number(times[i - 1]));
     }
   }
   SampledPropagation<Model> out;
