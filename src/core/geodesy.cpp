@@ -70,7 +70,7 @@ double wgs84_prime_vertical_radius(double lat) {
   return kA / std::sqrt(1.0 - kE2 * s * s);
 }
 
-Mat3 enu_to_itrf_matrix(double lon, double lat) {
+Mat3 enu_to_fixed_matrix(double lon, double lat) {
   const double sl = std::sin(lon), cl = std::cos(lon), sp = std::sin(lat), cp = std::cos(lat);
   Mat3 m;
   m.col(0) << -sl, cl, 0.0;
@@ -79,21 +79,19 @@ Mat3 enu_to_itrf_matrix(double lon, double lat) {
   return m;
 }
 
-Mat3 itrf_to_enu_matrix(double lon, double lat) { return enu_to_itrf_matrix(lon, lat).transpose(); }
-
 Vec3 itrf_to_enu(const Vec3& r_itrf, const Geodetic& site) {
   const Vec3 origin = geodetic_to_itrf(site);
-  return itrf_to_enu_matrix(site.longitude_rad, site.latitude_rad) * (r_itrf - origin);
+  return enu_to_fixed_matrix(site.longitude_rad, site.latitude_rad).transpose() * (r_itrf - origin);
 }
 
 Vec3 enu_to_itrf(const Vec3& r_enu, const Geodetic& site) {
   const Vec3 origin = geodetic_to_itrf(site);
-  return origin + enu_to_itrf_matrix(site.longitude_rad, site.latitude_rad) * r_enu;
+  return origin + enu_to_fixed_matrix(site.longitude_rad, site.latitude_rad) * r_enu;
 }
 
 Mat3 itrf_to_geodetic_jacobian(const Vec3& r) {
   const Geodetic g = itrf_to_geodetic(r);
-  const Mat3 enu = enu_to_itrf_matrix(g.longitude_rad, g.latitude_rad);
+  const Mat3 enu = enu_to_fixed_matrix(g.longitude_rad, g.latitude_rad);
   const double rho = (wgs84_prime_vertical_radius(g.latitude_rad) + g.height_m) *
                      std::cos(g.latitude_rad);  // distance from the polar axis
   if (!(std::abs(rho) > 1e-6))

@@ -119,7 +119,7 @@ Vec6 initial_fixed_state(const LandingConfig& config, const ApproachState& s) {
   x.head<3>() = (config.planet.radius + s.altitude_m) * up;
   const double lat = std::asin(std::clamp(up.z(), -1.0, 1.0));
   const double lon = std::atan2(up.y(), up.x());
-  x.tail<3>() = enu_to_fixed_matrix(lat, lon) * v_axes;
+  x.tail<3>() = enu_to_fixed_matrix(lon, lat) * v_axes;
   return x;
 }
 

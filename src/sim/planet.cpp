@@ -80,16 +80,6 @@ Vec3 spherical_to_fixed(double lat, double lon, double alt, const Planet& planet
               rr * std::sin(lat));
 }
 
-Mat3 enu_to_fixed_matrix(double lat, double lon) {
-  const double sl = std::sin(lat), cl = std::cos(lat), so = std::sin(lon), co = std::cos(lon);
-  Mat3 m;
-  // columns: east, north, up
-  m << -so, -sl * co, cl * co,  //
-      co, -sl * so, cl * so,    //
-      0.0, cl, sl;
-  return m;
-}
-
 TopocentricFrame topocentric_frame(double lat, double lon, const Planet& planet) {
   if (!std::isfinite(lat) || !(std::abs(lat) < 0.5 * kPi)) {
     throw InputError(
@@ -103,7 +93,7 @@ TopocentricFrame topocentric_frame(double lat, double lon, const Planet& planet)
   TopocentricFrame f;
   f.latitude_rad = lat;
   f.longitude_rad = lon;
-  f.enu_to_fixed = enu_to_fixed_matrix(lat, lon);
+  f.enu_to_fixed = enu_to_fixed_matrix(lon, lat);
   f.origin_fixed = planet.radius * f.enu_to_fixed.col(2);
   return f;
 }

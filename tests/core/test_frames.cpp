@@ -253,7 +253,7 @@ TEST(Geodesy, RoundTripsAndEnu) {
   EXPECT_LT((itrf_to_enu(geodetic_to_itrf(above), site) - Vec3(0, 0, 1000.0)).norm(), 1e-6);
   const Vec3 enu(123.0, -456.0, 789.0);
   EXPECT_LT((itrf_to_enu(enu_to_itrf(enu, site), site) - enu).norm(), 1e-8);
-  const Mat3 m = enu_to_itrf_matrix(site.longitude_rad, site.latitude_rad);
+  const Mat3 m = enu_to_fixed_matrix(site.longitude_rad, site.latitude_rad);
   EXPECT_LT((m.transpose() * m - Mat3::Identity()).norm(), 1e-15);
   EXPECT_NEAR(m.determinant(), 1.0, 1e-15);
 }

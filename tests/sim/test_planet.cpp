@@ -87,7 +87,7 @@ TEST(Planet, DivertSiteOffsetsPerErrata) {
 TEST(Planet, LocalAnglesAndMotion) {
   const Planet m = rea_bishop_moon();
   const double lat = 30.0 * kDegToRad, lon = -40.0 * kDegToRad;
-  const Mat3 enu = enu_to_fixed_matrix(lat, lon);
+  const Mat3 enu = enu_to_fixed_matrix(lon, lat);
   Vec6 x;
   const double g = -18.65 * kDegToRad, psi = 104.0 * kDegToRad;
   x << spherical_to_fixed(lat, lon, 6000.0, m),

@@ -30,11 +30,11 @@ double geocentric_latitude(const Vec3& r_itrf);
 double wgs84_meridian_radius(double latitude_rad);
 double wgs84_prime_vertical_radius(double latitude_rad);
 
-/// Rotation whose columns are the East, North, Up unit vectors (ITRF components) at a geodetic
-/// longitude/latitude: r_itrf = enu_to_itrf_matrix * r_enu. Up is the ellipsoid normal.
-Mat3 enu_to_itrf_matrix(double longitude_rad, double latitude_rad);
-/// Transpose of enu_to_itrf_matrix.
-Mat3 itrf_to_enu_matrix(double longitude_rad, double latitude_rad);
+/// Rotation whose columns are the East, North, Up unit vectors, in the axes of a body-fixed
+/// frame (the ITRF for the Earth), at a longitude/latitude: r_fixed = enu_to_fixed_matrix * r_enu.
+/// Up is the direction of that latitude: the ellipsoid normal for a geodetic latitude, the
+/// radius for a geocentric one (a sphere's).
+Mat3 enu_to_fixed_matrix(double longitude_rad, double latitude_rad);
 
 /// Topocentric East-North-Up coordinates [m] of the Earth-fixed point `r_itrf` seen from `site`.
 Vec3 itrf_to_enu(const Vec3& r_itrf, const Geodetic& site);

@@ -9,6 +9,7 @@
 ///    of Rea & Bishop section XII).
 /// Latitudes are geocentric (selenographic on a sphere), longitudes east-positive. SI units,
 /// angles in radians unless a name says `_deg`.
+#include "targetkit/core/geodesy.hpp"
 #include "targetkit/core/types.hpp"
 #include "targetkit/descent/flight_angles.hpp"
 
@@ -55,9 +56,8 @@ SphericalPoint fixed_to_spherical(const Vec3& r_fixed, const Planet& planet);
 Vec3 spherical_to_fixed(double latitude_rad, double longitude_rad, double altitude_m,
                         const Planet& planet);
 
-/// Columns East, North, Up (planet-fixed components) at a latitude / longitude [rad]:
-/// v_fixed = enu_to_fixed_matrix(lat, lon) * v_enu.
-Mat3 enu_to_fixed_matrix(double latitude_rad, double longitude_rad);
+// East, North, Up axes at a latitude / longitude: targetkit::enu_to_fixed_matrix(longitude,
+// latitude) (core/geodesy.hpp), with the geocentric latitude of the sphere.
 
 /// The topocentric frame of a landing site (X east, Y north, Z up; origin on the surface).
 struct TopocentricFrame {
