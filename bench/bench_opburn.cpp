@@ -3,6 +3,7 @@
 // timed alone. Results: docs/performance.md.
 #include <benchmark/benchmark.h>
 
+#include "../tests/optimal/opburn_cases.hpp"  // the tables' spherical states, in degrees
 #include "targetkit/optimal/multiburn.hpp"
 
 namespace to = targetkit::optimal;
@@ -14,10 +15,10 @@ constexpr double kMu = 3.98602e14;
 to::MultiburnProblem shuttle(int example) {
   to::MultiburnProblem p;
   p.mu = kMu;
-  p.initial_state = to::spherical_to_cartesian({6470763.0, 13.2, 0.0, 7833.0, 0.2, 90.0});
+  p.initial_state = opburn_cases::spherical_deg(6470763.0, 13.2, 0.0, 7833.0, 0.2, 90.0);
   p.final_state = example == 1
-                      ? to::spherical_to_cartesian({6490941.0, 258.5, 0.0, 7818.0, -0.715, 90.0})
-                      : to::spherical_to_cartesian({6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0});
+                      ? opburn_cases::spherical_deg(6490941.0, 258.5, 0.0, 7818.0, -0.715, 90.0)
+                      : opburn_cases::spherical_deg(6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0);
   p.thrust_N = 53378.0;
   p.isp_s = 313.2;
   p.mass_kg = 110239.0;
@@ -30,8 +31,8 @@ to::MultiburnProblem shuttle(int example) {
 to::MultiburnProblem geo() {
   to::MultiburnProblem p;
   p.mu = kMu;
-  p.initial_state = to::spherical_to_cartesian({6655965.0, -90.0, 0.0, 7738.64, 0.0, 90.0});
-  p.final_state = to::spherical_to_cartesian({42164047.0, 180.0, 0.0, 3074.67, 0.0, 61.0});
+  p.initial_state = opburn_cases::spherical_deg(6655965.0, -90.0, 0.0, 7738.64, 0.0, 90.0);
+  p.final_state = opburn_cases::spherical_deg(42164047.0, 180.0, 0.0, 3074.67, 0.0, 61.0);
   p.thrust_N = 133447.0;
   p.isp_s = 420.0;
   p.mass_kg = 45360.0;

@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/descent/guidance.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
@@ -226,21 +228,28 @@ class DictArg {
   std::set<std::string> used_;
 };
 
-/// A multiburn state: 6 numbers [m, m/s], or a dict of optimal::SphericalState's fields (its
-/// defaults for the keys left out).
+/// A multiburn state: 6 numbers [m, m/s], or a dict of the spherical form in degrees (radius_m,
+/// speed_mps required; right ascension, declination and flight-path angle 0 and azimuth 90, east,
+/// when left out), converted by core's spherical_to_cartesian.
 Vec6 multiburn_state_of(py::handle h, const char* name) {
   if (py::isinstance<py::dict>(h)) {
     DictArg a(h, name);
-    optimal::SphericalState s;
+    using constants::kDegToRad;
+    SphericalState s;
     s.radius_m = a.required<double>("radius_m");
     s.speed_mps = a.required<double>("speed_mps");
-    a.get("right_ascension_deg", s.right_ascension_deg);
-    a.get("declination_deg", s.declination_deg);
-    a.get("flight_path_angle_deg", s.flight_path_angle_deg);
-    a.get("azimuth_deg", s.azimuth_deg);
+    double ra = 0.0, dec = 0.0, fpa = 0.0, az = 90.0;
+    a.get("right_ascension_deg", ra);
+    a.get("declination_deg", dec);
+    a.get("flight_path_angle_deg", fpa);
+    a.get("azimuth_deg", az);
     a.finish({"radius_m", "speed_mps", "right_ascension_deg", "declination_deg",
               "flight_path_angle_deg", "azimuth_deg"});
-    return optimal::spherical_to_cartesian(s);
+    s.right_ascension_rad = ra * kDegToRad;
+    s.declination_rad = dec * kDegToRad;
+    s.flight_path_angle_rad = fpa * kDegToRad;
+    s.azimuth_rad = az * kDegToRad;
+    return spherical_to_cartesian(s);
   }
   Vec6 x;
   try {

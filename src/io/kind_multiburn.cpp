@@ -9,6 +9,7 @@
 #include "kinds.hpp"
 #include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/io/kind_outputs.hpp"
 #include "targetkit/io/kind_specs.hpp"
 #include "targetkit/optimal/multiburn.hpp"
@@ -38,17 +39,20 @@ Vec6 read_state(const ScenarioNode& n, double body_radius_m) {
     }
     return x;
   }
-  optimal::SphericalState s;
+  using constants::kDegToRad;
+  SphericalState s;
   s.radius_m = n.number("radius_m", Range::positive());
   if (s.radius_m < body_radius_m) {
     n.fail("radius_m", fmt::format("{}, got {:.0f}", below, s.radius_m));
   }
-  s.right_ascension_deg = n.number_or("right_ascension_deg", 0.0, Range::closed(-360.0, 360.0));
-  s.declination_deg = n.number_or("declination_deg", 0.0, Range::closed(-90.0, 90.0));
+  s.right_ascension_rad =
+      n.number_or("right_ascension_deg", 0.0, Range::closed(-360.0, 360.0)) * kDegToRad;
+  s.declination_rad = n.number_or("declination_deg", 0.0, Range::closed(-90.0, 90.0)) * kDegToRad;
   s.speed_mps = n.number("speed_mps", Range::positive());
-  s.flight_path_angle_deg = n.number_or("flight_path_angle_deg", 0.0, Range::closed(-90.0, 90.0));
-  s.azimuth_deg = n.number_or("azimuth_deg", 90.0, Range::closed(-360.0, 360.0));
-  return optimal::spherical_to_cartesian(s);
+  s.flight_path_angle_rad =
+      n.number_or("flight_path_angle_deg", 0.0, Range::closed(-90.0, 90.0)) * kDegToRad;
+  s.azimuth_rad = n.number_or("azimuth_deg", 90.0, Range::closed(-360.0, 360.0)) * kDegToRad;
+  return spherical_to_cartesian(s);
 }
 
 }  // namespace

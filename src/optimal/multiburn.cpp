@@ -67,32 +67,6 @@ Stage stage_from_string(const std::string& text) {
       fmt::format("stage must be one of costate_estimate, omega, inverse_square; got '{}'", text));
 }
 
-Vec6 spherical_to_cartesian(const SphericalState& s) {
-  const double vals[] = {s.radius_m,  s.right_ascension_deg,   s.declination_deg,
-                         s.speed_mps, s.flight_path_angle_deg, s.azimuth_deg};
-  for (double v : vals) {
-    if (!std::isfinite(v)) throw InputError("spherical_to_cartesian: every value must be finite");
-  }
-  if (!(s.radius_m > 0.0)) {
-    throw InputError(
-        fmt::format("spherical_to_cartesian: radius_m must be > 0, got {}", s.radius_m));
-  }
-  if (!(s.speed_mps > 0.0)) {
-    throw InputError(
-        fmt::format("spherical_to_cartesian: speed_mps must be > 0, got {}", s.speed_mps));
-  }
-  const double d2r = constants::kPi / 180.0;
-  const double ra = s.right_ascension_deg * d2r, de = s.declination_deg * d2r;
-  const double ga = s.flight_path_angle_deg * d2r, az = s.azimuth_deg * d2r;
-  const Vec3 up(std::cos(de) * std::cos(ra), std::cos(de) * std::sin(ra), std::sin(de));
-  const Vec3 east(-std::sin(ra), std::cos(ra), 0.0);
-  const Vec3 north = up.cross(east);
-  Vec6 x;
-  x << s.radius_m * up, s.speed_mps * (std::sin(ga) * up +
-                                       std::cos(ga) * (std::sin(az) * east + std::cos(az) * north));
-  return x;
-}
-
 double impulsive_hohmann_plane_change(double mu, double r1, double r2, double di_deg,
                                       double* first_split_deg) {
   if (!(mu > 0.0) || !(r1 > 0.0) || !(r2 > 0.0)) {

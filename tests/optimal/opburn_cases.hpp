@@ -1,8 +1,18 @@
 #pragma once
 // The paper's example problems (OPBURN, NASA TN D-7882 Tables I and IV), as test inputs.
+#include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/optimal/multiburn.hpp"
 
 namespace opburn_cases {
+
+/// A state in the tables' spherical form, angles in degrees (core's SphericalState in radians).
+inline targetkit::Vec6 spherical_deg(double radius_m, double ra_deg, double dec_deg,
+                                     double speed_mps, double fpa_deg, double az_deg) {
+  using targetkit::constants::kDegToRad;
+  return targetkit::spherical_to_cartesian({radius_m, ra_deg * kDegToRad, dec_deg * kDegToRad,
+                                            speed_mps, fpa_deg * kDegToRad, az_deg * kDegToRad});
+}
 
 // Gravitational parameter implied by the circular speeds of Table IV (v^2 r = 3.98602e14).
 inline constexpr double kMu = 3.98602e14;
@@ -16,19 +26,17 @@ inline targetkit::optimal::MultiburnProblem shuttle_aoa(int example, bool englis
   to::MultiburnProblem p;
   p.name = example == 1 ? "shuttle-aoa" : "shuttle-aoa-2";
   p.mu = kMu;
-  p.initial_state = to::spherical_to_cartesian({6470763.0, 13.2, 0.0, 7833.0, 0.2, 90.0});
+  p.initial_state = spherical_deg(6470763.0, 13.2, 0.0, 7833.0, 0.2, 90.0);
   if (example == 1) {
-    p.final_state = to::spherical_to_cartesian({6490941.0, 258.5, 0.0, 7818.0, -0.715, 90.0});
+    p.final_state = spherical_deg(6490941.0, 258.5, 0.0, 7818.0, -0.715, 90.0);
   } else {
-    p.final_state = to::spherical_to_cartesian({6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0});
+    p.final_state = spherical_deg(6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0);
   }
   if (english_speeds) {
     constexpr double ft = 0.3048;
-    p.initial_state = to::spherical_to_cartesian({6470763.0, 13.2, 0.0, 25700.0 * ft, 0.2, 90.0});
-    p.final_state =
-        example == 1
-            ? to::spherical_to_cartesian({6490941.0, 258.5, 0.0, 25650.0 * ft, -0.715, 90.0})
-            : to::spherical_to_cartesian({6490941.0, 261.5, 0.0, 25700.0 * ft, -0.815, 90.0});
+    p.initial_state = spherical_deg(6470763.0, 13.2, 0.0, 25700.0 * ft, 0.2, 90.0);
+    p.final_state = example == 1 ? spherical_deg(6490941.0, 258.5, 0.0, 25650.0 * ft, -0.715, 90.0)
+                                 : spherical_deg(6490941.0, 261.5, 0.0, 25700.0 * ft, -0.815, 90.0);
   }
   p.thrust_N = 53378.0;
   p.isp_s = 313.2;
@@ -45,8 +53,8 @@ inline targetkit::optimal::MultiburnProblem geo_transfer(int burns, double thrus
   to::MultiburnProblem p;
   p.name = "geo-transfer";
   p.mu = kMu;
-  p.initial_state = to::spherical_to_cartesian({6655965.0, -90.0, 0.0, 7738.64, 0.0, 90.0});
-  p.final_state = to::spherical_to_cartesian({42164047.0, 180.0, 0.0, 3074.67, 0.0, 61.0});
+  p.initial_state = spherical_deg(6655965.0, -90.0, 0.0, 7738.64, 0.0, 90.0);
+  p.final_state = spherical_deg(42164047.0, 180.0, 0.0, 3074.67, 0.0, 61.0);
   p.thrust_N = thrust_N;
   p.isp_s = 420.0;
   p.mass_kg = 45360.0;

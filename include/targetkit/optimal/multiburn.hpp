@@ -35,18 +35,9 @@ struct BurnEstimate {
   Vec3 vector = Vec3::UnitX();  ///< inertial direction when direction == Vector
 };
 
-/// A state given as the paper's tables give it (Table I, Table IV).
-struct SphericalState {
-  double radius_m = 0.0;
-  double right_ascension_deg = 0.0;
-  double declination_deg = 0.0;
-  double speed_mps = 0.0;
-  double flight_path_angle_deg = 0.0;  ///< above the local horizontal
-  double azimuth_deg = 90.0;           ///< of the velocity from north, 90 = east
-};
-/// Inertial [R; V] [m, m/s] of a SphericalState (axes of the right ascension / declination).
-/// @throws InputError if radius or speed is not positive, or a value is not finite.
-Vec6 spherical_to_cartesian(const SphericalState& s);
+// States given as the paper's tables give them (Table I, Table IV: radius, right ascension,
+// declination, speed, flight-path angle, azimuth) are core's SphericalState
+// (core/elements.hpp, spherical_to_cartesian).
 
 /// Program stages, run in the order given.
 enum class Stage { CostateEstimate, Omega, InverseSquare };
