@@ -78,8 +78,8 @@ void velocity_angles(const Vec3& r, const Vec3& u, double& speed, double& fpa, d
 Vec3 velocity_from_angles(const Vec3& r, double speed, double fpa, double az) {
   Vec3 up, east, north;
   local_axes(r, up, east, north);
-  return speed *
-         (std::sin(fpa) * up + std::cos(fpa) * (std::sin(az) * east + std::cos(az) * north));
+  const Vec3 enu = enu_velocity(speed, fpa, az);
+  return enu.x() * east + enu.y() * north + enu.z() * up;
 }
 
 }  // namespace
@@ -181,10 +181,8 @@ Vec6 spherical_to_cartesian(const SphericalState& s) {
     const Vec3 up = r.normalized();
     const Vec3 east(-std::sin(ra), std::cos(ra), 0.0);
     const Vec3 north = up.cross(east);
-    out.tail<3>() =
-        s.speed_mps * (std::sin(s.flight_path_angle_rad) * up +
-                       std::cos(s.flight_path_angle_rad) *
-                           (std::sin(s.azimuth_rad) * east + std::cos(s.azimuth_rad) * north));
+    const Vec3 enu = enu_velocity(s.speed_mps, s.flight_path_angle_rad, s.azimuth_rad);
+    out.tail<3>() = enu.x() * east + enu.y() * north + enu.z() * up;
   } else {
     out.tail<3>() = velocity_from_angles(r, s.speed_mps, s.flight_path_angle_rad, s.azimuth_rad);
   }

@@ -79,6 +79,11 @@ Mat3 enu_to_fixed_matrix(double lon, double lat) {
   return m;
 }
 
+Vec3 enu_velocity(double speed, double fpa, double az) {
+  return {speed * std::cos(fpa) * std::sin(az), speed * std::cos(fpa) * std::cos(az),
+          speed * std::sin(fpa)};
+}
+
 Vec3 itrf_to_enu(const Vec3& r_itrf, const Geodetic& site) {
   const Vec3 origin = geodetic_to_itrf(site);
   return enu_to_fixed_matrix(site.longitude_rad, site.latitude_rad).transpose() * (r_itrf - origin);

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/geodesy.hpp"
 
 namespace targetkit::descent {
 
@@ -83,9 +84,7 @@ Vec6 topocentric_state(double range_north_m, double range_east_m, double altitud
   }
   Vec6 s;
   s << range_east_m, range_north_m, altitude_m,
-      speed_mps * std::cos(flight_path_rad) * std::sin(azimuth_rad),
-      speed_mps * std::cos(flight_path_rad) * std::cos(azimuth_rad),
-      speed_mps * std::sin(flight_path_rad);
+      enu_velocity(speed_mps, flight_path_rad, azimuth_rad);
   return s;
 }
 

@@ -8,6 +8,7 @@
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/geodesy.hpp"
 #include "targetkit/descent/flight_angles.hpp"
 
 namespace targetkit::sim {
@@ -106,8 +107,7 @@ Vec6 initial_fixed_state(const LandingConfig& config, const ApproachState& s) {
       topocentric_frame(config.primary.latitude_deg * kDegToRad,
                         config.primary.longitude_deg * kDegToRad, config.planet);
   const double g = s.flight_path_deg * kDegToRad, psi = s.azimuth_deg * kDegToRad;
-  const Vec3 v_axes(s.speed_mps * std::cos(g) * std::sin(psi),
-                    s.speed_mps * std::cos(g) * std::cos(psi), s.speed_mps * std::sin(g));
+  const Vec3 v_axes = enu_velocity(s.speed_mps, g, psi);
   if (config.convention == StateConvention::TargetFrame) {
     Vec6 topo;
     topo << s.range_east_m, s.range_north_m, s.altitude_m, v_axes;

@@ -36,6 +36,11 @@ double wgs84_prime_vertical_radius(double latitude_rad);
 /// radius for a geocentric one (a sphere's).
 Mat3 enu_to_fixed_matrix(double longitude_rad, double latitude_rad);
 
+/// (East, North, Up) components of a velocity given by its speed [m/s], flight-path angle above
+/// the local horizontal and azimuth from north toward east [rad]: the one conversion of these
+/// angles to a vector (the angles of a vector: descent/flight_angles.hpp).
+Vec3 enu_velocity(double speed_mps, double flight_path_rad, double azimuth_rad);
+
 /// Topocentric East-North-Up coordinates [m] of the Earth-fixed point `r_itrf` seen from `site`.
 Vec3 itrf_to_enu(const Vec3& r_itrf, const Geodetic& site);
 /// Earth-fixed (ITRF) position of the topocentric ENU point `r_enu` [m] seen from `site`.
