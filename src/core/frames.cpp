@@ -6,7 +6,6 @@
 
 #include <cctype>
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "targetkit/core/error.hpp"

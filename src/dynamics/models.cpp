@@ -1,7 +1,6 @@
 // Constructors, validation and non-inline parts of the dynamics models.
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <string>
 
 #include "targetkit/core/constants.hpp"

@@ -2,7 +2,6 @@
 #include "targetkit/propagation/integrator.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <string>
 
 namespace targetkit::propagation {
