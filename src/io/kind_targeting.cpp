@@ -18,11 +18,12 @@
 #include "targetkit/io/oem.hpp"
 #include "targetkit/io/patch_point_file.hpp"
 #include "targetkit/io/problem_kind.hpp"
+#include "targetkit/targeting/cases.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/custom_problem.hpp"
 #include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
-#include "targetkit/targeting/optimization/tei_optimization.hpp"
+#include "targetkit/targeting/optimization/tei_case.hpp"
 #include "targetkit/targeting/tei.hpp"
 
 namespace targetkit::io {
@@ -80,24 +81,9 @@ class TargeterRun final : public ProblemRun {
 
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const TeiProblem pb = build_tei_problem(mission_, ephemeris_);
-    if (ctx.progress) {
-      ctx.progress(fmt::format("guess: {} patch points, conic ΔV {:.1f} + {:.1f} + {:.1f} m/s",
-                               pb.guess.points.size(), pb.guess.conic_delta_v_mps[0],
-                               pb.guess.conic_delta_v_mps[1], pb.guess.conic_delta_v_mps[2]));
-    }
-    std::vector<TeiStage> stages = solve_tei(pb, ctx.progress);
-    // Optimization of the last stage when it converged (a chain that did not converge keeps
-    // its status and exits non-zero without optimizing).
-    std::optional<TeiOptimization> opt;
-    if (mission_.optimization && stages.back().solved.result.status == SolveStatus::Converged) {
-      opt = optimize_tei(pb, stages.back(), *mission_.optimization, samples_);
-      if (ctx.progress) {
-        ctx.progress(fmt::format("optimization of the {} stage: {}", opt->feasible_stage,
-                                 opt->optimization.message));
-      }
-      stages.push_back(opt->stage);
-    }
+    const TeiCase c = solve_tei_case(mission_, ephemeris_, samples_, ctx.progress);
+    const TeiProblem& pb = c.problem;
+    const std::vector<TeiStage>& stages = c.stages;
     const TeiStage& last = stages.back();
     if (!ctx.output_dir.empty()) {
       // The generator's guess and the answer's states, in the file form `case: custom` reads.
@@ -119,8 +105,7 @@ class TargeterRun final : public ProblemRun {
            "Burns are on the scenario's engines (by name); the engines themselves are not in this "
            "file"});
     }
-    out.result = tei_stage_report(pb, last, samples_);
-    const auto solved_points = last.flown_points();
+    out.result = c.report;
     auto& b = out.block;
     b["model"] = pb.propagator->description();
     b["propagation_center"] = std::string(to_string(mission_.central));
@@ -164,7 +149,7 @@ class TargeterRun final : public ProblemRun {
       stage_list.push_back(j);
     }
     b["stages"] = stage_list;
-    if (opt) render_optimization(pb, *opt, stages[stages.size() - 2], out);
+    if (c.optimization) render_optimization(c, out);
     nlohmann::json burns = nlohmann::json::array();
     auto vec = [](const Vec3& v) { return nlohmann::json{v[0], v[1], v[2]}; };
     for (const auto& m : out.result.maneuvers) {
@@ -185,12 +170,12 @@ class TargeterRun final : public ProblemRun {
       burns.push_back(j);
     }
     b["maneuvers"] = burns;
-    const auto e = last.entry->achieved(solved_points.back());
+    const EntryState& e = c.entry;
     b["entry_interface"] = {
         {"epoch_tdb",
-         format_epoch(Epoch::from_tdb_seconds(solved_points.back().t), TimeScale::TDB, 3)},
+         format_epoch(Epoch::from_tdb_seconds(c.entry_epoch_tdb_s), TimeScale::TDB, 3)},
         {"epoch_utc",
-         format_epoch(Epoch::from_tdb_seconds(solved_points.back().t), TimeScale::UTC, 3)},
+         format_epoch(Epoch::from_tdb_seconds(c.entry_epoch_tdb_s), TimeScale::UTC, 3)},
         {"altitude_km", e.altitude_m / 1000.0},
         {"longitude_deg", e.longitude_rad / kDeg},
         {"latitude_deg", e.latitude_rad / kDeg},
@@ -241,11 +226,11 @@ class TargeterRun final : public ProblemRun {
   }
 
   // result.json block `optimization` and the console lines of an optimized chain.
-  void render_optimization(const TeiProblem& pb, const TeiOptimization& opt,
-                           const TeiStage& feasible, RunOutput& out) const {
+  void render_optimization(const TeiCase& c, RunOutput& out) const {
+    const TeiOptimization& opt = *c.optimization;
     const auto& o = opt.optimization;
-    const SolveResult before = tei_stage_report(pb, feasible, 2);
-    const SolveResult after = tei_stage_report(pb, opt.stage, 2);
+    const SolveResult& before = *c.feasible_report;
+    const SolveResult& after = *c.optimal_report;
     const double t0 = mission_.epoch.tdb_seconds();
     nlohmann::json j = {{"status", std::string(to_string(o.status))},
                         {"message", o.message},
@@ -423,22 +408,14 @@ class LowThrustRun final : public ProblemRun {
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
     const auto& o = options_;
-    const LowThrustTransferProblem pb = build_l1_l2_transfer(o);
+    const LowThrustCase c = solve_l1_l2_case(o, samples_, ctx.progress);
+    const LowThrustTransferProblem& pb = c.problem;
     const auto& g = pb.guess;
     const double l_km = o.system.length_m / 1000.0, v_mps = o.system.velocity_mps();
     const double days = o.system.time_s / 86400.0;
-    if (ctx.progress) {
-      ctx.progress(fmt::format(
-          "guess: L1 Lyapunov C = {:.6f} (period {:.3f} d), L2 Lyapunov C = {:.6f} (period "
-          "{:.3f} d); manifold cuts {:.1f} km, {:.3f} m/s apart; bridge of {} thrust arcs closed "
-          "in {} Newton iterations",
-          g.l1.jacobi, g.l1.period * days, g.l2.jacobi, g.l2.period * days,
-          g.cut_position_gap * l_km, g.cut_velocity_gap * v_mps, o.bridge_arcs,
-          g.bridge_iterations));
-    }
-    const auto stages = solve_l1_l2_transfer(pb, ctx.progress);
+    const auto& stages = c.stages;
     const LowThrustStage& last = stages.back();
-    out.result = low_thrust_stage_report(pb, last, samples_);
+    out.result = c.report;
     if (!ctx.output_dir.empty()) {
       write_patch_point_csv(
           ctx.output_dir + "/guess_points.csv", patch_point_rows(g.points, 0.0, 1.0, 1.0, true),
@@ -481,7 +458,8 @@ class LowThrustRun final : public ProblemRun {
                   {"bridge_iterations", g.bridge_iterations},
                   {"bridge_residual_nd", g.bridge_residual}};
     nlohmann::json list = nlohmann::json::array();
-    for (const auto& st : stages) {
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      const LowThrustStage& st = stages[k];
       const auto& r = st.solved.result;
       nlohmann::json j = {
           {"name", st.name},
@@ -499,7 +477,7 @@ class LowThrustRun final : public ProblemRun {
           {"lle_weights", st.lle_weights}};
       // The path for the plots (rotating frame), the patch points and the thrust direction at
       // the start of each thrust arc.
-      const LowThrustPath lp = low_thrust_stage_path(pb, st, samples_);
+      const LowThrustPath& lp = c.stage_paths[k];
       const nlohmann::json path = {
           {"x_km", lp.x_km}, {"y_km", lp.y_km}, {"thrusting", lp.thrusting}};
       nlohmann::json arrows = nlohmann::json::array();
@@ -519,7 +497,7 @@ class LowThrustRun final : public ProblemRun {
     }
     b["stages"] = list;
     for (const bool l2 : {false, true}) {
-      const LowThrustPath op = low_thrust_orbit_path(pb, l2);
+      const LowThrustPath& op = l2 ? c.l2_orbit_path : c.l1_orbit_path;
       b["orbits"][l2 ? "l2" : "l1"]["path"] = {{"x_km", op.x_km}, {"y_km", op.y_km}};
     }
     b["propellant_kg"] = last.propellant_kg;
@@ -573,7 +551,7 @@ LowThrustSpec parse_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoc
         gs->number_or("initial_gamma_rad", o.initial_gamma, Range{0.0, constants::kPi, true, true});
   }
   read_cr3bp_case_solver(root, o.targeter);
-  int samples = 20;
+  int samples = LowThrustSpec{}.samples_per_arc;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", samples, 2, 10000);
   try {
@@ -603,8 +581,10 @@ EntryTargets read_entry_targets(const ScenarioNode& ei) {
   e.velocity = ei.string_or("velocity", "inertial", {"inertial", "earth_relative"}) == "inertial"
                    ? EntryVelocity::Inertial
                    : EntryVelocity::EarthRelative;
-  e.altitude_tolerance_m = ei.number_or("altitude_tolerance_m", 1.0, Range::positive());
-  e.angle_tolerance_rad = kDeg * ei.number_or("angle_tolerance_deg", 1e-5, Range::positive());
+  e.altitude_tolerance_m =
+      ei.number_or("altitude_tolerance_m", e.altitude_tolerance_m, Range::positive());
+  e.angle_tolerance_rad =
+      kDeg * ei.number_or("angle_tolerance_deg", e.angle_tolerance_rad / kDeg, Range::positive());
   return e;
 }
 
@@ -616,8 +596,9 @@ class CustomRun final : public ProblemRun {
 
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
-    const CustomSolution sol = solve_custom_problem(spec_);
-    out.result = custom_problem_report(spec_, sol, epoch_, samples_);
+    const CustomCase c = solve_custom_case(spec_, epoch_, samples_);
+    const CustomSolution& sol = c.solution;
+    out.result = c.report;
     const bool cr3bp = spec_.model.type == CustomModelSpec::Type::Cr3bp;
     const double l = cr3bp ? spec_.model.system.length_m : 1.0;
     const double v = cr3bp ? spec_.model.system.velocity_mps() : 1.0;
@@ -1062,9 +1043,9 @@ CustomTargetingSpec parse_custom_targeting(const ScenarioNode& root, const Epoch
     o.max_backtracks = s->integer_or("max_backtracks", o.max_backtracks, 0, 100);
     o.stall_iterations = s->integer_or("stall_iterations", o.stall_iterations, 1, 1000);
   }
-  int samples = 40;
+  int samples = CustomTargetingSpec{}.samples_per_arc;
   if (auto out = root.child_opt("output"))
-    samples = out->integer_or("samples_per_arc", 40, 2, 10000);
+    samples = out->integer_or("samples_per_arc", samples, 2, 10000);
   const double epoch_s = root.has("epoch") ? epoch.tdb_seconds() : 0.0;
   return {std::move(spec), epoch_s, samples};
 }
@@ -1119,40 +1100,26 @@ class DroMissionRun final : public ProblemRun {
     const auto& sys = o_.system;
     const double l_km = sys.length_m / 1000.0, v_mps = sys.velocity_mps();
     const double days = sys.time_s / 86400.0;
-    const DroImpulsiveReference ref = build_dro_reference(o_);
-    if (ctx.progress) {
-      ctx.progress(fmt::format(
-          "impulsive reference: DRO x0 {:.1f} km beyond the Moon (period {:.3f} d); DRI at phase "
-          "{:.4f} ({} of {} phases feasible); outbound {:.3f} d, OPF -> DRI {:.3f} d, DRO coast "
-          "{:.3f} d",
-          o_.dro_x_km, ref.dro.period * days, ref.dri_phase, ref.phases_feasible, o_.dri_phases,
-          ref.outbound_time * days, ref.transfer_time * days, ref.dro_coast_time * days));
-    }
-    const CustomSolution imp = solve_custom_problem(ref.spec);
+    const DroMissionCase c = solve_dro_mission_case(o_, co_, samples_, ctx.progress,
+                                                    ctx.status ? ctx.status : ctx.progress);
+    const DroImpulsiveReference& ref = c.reference;
+    const CustomSolution& imp = c.impulsive;
     auto& b = out.block;
     b["case"] = "dro_mission";
     b["model"] = imp.model_description;
     b["system"] = {
         {"length_km", l_km}, {"time_days", days}, {"mu", sys.mu}, {"velocity_mps", v_mps}};
-    const auto path_of = [&](const std::shared_ptr<const ArcPropagator>& prop,
-                             const std::vector<PatchPoint>& pts) {
-      nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array(),
-                     on = nlohmann::json::array();
-      for (const auto& ps : sample_patch_points(*prop, pts, samples_)) {
-        x.push_back(ps.sample.x[0] * l_km);
-        y.push_back(ps.sample.x[1] * l_km);
-        on.push_back(ps.sample.thrusting ? 1 : 0);
+    const auto path_json = [&](const RotatingPath& p) {
+      nlohmann::json x = nlohmann::json::array(), y = nlohmann::json::array();
+      for (std::size_t i = 0; i < p.x.size(); ++i) {
+        x.push_back(p.x[i] * l_km);
+        y.push_back(p.y[i] * l_km);
       }
-      return nlohmann::json{{"x_km", x}, {"y_km", y}, {"thrusting", on}};
+      nlohmann::json j = {{"x_km", x}, {"y_km", y}};
+      if (!p.thrusting.empty()) j["thrusting"] = p.thrusting;
+      return j;
     };
     {
-      nlohmann::json dro_path = {{"x_km", nlohmann::json::array()},
-                                 {"y_km", nlohmann::json::array()}};
-      for (const auto& [t, x] : imp.propagator->sample(0.0, ref.dro.x0, ref.dro.period, 200)) {
-        (void)t;
-        dro_path["x_km"].push_back(x[0] * l_km);
-        dro_path["y_km"].push_back(x[1] * l_km);
-      }
       nlohmann::json impulses = nlohmann::json::object();
       double total = 0.0;
       for (const auto& p : imp.solved.points) {
@@ -1162,7 +1129,7 @@ class DroMissionRun final : public ProblemRun {
       }
       b["dro"] = {{"x0_nd", ref.dro.x0[0]},        {"vy0_nd", ref.dro.x0[4]},
                   {"x_from_moon_km", o_.dro_x_km}, {"period_days", ref.dro.period * days},
-                  {"jacobi", ref.dro.jacobi},      {"path", dro_path}};
+                  {"jacobi", ref.dro.jacobi},      {"path", path_json(c.dro_path)}};
       b["impulsive"] = {{"status", std::string(to_string(imp.solved.result.status))},
                         {"message", imp.solved.result.message},
                         {"iterations", imp.solved.result.iterations},
@@ -1177,7 +1144,7 @@ class DroMissionRun final : public ProblemRun {
                         {"delta_v_total_mps", total},
                         {"retained_mass_fraction",
                          imp.solved.points.empty() ? 0.0 : imp.solved.points.back().mass_minus},
-                        {"path", path_of(imp.propagator, imp.solved.points)}};
+                        {"path", path_json(c.impulsive_path)}};
       out.summary.push_back(fmt::format(
           "impulsive reference: {} in {} iterations, OPF {:.2f} + DRI {:.2f} + DRD {:.2f} + RPF "
           "{:.2f} = {:.2f} m/s",
@@ -1185,16 +1152,15 @@ class DroMissionRun final : public ProblemRun {
           impulses.value("OPF", 0.0), impulses.value("DRI", 0.0), impulses.value("DRD", 0.0),
           impulses.value("RPF", 0.0), total));
     }
-    if (imp.solved.result.status != SolveStatus::Converged) {
-      out.result = custom_problem_report(ref.spec, imp, o_.epoch_tdb_s, samples_);
+    if (c.impulsive_report) {
+      out.result = *c.impulsive_report;
       out.result.message = "impulsive reference: " + out.result.message;
       return out;
     }
-    const CustomProblemSpec fb =
-        dro_finite_burn_problem(o_, ref.spec, imp.solved.points, ref.events);
-    const Discontinuity gap = patch_point_discontinuity(*imp.propagator, fb.points);
-    const CustomSolution fin = solve_custom_problem(fb);
-    out.result = custom_problem_report(fb, fin, o_.epoch_tdb_s, samples_);
+    const CustomProblemSpec& fb = c.finite_problem;
+    const Discontinuity& gap = c.finite_guess_gap;
+    const CustomSolution& fin = c.finite;
+    out.result = c.finite_report;
     {
       nlohmann::json burns = nlohmann::json::array();
       for (const auto& p : fin.solved.points) {
@@ -1218,7 +1184,7 @@ class DroMissionRun final : public ProblemRun {
                      {"propellant_kg", (1.0 - retained) * o_.mass_kg},
                      {"reflight_position_gap_km", fin.reflight.max_position_gap * l_km},
                      {"reflight_velocity_gap_mps", fin.reflight.max_velocity_gap * v_mps},
-                     {"path", path_of(fin.propagator, fin.solved.points)}};
+                     {"path", path_json(c.finite_path)}};
       out.summary.push_back(
           fmt::format("finite-burn mission: {} in {} iterations from guess gaps {:.1f} km, {:.2f} "
                       "m/s; retained "
@@ -1242,12 +1208,11 @@ class DroMissionRun final : public ProblemRun {
                        to_string(fin.solved.result.status), fin.model_description),
            "Burns are on the engine 'main'"});
     }
-    if (co_ && fin.solved.result.status == SolveStatus::Converged) {
-      const DroContinuation c = continue_dro_mission(o_, fb, fin.solved.points, *co_,
-                                                     ctx.status ? ctx.status : ctx.progress);
+    if (c.continuation) {
+      const DroContinuation& cont = *c.continuation;
       nlohmann::json family = nlohmann::json::array();
-      const auto cprop = make_custom_targeter(c.problem).propagator_ptr();
-      for (const auto& m : c.members) {
+      for (std::size_t k = 0; k < cont.members.size(); ++k) {
+        const DroFamilyMember& m = cont.members[k];
         family.push_back({{"thrust_N", m.thrust_n},
                           {"isp_s", m.isp_s},
                           {"iterations", m.iterations},
@@ -1261,31 +1226,31 @@ class DroMissionRun final : public ProblemRun {
                           {"min_earth_altitude_km", m.min_earth_altitude_km},
                           {"failed_attempts", m.failed_attempts},
                           {"repairs", m.repairs},
-                          {"path", path_of(cprop, m.points)}});
+                          {"path", path_json(c.member_paths[k])}});
       }
       b["continuation"] = {{"members", family},
-                           {"reached_milestone", c.reached_milestone},
+                           {"reached_milestone", cont.reached_milestone},
                            {"milestone_N", co_->thrust_milestone_n},
                            {"floor_N", co_->thrust_floor_n},
-                           {"lowest_thrust_N", c.lowest_thrust_n},
-                           {"stop_reason", c.stop_reason}};
+                           {"lowest_thrust_N", cont.lowest_thrust_n},
+                           {"stop_reason", cont.stop_reason}};
       ConstraintRecord rec;
       rec.name = "continuation_lowest_thrust_N";
-      rec.achieved = c.lowest_thrust_n;
+      rec.achieved = cont.lowest_thrust_n;
       rec.target = co_->thrust_milestone_n;
       rec.kind = "upper_bound";
-      rec.satisfied = c.reached_milestone;
+      rec.satisfied = cont.reached_milestone;
       out.result.constraints.push_back(rec);
       out.summary.push_back(fmt::format(
           "continuation: {} members, lowest T_max {:.6g} N (milestone {:g} N {}); stopped: {}",
-          c.members.size(), c.lowest_thrust_n, co_->thrust_milestone_n,
-          c.reached_milestone ? "reached" : "NOT reached", c.stop_reason));
-      if (!c.reached_milestone && out.result.status == SolveStatus::Converged) {
+          cont.members.size(), cont.lowest_thrust_n, co_->thrust_milestone_n,
+          cont.reached_milestone ? "reached" : "NOT reached", cont.stop_reason));
+      if (!cont.reached_milestone && out.result.status == SolveStatus::Converged) {
         out.result.status = SolveStatus::NotConverged;
         out.result.message = fmt::format(
             "the finite-burn mission converged, but the continuation stopped at T_max {:.6g} N, "
             "above the {:g} N milestone: {}",
-            c.lowest_thrust_n, co_->thrust_milestone_n, c.stop_reason);
+            cont.lowest_thrust_n, co_->thrust_milestone_n, cont.stop_reason);
       }
     }
     attach_ephemeris(out, [&] {
@@ -1372,7 +1337,7 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
     }
     co = d;
   }
-  int samples = 20;
+  int samples = DroMissionSpec{}.samples_per_arc;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", samples, 2, 10000);
   try {
@@ -1416,8 +1381,9 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
     m.sun = model->boolean_or("sun", true);
     model->accept({"ephemeris"});  // read below, once the maneuver times are known
     m.ephemeris_cache_step_s = read_cache_step(*model, m.ephemeris_cache_step_s);
-    m.integrator.rel_tol = model->number_or("rel_tol", 1e-12, Range::closed(1e-15, 1e-3));
-    m.integrator.abs_tol = model->number_or("abs_tol_m", 1e-7, Range::positive());
+    m.integrator.rel_tol =
+        model->number_or("rel_tol", m.integrator.rel_tol, Range::closed(1e-15, 1e-3));
+    m.integrator.abs_tol = model->number_or("abs_tol_m", m.integrator.abs_tol, Range::positive());
   }
   // Initial state (Moon-centred ICRF).
   const auto st = root.child("initial_state");
@@ -1426,25 +1392,30 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
   m.initial_state_moon << vec_km(st, "position_km"), vec_km(st, "velocity_kmps");
   require_outside_body(st, "position_km", m.initial_state_moon.head<3>(), Body::Moon);
   if (auto v = root.child_opt("vehicle")) {
-    m.initial_mass_kg = v->number_or("mass_kg", 20339.9, Range::positive());
-    m.isp_s = v->number_or("isp_s", 326.0, Range::non_negative());
+    m.initial_mass_kg = v->number_or("mass_kg", m.initial_mass_kg, Range::positive());
+    m.isp_s = v->number_or("isp_s", m.isp_s, Range::non_negative());
   }
   // Maneuvers and guess generator.
   const auto man = root.child("maneuvers");
   (void)man.integer("count", 3, 3);  // validated: three maneuvers
-  m.tei1_delay_s = 60.0 * man.number_or("tei1_delay_min", 20.0, Range::closed(1.0, 1e4));
-  m.tei1_search_s = 60.0 * man.number_or("tei1_search_min", 60.0, Range::closed(0.0, 1e4));
+  m.tei1_delay_s =
+      60.0 * man.number_or("tei1_delay_min", m.tei1_delay_s / 60.0, Range::closed(1.0, 1e4));
+  m.tei1_search_s =
+      60.0 * man.number_or("tei1_search_min", m.tei1_search_s / 60.0, Range::closed(0.0, 1e4));
   m.intermediate_apoapsis_radius_m =
-      1000.0 * man.number_or("intermediate_apoapsis_km", 20000.0, Range::closed(2000.0, 60000.0));
-  m.search_apoapsis = man.boolean_or("search_apoapsis", true);
+      1000.0 * man.number_or("intermediate_apoapsis_km", m.intermediate_apoapsis_radius_m / 1000.0,
+                             Range::closed(2000.0, 60000.0));
+  m.search_apoapsis = man.boolean_or("search_apoapsis", m.search_apoapsis);
   if (auto ret = root.child_opt("return")) {
-    m.return_tof_s = 86400.0 * ret->number_or("tof_days", 3.5, Range::closed(1.5, 10.0));
-    m.departure_leg_s = 3600.0 * ret->number_or("departure_leg_h", 12.0, Range::closed(1.0, 48.0));
+    m.return_tof_s =
+        86400.0 * ret->number_or("tof_days", m.return_tof_s / 86400.0, Range::closed(1.5, 10.0));
+    m.departure_leg_s = 3600.0 * ret->number_or("departure_leg_h", m.departure_leg_s / 3600.0,
+                                                Range::closed(1.0, 48.0));
   }
   if (auto pp = root.child_opt("patch_points")) {
-    m.lunar_arc_points = pp->integer_or("lunar_arc", 2, 0, 20);
-    m.departure_points = pp->integer_or("departure", 2, 0, 20);
-    m.return_points = pp->integer_or("return", 3, 1, 40);
+    m.lunar_arc_points = pp->integer_or("lunar_arc", m.lunar_arc_points, 0, 20);
+    m.departure_points = pp->integer_or("departure", m.departure_points, 0, 20);
+    m.return_points = pp->integer_or("return", m.return_points, 1, 40);
   }
   // Finite burns, engines, engine out.
   if (auto bn = root.child_opt("burns")) {
@@ -1455,7 +1426,7 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
       te.name = name;
       te.thrust_n = e.number("thrust_N", Range::positive());
       te.isp_s = e.number("isp_s", Range::positive());
-      te.g0_mps2 = e.number_or("g0_mps2", constants::kG0, Range::closed(9.0, 10.0));
+      te.g0_mps2 = e.number_or("g0_mps2", te.g0_mps2, Range::closed(9.0, 10.0));
       return te;
     };
     TeiFiniteBurns fb;
@@ -1465,12 +1436,13 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
                                       names.size()));
     }
     for (std::size_t k = 0; k < 3; ++k) fb.engines[k] = engine(names[k]);
-    fb.axes = bn->string_or("axes", "inertial", {"inertial", "vnb"}) == "vnb"
+    fb.axes = bn->string_or("axes", fb.axes == dynamics::ThrustAxes::Vnb ? "vnb" : "inertial",
+                            {"inertial", "vnb"}) == "vnb"
                   ? dynamics::ThrustAxes::Vnb
                   : dynamics::ThrustAxes::Model;
-    fb.placement = bn->number_or("placement", 0.5, Range::closed(0.0, 1.0));
-    fb.margin_s = bn->number_or("margin_s", 60.0, Range::closed(0.0, 3600.0));
-    fb.continuation_steps = bn->integer_or("continuation_steps", 0, 0, 100);
+    fb.placement = bn->number_or("placement", fb.placement, Range::closed(0.0, 1.0));
+    fb.margin_s = bn->number_or("margin_s", fb.margin_s, Range::closed(0.0, 3600.0));
+    fb.continuation_steps = bn->integer_or("continuation_steps", fb.continuation_steps, 0, 100);
     if (fb.continuation_steps > 0) {
       fb.continuation_engine = engine(bn->string("continuation_from", eng.keys()));
     } else {
@@ -1485,37 +1457,45 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
   } else if (root.has("engine_out")) {
     root.fail("engine_out", "an engine-out re-plan needs finite burns (a `burns` block)");
   }
-  m.reflight = root.boolean_or("reflight", true);
+  m.reflight = root.boolean_or("reflight", m.reflight);
   // Constraints.
   const auto con = root.child("constraints");
-  m.propellant_budget_kg = con.number_or("propellant_budget_kg", 0.0, Range::non_negative());
+  m.propellant_budget_kg =
+      con.number_or("propellant_budget_kg", m.propellant_budget_kg, Range::non_negative());
   m.entry = read_entry_targets(con.child("entry_interface"));
-  m.max_delta_v_sum_mps = 1000.0 * con.number_or("delta_v_sum_max_kmps", 1.40, Range::positive());
+  m.max_delta_v_sum_mps = 1000.0 * con.number_or("delta_v_sum_max_kmps",
+                                                 m.max_delta_v_sum_mps / 1000.0, Range::positive());
   // Solver.
   auto& o = m.targeter;
   if (auto s = root.child_opt("solver")) {
-    o.max_iterations = s->integer_or("max_iterations", 60, 0, 10000);
-    o.velocity_tolerance = s->number_or("velocity_tolerance_mps", 1e-3, Range::positive());
+    o.max_iterations = s->integer_or("max_iterations", o.max_iterations, 0, 10000);
+    o.velocity_tolerance =
+        s->number_or("velocity_tolerance_mps", o.velocity_tolerance, Range::positive());
     o.level1.position_tolerance =
-        s->number_or("level1_position_tolerance_m", 1e-3, Range::positive());
-    o.level1.max_iterations = s->integer_or("level1_max_iterations", 25, 1, 1000);
-    o.level1.line_search = s->boolean_or("level1_line_search", true);
-    o.position_scale = 1000.0 * s->number_or("position_scale_km", 1.0, Range::positive());
-    o.time_scale = s->number_or("time_scale_s", 1.0, Range::positive());
-    o.weighting = s->string_or("weighting", "local_lyapunov", {"minimum_norm", "local_lyapunov"}) ==
-                          "minimum_norm"
+        s->number_or("level1_position_tolerance_m", o.level1.position_tolerance, Range::positive());
+    o.level1.max_iterations =
+        s->integer_or("level1_max_iterations", o.level1.max_iterations, 1, 1000);
+    o.level1.line_search = s->boolean_or("level1_line_search", o.level1.line_search);
+    o.position_scale =
+        1000.0 * s->number_or("position_scale_km", o.position_scale / 1000.0, Range::positive());
+    o.time_scale = s->number_or("time_scale_s", o.time_scale, Range::positive());
+    const bool lle = o.weighting == Level2Weighting::LocalLyapunov;
+    o.weighting = s->string_or("weighting", lle ? "local_lyapunov" : "minimum_norm",
+                               {"minimum_norm", "local_lyapunov"}) == "minimum_norm"
                       ? Level2Weighting::MinimumNorm
                       : Level2Weighting::LocalLyapunov;
-    o.level2_line_search = s->boolean_or("level2_line_search", false);
-    o.max_position_step = 1000.0 * s->number_or("max_position_step_km", 0.0, Range::non_negative());
-    o.max_time_step = s->number_or("max_time_step_s", 0.0, Range::non_negative());
-    o.max_backtracks = s->integer_or("max_backtracks", 10, 0, 100);
-    o.stall_iterations = s->integer_or("stall_iterations", 15, 1, 1000);
+    o.level2_line_search = s->boolean_or("level2_line_search", o.level2_line_search);
+    o.max_position_step =
+        1000.0 *
+        s->number_or("max_position_step_km", o.max_position_step / 1000.0, Range::non_negative());
+    o.max_time_step = s->number_or("max_time_step_s", o.max_time_step, Range::non_negative());
+    o.max_backtracks = s->integer_or("max_backtracks", o.max_backtracks, 0, 100);
+    o.stall_iterations = s->integer_or("stall_iterations", o.stall_iterations, 1, 1000);
   }
   if (auto op = root.child_opt("optimization")) m.optimization = read_optimization(*op);
-  int samples = 40;
+  int samples = TeiSpec{}.samples_per_arc;
   if (auto out = root.child_opt("output"))
-    samples = out->integer_or("samples_per_arc", 40, 2, 10000);
+    samples = out->integer_or("samples_per_arc", samples, 2, 10000);
   // The ephemeris must cover the departure search, the burns and the return.
   const double span_s = m.tei1_delay_s + m.tei1_search_s + 2.0 * m.return_tof_s + 2.0 * 86400.0;
   std::shared_ptr<const Ephemeris> eph = std::make_shared<AnalyticEphemeris>();

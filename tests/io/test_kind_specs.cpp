@@ -222,8 +222,8 @@ TEST(KindSpecs, LandingMonteCarlo) {
   EXPECT_EQ(t.mc.dispersions.speed_mps, 2.0);
 }
 
-TEST(KindSpecs, TargeterTransEarthInjection) {
-  const auto p = parse(R"(name: tei
+// The TEI scenario's first keys (name, kind, case, epoch and the Moon-centred initial state).
+constexpr const char* kTeiHead = R"(name: tei
 problem: two_level_targeter
 case: trans_earth_injection
 epoch: 2024-04-04T15:30:00 TDT
@@ -231,7 +231,10 @@ initial_state:
   center: moon
   position_km: [-1236.797, 1268.114, 468.383]
   velocity_kmps: [0.0329, 0.5893, -1.5281]
-vehicle: {mass_kg: 21000, isp_s: 316}
+)";
+
+TEST(KindSpecs, TargeterTransEarthInjection) {
+  const auto p = parse(std::string(kTeiHead) + R"(vehicle: {mass_kg: 21000, isp_s: 316}
 maneuvers: {count: 3, tei1_delay_min: 25, intermediate_apoapsis_km: 15000}
 return: {tof_days: 3.0}
 constraints:
@@ -263,6 +266,30 @@ output: {samples_per_arc: 12}
   EXPECT_EQ(m.integrator.abs_tol, d.integrator.abs_tol);
   EXPECT_EQ(m.targeter.max_iterations, d.targeter.max_iterations);
   EXPECT_EQ(m.targeter.velocity_tolerance, d.targeter.velocity_tolerance);
+  // entry tolerances, search window, return points and the propellant budget left out: the
+  // library's mission and entry targets
+  EXPECT_NEAR(m.entry.angle_tolerance_rad, d.entry.angle_tolerance_rad, 1e-22);
+  EXPECT_EQ(m.entry.altitude_tolerance_m, d.entry.altitude_tolerance_m);
+  EXPECT_EQ(m.tei1_search_s, d.tei1_search_s);
+  EXPECT_EQ(m.departure_leg_s, d.departure_leg_s);
+  EXPECT_EQ(m.return_points, d.return_points);
+  EXPECT_EQ(m.propellant_budget_kg, d.propellant_budget_kg);
+  // a solver block with only one key keeps the library's other settings
+  const auto q = parse(std::string(kTeiHead) + R"(maneuvers: {count: 3}
+constraints:
+  entry_interface: {altitude_km: 121.92, longitude_deg: 175.6, azimuth_deg: 49.3,
+                    flight_path_angle_deg: -5.86}
+solver: {max_iterations: 7}
+)");
+  const auto t = io::parse_trans_earth_injection(q.root(), q.epoch);
+  EXPECT_EQ(t.mission.targeter.max_iterations, 7);
+  EXPECT_EQ(t.mission.targeter.stall_iterations, d.targeter.stall_iterations);
+  EXPECT_EQ(t.mission.targeter.max_backtracks, d.targeter.max_backtracks);
+  EXPECT_EQ(t.mission.targeter.weighting, d.targeter.weighting);
+  EXPECT_EQ(t.mission.targeter.level1.max_iterations, d.targeter.level1.max_iterations);
+  EXPECT_EQ(t.mission.initial_mass_kg, d.initial_mass_kg);
+  EXPECT_EQ(t.mission.max_delta_v_sum_mps, d.max_delta_v_sum_mps);
+  EXPECT_EQ(t.samples_per_arc, io::TeiSpec{}.samples_per_arc);
 }
 
 TEST(KindSpecs, TargeterL1L2LowThrust) {
@@ -350,3 +377,54 @@ output: {samples_per_arc: 6}
 }
 
 }  // namespace
+
+TEST(KindSpecs, Propagate) {
+  const auto p = parse(R"(name: prop
+problem: propagate
+epoch: 2024-04-04T15:30:00 TDB
+model: {type: ephemeris, central_body: moon, third_bodies: [earth, sun], j2: true}
+initial_state:
+  frame: icrf
+  position_km: [-1236.8, 1268.1, 468.4]
+  velocity_kmps: [0.0329, 0.5893, -1.5281]
+duration_s: 86400
+stm: true
+events: [{type: periapsis}, {type: altitude, altitude_km: 50, terminal: true}]
+integrator: {rel_tol: 1.0e-11}
+)");
+  const auto s = io::parse_propagate(p.root(), p.epoch);
+  const auto& m = s.model;
+  EXPECT_EQ(m.type, propagation::ModelType::Ephemeris);
+  EXPECT_EQ(m.central, Body::Moon);
+  EXPECT_TRUE(m.j2);
+  ASSERT_EQ(m.third_bodies.size(), 2u);
+  EXPECT_EQ(m.third_bodies[0], Body::Earth);
+  EXPECT_EQ(m.third_bodies[1], Body::Sun);
+  ASSERT_NE(m.ephemeris, nullptr);  // the analytic ephemeris, behind the default cache
+  // km, km/s -> m, m/s
+  EXPECT_LT(
+      (s.x0 - (Vec6() << -1236.8e3, 1268.1e3, 468.4e3, 32.9, 589.3, -1528.1).finished()).norm(),
+      1e-9);
+  EXPECT_EQ(s.duration, 86400.0);
+  EXPECT_TRUE(s.stm);
+  ASSERT_EQ(s.events.size(), 2u);
+  EXPECT_EQ(s.events[0].type, propagation::EventType::Periapsis);
+  EXPECT_FALSE(s.events[0].terminal);
+  EXPECT_EQ(s.events[1].type, propagation::EventType::Altitude);
+  EXPECT_EQ(s.events[1].altitude_m, 50e3);
+  EXPECT_TRUE(s.events[1].terminal);
+  EXPECT_EQ(s.integrator.rel_tol, 1e-11);
+  // abs_tol and samples left out: the library's integrator options and the spec's default
+  EXPECT_EQ(s.integrator.abs_tol, propagation::IntegratorOptions{}.abs_tol);
+  EXPECT_EQ(s.samples, io::PropagateSpec{}.samples);
+
+  const auto r = parse(
+      "name: c\nproblem: propagate\nmodel: {type: cr3bp, system: earth-moon}\n"
+      "initial_state: {position_nd: [0.8, 0, 0], velocity_nd: [0, 0.1, 0]}\nduration_nd: 2\n");
+  const auto c = io::parse_propagate(r.root(), r.epoch);
+  EXPECT_EQ(c.model.type, propagation::ModelType::Cr3bp);
+  EXPECT_EQ(c.model.cr3bp_mu, dynamics::cr3bp_system("earth-moon").mu);
+  EXPECT_EQ(c.cr3bp_system, "earth-moon");
+  EXPECT_EQ(c.integrator.rel_tol, propagation::IntegratorOptions{}.rel_tol);
+  EXPECT_TRUE(c.events.empty());
+}

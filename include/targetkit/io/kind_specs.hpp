@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/descent/problem.hpp"
@@ -16,6 +17,7 @@
 #include "targetkit/ephemeris/ephemeris.hpp"
 #include "targetkit/io/scenario.hpp"
 #include "targetkit/optimal/multiburn.hpp"
+#include "targetkit/propagation/chosen_model.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/sim/landing.hpp"
@@ -45,6 +47,24 @@ struct PeriodicOrbitSpec {
   Epoch epoch;  ///< the scenario's epoch (J2000 when it has none): t = 0 of trajectory.oem
 };
 PeriodicOrbitSpec parse_periodic_orbit(const ScenarioNode& root, const Epoch& epoch);
+
+// ---- propagate -------------------------------------------------------------------------------
+struct PropagateSpec {
+  /// The force model; for the ephemeris model its ephemeris is wrapped in a Hermite cache over
+  /// the flight and a day on either side unless model.ephemeris_cache_step_s is 0.
+  propagation::ModelChoice model;
+  std::vector<propagation::EventChoice> events;  ///< in the scenario's order
+  /// A named CR3BP system (rows in SI from its l*, t*), or empty: a CR3BP given by mu alone,
+  /// whose rows stay nondimensional.
+  std::string cr3bp_system;
+  Epoch epoch;             ///< t = 0 (the ephemeris model's epoch)
+  Vec6 x0 = Vec6::Zero();  ///< SI, inertial axes (the CR3BP: nondimensional, rotating)
+  double duration = 0.0;   ///< s (the CR3BP: nondimensional)
+  bool stm = false;
+  int samples = 200;  ///< intervals: samples + 1 rows
+  propagation::IntegratorOptions integrator;
+};
+PropagateSpec parse_propagate(const ScenarioNode& root, const Epoch& epoch);
 
 // ---- powered_descent -------------------------------------------------------------------------
 struct PoweredDescentSpec {

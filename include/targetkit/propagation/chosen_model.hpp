@@ -2,7 +2,8 @@
 /// @file Propagation in a force model chosen at run time (two-body with optional J2, the
 /// Sun-Earth-Moon point-mass ephemeris model, the CR3BP): the models of the `propagate`
 /// problem kind, for callers that pick one by value (the Python module's propagate()). One
-/// propagation with samples from the DOP853 dense output (propagate_sampled).
+/// propagation with samples from the DOP853 dense output (propagate_sampled), optionally with
+/// events located on the way (propagate_chosen_model_uniform: the `propagate` kind's one entry).
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,5 +58,51 @@ ChosenModelPropagation propagate_chosen_model(const ModelChoice& model, double t
                                               double t1, const std::vector<double>& times,
                                               const IntegratorOptions& options = {},
                                               bool with_stm = false);
+
+/// The events a chosen-model propagation can locate (on the dense output, to 1e-9 relative in
+/// time; propagation/events.hpp).
+enum class EventType {
+  Periapsis,  ///< r.v goes from < 0 to >= 0 (TwoBody, Ephemeris: about the central body)
+  Apoapsis,   ///< r.v goes from > 0 to <= 0 (TwoBody, Ephemeris)
+  Altitude,   ///< |r| = central body radius + altitude_m, either way (TwoBody, Ephemeris)
+  YCrossing   ///< y = 0, either way (any model; the CR3BP's x-z plane crossing)
+};
+/// "periapsis", "apoapsis", "altitude", "y_crossing".
+std::string to_string(EventType type);
+
+/// One requested event.
+struct EventChoice {
+  EventType type = EventType::Periapsis;
+  double altitude_m = 0.0;  ///< Altitude: above the central body's radius (body_data), m
+  bool terminal = false;    ///< stop the propagation at its first occurrence
+};
+
+/// One located event.
+struct EventHit {
+  std::size_t index = 0;  ///< position in the requested list
+  std::string name;       ///< to_string(type); altitude: "altitude 120.000 km"
+  double t = 0.0;         ///< model time
+  Vec6 x = Vec6::Zero();  ///< model units and frame
+  bool increasing = false;
+};
+
+/// A uniformly sampled propagation and the events located on it.
+struct UniformChosenPropagation {
+  ChosenModelPropagation run;    ///< `count` samples from t0 to t_end inclusive
+  std::vector<EventHit> events;  ///< in time order
+  bool terminated = false;       ///< a terminal event ended the propagation
+  double t_end = 0.0;            ///< t1, or the terminal event's time
+};
+
+/// Locates `events` from t0 towards t1 (when any are requested), ends the propagation at the
+/// first terminal one, then samples `count` >= 2 uniformly spaced states (and STMs with
+/// `with_stm`) from t0 to the end in one propagation, so that the steps do not depend on
+/// `count`. Model time and units as propagate_chosen_model.
+/// @throws InputError as propagate_chosen_model, for count < 2, and for an apse or altitude
+/// event in the CR3BP (no central body); NumericalError if the integrator fails.
+UniformChosenPropagation propagate_chosen_model_uniform(
+    const ModelChoice& model, double t0, const Vec6& x0, double t1, int count,
+    const IntegratorOptions& options = {}, bool with_stm = false,
+    const std::vector<EventChoice>& events = {});
 
 }  // namespace targetkit::propagation

@@ -1,0 +1,42 @@
+// The TEI case in one call (targeting/optimization/tei_case.hpp).
+#include "targetkit/targeting/optimization/tei_case.hpp"
+
+#include <fmt/format.h>
+
+#include <utility>
+
+namespace targetkit::targeting {
+
+TeiCase solve_tei_case(const TeiMission& mission, std::shared_ptr<const Ephemeris> ephemeris,
+                       int samples_per_arc,
+                       const std::function<void(const std::string&)>& progress) {
+  TeiCase c;
+  c.problem = build_tei_problem(mission, std::move(ephemeris));
+  const TeiProblem& pb = c.problem;
+  if (progress) {
+    progress(fmt::format("guess: {} patch points, conic ΔV {:.1f} + {:.1f} + {:.1f} m/s",
+                         pb.guess.points.size(), pb.guess.conic_delta_v_mps[0],
+                         pb.guess.conic_delta_v_mps[1], pb.guess.conic_delta_v_mps[2]));
+  }
+  c.stages = solve_tei(pb, progress);
+  // Optimization of the last stage when it converged (a chain that did not converge keeps its
+  // status and exits non-zero without optimizing).
+  if (mission.optimization && c.stages.back().solved.result.status == SolveStatus::Converged) {
+    c.optimization = optimize_tei(pb, c.stages.back(), *mission.optimization, samples_per_arc);
+    if (progress) {
+      progress(fmt::format("optimization of the {} stage: {}", c.optimization->feasible_stage,
+                           c.optimization->optimization.message));
+    }
+    c.feasible_report = tei_stage_report(pb, c.stages.back(), 2);
+    c.optimal_report = tei_stage_report(pb, c.optimization->stage, 2);
+    c.stages.push_back(c.optimization->stage);
+  }
+  const TeiStage& last = c.stages.back();
+  c.report = tei_stage_report(pb, last, samples_per_arc);
+  const PatchPoint final_point = last.flown_points().back();
+  c.entry = last.entry->achieved(final_point);
+  c.entry_epoch_tdb_s = final_point.t;
+  return c;
+}
+
+}  // namespace targetkit::targeting
