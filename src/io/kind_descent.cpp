@@ -128,11 +128,14 @@ PoweredDescentSpec parse_powered_descent(const ScenarioNode& root) {
   if (!tgt.boolean_or("constrain_position", true)) {
     s.problem.sigma.position = {false, false, false};
   }
-  s.problem.gravity = Vec3(0.0, 0.0, -root.number_or("gravity_mps2", 1.635, Range::positive()));
-  const double a = root.number_or("thrust_accel_mps2", 5.5, Range::positive());
+  // Defaults: the library's DescentProblem (Table 3 gravity and thrust) and the spec's samples.
+  const descent::DescentProblem d;
+  s.problem.gravity =
+      Vec3(0.0, 0.0, -root.number_or("gravity_mps2", -d.gravity.z(), Range::positive()));
+  const double a = root.number_or("thrust_accel_mps2", d.accel.max, Range::positive());
   s.problem.accel = {a, a};
-  s.problem.surface_z = root.number_or("surface_z_m", 0.0);
-  s.samples = root.integer_or("samples", 201, 2, 100000);
+  s.problem.surface_z = root.number_or("surface_z_m", d.surface_z);
+  s.samples = root.integer_or("samples", PoweredDescentSpec{}.samples, 2, 100000);
   descent::validate(s.problem, true);
   return s;
 }
@@ -155,6 +158,10 @@ sim::LandingTarget read_target(const ScenarioNode& n, const sim::LandingTarget& 
   return t;
 }
 
+/// The kinds' trajectory record interval [s] when simulation.sample_interval_s is not given (the
+/// library's LandingConfig records none by default; these kinds plot the flight).
+constexpr double kSampleIntervalS = 0.5;
+
 LandingSpec read_landing(const ScenarioNode& root) {
   LandingSpec s;
   sim::LandingConfig& c = s.config;
@@ -168,13 +175,16 @@ LandingSpec read_landing(const ScenarioNode& root) {
       c.planet.rotation_rate = period_h == 0.0 ? 0.0 : constants::kTwoPi / (period_h * 3600.0);
     }
   }
+  // Every default below is the library's: `c` starts as sim::LandingConfig{} (Tables 1-4).
   const auto st = root.child("initial_state");
-  c.initial.range_north_m = st.number_or("range_north_m", 3100.0);
-  c.initial.range_east_m = st.number_or("range_east_m", -21120.0);
-  c.initial.altitude_m = st.number_or("altitude_m", 6000.0, Range{0.0, 1e6, true, false});
-  c.initial.speed_mps = st.number_or("speed_mps", 350.0, Range::non_negative());
-  c.initial.flight_path_deg = st.number_or("flight_path_deg", -18.65, Range::closed(-90.0, 90.0));
-  c.initial.azimuth_deg = st.number_or("azimuth_deg", 104.0, Range::closed(-360.0, 360.0));
+  sim::ApproachState& x0 = c.initial;
+  x0.range_north_m = st.number_or("range_north_m", x0.range_north_m);
+  x0.range_east_m = st.number_or("range_east_m", x0.range_east_m);
+  x0.altitude_m = st.number_or("altitude_m", x0.altitude_m, Range{0.0, 1e6, true, false});
+  x0.speed_mps = st.number_or("speed_mps", x0.speed_mps, Range::non_negative());
+  x0.flight_path_deg =
+      st.number_or("flight_path_deg", x0.flight_path_deg, Range::closed(-90.0, 90.0));
+  x0.azimuth_deg = st.number_or("azimuth_deg", x0.azimuth_deg, Range::closed(-360.0, 360.0));
   const std::string conv =
       st.string_or("convention", "local_horizontal", {"local_horizontal", "target_frame"});
   c.convention = conv == "target_frame" ? sim::StateConvention::TargetFrame
@@ -184,19 +194,20 @@ LandingSpec read_landing(const ScenarioNode& root) {
   if (auto d = root.child_opt("divert")) {
     s.divert = d->boolean_or("enabled", false);
     const sim::LandingTarget dt = read_target(*d, sim::rea_bishop_divert_target());
-    c.redesignation_range_m = d->number_or("redesignation_range_m", 2000.0, Range::positive());
+    c.redesignation_range_m =
+        d->number_or("redesignation_range_m", c.redesignation_range_m, Range::positive());
     if (s.divert) c.divert = dt;
   }
   if (auto v = root.child_opt("vehicle")) {
-    const double a = v->number_or("thrust_accel_mps2", 5.5, Range::positive());
+    const double a = v->number_or("thrust_accel_mps2", c.accel.max, Range::positive());
     c.accel = {a, a};
     if (v->has("min_thrust_accel_mps2")) {
       // bounded guidance (section IX): a_min <= a_T <= thrust_accel_mps2
       c.accel.min = v->number_or("min_thrust_accel_mps2", a, Range::closed(0.0, a));
       s.bounded = true;
     }
-    s.mass_kg = v->number_or("initial_mass_kg", 0.0, Range::non_negative());
-    s.isp_s = v->number_or("isp_s", 0.0, Range::non_negative());
+    s.mass_kg = v->number_or("initial_mass_kg", s.mass_kg, Range::non_negative());
+    s.isp_s = v->number_or("isp_s", s.isp_s, Range::non_negative());
   }
   if (auto g = root.child_opt("guidance")) {
     // g_o of eq 109: Table 3's 1.635 m/s^2 (or surface_gravity_mps2), or the simulation's own
@@ -211,17 +222,19 @@ LandingSpec read_landing(const ScenarioNode& root) {
       c.guidance_gravity_mps2 = c.planet.surface_gravity();
       s.gravity_model = true;
     } else {
-      c.guidance_gravity_mps2 = g->number_or("surface_gravity_mps2", 1.635, Range::non_negative());
+      c.guidance_gravity_mps2 =
+          g->number_or("surface_gravity_mps2", c.guidance_gravity_mps2, Range::non_negative());
     }
-    c.centripetal_correction = g->boolean_or("centripetal_correction", true);
-    s.warm_start = g->boolean_or("warm_start", false);
+    c.centripetal_correction = g->boolean_or("centripetal_correction", c.centripetal_correction);
+    s.warm_start = g->boolean_or("warm_start", s.warm_start);
     if (s.warm_start && s.bounded) {
       g->fail("warm_start",
               "the bounded-thrust guidance (vehicle.min_thrust_accel_mps2) has no warm start; "
               "set guidance.warm_start: false or remove vehicle.min_thrust_accel_mps2");
     }
-    c.guidance_period_s = g->number_or("period_s", 10.0, Range::closed(1e-3, 1e4));
-    c.open_loop_tgo_s = g->number_or("open_loop_time_to_go_s", 10.0, Range::non_negative());
+    c.guidance_period_s = g->number_or("period_s", c.guidance_period_s, Range::closed(1e-3, 1e4));
+    c.open_loop_tgo_s =
+        g->number_or("open_loop_time_to_go_s", c.open_loop_tgo_s, Range::non_negative());
     const std::string frame =
         g->string_or("frame", "target_topocentric", {"target_topocentric", "vehicle_curvilinear"});
     c.guidance_frame = frame == "vehicle_curvilinear" ? sim::GuidanceFrame::VehicleCurvilinear
@@ -233,9 +246,10 @@ LandingSpec read_landing(const ScenarioNode& root) {
   constexpr double kMinStep = 1e-3, kMaxFlight = 86400.0;
   constexpr double kMaxSteps = 1e7, kMaxSamples = 1e6;
   if (auto m = root.child_opt("simulation")) {
-    c.step_s = m->number_or("step_s", 0.05, Range::closed(kMinStep, 10.0));
-    c.max_time_s = m->number_or("max_time_s", 2000.0, Range{0.0, kMaxFlight, true, false});
-    c.sample_interval_s = m->number_or("sample_interval_s", 0.5, Range::closed(kMinStep, 1e6));
+    c.step_s = m->number_or("step_s", c.step_s, Range::closed(kMinStep, 10.0));
+    c.max_time_s = m->number_or("max_time_s", c.max_time_s, Range{0.0, kMaxFlight, true, false});
+    c.sample_interval_s =
+        m->number_or("sample_interval_s", kSampleIntervalS, Range::closed(kMinStep, 1e6));
     if (c.max_time_s / c.step_s > kMaxSteps) {
       m->fail(m->has("max_time_s") ? "max_time_s" : "step_s",
               fmt::format("max_time_s / step_s = {:.0f} steps, more than {:.0f}",
@@ -247,7 +261,7 @@ LandingSpec read_landing(const ScenarioNode& root) {
                           c.max_time_s / c.sample_interval_s, kMaxSamples));
     }
   } else {
-    c.sample_interval_s = 0.5;
+    c.sample_interval_s = kSampleIntervalS;
   }
   // The integration step cannot exceed the guidance period: name the key that was set.
   if (c.step_s > c.guidance_period_s) {
@@ -263,8 +277,8 @@ LandingSpec read_landing(const ScenarioNode& root) {
                                       c.step_s, c.guidance_period_s));
   }
   if (auto t = root.child_opt("tolerance")) {
-    s.position_tol = t->number_or("position_m", 1.0, Range::positive());
-    s.velocity_tol = t->number_or("velocity_mps", 0.5, Range::positive());
+    s.position_tol = t->number_or("position_m", s.position_tol, Range::positive());
+    s.velocity_tol = t->number_or("velocity_mps", s.velocity_tol, Range::positive());
   }
   try {
     c.validate();
@@ -711,23 +725,27 @@ class LandingMonteCarloRun final : public ProblemRun {
 LandingSpec parse_landing_monte_carlo(const ScenarioNode& root) {
   LandingSpec s = read_landing(root);
   const auto m = root.child("monte_carlo");
-  s.mc.runs = static_cast<std::size_t>(m.integer_or("runs", 100, 1, 100000000));
-  s.mc.seed = static_cast<std::uint64_t>(m.integer_or("seed", 1, 0, 2147483647));
-  s.mc.threads = static_cast<unsigned>(m.integer_or("threads", 0, 0, 1024));
-  s.plot_runs = static_cast<std::size_t>(m.integer_or("plot_runs", 100, 0, 10000));
+  // Defaults: the library's MonteCarloOptions{} (s.mc as constructed; Table 5 dispersions).
+  sim::MonteCarloOptions& o = s.mc;
+  const auto count = [](auto v) { return static_cast<int>(v); };
+  o.runs = static_cast<std::size_t>(m.integer_or("runs", count(o.runs), 1, 100000000));
+  o.seed = static_cast<std::uint64_t>(m.integer_or("seed", count(o.seed), 0, 2147483647));
+  o.threads = static_cast<unsigned>(m.integer_or("threads", count(o.threads), 0, 1024));
+  s.plot_runs = static_cast<std::size_t>(m.integer_or("plot_runs", count(s.plot_runs), 0, 10000));
   if (auto d = m.child_opt("dispersions")) {
-    s.mc.dispersions.range_north_m = d->number_or("range_north_m", 500.0, Range::non_negative());
-    s.mc.dispersions.range_east_m = d->number_or("range_east_m", 500.0, Range::non_negative());
-    s.mc.dispersions.altitude_m = d->number_or("altitude_m", 100.0, Range::non_negative());
-    s.mc.dispersions.speed_mps = d->number_or("speed_mps", 5.0, Range::non_negative());
-    s.mc.dispersions.flight_path_deg = d->number_or("flight_path_deg", 0.25, Range::non_negative());
-    s.mc.dispersions.azimuth_deg = d->number_or("azimuth_deg", 0.25, Range::non_negative());
+    sim::Dispersions& w = o.dispersions;
+    const Range nn = Range::non_negative();
+    w.range_north_m = d->number_or("range_north_m", w.range_north_m, nn);
+    w.range_east_m = d->number_or("range_east_m", w.range_east_m, nn);
+    w.altitude_m = d->number_or("altitude_m", w.altitude_m, nn);
+    w.speed_mps = d->number_or("speed_mps", w.speed_mps, nn);
+    w.flight_path_deg = d->number_or("flight_path_deg", w.flight_path_deg, nn);
+    w.azimuth_deg = d->number_or("azimuth_deg", w.azimuth_deg, nn);
   }
   s.mc.position_tolerance_m = s.position_tol;
   s.mc.velocity_tolerance_mps = s.velocity_tol;
   s.mc.initial_mass_kg = s.mass_kg;
   s.mc.isp_s = s.isp_s;
-  s.mc.progress_interval_s = 0.5;
   return s;
 }
 

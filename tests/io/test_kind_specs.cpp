@@ -350,3 +350,66 @@ output: {samples_per_arc: 6}
 }
 
 }  // namespace
+
+// Every landing and Monte Carlo key left out takes the library's default option objects'
+// value (sim::LandingConfig{}, sim::MonteCarloOptions{}, descent::DescentProblem{}): blocks
+// present but empty, so that each key's own fallback is the one read.
+TEST(KindSpecs, LandingKeysOmittedAreTheLibraryDefaults) {
+  const auto p = parse(R"(name: mc
+problem: landing_monte_carlo
+initial_state: {}
+divert: {}
+vehicle: {}
+guidance: {}
+simulation: {}
+tolerance: {}
+monte_carlo: {dispersions: {}}
+)");
+  const auto s = io::parse_landing_monte_carlo(p.root());
+  const sim::LandingConfig d;
+  const auto& c = s.config;
+  EXPECT_EQ(c.initial.range_north_m, d.initial.range_north_m);
+  EXPECT_EQ(c.initial.range_east_m, d.initial.range_east_m);
+  EXPECT_EQ(c.initial.altitude_m, d.initial.altitude_m);
+  EXPECT_EQ(c.initial.speed_mps, d.initial.speed_mps);
+  EXPECT_EQ(c.initial.flight_path_deg, d.initial.flight_path_deg);
+  EXPECT_EQ(c.initial.azimuth_deg, d.initial.azimuth_deg);
+  EXPECT_EQ(c.convention, d.convention);
+  EXPECT_EQ(c.redesignation_range_m, d.redesignation_range_m);
+  EXPECT_EQ(c.accel.max, d.accel.max);
+  EXPECT_EQ(c.accel.min, d.accel.min);
+  EXPECT_EQ(c.guidance_gravity_mps2, d.guidance_gravity_mps2);
+  EXPECT_EQ(c.centripetal_correction, d.centripetal_correction);
+  EXPECT_EQ(c.guidance_period_s, d.guidance_period_s);
+  EXPECT_EQ(c.open_loop_tgo_s, d.open_loop_tgo_s);
+  EXPECT_EQ(c.guidance_frame, d.guidance_frame);
+  EXPECT_EQ(c.step_s, d.step_s);
+  EXPECT_EQ(c.max_time_s, d.max_time_s);
+  const sim::MonteCarloOptions o;
+  EXPECT_EQ(s.position_tol, o.position_tolerance_m);
+  EXPECT_EQ(s.velocity_tol, o.velocity_tolerance_mps);
+  EXPECT_EQ(s.mc.runs, o.runs);
+  EXPECT_EQ(s.mc.seed, o.seed);
+  EXPECT_EQ(s.mc.threads, o.threads);
+  EXPECT_EQ(s.mc.progress_interval_s, o.progress_interval_s);
+  EXPECT_EQ(s.mc.dispersions.range_north_m, o.dispersions.range_north_m);
+  EXPECT_EQ(s.mc.dispersions.range_east_m, o.dispersions.range_east_m);
+  EXPECT_EQ(s.mc.dispersions.altitude_m, o.dispersions.altitude_m);
+  EXPECT_EQ(s.mc.dispersions.speed_mps, o.dispersions.speed_mps);
+  EXPECT_EQ(s.mc.dispersions.flight_path_deg, o.dispersions.flight_path_deg);
+  EXPECT_EQ(s.mc.dispersions.azimuth_deg, o.dispersions.azimuth_deg);
+  EXPECT_EQ(s.mass_kg, 0.0);  // no propellant column unless the vehicle says
+  EXPECT_FALSE(s.warm_start);
+
+  const auto q = parse(R"(name: pd
+problem: powered_descent
+initial_state: {position_m: [-21000, 3000, 6000], velocity_mps: [330, -80, -110]}
+target: {position_m: [0, 0, 100], velocity_mps: [0, 0, -5]}
+)");
+  const auto t = io::parse_powered_descent(q.root());
+  const descent::DescentProblem dp;
+  EXPECT_EQ(t.problem.gravity, dp.gravity);
+  EXPECT_EQ(t.problem.accel.max, dp.accel.max);
+  EXPECT_EQ(t.problem.surface_z, dp.surface_z);
+  EXPECT_EQ(t.samples, io::PoweredDescentSpec{}.samples);
+}

@@ -57,7 +57,9 @@ PoweredDescentSpec parse_powered_descent(const ScenarioNode& root);
 struct LandingSpec {
   sim::LandingConfig config;
   bool divert = false;
-  double position_tol = 1.0, velocity_tol = 0.5;  ///< touchdown acceptance [m, m/s]
+  /// Touchdown acceptance [m, m/s]; defaults: the library's Monte Carlo tolerances.
+  double position_tol = sim::MonteCarloOptions{}.position_tolerance_m;
+  double velocity_tol = sim::MonteCarloOptions{}.velocity_tolerance_mps;
   double mass_kg = 0.0, isp_s = 0.0;
   bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
   bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
