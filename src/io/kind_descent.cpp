@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 
+#include "oem_export.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/flight_angles.hpp"
@@ -280,6 +281,7 @@ LandingSpec read_landing(const ScenarioNode& root) {
     s.position_tol = t->number_or("position_m", s.position_tol, Range::positive());
     s.velocity_tol = t->number_or("velocity_mps", s.velocity_tol, Range::positive());
   }
+  if (root.has("epoch")) s.epoch = root.epoch("epoch");
   try {
     c.validate();
     (void)sim::initial_fixed_state(c, c.initial);
@@ -464,6 +466,32 @@ json calls_json(const sim::LandingResult& r) {
   return a;
 }
 
+/// trajectory.oem of a flight (the nominal one of a campaign): Moon-centred ICRF states when the
+/// scenario has an epoch (moon_landing_history), else the reason there is none.
+void attach_landing_oem(RunOutput& out, const LandingSpec& s, const sim::LandingResult& flight,
+                        const char* kind, const char* which) {
+  if (!s.epoch) {
+    out.no_ephemeris_reason = fmt::format(
+        "{} has no epoch: the simulation's frame (the Moon's planet-fixed frame at t = 0) is "
+        "placed in the ICRF by the IAU Moon orientation at the scenario's epoch (add epoch: "
+        "YYYY-MM-DDThh:mm:ss TDB or UTC, or --set epoch=...)",
+        kind);
+    return;
+  }
+  for (auto& m : out.result.maneuvers) m.start_epoch = *s.epoch + m.start_s;
+  const sim::LandingConfig& c = s.config;
+  const sim::LandingTarget& site = c.divert && flight.outcome.redesignated ? *c.divert : c.primary;
+  const Vec3 site_fixed = sim::spherical_to_fixed(site.latitude_deg * kDegToRad,
+                                                  site.longitude_deg * kDegToRad, 0.0, c.planet);
+  attach_ephemeris(out, [&] {
+    return moon_landing_history(
+        flight.trajectory, out.result.maneuvers, c.planet, site_fixed, *s.epoch,
+        {fmt::format("targetkit {}: Rea & Bishop closed-loop lunar landing (3-DOF point mass, "
+                     "inverse-square gravity, spherical Moon); {}.",
+                     kind, which)});
+  });
+}
+
 SolveStatus landing_status(const sim::LandingOutcome& o) {
   if (o.status == sim::LandingStatus::Completed) return SolveStatus::Converged;
   if (o.status == sim::LandingStatus::GuidanceFailed) return SolveStatus::Infeasible;
@@ -509,6 +537,7 @@ class LandingSimulationRun final : public ProblemRun {
     if (s_.mass_kg > 0.0 && s_.isp_s > 0.0) out.block["nominal"]["propellant_kg"] = propellant;
     out.result.maneuvers.push_back(
         descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant));
+    attach_landing_oem(out, s_, r, "landing_simulation", "the flight");
     const std::optional<sim::LandingOutcome>& primary_nominal = study.primary_nominal;
     if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);
     out.block["table6_markdown"] =
@@ -625,6 +654,7 @@ class LandingMonteCarloRun final : public ProblemRun {
             ? sim::propellant_kg(nominal.outcome.performance_index_mps, s_.mass_kg, s_.isp_s)
             : 0.0));
     out.result.maneuvers.back().name = "powered descent (nominal run)";
+    attach_landing_oem(out, s_, nominal, "landing_monte_carlo", "the nominal (undispersed) run");
     const std::string on = ranks > 1 ? fmt::format("{} ranks x {} threads", ranks, mc.threads_used)
                                      : fmt::format("{} threads", mc.threads_used);
     out.result.message = fmt::format(

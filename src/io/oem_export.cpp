@@ -6,7 +6,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/moon_orientation.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
 
 namespace targetkit::io {
@@ -131,6 +133,52 @@ StateHistory cr3bp_earth_history(const std::vector<StateSample>& rotating_sample
       "The model's Moon moves on a circle of radius l*; the real Moon departs from it, so these "
       "states follow the CR3BP, not the ephemeris model.");
   return inertial_history(inertial, maneuvers, Body::Earth, "ICRF", std::move(notes));
+}
+
+StateHistory moon_landing_history(const std::vector<sim::LandingSample>& samples,
+                                  const std::vector<ManeuverRecord>& maneuvers,
+                                  const sim::Planet& planet, const Vec3& site, const Epoch& epoch0,
+                                  std::vector<std::string> notes) {
+  if (samples.empty()) throw InputError("the landing flight recorded no samples");
+  const Mat3 to_icrf = icrf_to_iau_moon_matrix(epoch0).transpose();
+  std::vector<StateSample> inertial;
+  inertial.reserve(samples.size());
+  for (const auto& s : samples) {
+    const Vec6 xi = sim::fixed_to_inertial(s.fixed_state, planet, s.t_s);
+    Vec6 x;
+    x << to_icrf * xi.head<3>(), to_icrf * xi.tail<3>();
+    inertial.push_back({epoch0 + s.t_s, x});
+  }
+  constexpr double kDeg = constants::kRadToDeg;
+  const MoonRotationalElements e0 = iau_moon_rotational_elements(epoch0);
+  const double t_end = samples.back().t_s;
+  // The site at the end: carried by the simulation's rotation, and by the IAU model's.
+  const Vec3 by_sim = to_icrf * sim::inertial_to_fixed_matrix(planet, t_end).transpose() * site;
+  const Vec3 by_iau = icrf_to_iau_moon_matrix(epoch0 + t_end).transpose() * site;
+  const MoonRotationalElements e1 = iau_moon_rotational_elements(epoch0 + t_end);
+  notes.push_back(fmt::format(
+      "Frame: the simulation's inertial axes are its Moon's planet-fixed axes at t = 0, taken as "
+      "the IAU Moon body-fixed frame (IAU WGCCRE 2009, Archinal et al. 2011, Celest Mech Dyn "
+      "Astr 109:101) at {}: the landing sites' latitudes and longitudes are IAU Moon body-fixed "
+      "coordinates at that epoch. r_ICRF = M^T r, v_ICRF = M^T v (r, v inertial, Moon-centred), "
+      "M = R3(W) R1(90 deg - delta0) R3(90 deg + alpha0) with alpha0 = {:.9f} deg, delta0 = "
+      "{:.9f} deg, W = {:.9f} deg.",
+      format_epoch(epoch0, TimeScale::TDB, 3), e0.pole_right_ascension_rad * kDeg,
+      e0.pole_declination_rad * kDeg, e0.prime_meridian_rad * kDeg));
+  notes.push_back(fmt::format(
+      "Accuracy: the simulation's Moon is a sphere of radius {:.3f} km turning uniformly at {:.9e} "
+      "rad/s about a fixed pole ({:.9f} deg in {:.3f} s); the IAU Moon turns by W(t) - W(0) = "
+      "{:.9f} deg over the same time. At the last state the site, fixed in the IAU frame, lies "
+      "{:.3f} m from where these states' frame carries it (the error of this ICRF trajectory "
+      "relative to the IAU Moon's surface); the ICRF orientation itself is the IAU model's.",
+      planet.radius / 1000.0, planet.rotation_rate, planet.rotation_rate * t_end * kDeg, t_end,
+      std::remainder(e1.prime_meridian_rad - e0.prime_meridian_rad, constants::kTwoPi) * kDeg,
+      (by_sim - by_iau).norm()));
+  // The flight is one powered descent from the first state to the last: one segment (a split at
+  // its cutoff would leave a one-state segment), the maneuver in the comments.
+  notes.push_back("The whole flight is the powered descent: one segment.");
+  for (const auto& m : maneuvers) notes.push_back(maneuver_comment(m));
+  return inertial_history(inertial, {}, Body::Moon, "ICRF", std::move(notes));
 }
 
 }  // namespace targetkit::io

@@ -11,6 +11,8 @@
 #include "targetkit/core/result.hpp"
 #include "targetkit/core/state_history.hpp"
 #include "targetkit/io/problem_kind.hpp"
+#include "targetkit/sim/landing.hpp"
+#include "targetkit/sim/planet.hpp"
 
 namespace targetkit::io {
 
@@ -38,6 +40,19 @@ StateHistory cr3bp_earth_history(const std::vector<StateSample>& rotating_sample
                                  const std::vector<ManeuverRecord>& maneuvers,
                                  const Cr3bpSystem& system, const std::string& system_name,
                                  const Epoch& epoch0, std::vector<std::string> notes);
+
+/// A landing flight (sim::simulate_landing's samples: t_s from epoch0, planet-fixed states of
+/// `planet`), written Moon-centred in ICRF axes. The simulation's inertial frame is its
+/// planet-fixed frame at t = 0; that frame is taken as the IAU Moon body-fixed frame (WGCCRE
+/// 2009, icrf_to_iau_moon_matrix) at epoch0, so r_icrf = M(epoch0)^T fixed_to_inertial(x, t)
+/// (velocity likewise). The COMMENTs state the frame, the IAU angles at epoch0 and the
+/// accuracy: how far, at the last sample, the simulation's uniformly turning Moon has carried
+/// `site` (planet-fixed [m]) from where the IAU model puts it. One segment (the flight is one
+/// powered descent); the maneuvers are listed in the comments.
+StateHistory moon_landing_history(const std::vector<sim::LandingSample>& samples,
+                                  const std::vector<ManeuverRecord>& maneuvers,
+                                  const sim::Planet& planet, const Vec3& site, const Epoch& epoch0,
+                                  std::vector<std::string> notes);
 
 /// Sets out.ephemeris to build(); a trajectory that cannot be an OEM (its time decreases, a
 /// value is not finite) leaves it empty with the reason, so the run still succeeds.

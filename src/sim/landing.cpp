@@ -296,6 +296,7 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
     s.longitude_deg = sp.longitude_rad * kRadToDeg;
     s.altitude_rate_mps = lm.altitude_rate_mps;
     s.target = fl.active;
+    s.fixed_state = xf;
     result.trajectory.push_back(s);
   };
 

@@ -168,6 +168,32 @@ TEST_F(OemSpkCli, OemStatesEqualTheCsvToTheWrittenDigits) {
   EXPECT_EQ(i, h.segments[0].samples.size());
 }
 
+// The landing kinds write a Moon-centred ICRF trajectory.oem when the scenario has an epoch
+// (here from the command line) and, without one, say why there is none.
+TEST_F(OemSpkCli, LandingWritesAMoonCentredOemOnlyWithAnEpoch) {
+  const auto out = dir_ / "out";
+  const CliRun r = run("lunar-landing.yaml", out, {"--set", "epoch=2026-12-17T12:00:00 UTC"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_TRUE(fs::exists(out / "trajectory.oem")) << r.err;
+  const std::string text = text_of(out / "trajectory.oem");
+  const auto problems = oem_check::check(text);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  EXPECT_NE(text.find("IAU Moon body-fixed frame"), std::string::npos);
+  const StateHistory h = io::read_oem((out / "trajectory.oem").string());
+  ASSERT_EQ(h.segments.size(), 1u);
+  EXPECT_EQ(h.segments[0].center_name, "MOON");
+  EXPECT_EQ(h.segments[0].ref_frame, "ICRF");
+  EXPECT_NEAR(h.segments[0].samples.front().epoch - parse_epoch("2026-12-17T12:00:00 UTC"), 0.0,
+              1e-6);
+  const auto none = dir_ / "none";
+  const CliRun n = run("lunar-landing.yaml", none);
+  ASSERT_EQ(n.code, 0) << n.err;
+  EXPECT_FALSE(fs::exists(none / "trajectory.oem"));
+  EXPECT_NE(n.err.find("warning: trajectory.oem not written: landing_simulation has no epoch"),
+            std::string::npos)
+      << n.err;
+}
+
 /// A kernel fitted to the analytic ephemeris around the Orion epoch (DE layout).
 std::string orion_kernel(const fs::path& dir, double start, double end) {
   const std::string path = (dir / "orion.bsp").string();

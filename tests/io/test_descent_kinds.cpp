@@ -7,7 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "oem_checker.hpp"
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/moon_orientation.hpp"
+#include "targetkit/io/oem.hpp"
 #include "targetkit/io/problem_kind.hpp"
 #include "targetkit/io/scenario.hpp"
 #include "targetkit/sim/planet.hpp"
@@ -105,4 +109,91 @@ TEST(DescentKinds, MoonDefaultsAreTheLibrarysMoon) {
     EXPECT_EQ(m.at("rotation_rate_radps").get<double>(), lib.rotation_rate) << moon;
     EXPECT_EQ(dflt.block.at("nominal"), given.block.at("nominal")) << moon;
   }
+}
+
+namespace {
+
+/// Column `name` of the kind's trajectory table.
+std::size_t column(const targetkit::TrajectoryTable& t, const std::string& name) {
+  const auto it = std::find(t.columns.begin(), t.columns.end(), name);
+  EXPECT_NE(it, t.columns.end()) << name;
+  return static_cast<std::size_t>(it - t.columns.begin());
+}
+
+}  // namespace
+
+// With an epoch the landing kinds write trajectory.oem: Moon-centred ICRF states that pass the
+// OEM keyword checker, whose first state is the Table 1 start (R + 6000 m from the Moon's
+// centre), and which, rotated back by the IAU Moon orientation at the epoch and the simulation's
+// own rotation, give the flight's planet-fixed latitude, longitude, altitude and speed as
+// trajectory.csv records them.
+TEST(DescentKinds, LandingOemIsMoonCentredIcrfAndRotatesBackToTheFlight) {
+  using namespace targetkit;
+  const std::string epoch_text = "2026-12-17T12:00:00 TDB";
+  const auto out = solve(kLanding, {"epoch=" + epoch_text});
+  ASSERT_TRUE(out.ephemeris.has_value()) << out.no_ephemeris_reason;
+  const std::string text = io::format_oem(*out.ephemeris, "2026-12-17T00:00:00");
+  const auto problems = oem_check::check(text);
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  const StateHistory h = io::parse_oem(text, "trajectory.oem");
+  ASSERT_EQ(h.segments.size(), 1u);
+  const StateSegment& seg = h.segments.front();
+  EXPECT_EQ(seg.center_name, "MOON");
+  EXPECT_EQ(seg.ref_frame, "ICRF");
+  EXPECT_EQ(seg.time_scale, TimeScale::TDB);
+  const Epoch e0 = parse_epoch(epoch_text);
+  EXPECT_NEAR(seg.samples.front().epoch - e0, 0.0, 1e-6);
+  // Table 1: altitude 6000 m above the Table 4 sphere of radius 1737.4 km
+  EXPECT_NEAR(seg.samples.front().state.head<3>().norm(), 1737400.0 + 6000.0, 1e-6);
+
+  const sim::Planet moon = sim::rea_bishop_moon();
+  const Mat3 m = icrf_to_iau_moon_matrix(e0);
+  const auto& traj = out.result.trajectory;
+  ASSERT_EQ(traj.rows.size(), seg.samples.size());
+  const std::size_t ct = column(traj, "t_s"), clat = column(traj, "latitude_deg"),
+                    clon = column(traj, "longitude_deg"), calt = column(traj, "altitude_m"),
+                    cv = column(traj, "speed_mps");
+  for (std::size_t i : {std::size_t{0}, traj.rows.size() / 2, traj.rows.size() - 1}) {
+    const auto& row = traj.rows[i];
+    const StateSample& s = seg.samples[i];
+    EXPECT_NEAR(s.epoch - e0, row[ct], 1e-6);
+    Vec6 inertial;
+    inertial << m * s.state.head<3>(), m * s.state.tail<3>();
+    const Vec6 fixed = sim::inertial_to_fixed(inertial, moon, row[ct]);
+    const Vec3 r = sim::spherical_to_fixed(row[clat] * constants::kDegToRad,
+                                           row[clon] * constants::kDegToRad, row[calt], moon);
+    EXPECT_NEAR((fixed.head<3>() - r).norm(), 0.0, 1e-5) << "row " << i;
+    EXPECT_NEAR(fixed.tail<3>().norm(), row[cv], 1e-8) << "row " << i;
+  }
+  // The maneuver starts at the epoch.
+  ASSERT_EQ(out.result.maneuvers.size(), 1u);
+  EXPECT_EQ(out.result.maneuvers.front().start_epoch, e0);
+}
+
+// Without an epoch there is no OEM, and the reason says what to add.
+TEST(DescentKinds, LandingWithoutEpochHasNoOemAndSaysWhy) {
+  const auto out = solve(kLanding, {});
+  EXPECT_FALSE(out.ephemeris.has_value());
+  EXPECT_NE(out.no_ephemeris_reason.find("has no epoch"), std::string::npos)
+      << out.no_ephemeris_reason;
+  EXPECT_NE(out.no_ephemeris_reason.find("--set epoch="), std::string::npos);
+}
+
+// The Monte Carlo kind writes its nominal run: the same flight as landing_simulation's.
+TEST(DescentKinds, MonteCarloOemIsTheNominalRun) {
+  const std::string mc = std::string(TK_SOURCE_DIR) + "/scenarios/lunar-landing-mc.yaml";
+  const auto out = solve(mc, {"epoch=2026-12-17T12:00:00 TDB", "monte_carlo.runs=2",
+                              "monte_carlo.threads=1", "monte_carlo.plot_runs=0"});
+  ASSERT_TRUE(out.ephemeris.has_value()) << out.no_ephemeris_reason;
+  const auto problems =
+      oem_check::check(targetkit::io::format_oem(*out.ephemeris, "2026-12-17T00:00:00"));
+  EXPECT_TRUE(problems.empty()) << problems.front();
+  const auto one =
+      solve(kLanding, {"epoch=2026-12-17T12:00:00 TDB", "simulation.sample_interval_s=1.0"});
+  ASSERT_TRUE(one.ephemeris.has_value());
+  const auto& a = out.ephemeris->segments.front().samples;
+  const auto& b = one.ephemeris->segments.front().samples;
+  ASSERT_EQ(a.size(), b.size());
+  EXPECT_EQ(a.back().epoch, b.back().epoch);
+  EXPECT_EQ(a.back().state, b.back().state);
 }

@@ -400,6 +400,7 @@ monte_carlo: {dispersions: {}}
   EXPECT_EQ(s.mc.dispersions.azimuth_deg, o.dispersions.azimuth_deg);
   EXPECT_EQ(s.mass_kg, 0.0);  // no propellant column unless the vehicle says
   EXPECT_FALSE(s.warm_start);
+  EXPECT_FALSE(s.epoch.has_value());
 
   const auto q = parse(R"(name: pd
 problem: powered_descent

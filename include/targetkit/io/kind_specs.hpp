@@ -64,6 +64,9 @@ struct LandingSpec {
   bool gravity_model = false;  ///< guidance.gravity: model (g_o = GM/R^2)
   bool bounded = false;        ///< vehicle.min_thrust_accel_mps2 given: bounded guidance law
   bool warm_start = false;     ///< guidance.warm_start: each call from the previous solution
+  /// The scenario's `epoch` (t = 0 of the flight), when it has one: it places the simulation's
+  /// frame in the ICRF for trajectory.oem (none: no OEM).
+  std::optional<Epoch> epoch;
   // Monte Carlo only
   sim::MonteCarloOptions mc;
   std::size_t plot_runs = 100;

@@ -162,8 +162,11 @@ struct LandingSample {
       thrust_pitch_deg, thrust_azimuth_deg, angle_of_attack_deg, time_to_go_s, thrust_accel_mps2,
       latitude_deg, longitude_deg, altitude_rate_mps;
   int target;  ///< 0 primary, 1 divert
+  /// Planet-fixed state (position [m], planet-relative velocity [m/s]); not a trajectory.csv
+  /// column (the OEM export's input: fixed_to_inertial gives the simulation's inertial state).
+  Vec6 fixed_state;
 };
-/// Column names of LandingSample, in order.
+/// Column names of LandingSample (fixed_state excluded), in order.
 const std::vector<std::string>& landing_sample_columns();
 /// The sample as a row of doubles (same order as landing_sample_columns()).
 std::vector<double> to_row(const LandingSample& s);
