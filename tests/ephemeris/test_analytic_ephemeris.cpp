@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "de440s_published.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -47,6 +49,26 @@ TEST(AnalyticEphemeris, EarthAgainstHorizonsAtJ2000) {
   const Vec6 got = eph.state(Body::Earth, Body::Sun, Epoch::from_tdb_seconds(0.0));
   EXPECT_LT((got - ref).head<3>().norm(), 11.2e3);
   EXPECT_LT((got - ref).tail<3>().norm(), 5.0e-3);
+}
+
+// The published DE440s state of de440s_published.hpp (SPICE on de440s.bsp, 2002-02-07 00:00 UTC):
+// the Earth-Moon barycentre relative to the Moon, i.e. -EMRAT/(1 + EMRAT) times the Moon
+// relative to the Earth. Measured difference of the analytic ephemeris (docs/frames.md):
+// 5.81 km in position, 43.9 mm/s in velocity (5.88 km, 44.4 mm/s for the Moon relative to
+// the Earth). Tolerance: ERFA's stated
+// worst-case Moon98 error over 1950-2100 (31.7 km, 172 mm/s).
+TEST(AnalyticEphemeris, MoonAgainstPublishedDe440sState) {
+  namespace pub = de440s_published;
+  const AnalyticEphemeris eph;
+  const Vec6 moon_from_earth =
+      eph.state(Body::Moon, Body::Earth, Epoch::from_tdb_seconds(pub::kEt));
+  const Vec6 ours = -pub::kEmrat / (1.0 + pub::kEmrat) * moon_from_earth;
+  const Vec6 ref = pub::emb_from_moon_km() * 1000.0;
+  const double dr = (ours - ref).head<3>().norm(), dv = (ours - ref).tail<3>().norm();
+  std::printf("analytic vs published DE440s EMB-Moon: %.1f m, %.2f mm/s\n", dr, dv * 1e3);
+  EXPECT_LT(dr, 31.7e3);
+  EXPECT_LT(dv, 0.172);
+  EXPECT_GT(dr, 1.0);  // a different ephemeris: kilometres apart, not a copy of the value
 }
 
 // Meeus, Astronomical Algorithms (2nd ed.), Example 47.a, 1992 April 12.0 TD: geocentric

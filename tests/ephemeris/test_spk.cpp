@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "de440s_published.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -275,6 +276,30 @@ TEST(Spk, De440WhenPresent) {
     const Vec6 ours = spk.state_naif(target, center, t) / 1000.0;
     EXPECT_LT((ours.head<3>() - ref.head<3>()).norm(), 1e-14 * ref.head<3>().norm() + 1e-9) << l;
   }
+}
+
+// The published DE440s state (de440s_published.hpp: SPICE spkez on de440s.bsp) read back from a
+// DE440s kernel when one is present: our reader gives SPICE's numbers to round-off.
+TEST(Spk, PublishedDe440sStateWhenPresent) {
+  std::string path;
+  if (const char* env = std::getenv("TARGETKIT_DE440S")) path = env;
+  if (path.empty()) path = std::string(TK_SOURCE_DIR) + "/tests/data/de440s.bsp";
+  if (!fs::exists(path)) {
+    GTEST_SKIP() << "no DE440s kernel (set TARGETKIT_DE440S=/path/de440s.bsp; the published "
+                    "state is still checked against the analytic ephemeris in "
+                    "AnalyticEphemeris.MoonAgainstPublishedDe440sState)";
+  }
+  namespace pub = de440s_published;
+  const SpkEphemeris spk(path);
+  const Vec6 ours = spk.state_naif(pub::kTarget, pub::kCenter, pub::kEt) / 1000.0;  // km, km/s
+  const Vec6 ref = pub::emb_from_moon_km();
+  EXPECT_LT((ours.head<3>() - ref.head<3>()).norm(), 1e-13 * ref.head<3>().norm() + 1e-9);
+  EXPECT_LT((ours.tail<3>() - ref.tail<3>()).norm(), 1e-13 * ref.tail<3>().norm() + 1e-12);
+  // The same through the body interface (Moon@EMB - Earth@EMB, two separately fitted segments),
+  // scaled by EMRAT: equal to the fits' consistency, bounded here by 1 m.
+  const Vec6 moon_earth = spk.state(Body::Moon, Body::Earth, Epoch::from_tdb_seconds(pub::kEt));
+  EXPECT_LT((-pub::kEmrat / (1.0 + pub::kEmrat) * moon_earth / 1000.0 - ref).head<3>().norm(),
+            1e-3);
 }
 
 }  // namespace
