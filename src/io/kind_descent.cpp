@@ -186,14 +186,14 @@ LandingSpec read_landing(const ScenarioNode& root) {
   x0.flight_path_deg =
       st.number_or("flight_path_deg", x0.flight_path_deg, Range::closed(-90.0, 90.0));
   x0.azimuth_deg = st.number_or("azimuth_deg", x0.azimuth_deg, Range::closed(-360.0, 360.0));
-  const std::string conv =
-      st.string_or("convention", "local_horizontal", {"local_horizontal", "target_frame"});
+  const std::string conv = st.string_or("convention", std::string(sim::to_string(c.convention)),
+                                        {"local_horizontal", "target_frame"});
   c.convention = conv == "target_frame" ? sim::StateConvention::TargetFrame
                                         : sim::StateConvention::LocalHorizontal;
   c.primary = sim::rea_bishop_primary_target();
   if (auto p = root.child_opt("primary_target")) c.primary = read_target(*p, c.primary);
   if (auto d = root.child_opt("divert")) {
-    s.divert = d->boolean_or("enabled", false);
+    s.divert = d->boolean_or("enabled", s.divert);
     const sim::LandingTarget dt = read_target(*d, sim::rea_bishop_divert_target());
     c.redesignation_range_m =
         d->number_or("redesignation_range_m", c.redesignation_range_m, Range::positive());
@@ -236,8 +236,8 @@ LandingSpec read_landing(const ScenarioNode& root) {
     c.guidance_period_s = g->number_or("period_s", c.guidance_period_s, Range::closed(1e-3, 1e4));
     c.open_loop_tgo_s =
         g->number_or("open_loop_time_to_go_s", c.open_loop_tgo_s, Range::non_negative());
-    const std::string frame =
-        g->string_or("frame", "target_topocentric", {"target_topocentric", "vehicle_curvilinear"});
+    const std::string frame = g->string_or("frame", std::string(sim::to_string(c.guidance_frame)),
+                                           {"target_topocentric", "vehicle_curvilinear"});
     c.guidance_frame = frame == "vehicle_curvilinear" ? sim::GuidanceFrame::VehicleCurvilinear
                                                       : sim::GuidanceFrame::TargetTopocentric;
   }
