@@ -332,4 +332,12 @@ double wrap_2pi(double a) {
   return w;
 }
 
+double eccentric_from_true_anomaly(double nu, double e) {
+  return 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu));
+}
+
+double mean_from_eccentric_anomaly(double eccentric, double e) {
+  return eccentric - e * std::sin(eccentric);
+}
+
 }  // namespace targetkit

@@ -13,6 +13,7 @@
 #include "multiburn_internal.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/gravity.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
 #include "targetkit/propagation/kepler.hpp"
@@ -589,16 +590,16 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
       ArcState z = z0;
       for (int jj = 0; jj <= per_arc; ++jj) {
         if (jj > 0) z = propagation::propagate(model, 0.0, z, tau / per_arc, io, false).x;
-        const double rn = z.head<3>().norm();
-        raw.push_back({ev.t[k] + tau * jj / per_arc, z, true, k, -z.head<3>() / (rn * rn * rn)});
+        raw.push_back({ev.t[k] + tau * jj / per_arc, z, true, k,
+                       dynamics::point_mass_acceleration(1.0, z.head<3>())});
       }
       continue;
     }
     for (int jj = 0; jj <= per_arc; ++jj) {
       const double dt = tau * jj / per_arc;
       const ArcState z = jj == 0 ? z0 : kepler_coast_arc(1.0, z0, dt, false).z;
-      const double rn = z.head<3>().norm();
-      raw.push_back({ev.t[k] + dt, z, false, k, -z.head<3>() / (rn * rn * rn)});
+      raw.push_back(
+          {ev.t[k] + dt, z, false, k, dynamics::point_mass_acceleration(1.0, z.head<3>())});
     }
   }
   // Mass multiplier lambda_m(t) = int_t^tf T p/m^2 dt over the burns, lambda0 from the

@@ -9,7 +9,9 @@
 
 #include "multiburn_internal.hpp"
 #include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/gravity.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
 #include "targetkit/propagation/propagator.hpp"
@@ -17,14 +19,13 @@
 namespace targetkit::optimal::detail {
 namespace {
 
-Vec3 gravity(const Vec3& r) {
-  const double rn = r.norm();
-  return -r / (rn * rn * rn);
-}
+// Point-mass gravity and its gradient in OPBURN's units (GM = 1; dynamics/gravity.hpp).
+Vec3 gravity(const Vec3& r) { return dynamics::point_mass_acceleration(1.0, r); }
 Mat3 gravity_gradient(const Vec3& r) {
-  const double r2 = r.squaredNorm(), rn = std::sqrt(r2);
-  const double k = 1.0 / (r2 * rn);
-  return (3.0 * k / r2) * (r * r.transpose()) - k * Mat3::Identity();
+  Vec3 a;
+  Mat3 g;
+  dynamics::point_mass_acceleration_and_gradient(1.0, r, a, g);
+  return g;
 }
 
 // Row gradient of h = P.G(R) - Pdot.V with respect to z.
@@ -395,8 +396,7 @@ EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options)
     const double e = std::min(ev.norm(), 0.99);
     const double nu_f = e > 1e-10 ? std::atan2(hf.normalized().dot(ev.cross(rf)), ev.dot(rf)) : 0.0;
     auto mean_anomaly = [&](double nu) {
-      const double E = 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu));
-      return E - e * std::sin(E);
+      return mean_from_eccentric_anomaly(eccentric_from_true_anomaly(nu, e), e);
     };
     double dM = mean_anomaly(nu_f) - mean_anomaly(nu_f - theta);
     dM = std::remainder(dM, 2.0 * constants::kPi);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/gravity.hpp"
 #include "targetkit/propagation/kepler.hpp"
 
 namespace targetkit::targeting {
@@ -28,10 +29,8 @@ ArcEnd KeplerArcPropagator::propagate(double t0, const Vec6& x0, double t1, bool
 }
 
 Vec6 KeplerArcPropagator::derivative(double /*t*/, const Vec6& x) const {
-  const Vec3 r = x.head<3>();
-  const double rn = r.norm();
   Vec6 d;
-  d << x.tail<3>(), -gm_ * r / (rn * rn * rn);
+  d << x.tail<3>(), dynamics::point_mass_acceleration(gm_, x.head<3>());
   return d;
 }
 

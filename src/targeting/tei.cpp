@@ -33,9 +33,9 @@ using constants::kTwoPi;
 double time_since_periapsis(double gm, double a, double e, double nu) {
   nu = std::fmod(nu, kTwoPi);
   if (nu < 0) nu += kTwoPi;
-  double ecc_anom = 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu));
+  double ecc_anom = eccentric_from_true_anomaly(nu, e);
   if (ecc_anom < 0) ecc_anom += kTwoPi;
-  const double mean = ecc_anom - e * std::sin(ecc_anom);
+  const double mean = mean_from_eccentric_anomaly(ecc_anom, e);
   return mean / std::sqrt(gm / (a * a * a));
 }
 

@@ -34,6 +34,13 @@ struct KeplerianElements {
 /// state, or a non-finite value.
 KeplerianElements cartesian_to_keplerian(const Vec6& state, double gm);
 
+/// Eccentric anomaly of the true anomaly `nu` on an ellipse (0 <= e < 1):
+/// E = 2 atan(sqrt((1 - e) / (1 + e)) tan(nu / 2)) (Vallado, 4th ed., eq 2-9), in (-pi, pi)
+/// for nu in (-pi, pi) (other nu give the E of nu wrapped to that interval).
+double eccentric_from_true_anomaly(double nu, double e);
+/// Kepler's equation: mean anomaly M = E - e sin E of the eccentric anomaly E.
+double mean_from_eccentric_anomaly(double eccentric, double e);
+
 /// Elements -> Cartesian state. Vallado (4th ed.) Algorithm 10 (COE2RV).
 /// @throws InputError for gm <= 0, e < 0, |e-1| < 1e-10, a of the wrong sign for e, or a
 /// hyperbolic true anomaly beyond the asymptote (1 + e cos nu <= 0).

@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/dynamics/gravity.hpp"
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/variational.hpp"
@@ -88,12 +89,10 @@ struct BurnArc {
     const double tau = 2.0 * s - 1.0;
     const Vec3 u =
         steering_direction(x, chebyshev(alpha, degree, tau), chebyshev(beta, degree, tau));
-    const Vec3 r = x.head<3>();
-    const double rn = r.norm();
     const double m = m_start - mdot * duration * s;
     State dx;
     dx.head<3>() = x.tail<3>();
-    dx.tail<3>() = -r / (rn * rn * rn) + (thrust / m) * u;
+    dx.tail<3>() = dynamics::point_mass_acceleration(1.0, x.head<3>()) + (thrust / m) * u;
     return duration * dx;
   }
 };
