@@ -525,6 +525,7 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     }
     sys.tol.segment(row, r) = tol;
     sys.row_names.insert(sys.row_names.end(), names.begin(), names.end());
+    sys.row_roles.insert(sys.row_roles.end(), static_cast<std::size_t>(r), c->role());
     row += r;
     off += c->slack_count();
   }
@@ -716,13 +717,13 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
     rec.values.emplace_back("position_discontinuity_max_m", initial_discontinuity);
     double vnorm2 = 0.0;
     for (std::size_t r = 0; r < sys.row_names.size(); ++r) {
-      if (sys.row_names[r].rfind("velocity_continuity", 0) == 0)
+      if (sys.row_roles[r] == ConstraintRole::VelocityContinuity)
         vnorm2 += sys.f[static_cast<Eigen::Index>(r)] * sys.f[static_cast<Eigen::Index>(r)];
     }
     rec.values.emplace_back("velocity_discontinuity_norm_mps", std::sqrt(vnorm2));
     rec.values.emplace_back("level1_iterations", level1_iterations);
     for (std::size_t r = 0; r < sys.row_names.size(); ++r) {
-      if (sys.row_names[r].rfind("velocity_continuity", 0) != 0) {
+      if (sys.row_roles[r] == ConstraintRole::Target) {
         rec.values.emplace_back(sys.row_names[r], sys.f[static_cast<Eigen::Index>(r)]);
       }
     }
@@ -857,7 +858,7 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
   const Level2Layout layout(points, static_cast<int>(slacks.size()));
   int off = 0;
   for (const auto& c : all) {
-    if (dynamic_cast<const VelocityContinuity*>(c.get()) == nullptr) {
+    if (c->role() == ConstraintRole::Target) {
       const ConstraintContext ctx{points, layout, slacks, off};
       const auto recs = c->records(ctx);
       res.constraints.insert(res.constraints.end(), recs.begin(), recs.end());

@@ -406,6 +406,61 @@ TEST(TwoLevelTargeter, MeetsFixedInitialStateApseAndDeltaVLimit) {
   EXPECT_GE(fin[5].r.norm(), 6378137.0 + 1200e3 - 1.0);
 }
 
+// A target whose name looks like the targeter's own continuity rows: its role, not its name,
+// decides that its rows are history values and its records are reported.
+class LookalikeTarget final : public Constraint {
+ public:
+  explicit LookalikeTarget(std::shared_ptr<Constraint> inner) : inner_(std::move(inner)) {}
+  [[nodiscard]] std::string name() const override { return "velocity_continuity_lookalike"; }
+  [[nodiscard]] int rows() const override { return inner_->rows(); }
+  void validate(const std::vector<PatchPoint>& p) const override { inner_->validate(p); }
+  void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override {
+    inner_->evaluate(c, f, u);
+  }
+  [[nodiscard]] VecX tolerances() const override { return inner_->tolerances(); }
+  [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override {
+    auto r = inner_->records(c);
+    for (auto& x : r) x.name = "velocity_continuity_lookalike";
+    return r;
+  }
+
+ private:
+  std::shared_ptr<Constraint> inner_;
+};
+
+TEST(TwoLevelTargeter, RowRolesNotNamesDecideHistoryAndRecords) {
+  Problem pb;
+  auto& pts = pb.pts;
+  pts[0].free_position = {false, false, false};
+  pts[0].free_epoch = false;
+  for (std::size_t i = 1; i < pts.size(); ++i) pts[i].r += Vec3(20e3, -10e3, 5e3);
+  TargeterOptions opt;
+  opt.velocity_tolerance = 1e-4;
+  opt.level1.position_tolerance = 1e-3;
+  TwoLevelTargeter tlt(pb.prop, opt);
+  tlt.add_constraint(std::make_shared<LookalikeTarget>(
+      std::make_shared<FixedVelocity>(0, pts[0].v_plus, true, 1e-5)));
+  const auto res = tlt.solve(pts);
+  ASSERT_EQ(res.result.status, SolveStatus::Converged) << res.result.message;
+  const auto& last = res.result.history.back();
+  int target_rows = 0;
+  for (const auto& [name, value] : last.values) {
+    if (name.rfind("velocity_continuity_lookalike", 0) == 0) ++target_rows;
+  }
+  EXPECT_EQ(target_rows, 3);  // each of the target's rows is a history value
+  const auto rec = std::find_if(
+      res.result.constraints.begin(), res.result.constraints.end(),
+      [](const ConstraintRecord& r) { return r.name == "velocity_continuity_lookalike"; });
+  EXPECT_NE(rec, res.result.constraints.end());
+  // the targeter's own continuity rows are summed, not listed
+  for (const auto& [name, value] : last.values) {
+    EXPECT_NE(name.rfind("velocity_continuity_", 0) == 0 &&
+                  name.rfind("velocity_continuity_lookalike", 0) != 0,
+              true)
+        << name;
+  }
+}
+
 TEST(TwoLevelTargeter, ReportsNotConvergedWithHistory) {
   // An unreachable request (ΔV cap far below what the fixed-state apse target needs, with no
   // free epoch) must end as not converged, with its history, and not throw.

@@ -21,6 +21,16 @@ struct ConstraintContext {
   int slack_offset = 0;  ///< index of this constraint's first slack in `slacks`
 };
 
+/// What a constraint's rows are to the targeter (a trait: no name or type matching).
+enum class ConstraintRole {
+  /// A target of the problem: each row is a value of the iteration history, and records() go
+  /// into SolveResult::constraints.
+  Target,
+  /// The velocity continuity the targeter adds at every interior non-maneuver point: its rows
+  /// are summed into the history's velocity_discontinuity_norm_mps and not recorded.
+  VelocityContinuity
+};
+
 class Constraint {
  public:
   virtual ~Constraint() = default;
@@ -49,6 +59,8 @@ class Constraint {
   [[nodiscard]] virtual VecX slack_scales() const { return VecX::Ones(slack_count()); }
   /// Names of the error rows for the iteration history (default name()[i]).
   [[nodiscard]] virtual std::vector<std::string> row_names() const;
+  /// What the rows are to the targeter (default: a target).
+  [[nodiscard]] virtual ConstraintRole role() const { return ConstraintRole::Target; }
 };
 
 }  // namespace targetkit::targeting

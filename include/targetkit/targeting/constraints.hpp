@@ -43,6 +43,7 @@ class VelocityContinuity final : public Constraint {
   void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
   [[nodiscard]] VecX tolerances() const override;
   [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
+  [[nodiscard]] ConstraintRole role() const override { return ConstraintRole::VelocityContinuity; }
   [[nodiscard]] int point() const { return point_; }
 
  private:

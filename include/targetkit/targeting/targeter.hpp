@@ -73,6 +73,7 @@ struct Level2System {
   MatX v;    ///< d𝒳/dX_II
   MatX df;   ///< U V
   std::vector<std::string> row_names;
+  std::vector<ConstraintRole> row_roles;  ///< the role of each row's constraint
 };
 
 /// Result of one Level I pass over all arcs.
