@@ -133,8 +133,21 @@ CustomSolution solve_custom_problem(const CustomProblemSpec& spec) {
   const TwoLevelTargeter tlt = make_custom_targeter(spec, &out.model_description);
   out.propagator = tlt.propagator_ptr();
   out.solved = tlt.solve(spec.points);
-  if (out.solved.result.status == SolveStatus::Converged)
-    out.reflight = fly_continuously(*out.propagator, out.solved.points);
+  if (out.solved.result.status != SolveStatus::Converged) return out;
+  out.reflight = fly_continuously(*out.propagator, out.solved.points);
+  if (spec.polish.enabled) {
+    const auto make = [&spec](const propagation::IntegratorOptions& io, double tol) {
+      CustomProblemSpec tight = spec;
+      tight.model.integrator = io;
+      tight.targeter.level1.position_tolerance = tol;
+      tight.targeter.velocity_tolerance = tol;
+      for (auto& c : tight.constraints) {
+        if (c.type == CustomConstraintSpec::Type::FixedVelocity) c.tolerance = tol;
+      }
+      return make_custom_targeter(tight);
+    };
+    out.polish = polish_until_reflight_closes(make, out.solved.points, spec.polish);
+  }
   return out;
 }
 

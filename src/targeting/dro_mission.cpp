@@ -86,6 +86,14 @@ Vec3 mirror_v(const Vec3& v) { return Vec3(-v.x(), v.y(), -v.z()); }
 
 }  // namespace
 
+PolishOptions DroMissionOptions::default_polish_options() {
+  // The L1-L2 transfer's polish on DOP853 at 1e-13 (at 1e-14 the polish stalls on the flybys'
+  // rounding before the re-flight closes).
+  PolishOptions p = LowThrustTransferOptions::default_polish_options();
+  p.integrator.rel_tol = p.integrator.abs_tol = 1e-13;
+  return p;
+}
+
 TargeterOptions DroMissionOptions::default_targeter_options() {
   return LowThrustTransferOptions::default_targeter_options();  // the same York & Howell settings
 }
@@ -350,6 +358,7 @@ CustomProblemSpec dro_finite_burn_problem(const DroMissionOptions& o,
                                           const DroMissionEvents& ev) {
   CustomProblemSpec spec = impulsive_problem;
   spec.targeter.impulsive_isp_s = 0.0;
+  spec.polish = o.polish;
   spec.points = impulsive;
   const auto engine = dynamics::cr3bp_engine(o.system, o.thrust_n, o.isp_s, o.mass_kg, o.g0_mps2);
   for (const int k : {ev.opf, ev.dri, ev.drd, ev.rpf}) {
@@ -385,6 +394,7 @@ CustomProblemSpec dro_finite_burn_problem(const DroMissionOptions& o,
 
 CustomProblemSpec dro_continuation_problem(const CustomProblemSpec& finite, bool keep_apse) {
   CustomProblemSpec spec = finite;
+  spec.polish.enabled = false;  // members are not re-flown
   spec.constraints.clear();
   for (const auto& c : finite.constraints) {
     if (c.type != CustomConstraintSpec::Type::Apse || keep_apse) spec.constraints.push_back(c);

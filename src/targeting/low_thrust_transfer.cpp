@@ -110,6 +110,15 @@ TargeterOptions LowThrustTransferOptions::default_targeter_options() {
   return o;
 }
 
+PolishOptions LowThrustTransferOptions::default_polish_options() {
+  PolishOptions p;
+  p.enabled = true;
+  p.tolerances = {1e-13, 1e-14, 4e-15};
+  p.integrator = {1e-14, 1e-14, 0.0, 0.0, 1000000, false};
+  p.criterion = {1e-8, 1e-6};
+  return p;
+}
+
 void validate(const LowThrustTransferOptions& o) {
   require(o.mass_kg > 0.0 && std::isfinite(o.mass_kg), "mass_kg",
           fmt::format("must be > 0, got {}", o.mass_kg));
@@ -385,6 +394,20 @@ std::vector<LowThrustStage> solve_l1_l2_transfer(
       const ContinuousFlight f = fly_continuously(*pb.propagator, st.solved.points);
       st.reflight_position_gap = f.max_position_gap;
       st.reflight_velocity_gap = f.max_velocity_gap;
+      if (axes == dynamics::ThrustAxes::Model && o.polish.enabled) {
+        // The same problem and weighting on the polish integrator and tolerances.
+        const auto make = [&](const propagation::IntegratorOptions& io, double tol) {
+          LowThrustTransferProblem tight = pb;
+          tight.propagator = std::make_shared<ModelArcPropagator<Cr3bp>>(
+              Cr3bp(o.system.mu), io, pb.propagator->description());
+          tight.options.targeter.level1.position_tolerance = tol;
+          tight.options.targeter.velocity_tolerance = tol;
+          return make_l1_l2_targeter(tight, w, st.solved.points);
+        };
+        st.polish = polish_until_reflight_closes(make, st.solved.points, o.polish);
+        if (!st.polish.solved.points.empty())
+          st.polish_propellant_kg = (1.0 - st.polish.solved.points.back().mass_minus) * o.mass_kg;
+      }
     }
     if (st.solved.ends.size() + 1 == st.solved.points.size()) {
       const VecX lle = local_lyapunov_weights(st.solved.points, st.solved.ends);
@@ -398,6 +421,16 @@ std::vector<LowThrustStage> solve_l1_l2_transfer(
           st.guess_discontinuity.velocity * v_star, to_string(st.solved.result.status),
           st.solved.result.iterations, st.propellant_kg, st.reflight_position_gap * l_star_km,
           st.reflight_velocity_gap * v_star, st.solved.result.message));
+      if (st.polish.attempted) {
+        const auto& pl = st.polish;
+        progress(fmt::format(
+            "{} polish: {} iterations to continuity tolerance {:.0e}; re-flight gaps {:.3g} m, "
+            "{:.3g} mm/s ({} the criterion {:.0e}, {:.0e}); propellant {:.6f} kg",
+            name, pl.iterations, pl.steps.empty() ? 0.0 : pl.steps.back().tolerance,
+            pl.reflight.max_position_gap * l_star_km * 1e3,
+            pl.reflight.max_velocity_gap * v_star * 1e3, pl.closes ? "within" : "NOT within",
+            o.polish.criterion.position, o.polish.criterion.velocity, st.polish_propellant_kg));
+      }
     }
     stages.push_back(st);
     return stages.back().solved.result.status == SolveStatus::Converged;

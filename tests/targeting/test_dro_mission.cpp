@@ -8,6 +8,7 @@
 #include "targetkit/core/body.hpp"
 #include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
+#include "targetkit/targeting/model_arc_propagator.hpp"
 
 namespace tk = targetkit;
 using namespace targetkit::targeting;
@@ -134,6 +135,45 @@ TEST(DroMission, FiniteBurnMissionConvergesWithEveryConstraint) {
   // Each arc closes to the position tolerance when flown from its patch point.
   const auto d = patch_point_discontinuity(*m.solved.propagator, pts);
   EXPECT_LT(d.position, 1e-7);
+}
+
+TEST(DroMission, PolishedMissionRefliesWithinTheTolerances) {
+  // Issue 13's acceptance: a re-flight (one continuous propagation from the departure through
+  // the four burns) closes every patch point within 1e-8 and 1e-6. The answer at the paper's
+  // tolerances misses by 3.3e-5 l* (12.7 km); the polish closes it (measured 3.7e-9 l*).
+  const auto& m = mission();
+  ASSERT_EQ(m.solved.solved.result.status, tk::SolveStatus::Converged);
+  EXPECT_GT(m.solved.reflight.max_position_gap, 1e-6);
+  const auto& pl = m.solved.polish;
+  ASSERT_TRUE(pl.attempted);
+  ASSERT_TRUE(pl.closes) << pl.steps.back().message;
+  // Re-flown here, step by step, on the polish's integrator.
+  const tk::targeting::ModelArcPropagator<tk::dynamics::Cr3bp> prop(
+      tk::dynamics::Cr3bp(m.o.system.mu), m.o.polish.integrator, "polish");
+  const auto& pts = pl.solved.points;
+  tk::Vec6 x = make_state(pts.front().r, pts.front().v_plus);
+  double mass = pts.front().mass;
+  double gap_r = 0.0, gap_v = 0.0;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    const auto& q = pts[k + 1];
+    ASSERT_FALSE(p.maneuver);
+    if (p.burn) {
+      const auto e = prop.propagate_burn(p.t, x, mass, *p.burn, q.t, false);
+      x = e.x;
+      mass = e.mass;
+    } else {
+      x = prop.propagate(p.t, x, q.t, false).x;
+    }
+    gap_r = std::max(gap_r, (x.head<3>() - q.r).norm());
+    gap_v = std::max(gap_v, (x.tail<3>() - (k + 2 == pts.size() ? q.v_minus : q.v_plus)).norm());
+  }
+  EXPECT_LE(gap_r, 1e-8);
+  EXPECT_LE(gap_v, 1e-6);
+  // Every constraint of the mission still holds, and the burns are the same to a gram.
+  for (const auto& c : pl.solved.result.constraints) EXPECT_TRUE(c.satisfied) << c.name;
+  EXPECT_NEAR(pts.back().mass_minus * m.o.mass_kg,
+              m.solved.solved.points.back().mass_minus * m.o.mass_kg, 1e-3);
 }
 
 TEST(DroMission, ContinuationStepsIspAndThrustDown) {

@@ -9,6 +9,8 @@
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
+#include "targetkit/targeting/model_arc_propagator.hpp"
+#include "targetkit/targeting/reflight_polish.hpp"
 
 namespace {
 using namespace targetkit;
@@ -86,6 +88,95 @@ TEST(L1L2Transfer, RotatingFrameDirectionsOpenGapsThatBothWeightingsClose) {
     ASSERT_EQ(st.lle_weights.size(), st.solved.points.size());
     EXPECT_NEAR(*std::min_element(st.lle_weights.begin(), st.lle_weights.end()), 1.0, 1e-12);
   }
+}
+
+// Largest patch-point gaps of one continuous propagation from P0 through every arc, written out
+// here (not fly_continuously): r and v at each point against r_k and v⁺_k (v⁻ at the last).
+struct Gaps {
+  double r = 0.0, v = 0.0;
+};
+Gaps reflight_gaps(const ArcPropagator& prop, const std::vector<PatchPoint>& pts) {
+  Gaps g;
+  Vec6 x = make_state(pts.front().r, pts.front().v_plus);
+  double m = pts.front().mass;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    const auto& q = pts[k + 1];
+    if (p.burn) {
+      Burn b = *p.burn;
+      b.duration = q.t - p.t;  // every burn of this transfer is a thrust arc
+      const ArcEnd e = prop.propagate_burn(p.t, x, m, b, q.t, false);
+      x = e.x;
+      m = e.mass;
+    } else {
+      x = prop.propagate(p.t, x, q.t, false).x;
+    }
+    g.r = std::max(g.r, (x.head<3>() - q.r).norm());
+    g.v = std::max(g.v, (x.tail<3>() - (k + 2 == pts.size() ? q.v_minus : q.v_plus)).norm());
+  }
+  return g;
+}
+
+TEST(L1L2Transfer, PolishedAnswersReflyWithinTheTolerances) {
+  // Issue 12's acceptance: one continuous propagation of the solution, with the thrust arcs,
+  // closes every patch point within 1e-8 (position) and 1e-6 (velocity). The answers at the
+  // paper's tolerances miss by 1.4e-5 and 3.8e-5 l*; the polish closes them (measured 1.7e-9
+  // and 4.2e-9 l* on its integrator, 4.2e-9 and 6.4e-9 on one at 3e-15).
+  const auto& pb = problem();
+  const auto stages = solve_l1_l2_transfer(pb);
+  ASSERT_EQ(stages.size(), 3u);
+  EXPECT_FALSE(stages[0].polish.attempted);
+  const dynamics::Cr3bp model(pb.options.system.mu);
+  const ModelArcPropagator<dynamics::Cr3bp> same(model, pb.options.polish.integrator, "polish");
+  propagation::IntegratorOptions tighter = pb.options.polish.integrator;
+  tighter.rel_tol = tighter.abs_tol = 3e-15;
+  const ModelArcPropagator<dynamics::Cr3bp> finer(model, tighter, "tighter");
+  for (int i = 1; i < 3; ++i) {
+    const auto& st = stages[static_cast<std::size_t>(i)];
+    SCOPED_TRACE(st.name);
+    ASSERT_EQ(st.solved.result.status, SolveStatus::Converged);
+    // The answer at the paper's tolerances does not re-fly within them.
+    EXPECT_GT(reflight_gaps(same, st.solved.points).r, 1e-6);
+    ASSERT_TRUE(st.polish.attempted);
+    ASSERT_TRUE(st.polish.closes) << st.polish.steps.back().message;
+    const auto& pts = st.polish.solved.points;
+    ASSERT_EQ(pts.size(), st.solved.points.size());
+    for (const Gaps g : {reflight_gaps(same, pts), reflight_gaps(finer, pts)}) {
+      EXPECT_LE(g.r, 1e-8);
+      EXPECT_LE(g.v, 1e-6);
+    }
+    // The polished answer is still the same problem's: ends held, thrust arcs rotating-frame
+    // constant, the boundary velocities met, and the propellant within a gram.
+    EXPECT_EQ((pts.front().r - pb.guess.departure.head<3>()).norm(), 0.0);
+    EXPECT_EQ((pts.back().r - pb.guess.arrival.head<3>()).norm(), 0.0);
+    EXPECT_LE((pts.front().v_plus - pb.guess.departure.tail<3>()).norm(), 1e-6);
+    EXPECT_LE((pts.back().v_minus - pb.guess.arrival.tail<3>()).norm(), 1e-6);
+    for (const auto& p : pts) {
+      if (p.burn) EXPECT_EQ(p.burn->axes.axes, dynamics::ThrustAxes::Model);
+    }
+    EXPECT_NEAR(st.polish_propellant_kg, st.propellant_kg, 1e-3);
+    EXPECT_GT(st.polish.iterations, 0);
+  }
+}
+
+TEST(L1L2Transfer, PolishOptionsAreChecked) {
+  const auto& pb = problem();
+  const auto make = [&](const propagation::IntegratorOptions&, double) {
+    return make_l1_l2_targeter(pb, Level2Weighting::MinimumNorm, pb.guess.points);
+  };
+  PolishOptions o;  // disabled by default: nothing is solved
+  EXPECT_FALSE(polish_until_reflight_closes(make, pb.guess.points, o).attempted);
+  o.enabled = true;
+  o.tolerances = {1e-13, -1.0};
+  try {
+    (void)polish_until_reflight_closes(make, pb.guess.points, o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tolerances must be > 0, got -1"), std::string::npos)
+        << e.what();
+  }
+  o.tolerances.clear();
+  EXPECT_THROW((void)polish_until_reflight_closes(make, pb.guess.points, o), InputError);
 }
 
 TEST(L1L2Transfer, BadOptionsAreNamed) {

@@ -18,6 +18,7 @@
 #include "targetkit/propagation/integrator.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
 #include "targetkit/targeting/entry_interface_constraint.hpp"
+#include "targetkit/targeting/reflight_polish.hpp"
 #include "targetkit/targeting/targeter.hpp"
 
 namespace targetkit::targeting {
@@ -77,12 +78,16 @@ struct CustomProblemSpec {
   TargeterOptions targeter;
   /// Kilograms per unit of the propagator's mass (the initial mass in the CR3BP, 1 otherwise).
   double mass_unit_kg = 1.0;
+  /// After a converged solve, the polish until the re-flight closes (reflight_polish.hpp;
+  /// disabled by default; tolerances in the propagator's units).
+  PolishOptions polish;
 };
 
 /// The answer and its independent check.
 struct CustomSolution {
   TargeterResult solved;
   ContinuousFlight reflight;  ///< one continuous propagation through the answer
+  PolishResult polish;        ///< when spec.polish is enabled and the solve converged
   std::string model_description;
   std::shared_ptr<const ArcPropagator> propagator;  ///< the model that flew it
 };
@@ -92,7 +97,9 @@ struct CustomSolution {
 TwoLevelTargeter make_custom_targeter(const CustomProblemSpec& spec,
                                       std::string* description = nullptr);
 
-/// Builds the propagator and the constraints, solves, re-flies.
+/// Builds the propagator and the constraints, solves, re-flies; polishes when spec.polish is
+/// enabled (the model's integrator, the Level I position and velocity-continuity tolerances
+/// and every fixed-velocity constraint's tolerance replaced by the polish's).
 /// @throws InputError for an invalid problem (naming the point or the constraint).
 CustomSolution solve_custom_problem(const CustomProblemSpec& spec);
 

@@ -58,8 +58,15 @@ struct DroMissionOptions {
   double apse_tolerance_deg = 0.001;
   TargeterOptions targeter = default_targeter_options();
   propagation::IntegratorOptions integrator = propagation::tight_integrator_options();
+  /// The finite-burn mission's polish until its re-flight closes (reflight_polish.hpp); the
+  /// mission's iterations and burns are reported from its solve at the paper's tolerances, and
+  /// the continuation starts from that answer, not the polished one.
+  PolishOptions polish = default_polish_options();
   /// Position tolerance 1e-8 and velocity tolerance 1e-6 (nondimensional, York & Howell).
   static TargeterOptions default_targeter_options();
+  /// Enabled; continuity tolerances 1e-13, 1e-14, 4e-15 in turn; DOP853 at 1e-13 with steps
+  /// from the state alone; criterion 1e-8 position, 1e-6 velocity.
+  static PolishOptions default_polish_options();
 };
 
 /// Indices of the mission's events among the patch points.

@@ -25,6 +25,7 @@
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
+#include "targetkit/targeting/reflight_polish.hpp"
 #include "targetkit/targeting/targeter.hpp"
 
 namespace targetkit::targeting {
@@ -51,9 +52,16 @@ struct LowThrustTransferOptions {
   double initial_gamma = 0.35;  ///< throttle angle the bridge solve starts from (T = T_max sin²γ)
   TargeterOptions targeter = default_targeter_options();
   propagation::IntegratorOptions integrator = propagation::tight_integrator_options();
+  /// After each rotating stage: the polish until the re-flight closes within York & Howell's
+  /// tolerances (reflight_polish.hpp); the stage's own iterations and propellant are reported
+  /// from its solve at the paper's tolerances.
+  PolishOptions polish = default_polish_options();
   /// Position tolerance 1e-8 and velocity tolerance 1e-6 (nondimensional, York & Howell),
   /// nondimensional scales.
   static TargeterOptions default_targeter_options();
+  /// Enabled; continuity tolerances 1e-13, 1e-14, 4e-15 in turn; DOP853 at 1e-14 with steps
+  /// from the state alone; criterion 1e-8 position, 1e-6 velocity.
+  static PolishOptions default_polish_options();
 };
 
 /// The generated guess.
@@ -100,6 +108,9 @@ struct LowThrustStage {
   /// and velocity gaps at the patch points [nondimensional].
   double reflight_position_gap = 0.0;
   double reflight_velocity_gap = 0.0;
+  /// The rotating stages' polish (not attempted for the inertial stage or when disabled).
+  PolishResult polish;
+  double polish_propellant_kg = 0.0;  ///< propellant of the polished answer
 };
 
 /// The problem: the CR3BP arc propagator and the engine in its units.
@@ -128,8 +139,9 @@ TwoLevelTargeter make_l1_l2_targeter(const LowThrustTransferProblem& problem,
                                      Level2Weighting weighting,
                                      const std::vector<PatchPoint>& guess);
 
-/// The inertial stage, then the two rotating stages from its answer. Stops after a stage that
-/// does not converge. `progress` (may be empty) receives one line per stage.
+/// The inertial stage, then the two rotating stages from its answer, each rotating stage
+/// followed by its polish (options.polish). Stops after a stage that does not converge. `progress`
+/// (may be empty) receives one line per stage.
 std::vector<LowThrustStage> solve_l1_l2_transfer(
     const LowThrustTransferProblem& problem,
     const std::function<void(const std::string&)>& progress = {});
