@@ -21,20 +21,27 @@ void BM_DroImpulsiveReference(benchmark::State& state) {
 }
 BENCHMARK(BM_DroImpulsiveReference)->Unit(benchmark::kMillisecond);
 
-void BM_DroFiniteBurnSolve(benchmark::State& state) {
-  const DroMissionOptions o;
+// The finite-burn solve and its re-flight, with (the default) or without the polish.
+void finite_burn(benchmark::State& state, bool polish) {
+  DroMissionOptions o;
+  o.polish.enabled = polish;
   const auto ref = build_dro_reference(o);
   const auto imp = solve_custom_problem(ref.spec);
   const auto fb = dro_finite_burn_problem(o, ref.spec, imp.solved.points, ref.events);
-  int iterations = 0;
+  int iterations = 0, polish_iterations = 0;
   for (auto _ : state) {
     const auto s = solve_custom_problem(fb);  // the solve and its continuous re-flight
     iterations = s.solved.result.iterations;
+    polish_iterations = s.polish.iterations;
     benchmark::DoNotOptimize(s);
   }
   state.counters["iterations"] = iterations;
+  state.counters["polish_iterations"] = polish_iterations;
 }
+void BM_DroFiniteBurnSolve(benchmark::State& s) { finite_burn(s, true); }
+void BM_DroFiniteBurnSolveWithoutPolish(benchmark::State& s) { finite_burn(s, false); }
 BENCHMARK(BM_DroFiniteBurnSolve)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DroFiniteBurnSolveWithoutPolish)->Unit(benchmark::kMillisecond);
 
 void BM_DroContinuation(benchmark::State& state) {
   const DroMissionOptions o;

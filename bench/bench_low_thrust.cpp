@@ -28,21 +28,31 @@ void BM_L1L2Guess(benchmark::State& state) {
 }
 BENCHMARK(BM_L1L2Guess)->Unit(benchmark::kMillisecond);
 
-void BM_L1L2Chain(benchmark::State& state) {
-  int iterations = 0;
+// The chain, with (the default) or without the polish of the rotating stages.
+void chain(benchmark::State& state, bool polish) {
+  int iterations = 0, polish_iterations = 0;
   double propellant = 0.0;
+  LowThrustTransferOptions o;
+  o.polish.enabled = polish;
   for (auto _ : state) {
-    const auto pb = build_l1_l2_transfer(LowThrustTransferOptions{});
+    const auto pb = build_l1_l2_transfer(o);
     const auto stages = solve_l1_l2_transfer(pb);
-    iterations = 0;
-    for (const auto& st : stages) iterations += st.solved.result.iterations;
+    iterations = polish_iterations = 0;
+    for (const auto& st : stages) {
+      iterations += st.solved.result.iterations;
+      polish_iterations += st.polish.iterations;
+    }
     propellant = stages.back().propellant_kg;
     benchmark::DoNotOptimize(stages);
   }
   state.counters["iterations_all_stages"] = iterations;
+  state.counters["polish_iterations"] = polish_iterations;
   state.counters["propellant_kg"] = propellant;
 }
+void BM_L1L2Chain(benchmark::State& s) { chain(s, true); }
+void BM_L1L2ChainWithoutPolish(benchmark::State& s) { chain(s, false); }
 BENCHMARK(BM_L1L2Chain)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_L1L2ChainWithoutPolish)->Unit(benchmark::kMillisecond);
 
 // One rotating-frame re-targeting (stage 1: minimum norm, 2: LLE) from the continuous guess.
 void retarget(benchmark::State& state, bool lle) {
