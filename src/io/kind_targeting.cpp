@@ -497,6 +497,15 @@ class LowThrustRun final : public ProblemRun {
           {"reflight_position_gap_km", st.reflight_position_gap * l_km},
           {"reflight_velocity_gap_mps", st.reflight_velocity_gap * v_mps},
           {"lle_weights", st.lle_weights}};
+      if (st.polish.attempted) {
+        const auto& pl = st.polish;
+        j["polish"] = {{"closes", pl.closes},
+                       {"iterations", pl.iterations},
+                       {"continuity_tolerance_nd", pl.steps.back().tolerance},
+                       {"reflight_position_gap_km", pl.reflight.max_position_gap * l_km},
+                       {"reflight_velocity_gap_mps", pl.reflight.max_velocity_gap * v_mps},
+                       {"propellant_kg", st.polish_propellant_kg}};
+      }
       // The path for the plots (rotating frame), the patch points and the thrust direction at
       // the start of each thrust arc.
       const LowThrustPath lp = low_thrust_stage_path(pb, st, samples_);
@@ -531,6 +540,15 @@ class LowThrustRun final : public ProblemRun {
           st.propellant_kg, st.guess_discontinuity.position * l_km,
           st.guess_discontinuity.velocity * v_mps, st.reflight_position_gap * l_km,
           st.reflight_velocity_gap * v_mps));
+      if (const auto& pl = st.polish; pl.attempted) {
+        out.summary.push_back(fmt::format(
+            "{:<22} polish: {} iterations to continuity tolerance {:.0e}; re-flight gaps {:.3g} m, "
+            "{:.3g} mm/s ({} {:.0e}, {:.0e} nondimensional); propellant {:.6f} kg",
+            "", pl.iterations, pl.steps.back().tolerance, pl.reflight.max_position_gap * l_km * 1e3,
+            pl.reflight.max_velocity_gap * v_mps * 1e3, pl.closes ? "within" : "NOT within",
+            pb.options.polish.criterion.position, pb.options.polish.criterion.velocity,
+            st.polish_propellant_kg));
+      }
     }
     {
       const auto& sys = options_.system;
@@ -1226,6 +1244,22 @@ class DroMissionRun final : public ProblemRun {
                       to_string(fin.solved.result.status), fin.solved.result.iterations,
                       gap.position * l_km, gap.velocity * v_mps, retained,
                       fin.reflight.max_position_gap * l_km, fin.reflight.max_velocity_gap * v_mps));
+      if (const auto& pl = fin.polish; pl.attempted) {
+        const double kept = pl.solved.points.empty() ? 0.0 : pl.solved.points.back().mass_minus;
+        b["finite"]["polish"] = {
+            {"closes", pl.closes},
+            {"iterations", pl.iterations},
+            {"continuity_tolerance_nd", pl.steps.back().tolerance},
+            {"reflight_position_gap_km", pl.reflight.max_position_gap * l_km},
+            {"reflight_velocity_gap_mps", pl.reflight.max_velocity_gap * v_mps},
+            {"propellant_kg", (1.0 - kept) * o_.mass_kg}};
+        out.summary.push_back(fmt::format(
+            "polish: {} iterations to continuity tolerance {:.0e}; re-flight gaps {:.3g} m, {:.3g} "
+            "mm/s ({} {:.0e}, {:.0e} nondimensional)",
+            pl.iterations, pl.steps.back().tolerance, pl.reflight.max_position_gap * l_km * 1e3,
+            pl.reflight.max_velocity_gap * v_mps * 1e3, pl.closes ? "within" : "NOT within",
+            o_.polish.criterion.position, o_.polish.criterion.velocity));
+      }
     }
     if (!ctx.output_dir.empty()) {
       write_patch_point_csv(

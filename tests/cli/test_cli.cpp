@@ -555,6 +555,16 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
     EXPECT_EQ(st.at("path").at("x_km").size(), st.at("path").at("thrusting").size());
   }
   EXPECT_EQ(b.at("stages")[2].at("weighting"), "local_lyapunov");
+  // The rotating stages' polished answers re-fly within 1e-8 l* and 1e-6 l*/t* (issue 12).
+  const double l_km = b.at("system").at("length_km").get<double>();
+  const double v_mps = b.at("system").at("velocity_mps").get<double>();
+  EXPECT_FALSE(b.at("stages")[0].contains("polish"));
+  for (int i = 1; i < 3; ++i) {
+    const auto& pl = b.at("stages")[i].at("polish");
+    EXPECT_TRUE(pl.at("closes").get<bool>()) << pl;
+    EXPECT_LE(pl.at("reflight_position_gap_km").get<double>(), 1e-8 * l_km) << pl;
+    EXPECT_LE(pl.at("reflight_velocity_gap_mps").get<double>(), 1e-6 * v_mps) << pl;
+  }
   EXPECT_NEAR(b.at("propellant_kg").get<double>(),
               b.at("stages")[2].at("propellant_kg").get<double>(), 1e-12);
   std::ifstream csv(out / "trajectory.csv");
@@ -788,6 +798,18 @@ TEST_F(CliTest, DroMissionNamedAndCustom) {
   EXPECT_EQ(block.at("case"), "dro_mission");
   EXPECT_EQ(block.at("impulsive").at("status"), "converged");
   EXPECT_EQ(block.at("finite").at("burns").size(), 4u);
+  {
+    // The polished mission re-flies within 1e-8 l* and 1e-6 l*/t* (issue 13).
+    const auto& pl = block.at("finite").at("polish");
+    EXPECT_TRUE(pl.at("closes").get<bool>()) << pl;
+    const auto& sys = block.at("system");
+    EXPECT_LE(pl.at("reflight_position_gap_km").get<double>(),
+              1e-8 * sys.at("length_km").get<double>())
+        << pl;
+    EXPECT_LE(pl.at("reflight_velocity_gap_mps").get<double>(),
+              1e-6 * sys.at("velocity_mps").get<double>())
+        << pl;
+  }
   for (const auto& c : named.at("constraints")) EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
   expect_same_patch_point_file(
       dir_ / "named" / "guess_points.csv",
