@@ -3,7 +3,8 @@
 // whole chain, with iterations and the time per global iteration.
 // `bench_low_thrust --robustness=100` instead perturbs the rotating-frame guess (interior patch
 // points by up to 1,000 km in position and 10 m/s in velocity, nondimensionalized), solves it
-// with both weightings and prints the converged share and every failure.
+// with both weightings, polishes each answer (polish_l1_l2_answer) and prints the converged
+// share, the share of polished answers whose continuous re-flight closes, and every failure.
 // Run on one core: taskset -c 0 ./bench_low_thrust
 #include <benchmark/benchmark.h>
 
@@ -82,7 +83,7 @@ int robustness(int n) {
   const auto& base = stages.at(1).guess;  // the rotating-frame guess
   const double dr = 1000e3 / pb.options.system.length_m;
   const double dv = 10.0 / pb.options.system.velocity_mps();
-  int ok[2] = {0, 0};
+  int ok[2] = {0, 0}, closes[2] = {0, 0};
   for (int seed = 1; seed <= n; ++seed) {
     std::mt19937_64 rng(static_cast<unsigned>(seed));
     std::uniform_real_distribution<double> u(-1.0, 1.0), u01(0.0, 1.0);
@@ -108,6 +109,15 @@ int robustness(int n) {
         const auto r = tlt.solve(pts);
         good = r.result.status == SolveStatus::Converged;
         what = std::to_string(r.result.iterations) + " it" + (good ? "" : ": " + r.result.message);
+        if (good) {
+          // The polish of the answer until its continuous re-flight closes (1e-8, 1e-6).
+          const PolishResult pl = polish_l1_l2_answer(pb, tlt.options().weighting, r.points);
+          closes[w] += pl.closes ? 1 : 0;
+          char buf[96];
+          std::snprintf(buf, sizeof buf, ", polish %d it, re-flight %.2e%s", pl.iterations,
+                        pl.reflight.max_position_gap, pl.closes ? "" : " NOT closed");
+          what += buf;
+        }
       } catch (const Error& e) {
         what = e.what();
       }
@@ -119,6 +129,9 @@ int robustness(int n) {
   }
   std::printf("converged: minimum norm %d of %d (%.0f%%), LLE %d of %d (%.0f%%)\n", ok[0], n,
               100.0 * ok[0] / n, ok[1], n, 100.0 * ok[1] / n);
+  std::printf(
+      "polished answers that re-fly within 1e-8 / 1e-6: minimum norm %d of %d, LLE %d of %d\n",
+      closes[0], ok[0], closes[1], ok[1]);
   return 0;
 }
 

@@ -368,6 +368,22 @@ TwoLevelTargeter make_l1_l2_targeter(const LowThrustTransferProblem& pb, Level2W
   return tlt;
 }
 
+PolishResult polish_l1_l2_answer(const LowThrustTransferProblem& pb, Level2Weighting weighting,
+                                 const std::vector<PatchPoint>& answer) {
+  // The same problem and weighting on the polish integrator and tolerances.
+  const auto make = [&](const propagation::IntegratorOptions& io, double tol) {
+    LowThrustTransferProblem tight = pb;
+    tight.propagator = std::make_shared<ModelArcPropagator<Cr3bp>>(Cr3bp(pb.options.system.mu), io,
+                                                                   pb.propagator->description());
+    tight.options.targeter.level1.position_tolerance = tol;
+    tight.options.targeter.velocity_tolerance = tol;
+    return make_l1_l2_targeter(tight, weighting, answer);
+  };
+  PolishOptions po = pb.options.polish;
+  po.enabled = true;
+  return polish_until_reflight_closes(make, answer, po);
+}
+
 std::vector<LowThrustStage> solve_l1_l2_transfer(
     const LowThrustTransferProblem& pb, const std::function<void(const std::string&)>& progress) {
   const auto& o = pb.options;
@@ -395,16 +411,7 @@ std::vector<LowThrustStage> solve_l1_l2_transfer(
       st.reflight_position_gap = f.max_position_gap;
       st.reflight_velocity_gap = f.max_velocity_gap;
       if (axes == dynamics::ThrustAxes::Model && o.polish.enabled) {
-        // The same problem and weighting on the polish integrator and tolerances.
-        const auto make = [&](const propagation::IntegratorOptions& io, double tol) {
-          LowThrustTransferProblem tight = pb;
-          tight.propagator = std::make_shared<ModelArcPropagator<Cr3bp>>(
-              Cr3bp(o.system.mu), io, pb.propagator->description());
-          tight.options.targeter.level1.position_tolerance = tol;
-          tight.options.targeter.velocity_tolerance = tol;
-          return make_l1_l2_targeter(tight, w, st.solved.points);
-        };
-        st.polish = polish_until_reflight_closes(make, st.solved.points, o.polish);
+        st.polish = polish_l1_l2_answer(pb, w, st.solved.points);
         if (!st.polish.solved.points.empty())
           st.polish_propellant_kg = (1.0 - st.polish.solved.points.back().mass_minus) * o.mass_kg;
       }

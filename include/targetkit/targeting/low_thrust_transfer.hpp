@@ -139,6 +139,12 @@ TwoLevelTargeter make_l1_l2_targeter(const LowThrustTransferProblem& problem,
                                      Level2Weighting weighting,
                                      const std::vector<PatchPoint>& guess);
 
+/// The polish of a converged answer of the problem (reflight_polish.hpp): the same boundary
+/// constraints and `weighting` on options.polish's integrator and tolerances (run even when
+/// options.polish.enabled is false).
+PolishResult polish_l1_l2_answer(const LowThrustTransferProblem& problem, Level2Weighting weighting,
+                                 const std::vector<PatchPoint>& answer);
+
 /// The inertial stage, then the two rotating stages from its answer, each rotating stage
 /// followed by its polish (options.polish). Stops after a stage that does not converge. `progress`
 /// (may be empty) receives one line per stage.
