@@ -30,6 +30,18 @@ LowThrustCase solve_l1_l2_case(const LowThrustTransferOptions& o, int samples_pe
   }
   c.stages = solve_l1_l2_transfer(c.problem, progress);
   c.report = low_thrust_stage_report(c.problem, c.stages.back(), samples_per_arc);
+  // York & Howell's re-flight criterion of every polished stage, as reported constraints.
+  for (const auto& st : c.stages) {
+    if (!st.polish.attempted) continue;
+    ContinuousFlight unpolished;
+    unpolished.max_position_gap = st.reflight_position_gap;
+    unpolished.max_velocity_gap = st.reflight_velocity_gap;
+    for (auto& r :
+         reflight_records(st.polish, unpolished, o.polish.criterion, o.system.length_m / 1000.0,
+                          o.system.velocity_mps(), st.name + "_")) {
+      c.report.constraints.push_back(std::move(r));
+    }
+  }
   c.stage_paths.reserve(c.stages.size());
   for (const auto& st : c.stages) {
     c.stage_paths.push_back(low_thrust_stage_path(c.problem, st, samples_per_arc));
@@ -87,6 +99,12 @@ DroMissionCase solve_dro_mission_case(const DroMissionOptions& o,
   c.finite = solve_custom_problem(c.finite_problem);
   c.finite_report =
       custom_problem_report(c.finite_problem, c.finite, o.epoch_tdb_s, samples_per_arc);
+  if (c.finite.polish.attempted) {
+    for (auto& r : reflight_records(c.finite.polish, c.finite.reflight, o.polish.criterion,
+                                    o.system.length_m / 1000.0, o.system.velocity_mps())) {
+      c.finite_report.constraints.push_back(std::move(r));
+    }
+  }
   c.finite_path = path_of(*c.finite.propagator, c.finite.solved.points, samples_per_arc);
   if (co && c.finite.solved.result.status == SolveStatus::Converged) {
     c.continuation = continue_dro_mission(o, c.finite_problem, c.finite.solved.points, *co, status);

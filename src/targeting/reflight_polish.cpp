@@ -53,4 +53,17 @@ PolishResult polish_until_reflight_closes(const PolishTargeterFactory& make_targ
   return out;
 }
 
+std::vector<ConstraintRecord> reflight_records(const PolishResult& polish,
+                                               const ContinuousFlight& unpolished,
+                                               const ReflightCriterion& criterion, double length_km,
+                                               double velocity_mps, const std::string& prefix) {
+  const bool polished = !polish.solved.points.empty();
+  const ContinuousFlight& f = polished ? polish.reflight : unpolished;
+  const bool closes = polished && polish.closes;
+  return {{prefix + "reflight_position_gap_km", f.max_position_gap * length_km,
+           criterion.position * length_km, 0.0, closes, "upper_bound"},
+          {prefix + "reflight_velocity_gap_mps", f.max_velocity_gap * velocity_mps,
+           criterion.velocity * velocity_mps, 0.0, closes, "upper_bound"}};
+}
+
 }  // namespace targetkit::targeting

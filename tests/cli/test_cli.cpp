@@ -565,6 +565,16 @@ TEST_F(CliTest, LowThrustTransferRunsFromItsScenario) {
     EXPECT_LE(pl.at("reflight_position_gap_km").get<double>(), 1e-8 * l_km) << pl;
     EXPECT_LE(pl.at("reflight_velocity_gap_mps").get<double>(), 1e-6 * v_mps) << pl;
   }
+  // ... and the criterion is a reported constraint of each polished stage (a miss exits 1).
+  int reflight_rows = 0;
+  for (const auto& c : j.at("constraints")) {
+    const std::string name = c.at("name");
+    if (name.find("reflight_") == std::string::npos) continue;
+    ++reflight_rows;
+    EXPECT_TRUE(c.at("satisfied").get<bool>()) << c;
+    EXPECT_EQ(c.at("kind"), "upper_bound") << c;
+  }
+  EXPECT_EQ(reflight_rows, 4);
   EXPECT_NEAR(b.at("propellant_kg").get<double>(),
               b.at("stages")[2].at("propellant_kg").get<double>(), 1e-12);
   std::ifstream csv(out / "trajectory.csv");

@@ -91,4 +91,14 @@ PolishResult polish_until_reflight_closes(const PolishTargeterFactory& make_targ
                                           const std::vector<PatchPoint>& converged,
                                           const PolishOptions& options);
 
+/// The re-flight criterion as two reported constraints, `<prefix>reflight_position_gap_km` and
+/// `<prefix>reflight_velocity_gap_mps` (upper bounds: the criterion; `length_km`, `velocity_mps`
+/// dimensionalize the propagator's units), satisfied when the polish closes. Their achieved
+/// values are the polished answer's re-flight gaps, or `unpolished`'s when no polish step
+/// converged. A run reporting them exits non-zero when the re-flight does not close.
+std::vector<ConstraintRecord> reflight_records(const PolishResult& polish,
+                                               const ContinuousFlight& unpolished,
+                                               const ReflightCriterion& criterion, double length_km,
+                                               double velocity_mps, const std::string& prefix = {});
+
 }  // namespace targetkit::targeting
