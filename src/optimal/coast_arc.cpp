@@ -8,6 +8,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/jet.hpp"
+#include "targetkit/propagation/kepler.hpp"
 
 namespace targetkit::optimal {
 namespace {
@@ -63,36 +64,11 @@ void kepler_residual(double sqrt_mu, const S& r0, const S& sig0, const S& alpha,
   dF = sig0 * chi * (1.0 - z * c3) + (1.0 - alpha * r0) * chi2 * c2 + r0;
 }
 
+// The root of Kepler's equation on the value: the propagation module's bracketed solver (whole
+// elliptic periods removed first), which a plain Newton iteration here could not match on
+// eccentric many-revolution coasts (it cycled near apoapsis).
 double solve_chi(double mu, double r0, double sig0, double alpha, double dt) {
-  const double sqrt_mu = std::sqrt(mu);
-  if (dt == 0.0) return 0.0;
-  double chi;
-  if (alpha > 1e-12) {
-    chi = sqrt_mu * dt * alpha;
-  } else if (alpha < -1e-12) {
-    const double a = 1.0 / alpha;
-    const double sgn = dt >= 0.0 ? 1.0 : -1.0;
-    const double arg = -2.0 * mu * alpha * dt /
-                       (sig0 * sqrt_mu * r0 / r0 + sgn * std::sqrt(-mu * a) * (1.0 - r0 * alpha));
-    chi = arg > 0.0 ? sgn * std::sqrt(-a) * std::log(arg) : sqrt_mu * dt / r0;
-    if (!std::isfinite(chi)) chi = sqrt_mu * dt / r0;
-  } else {
-    chi = sqrt_mu * dt / r0;
-  }
-  for (int it = 0; it < 200; ++it) {
-    double F, dF;
-    kepler_residual<double>(sqrt_mu, r0, sig0, alpha, dt, chi, F, dF);
-    double step = F / dF;
-    // Keep the elliptic iteration inside one period's worth of change (Newton safeguard).
-    if (alpha > 1e-12) {
-      const double lim = 2.0 * constants::kPi / std::sqrt(alpha);
-      if (std::abs(step) > lim) step = step > 0 ? lim : -lim;
-    }
-    chi -= step;
-    if (std::abs(step) <= 1e-15 * std::max(1.0, std::abs(chi))) return chi;
-  }
-  throw NumericalError(fmt::format(
-      "kepler_coast_arc: Kepler's equation did not converge (dt = {}, alpha = {})", dt, alpha));
+  return propagation::universal_anomaly(mu, r0, sig0, alpha, dt);
 }
 
 // Kepler flow x(dt) of x0 = (r0, v0), on scalar type S.

@@ -131,18 +131,10 @@ struct KeplerSolve {
   Universal u;
 };
 
-KeplerSolve solve_kepler(double gm, const Vec6& x0, double dt, const char* who) {
-  const Vec3 r0 = x0.head<3>();
-  const Vec3 v0 = x0.tail<3>();
+/// The universal Kepler equation's root chi (whole elliptic periods removed first, then a
+/// bracketed Laguerre-Conway iteration): r0 U1 + sigma0 U2 + U3 = sqrt(gm) dt.
+double solve_universal(double gm, double r0n, double s0, double alpha, double dt, const char* who) {
   const double sqmu = std::sqrt(gm);
-  KeplerSolve k{};
-  k.r0n = r0.norm();
-  k.sigma0 = r0.dot(v0) / sqmu;
-  k.alpha = 2.0 / k.r0n - v0.squaredNorm() / gm;
-  const double r0n = k.r0n;
-  const double s0 = k.sigma0;
-  const double alpha = k.alpha;
-
   // Elliptic: remove whole periods; chi advances by 2 pi / sqrt(alpha) per period.
   double t_reduced = dt;
   double chi_shift = 0.0;
@@ -166,7 +158,7 @@ KeplerSolve solve_kepler(double gm, const Vec6& x0, double dt, const char* who) 
   };
 
   if (target == 0.0) {
-    k.chi = chi_shift;
+    return chi_shift;
   } else {
     // Initial guess (Vallado 2013, algorithm 8).
     double chi = target / r0n;
@@ -259,8 +251,22 @@ KeplerSolve solve_kepler(double gm, const Vec6& x0, double dt, const char* who) 
           "alpha = {} 1/m, residual {} sqrt(m))",
           who, dt, alpha, f));
     }
-    k.chi = chi + chi_shift;
+    return chi + chi_shift;
   }
+}
+
+KeplerSolve solve_kepler(double gm, const Vec6& x0, double dt, const char* who) {
+  const Vec3 r0 = x0.head<3>();
+  const Vec3 v0 = x0.tail<3>();
+  const double sqmu = std::sqrt(gm);
+  KeplerSolve k{};
+  k.r0n = r0.norm();
+  k.sigma0 = r0.dot(v0) / sqmu;
+  k.alpha = 2.0 / k.r0n - v0.squaredNorm() / gm;
+  const double r0n = k.r0n;
+  const double s0 = k.sigma0;
+  const double alpha = k.alpha;
+  k.chi = solve_universal(gm, r0n, s0, alpha, dt, who);
   k.u = universal(k.chi, alpha);
   k.r = r0n * k.u.u0 + s0 * k.u.u1 + k.u.u2;
   if (!std::isfinite(k.r) || !(k.r > 0.0)) {
@@ -271,6 +277,17 @@ KeplerSolve solve_kepler(double gm, const Vec6& x0, double dt, const char* who) 
 }
 
 }  // namespace
+
+double universal_anomaly(double gm, double r0, double sigma0, double alpha, double dt) {
+  if (!(gm > 0.0) || !std::isfinite(gm) || !(r0 > 0.0) || !std::isfinite(r0) ||
+      !std::isfinite(sigma0) || !std::isfinite(alpha) || !std::isfinite(dt)) {
+    throw InputError(fmt::format(
+        "universal_anomaly: gm and r0 must be > 0 and every input finite, got gm = {}, r0 = {}, "
+        "sigma0 = {}, alpha = {}, dt = {}",
+        gm, r0, sigma0, alpha, dt));
+  }
+  return solve_universal(gm, r0, sigma0, alpha, dt, "universal_anomaly");
+}
 
 Vec6 kepler_propagate(double gm, const Vec6& x0, double dt) {
   validate(gm, x0, dt, "kepler_propagate");

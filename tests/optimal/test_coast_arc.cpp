@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/propagation/kepler.hpp"
 
@@ -12,6 +13,7 @@ namespace to = targetkit::optimal;
 namespace tp = targetkit::propagation;
 using targetkit::Vec6;
 using Z = to::ArcState;
+using targetkit::constants::kPi;
 
 namespace {
 Z transfer_orbit_state() {
@@ -89,4 +91,50 @@ TEST(KeplerCoastArc, ZeroDurationOnHyperbolaAndEllipseIsIdentity) {
     const Z rate = (ap.z - am.z) / (2.0 * h);
     EXPECT_LT((arc.dz_dtau - rate).norm(), 1e-7 * std::max(1.0, rate.norm()));
   }
+}
+
+// Eccentric coasts of about 36 revolutions started near apoapsis (the GEO sweep's 100 kN member
+// reached one, alpha = 4.358, dt = 25.11): Newton on the value cycled there ("Kepler's equation
+// did not converge"). The end state against Kepler's equation in the mean anomaly, solved by
+// bisection here.
+TEST(KeplerCoastArc, ManyRevolutionEccentricCoastsMatchTheMeanAnomaly) {
+  const double alpha = 4.358004813561076, dt = 25.111924251981428;
+  const double a = 1.0 / alpha, n = std::sqrt(alpha * alpha * alpha);
+  int cases = 0;
+  for (double e = 0.80; e < 0.95; e += 0.0237) {
+    for (double nu0 = 3.0; nu0 < 3.9; nu0 += 0.0865) {
+      const double p = a * (1.0 - e * e);
+      const auto state = [&](double nu) {
+        const double r = p / (1.0 + e * std::cos(nu));
+        const double vr = std::sqrt(1.0 / p) * e * std::sin(nu);
+        const double vt = std::sqrt(1.0 / p) * (1.0 + e * std::cos(nu));
+        Vec6 x;
+        x << r * std::cos(nu), r * std::sin(nu), 0.0, vr * std::cos(nu) - vt * std::sin(nu),
+            vr * std::sin(nu) + vt * std::cos(nu), 0.0;
+        return x;
+      };
+      Z z0 = Z::Zero();
+      z0.head<6>() = state(nu0);
+      z0[12] = 1.0;
+      // mean anomaly at the end, reduced to [0, 2 pi), and E by bisection on E - e sin E = M
+      const double e0 = 2.0 * std::atan(std::sqrt((1.0 - e) / (1.0 + e)) * std::tan(0.5 * nu0));
+      const double m1 = std::fmod(e0 - e * std::sin(e0) + n * dt, 2.0 * kPi);
+      const double mm = m1 < 0.0 ? m1 + 2.0 * kPi : m1;
+      double lo = 0.0, hi = 2.0 * kPi;
+      for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (mid - e * std::sin(mid) < mm ? lo : hi) = mid;
+      }
+      const double e1 = 0.5 * (lo + hi);
+      const double nu1 = 2.0 * std::atan2(std::sqrt(1.0 + e) * std::sin(0.5 * e1),
+                                          std::sqrt(1.0 - e) * std::cos(0.5 * e1));
+      const Vec6 expected = state(nu1);
+      const auto arc = to::kepler_coast_arc(1.0, z0, dt, true);
+      // 36 revolutions: the mean motion's rounding alone moves the phase by ~1e-13
+      EXPECT_LT((arc.z.head<3>() - expected.head<3>()).norm(), 1e-9 * a) << e << " " << nu0;
+      EXPECT_LT((arc.z.segment<3>(3) - expected.tail<3>()).norm(), 1e-8) << e << " " << nu0;
+      ++cases;
+    }
+  }
+  EXPECT_GT(cases, 50);
 }

@@ -31,6 +31,15 @@ struct KeplerStmResult {
 ///         hyperbolic time of flight)
 Vec6 kepler_propagate(double gm, const Vec6& x0, double dt);
 
+/// The root chi [sqrt(length)] of the universal Kepler equation
+/// r0 U1(chi) + sigma0 U2(chi) + U3(chi) = sqrt(gm) dt (alpha = 1/a = 2/r0 - v0^2/gm,
+/// sigma0 = r0.v0 / sqrt(gm)), including whole revolutions: kepler_propagate's solver (whole
+/// elliptic periods removed, then a bracketed Laguerre-Conway iteration), for callers that
+/// carry the equation in other forms (OPBURN's coast arcs).
+/// @throws InputError for gm or r0 <= 0 or a non-finite input; NumericalError as
+///         kepler_propagate
+double universal_anomaly(double gm, double r0, double sigma0, double alpha, double dt);
+
 /// As kepler_propagate, plus the analytic state transition matrix.
 /// Phi is symplectic: Phi^T J Phi = J with J = [0 I; -I 0].
 /// @throws as kepler_propagate
