@@ -27,32 +27,52 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(TargetkitDependencies)
 
-# One static library per module (src/<module>/*.cpp); a module links the modules above it in
-# the DESIGN.md order. The Ipopt reference optimizers (src/<module>/reference/) and the Ipopt
-# trajectory optimizer (src/<module>/optimization/, a design tool the CLI runs) form their own
-# targets so that flight code never links an NLP solver. targetkit::targetkit is all of them.
+# One static library per module (src/<module>/*.cpp), linked to the modules its code includes
+# (DESIGN.md's order; a module never links one after it) and privately to the third-party
+# libraries only it uses: ERFA in core and ephemeris, yaml-cpp, nlohmann-json and OpenSSL
+# (result.json's scenario hash) in io. The Ipopt reference optimizers (src/<module>/reference/)
+# and the Ipopt trajectory optimizer (src/<module>/optimization/, a design tool the CLI runs)
+# form their own targets so that flight code never links an NLP solver. targetkit::targetkit is
+# all of them (also for other CMake projects: find_package(targetkit), below).
 set(TK_MODULES core ephemeris dynamics propagation targeting optimal descent sim io)
-set(TK_PREVIOUS "")
+set(TK_DEPS_core "")
+set(TK_DEPS_ephemeris tk_core)
+set(TK_DEPS_dynamics tk_core tk_ephemeris)
+set(TK_DEPS_propagation tk_core tk_ephemeris tk_dynamics)
+set(TK_DEPS_targeting tk_core tk_ephemeris tk_dynamics tk_propagation)
+set(TK_DEPS_optimal tk_core tk_dynamics tk_propagation)
+set(TK_DEPS_descent tk_core)
+set(TK_DEPS_sim tk_core tk_descent)
+set(TK_DEPS_io tk_core tk_ephemeris tk_dynamics tk_propagation tk_targeting tk_optimal tk_descent
+               tk_sim)
+set(TK_PRIVATE_core tk::erfa)
+set(TK_PRIVATE_ephemeris tk::erfa)
+set(TK_PRIVATE_io yaml-cpp OpenSSL::Crypto)
+set(TK_PUBLIC_io nlohmann_json::nlohmann_json)  # in io's public headers (result.json)
+set(TK_EXPORTED "")
 add_library(targetkit_lib INTERFACE)
 add_library(targetkit::targetkit ALIAS targetkit_lib)
+set_target_properties(targetkit_lib PROPERTIES EXPORT_NAME targetkit)
 foreach(mod IN LISTS TK_MODULES)
   file(GLOB_RECURSE mod_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/*.cpp)
   list(FILTER mod_src EXCLUDE REGEX "/(reference|mpi|optimization)/")
   if(mod_src)
     add_library(tk_${mod} STATIC ${mod_src})
-    target_include_directories(tk_${mod} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(tk_${mod} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                $<INSTALL_INTERFACE:include>)
     target_compile_definitions(tk_${mod} PUBLIC TARGETKIT_VERSION="${PROJECT_VERSION}")
-    target_link_libraries(tk_${mod} PUBLIC Eigen3::Eigen fmt::fmt ${TK_PREVIOUS}
-                          PRIVATE tk::erfa yaml-cpp nlohmann_json::nlohmann_json)
+    target_link_libraries(tk_${mod} PUBLIC Eigen3::Eigen fmt::fmt ${TK_DEPS_${mod}}
+                                           ${TK_PUBLIC_${mod}} PRIVATE ${TK_PRIVATE_${mod}})
     target_compile_options(tk_${mod} PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
     target_link_libraries(targetkit_lib INTERFACE tk_${mod})
-    list(APPEND TK_PREVIOUS tk_${mod})
+    list(APPEND TK_EXPORTED tk_${mod})
   endif()
   file(GLOB_RECURSE ref_src CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/reference/*.cpp)
   if(ref_src)
     add_library(tk_${mod}_reference STATIC ${ref_src})
     target_link_libraries(tk_${mod}_reference PUBLIC tk_${mod} PkgConfig::IPOPT)
     target_compile_options(tk_${mod}_reference PRIVATE -Wall -Wextra)
+    list(APPEND TK_EXPORTED tk_${mod}_reference)
   endif()
   file(GLOB_RECURSE opt_src CONFIGURE_DEPENDS
        ${CMAKE_CURRENT_SOURCE_DIR}/src/${mod}/optimization/*.cpp)
@@ -61,13 +81,14 @@ foreach(mod IN LISTS TK_MODULES)
     target_link_libraries(tk_${mod}_optimization PUBLIC tk_${mod} PkgConfig::IPOPT)
     target_compile_options(tk_${mod}_optimization PRIVATE -Wall -Wextra -Wpedantic -Wshadow)
     target_link_libraries(targetkit_lib INTERFACE tk_${mod}_optimization)
+    list(APPEND TK_EXPORTED tk_${mod}_optimization)
   endif()
 endforeach()
 # The scenario runs chain the targeter and its optimizer.
 target_link_libraries(tk_io PUBLIC tk_targeting_optimization)
-target_include_directories(targetkit_lib INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# result.json's scenario hash (SHA-256, io only).
-target_link_libraries(tk_io PRIVATE OpenSSL::Crypto)
+target_include_directories(targetkit_lib INTERFACE
+                           $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:include>)
 
 # MPI ranks as a sim::ProcessGroup (src/sim/mpi/): only the CLI links it, so the library and its
 # tests build without MPI.
@@ -104,6 +125,25 @@ include(GNUInstallDirs)
 install(TARGETS targetkit RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/targetkit/scripts
         FILES_MATCHING PATTERN "*.py")
+# The library for other CMake projects: headers in P/include, the module libraries in P/lib and
+# P/lib/cmake/targetkit/targetkitConfig.cmake, so that find_package(targetkit) gives
+# targetkit::targetkit (and targetkit::tk_<module>); the config finds the same Debian packages
+# (cmake/TargetkitDependencies.cmake). tests/package builds such a project (Package.*).
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS targetkit_lib ${TK_EXPORTED} EXPORT targetkitTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(EXPORT targetkitTargets NAMESPACE targetkit::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/targetkit)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/targetkitConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/targetkitConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/targetkit)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/targetkitConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/targetkitConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/targetkitConfigVersion.cmake
+              cmake/TargetkitDependencies.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/targetkit)
 
 if(TARGETKIT_BUILD_TESTS)
   enable_testing()

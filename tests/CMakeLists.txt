@@ -64,3 +64,12 @@ if(TK_PLOTS_PYTHON)
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(plots_pytest PROPERTIES ENVIRONMENT "MPLBACKEND=Agg" TIMEOUT 300)
 endif()
+
+# The installed library used by another CMake project (find_package(targetkit)): install into a
+# scratch prefix, configure, build and run tests/package/consumer against it.
+add_test(NAME Package.FindPackageConsumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+                 -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+set_tests_properties(Package.FindPackageConsumer PROPERTIES TIMEOUT 600)
