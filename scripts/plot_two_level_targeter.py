@@ -201,7 +201,9 @@ def plot_dro(d, res, block):
 
     fig, axes = plt.subplots(1, 2, figsize=(14, 6))
     draw(axes[0], False)
-    axes[0].set_title(f"{name}: finite-burn mission ({fin.get('iterations', '?')} iterations)")
+    its = fin.get("iterations")
+    axes[0].set_title(f"{name}: finite-burn mission "
+                      f"({'?' if its is None else its} iteration{'' if its == 1 else 's'})")
     axes[0].legend(loc="lower left", fontsize=8)
     draw(axes[1], True)
     # Close-up of the Moon: the DRO's extent.
@@ -214,11 +216,21 @@ def plot_dro(d, res, block):
     if p:
         starts = [r[0] for r in runs_of([f > 0 for f in p["thrusting"]])]
         burns = fin.get("burns", [])
+        near = 0  # burns at the Moon (the flybys): labels to the left, stacked, with arrows
         for n, (i, b) in enumerate(zip(starts, burns)):
+            x, y = p["x_km"][i], p["y_km"][i]
+            at_moon = math.hypot(x - moon_x, y) < 10000.0
             for ax in axes:
-                ax.annotate(f"{b['name']} {b['delta_v_mps']:.0f} m/s", (p["x_km"][i], p["y_km"][i]),
-                            textcoords="offset points", xytext=(8, 4 if n % 2 == 0 else -12),
-                            fontsize=8, color="tab:red")
+                if at_moon:
+                    ax.annotate(f"{b['name']} {b['delta_v_mps']:.0f} m/s", (x, y),
+                                textcoords="offset points", xytext=(-95, 52 - 24 * near),
+                                fontsize=8, color="tab:red",
+                                arrowprops={"arrowstyle": "-", "color": "tab:red", "lw": 0.5})
+                else:
+                    ax.annotate(f"{b['name']} {b['delta_v_mps']:.0f} m/s", (x, y),
+                                textcoords="offset points", xytext=(8, 4 if n % 2 == 0 else -12),
+                                fontsize=8, color="tab:red")
+            near += 1 if at_moon else 0
     axes[1].set_title("around the Moon")
     out = pl.save_figure(fig, os.path.join(d, "mission.png"))
     written.append(out)
