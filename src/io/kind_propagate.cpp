@@ -42,6 +42,15 @@ class PropagateRun final : public ProblemRun {
       nlohmann::json ev = nlohmann::json::array();
       for (const auto& o : run.events) {
         const double t = (o.t - t0) * ts;
+        if (nd) {  // a CR3BP given by mu alone: nondimensional, and no epoch
+          ev.push_back({{"name", o.name},
+                        {"t_nd", t},
+                        {"position_nd", {o.x[0], o.x[1], o.x[2]}},
+                        {"velocity_nd", {o.x[3], o.x[4], o.x[5]}},
+                        {"radius_nd", o.x.head<3>().norm()},
+                        {"increasing", o.increasing}});
+          continue;
+        }
         ev.push_back({{"name", o.name},
                       {"t_s", t},
                       {"epoch", format_epoch(s_.epoch + t, TimeScale::TDB, 6)},

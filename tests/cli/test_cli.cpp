@@ -1171,6 +1171,31 @@ TEST_F(CliTest, PropagateStepsDoNotDependOnSamples) {
       << tiny.out;
 }
 
+// A CR3BP given by mu alone has no l*, t*: its events are nondimensional too (they were labelled
+// t_s / position_m with nondimensional numbers, and given an epoch).
+TEST_F(CliTest, PropagateEventsOfAMuOnlyCr3bpAreNondimensional) {
+  const auto p = write("mu.yaml", R"(name: mu-only
+problem: propagate
+model: {type: cr3bp, mu: 0.012150585609624}
+initial_state: {position_nd: [0.8234, 0.0, 0.0], velocity_nd: [0.0, 0.1263, 0.0]}
+duration_nd: 3.0
+events: [{type: y_crossing}]
+)");
+  const auto out = dir_ / "mu";
+  const auto o = run_cli({"run", p, "--out", out.string()});
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto ev = nlohmann::json::parse(in).at("propagate").at("events");
+  ASSERT_FALSE(ev.empty());
+  for (const auto& e : ev) {
+    EXPECT_TRUE(e.contains("t_nd") && e.contains("position_nd") && e.contains("velocity_nd") &&
+                e.contains("radius_nd"))
+        << e;
+    EXPECT_FALSE(e.contains("t_s") || e.contains("position_m") || e.contains("epoch")) << e;
+    EXPECT_NEAR(e.at("position_nd")[1].get<double>(), 0.0, 1e-9) << e;  // on the x-z plane
+  }
+}
+
 // result.json records the --set overrides and the SHA-256 of the scenario text (issue 17); the
 // hash is compared with coreutils' sha256sum of the same file.
 TEST_F(CliTest, ResultRecordsOverridesAndScenarioHash) {
