@@ -79,10 +79,9 @@ struct FastEarthRotation {
 
 // Earth-centred Lambert arc from the Moon's centre at t3 to an entry point at the target
 // altitude and longitude; residuals: flight-path angle and azimuth at arrival (radians).
-bool return_residual(const TeiMission& m, const Ephemeris& /*eph*/, double t3, const Vec3& r_start,
+bool return_residual(const TeiMission& m, FastEarthRotation& fast, double t3, const Vec3& r_start,
                      double lat, double tof, ReturnConic& out, Vec2& res) {
   if (!(std::abs(lat) < 1.4) || !(tof > 0.25 * 86400.0)) return false;
-  static thread_local FastEarthRotation fast;
   if (fast.set && std::abs(t3 + tof - fast.t_ref) > 20.0 * 86400.0) fast.set = false;
   const EarthRotation rot = fast.at(t3 + tof);
   const Vec3 r_itrf = geodetic_to_itrf({m.entry.longitude_rad, lat, m.entry.altitude_m});
@@ -106,8 +105,9 @@ bool return_residual(const TeiMission& m, const Ephemeris& /*eph*/, double t3, c
   }
 }
 
-ReturnConic solve_return(const TeiMission& m, const Ephemeris& eph, double t3, const Vec3& r_start,
-                         const ReturnConic* warm, double warm_tof_shift = 0.0) {
+ReturnConic solve_return(const TeiMission& m, FastEarthRotation& fast, double t3,
+                         const Vec3& r_start, const ReturnConic* warm,
+                         double warm_tof_shift = 0.0) {
   ReturnConic best;
   Vec2 res;
   double lat = 0.0, tof = m.return_tof_s + warm_tof_shift;
@@ -124,8 +124,8 @@ ReturnConic solve_return(const TeiMission& m, const Ephemeris& eph, double t3, c
         ReturnConic c;
         const double tf = m.return_tof_s + dt * 86400.0;
         if (tf + warm_tof_shift < 0.5 * 86400.0) continue;
-        if (!return_residual(m, eph, t3, r_start, la * constants::kDegToRad, tf + warm_tof_shift, c,
-                             res))
+        if (!return_residual(m, fast, t3, r_start, la * constants::kDegToRad, tf + warm_tof_shift,
+                             c, res))
           continue;
         const double score =
             c.residual +
@@ -143,19 +143,19 @@ ReturnConic solve_return(const TeiMission& m, const Ephemeris& eph, double t3, c
   // Damped Newton on (latitude, time of flight) with central-difference partials.
   for (int it = 0; it < 40; ++it) {
     ReturnConic c;
-    if (!return_residual(m, eph, t3, r_start, lat, tof, c, res)) break;
+    if (!return_residual(m, fast, t3, r_start, lat, tof, c, res)) break;
     best = c;
     if (res.norm() < 1e-10) break;
     Mat2 j;
     const double hl = 1e-6, ht = 1.0;
     Vec2 rp, rm;
     ReturnConic tmp;
-    if (!return_residual(m, eph, t3, r_start, lat + hl, tof, tmp, rp) ||
-        !return_residual(m, eph, t3, r_start, lat - hl, tof, tmp, rm))
+    if (!return_residual(m, fast, t3, r_start, lat + hl, tof, tmp, rp) ||
+        !return_residual(m, fast, t3, r_start, lat - hl, tof, tmp, rm))
       break;
     j.col(0) = (rp - rm) / (2 * hl);
-    if (!return_residual(m, eph, t3, r_start, lat, tof + ht, tmp, rp) ||
-        !return_residual(m, eph, t3, r_start, lat, tof - ht, tmp, rm))
+    if (!return_residual(m, fast, t3, r_start, lat, tof + ht, tmp, rp) ||
+        !return_residual(m, fast, t3, r_start, lat, tof - ht, tmp, rm))
       break;
     j.col(1) = (rp - rm) / (2 * ht);
     Vec2 step = j.fullPivLu().solve(-res);
@@ -166,7 +166,7 @@ ReturnConic solve_return(const TeiMission& m, const Ephemeris& eph, double t3, c
     bool moved = false;
     for (int k = 0; k < 12; ++k, s *= 0.5) {
       Vec2 rt;
-      if (return_residual(m, eph, t3, r_start, lat + s * step[0], tof + s * step[1], tmp, rt) &&
+      if (return_residual(m, fast, t3, r_start, lat + s * step[0], tof + s * step[1], tmp, rt) &&
           rt.norm() < res.norm()) {
         lat += s * step[0];
         tof += s * step[1];
@@ -191,8 +191,8 @@ struct Candidate {
   Vec3 v_inf = Vec3::Zero();
 };
 
-Candidate evaluate_candidate(const TeiMission& m, const Ephemeris& eph, double delay, double ra,
-                             const ReturnConic* warm) {
+Candidate evaluate_candidate(const TeiMission& m, FastEarthRotation& fast, const Ephemeris& eph,
+                             double delay, double ra, const ReturnConic* warm) {
   Candidate c;
   const double t0 = m.epoch.tdb_seconds();
   c.t1 = t0 + delay;
@@ -212,7 +212,7 @@ Candidate evaluate_candidate(const TeiMission& m, const Ephemeris& eph, double d
   double t3 = c.t2 + half1;
   // First v_inf: Earth-centred Lambert arc from the Moon's centre at TEI-3.
   const Vec6 moon3 = eph.state(Body::Moon, Body::Earth, Epoch::from_tdb_seconds(t3));
-  ReturnConic ret = solve_return(m, eph, t3, moon3.head<3>(), warm);
+  ReturnConic ret = solve_return(m, fast, t3, moon3.head<3>(), warm);
   if (!ret.ok) return c;
   Vec3 vinf = ret.v_start - moon3.tail<3>();
   ret.tof -= m.departure_leg_s;  // later arcs start at the end of the departure leg
@@ -266,7 +266,7 @@ Candidate evaluate_candidate(const TeiMission& m, const Ephemeris& eph, double d
     const double t_dep = t3_new + m.departure_leg_s;
     const Vec6 xe = xd + eph.state(Body::Moon, Body::Earth, Epoch::from_tdb_seconds(t_dep));
     const double tof_shift = t3 - t3_new;  // keep the entry epoch while TEI-3 moves
-    ReturnConic next = solve_return(m, eph, t_dep, xe.head<3>(), &ret, tof_shift);
+    ReturnConic next = solve_return(m, fast, t_dep, xe.head<3>(), &ret, tof_shift);
     if (!next.ok) return c;
     ret = next;
     const Vec3 dv = ret.v_start - xe.tail<3>();
@@ -322,7 +322,9 @@ TeiGuess generate_tei_guess(const TeiMission& m, const Ephemeris& eph) {
         "TEI guess: lunar_arc_points and departure_points must be >= 0, return_points >= 1");
   }
   // Search the TEI-1 ignition time (and, if asked, the intermediate apoapsis radius) for the
-  // lowest conic ΔV sum.
+  // lowest conic ΔV sum. The Earth orientation's reference is this search's own first entry
+  // epoch, so a guess depends on its mission alone (not on the guesses made before it).
+  FastEarthRotation fast;
   Candidate best;
   std::vector<double> radii = {m.intermediate_apoapsis_radius_m};
   if (m.search_apoapsis) {
@@ -338,7 +340,7 @@ TeiGuess generate_tei_guess(const TeiMission& m, const Ephemeris& eph) {
     ReturnConic warm;
     const double d_lo = std::max(60.0, m.tei1_delay_s - m.tei1_search_s);
     for (double d = d_lo; d <= d_lo + 2.0 * m.tei1_search_s + 1e-9; d += step) {
-      Candidate c = evaluate_candidate(m, eph, d, ra, warm.ok ? &warm : nullptr);
+      Candidate c = evaluate_candidate(m, fast, eph, d, ra, warm.ok ? &warm : nullptr);
       if (c.ok) {
         warm = c.ret;
         warm.tof += m.departure_leg_s;
@@ -353,7 +355,7 @@ TeiGuess generate_tei_guess(const TeiMission& m, const Ephemeris& eph) {
     for (double d = d0 - step; d <= d0 + step + 1e-9; d += 20.0) {
       ReturnConic w = best.ret;
       w.tof += m.departure_leg_s;
-      Candidate c = evaluate_candidate(m, eph, d, ra, &w);
+      Candidate c = evaluate_candidate(m, fast, eph, d, ra, &w);
       if (c.ok && c.total_dv < best.total_dv) best = c;
     }
   }

@@ -1171,6 +1171,30 @@ TEST_F(CliTest, PropagateStepsDoNotDependOnSamples) {
       << tiny.out;
 }
 
+// A TEI guess depends on its own mission only: the epoch sweep's point at the paper's epoch gives
+// the single run's answer bit for bit. (The guess's Earth-orientation reference was a
+// thread_local fixed by the first epoch a thread saw, so later sweep points inherited the first
+// point's: 1240.443341 against 1240.443345 m/s.)
+TEST_F(CliTest, SweepPointEqualsItsSingleRun) {
+  const std::string dir = std::string(TK_SOURCE_DIR) + "/scenarios/";
+  const auto one =
+      run_cli({"run", dir + "orion-tei-impulsive.yaml", "--out", (dir_ / "one").string()});
+  ASSERT_EQ(one.code, 0) << one.out;
+  const auto sw =
+      run_cli({"run", dir + "orion-tei-epoch-sweep.yaml", "--out", (dir_ / "sweep").string()});
+  ASSERT_EQ(sw.code, 0) << sw.out;
+  std::ifstream a(dir_ / "one" / "result.json"), b(dir_ / "sweep" / "result.json");
+  const auto single = nlohmann::json::parse(a);
+  const auto sweep = nlohmann::json::parse(b);
+  int matched = 0;
+  for (const auto& row : sweep.at("sweep").at("rows")) {
+    if (row.at("values")[0] != "2024-04-04T15:30:00 TDT") continue;
+    EXPECT_EQ(row.at("total_dv_mps").get<double>(), single.at("total_dv_mps").get<double>());
+    ++matched;
+  }
+  EXPECT_EQ(matched, 1);
+}
+
 // A CR3BP given by mu alone has no l*, t*: its events are nondimensional too (they were labelled
 // t_s / position_m with nondimensional numbers, and given an epoch).
 TEST_F(CliTest, PropagateEventsOfAMuOnlyCr3bpAreNondimensional) {
