@@ -71,8 +71,6 @@ json solution_json(const descent::DescentSolution& s) {
           {"dual_iterations", s.dual_iterations}};
 }
 
-using descent::descent_maneuver;
-
 class PoweredDescentRun final : public ProblemRun {
  public:
   explicit PoweredDescentRun(PoweredDescentSpec s) : s_(std::move(s)) {}
@@ -428,24 +426,9 @@ std::string table6_markdown(const sim::LandingConfig& c, const FirstCall& opt,
   return md;
 }
 
-void fill_trajectory(TrajectoryTable& t, const sim::LandingResult& r, double run) {
-  if (t.columns.empty()) {
-    t.columns = sim::landing_sample_columns();
-    t.columns.push_back("run");
-  }
-  for (const auto& s : r.trajectory) {
-    auto row = sim::to_row(s);
-    row.push_back(run);
-    t.rows.push_back(std::move(row));
-  }
-}
-
-void add_constraints(SolveResult& r, const sim::LandingOutcome& o, const LandingSpec& s) {
-  r.constraints.push_back({"final_position_error_m", o.final.position_error_m, 0.0, s.position_tol,
-                           o.final.position_error_m <= s.position_tol, "upper_bound"});
-  r.constraints.push_back({"final_velocity_error_mps", o.final.velocity_error_mps, 0.0,
-                           s.velocity_tol, o.final.velocity_error_mps <= s.velocity_tol,
-                           "upper_bound"});
+/// The touchdown acceptance and the vehicle figures of the landing reports.
+sim::LandingReportOptions report_options(const LandingSpec& s) {
+  return {s.position_tol, s.velocity_tol, s.mass_kg, s.isp_s};
 }
 
 json calls_json(const sim::LandingResult& r) {
@@ -492,12 +475,6 @@ void attach_landing_oem(RunOutput& out, const LandingSpec& s, const sim::Landing
   });
 }
 
-SolveStatus landing_status(const sim::LandingOutcome& o) {
-  if (o.status == sim::LandingStatus::Completed) return SolveStatus::Converged;
-  if (o.status == sim::LandingStatus::GuidanceFailed) return SolveStatus::Infeasible;
-  return SolveStatus::NotConverged;
-}
-
 class LandingSimulationRun final : public ProblemRun {
  public:
   explicit LandingSimulationRun(LandingSpec s) : s_(std::move(s)) {}
@@ -506,16 +483,13 @@ class LandingSimulationRun final : public ProblemRun {
     const sim::LandingStudy study = sim::study_landing(s_.config, guidance_law(s_));
     const sim::LandingResult& r = study.flight;
     const auto& o = r.outcome;
-    out.result.status = landing_status(o);
-    out.result.iterations = 0;  // a simulation: the guidance calls are counted in the message
+    out.result = sim::landing_report(study, report_options(s_));
     out.result.message =
         fmt::format("{} after {:.4f} s, {} guidance calls ({} failed){}", sim::to_string(o.status),
                     o.time_of_flight_s, o.guidance_calls, o.guidance_failures,
                     o.status == sim::LandingStatus::GuidanceFailed
                         ? fmt::format(": {}", descent::to_string(o.failure_reason))
                         : std::string());
-    fill_trajectory(out.result.trajectory, r, -1.0);
-    add_constraints(out.result, o, s_);
     const FirstCall fc = first_call(study.first_call);
     out.block["config"] = config_json(s_.config);
     out.block["config"]["guidance_gravity"] = s_.gravity_model ? "model" : "table3";
@@ -530,13 +504,8 @@ class LandingSimulationRun final : public ProblemRun {
                                          {"final_position_m", vec(fc.rf)},
                                          {"final_velocity_mps", vec(fc.vf)}};
     }
-    const double propellant =
-        s_.mass_kg > 0.0 && s_.isp_s > 0.0
-            ? sim::propellant_kg(o.performance_index_mps, s_.mass_kg, s_.isp_s)
-            : 0.0;
-    if (s_.mass_kg > 0.0 && s_.isp_s > 0.0) out.block["nominal"]["propellant_kg"] = propellant;
-    out.result.maneuvers.push_back(
-        descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant));
+    if (s_.mass_kg > 0.0 && s_.isp_s > 0.0)
+      out.block["nominal"]["propellant_kg"] = out.result.maneuvers.front().propellant_kg;
     attach_landing_oem(out, s_, r, "landing_simulation", "the flight");
     const std::optional<sim::LandingOutcome>& primary_nominal = study.primary_nominal;
     if (primary_nominal) out.block["nominal_primary"] = outcome_json(*primary_nominal);
@@ -633,27 +602,10 @@ class LandingMonteCarloRun final : public ProblemRun {
     const auto& sm = mc.summary;
 
     // trajectories for the plots: nominal (run -1), without the divert (-2) and the first
-    // plot_runs dispersed runs
-    fill_trajectory(out.result.trajectory, nominal, -1.0);
+    // plot_runs dispersed runs; status, constraints and the maneuver (sim::monte_carlo_report)
+    out.result = sim::monte_carlo_report(study, report_options(s_));
     std::optional<sim::LandingOutcome> primary_nominal;
-    if (study.primary_nominal) {
-      primary_nominal = study.primary_nominal->outcome;
-      fill_trajectory(out.result.trajectory, *study.primary_nominal, -2.0);
-    }
-    for (std::size_t i = 0; i < study.plotted.size(); ++i) {
-      fill_trajectory(out.result.trajectory, study.plotted[i], static_cast<double>(i));
-    }
-
-    out.result.status = (sm.completed == sm.runs && nominal.outcome.completed())
-                            ? SolveStatus::Converged
-                            : SolveStatus::NotConverged;
-    out.result.iterations = 0;  // runs are not iterations: the run count is in the message
-    out.result.maneuvers.push_back(descent_maneuver(
-        nominal.outcome.time_of_flight_s, nominal.outcome.performance_index_mps,
-        s_.mass_kg > 0.0 && s_.isp_s > 0.0
-            ? sim::propellant_kg(nominal.outcome.performance_index_mps, s_.mass_kg, s_.isp_s)
-            : 0.0));
-    out.result.maneuvers.back().name = "powered descent (nominal run)";
+    if (study.primary_nominal) primary_nominal = study.primary_nominal->outcome;
     attach_landing_oem(out, s_, nominal, "landing_monte_carlo", "the nominal (undispersed) run");
     const std::string on = ranks > 1 ? fmt::format("{} ranks x {} threads", ranks, mc.threads_used)
                                      : fmt::format("{} threads", mc.threads_used);
@@ -662,10 +614,6 @@ class LandingMonteCarloRun final : public ProblemRun {
         "{} m / {} m/s",
         sm.runs, on, mc.wall_time_s, sm.runs / std::max(mc.wall_time_s, 1e-9), sm.completed,
         sm.within_tolerance, sm.position_tolerance_m, sm.velocity_tolerance_mps);
-    add_constraints(out.result, nominal.outcome, s_);
-    out.result.constraints.push_back(
-        {"runs_within_tolerance", static_cast<double>(sm.within_tolerance),
-         static_cast<double>(sm.runs), 0.0, sm.within_tolerance == sm.runs, "lower_bound"});
 
     const FirstCall fc = first_call(study.first_call);
     out.block["config"] = config_json(s_.config);

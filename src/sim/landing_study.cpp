@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "targetkit/descent/constant_accel.hpp"
+#include "targetkit/descent/report.hpp"
 
 namespace targetkit::sim {
 
@@ -52,6 +53,73 @@ MonteCarloStudy study_monte_carlo(const LandingConfig& config, const GuidanceLaw
   }
   st.first_call = first_call_optimum(st.nominal, config);
   return st;
+}
+
+namespace {
+
+void append_samples(TrajectoryTable& t, const LandingResult& r, double run) {
+  if (t.columns.empty()) {
+    t.columns = landing_sample_columns();
+    t.columns.push_back("run");
+  }
+  for (const auto& s : r.trajectory) {
+    auto row = to_row(s);
+    row.push_back(run);
+    t.rows.push_back(std::move(row));
+  }
+}
+
+void append_final_errors(SolveResult& r, const LandingOutcome& o, const LandingReportOptions& opt) {
+  r.constraints.push_back({"final_position_error_m", o.final.position_error_m, 0.0,
+                           opt.position_tolerance_m,
+                           o.final.position_error_m <= opt.position_tolerance_m, "upper_bound"});
+  r.constraints.push_back(
+      {"final_velocity_error_mps", o.final.velocity_error_mps, 0.0, opt.velocity_tolerance_mps,
+       o.final.velocity_error_mps <= opt.velocity_tolerance_mps, "upper_bound"});
+}
+
+ManeuverRecord descent_of(const LandingOutcome& o, const LandingReportOptions& opt) {
+  const double propellant =
+      opt.initial_mass_kg > 0.0 && opt.isp_s > 0.0
+          ? propellant_kg(o.performance_index_mps, opt.initial_mass_kg, opt.isp_s)
+          : 0.0;
+  return descent::descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant);
+}
+
+}  // namespace
+
+SolveResult landing_report(const LandingStudy& study, const LandingReportOptions& options) {
+  const LandingOutcome& o = study.flight.outcome;
+  SolveResult r;
+  r.status = o.status == LandingStatus::Completed        ? SolveStatus::Converged
+             : o.status == LandingStatus::GuidanceFailed ? SolveStatus::Infeasible
+                                                         : SolveStatus::NotConverged;
+  r.iterations = 0;  // a simulation: the guidance calls are counted in the message
+  append_samples(r.trajectory, study.flight, -1.0);
+  append_final_errors(r, o, options);
+  r.maneuvers.push_back(descent_of(o, options));
+  return r;
+}
+
+SolveResult monte_carlo_report(const MonteCarloStudy& study, const LandingReportOptions& options) {
+  const LandingOutcome& o = study.nominal.outcome;
+  const MonteCarloSummary& sm = study.campaign.summary;
+  SolveResult r;
+  append_samples(r.trajectory, study.nominal, -1.0);
+  if (study.primary_nominal) append_samples(r.trajectory, *study.primary_nominal, -2.0);
+  for (std::size_t i = 0; i < study.plotted.size(); ++i) {
+    append_samples(r.trajectory, study.plotted[i], static_cast<double>(i));
+  }
+  r.status =
+      sm.completed == sm.runs && o.completed() ? SolveStatus::Converged : SolveStatus::NotConverged;
+  r.iterations = 0;  // runs are not iterations: the run count is in the message
+  r.maneuvers.push_back(descent_of(o, options));
+  r.maneuvers.back().name = "powered descent (nominal run)";
+  append_final_errors(r, o, options);
+  r.constraints.push_back({"runs_within_tolerance", static_cast<double>(sm.within_tolerance),
+                           static_cast<double>(sm.runs), 0.0, sm.within_tolerance == sm.runs,
+                           "lower_bound"});
+  return r;
 }
 
 }  // namespace targetkit::sim

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "targetkit/core/result.hpp"
 #include "targetkit/descent/solution.hpp"
 #include "targetkit/sim/landing.hpp"
 #include "targetkit/sim/monte_carlo.hpp"
@@ -43,5 +44,27 @@ struct MonteCarloStudy {
 /// @throws as run_monte_carlo
 MonteCarloStudy study_monte_carlo(const LandingConfig& config, const GuidanceLaw& guidance,
                                   const MonteCarloOptions& options, std::size_t plot_runs);
+
+/// The touchdown acceptance and the vehicle figures of a landing kind's report.
+struct LandingReportOptions {
+  double position_tolerance_m = MonteCarloOptions{}.position_tolerance_m;
+  double velocity_tolerance_mps = MonteCarloOptions{}.velocity_tolerance_mps;
+  /// Propellant of the maneuver record by the rocket equation (propellant_kg); 0: not reported.
+  double initial_mass_kg = 0.0;
+  double isp_s = 0.0;
+};
+
+/// The landing_simulation kind's result (its message is the caller's): status converged for a
+/// completed flight, infeasible when the guidance failed, not converged otherwise; the flight's
+/// samples as the trajectory (columns landing_sample_columns() and `run` = -1); the final
+/// position and velocity errors as upper-bound constraints; the descent as one maneuver.
+SolveResult landing_report(const LandingStudy& study, const LandingReportOptions& options);
+
+/// The landing_monte_carlo kind's result (its message is the caller's): converged when every
+/// run and the nominal flight completed; trajectory rows of the nominal flight (run -1), the
+/// flight without the divert (-2) and the plotted runs (0, 1, ...); the nominal flight's final
+/// errors and runs_within_tolerance (all runs) as constraints; the nominal descent as the
+/// maneuver "powered descent (nominal run)".
+SolveResult monte_carlo_report(const MonteCarloStudy& study, const LandingReportOptions& options);
 
 }  // namespace targetkit::sim
