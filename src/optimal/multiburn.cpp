@@ -111,7 +111,6 @@ double estimated_propellant_kg(const MultiburnProblem& p) {
 namespace {
 
 using detail::ArcModel;
-using detail::ArcState;
 using detail::Evaluation;
 using detail::ModelOptions;
 using detail::Setup;
@@ -575,7 +574,7 @@ std::vector<TrajectorySample> sample(const Setup& s, const ModelOptions& m,
           // Field of the arc model at the sample: inverse square on corrected segments,
           // -w^2 R with w from the segment start otherwise.
           const Vec3 R = z.head<3>();
-          const double w = corrected ? 0.0 : propagation::schuler_frequency(1.0, zs.head<3>());
+          const double w = corrected ? 0.0 : schuler_frequency(1.0, zs.head<3>());
           const Vec3 g = corrected ? Vec3(-R / std::pow(R.norm(), 3)) : Vec3(-w * w * R);
           raw.push_back({ev.t[k] + q * ts + dt, z, true, k, g});
         }

@@ -2,12 +2,11 @@
 // Internal pieces of the OPBURN solver shared by multiburn_*.cpp (not installed API).
 #include <vector>
 
+#include "targetkit/optimal/linear_gravity_arc.hpp"
 #include "targetkit/optimal/multiburn.hpp"
-#include "targetkit/propagation/linear_gravity_arc.hpp"
 
 namespace targetkit::optimal::detail {
 
-using propagation::ArcState;
 using Mat13 = MatN<13, 13>;
 
 /// Thrust-arc gravity model.

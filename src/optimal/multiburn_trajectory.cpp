@@ -126,14 +126,14 @@ void add_default_constraints(Setup& s, bool burns_and_interior) {
 OmegaSegment omega_segment(const Setup& s, const ArcState& z0, double h, bool corrected) {
   OmegaSegment out;
   Vec3 dw_dr;
-  const double w = propagation::schuler_frequency(1.0, z0.head<3>(), &dw_dr);
+  const double w = schuler_frequency(1.0, z0.head<3>(), &dw_dr);
   out.omega = w;
   Eigen::Matrix<double, 1, 13> dw_dz = Eigen::Matrix<double, 1, 13>::Zero();
   dw_dz.head<3>() = dw_dr.transpose();
-  propagation::LinearGravityArcOptions lo;
+  LinearGravityArcOptions lo;
   lo.with_partials = true;  // the costate block (Psi) is needed even without partials
   if (!corrected) {
-    const auto arc = propagation::linear_gravity_arc(w, s.thrust, s.c, z0, h, lo);
+    const auto arc = linear_gravity_arc(w, s.thrust, s.c, z0, h, lo);
     out.z = arc.z;
     out.dz_dz0 = arc.dz_dz0 + arc.dz_domega * dw_dz;
     out.dz_dh = arc.dz_dtau;
@@ -144,7 +144,7 @@ OmegaSegment omega_segment(const Setup& s, const ArcState& z0, double h, bool co
   const ArcState za = z0 + 0.5 * h * ka.k;
   const Mat13 dza_dz0 = Mat13::Identity() + 0.5 * h * (ka.dk_dz + ka.dk_dw * dw_dz);
   const ArcState dza_dh = 0.5 * ka.k;
-  const auto arc = propagation::linear_gravity_arc(w, s.thrust, s.c, za, h, lo);
+  const auto arc = linear_gravity_arc(w, s.thrust, s.c, za, h, lo);
   const Mat13 dzb_dz0 = arc.dz_dz0 * dza_dz0 + arc.dz_domega * dw_dz;
   const ArcState dzb_dh = arc.dz_dz0 * dza_dh + arc.dz_dtau;
   const FieldDifference kb = field_difference(arc.z, w);

@@ -96,12 +96,12 @@ TEST(OmegaSegments, ConvergeToTheInverseSquareArcAtSecondOrder) {
   is.integration_tolerance = 1e-13;
   const auto ev = td::evaluate(s, is, alpha, false);
   const double tau = alpha[7] - alpha[6];
-  const td::ArcState ref = td::burn_arc(s, is, ev.z[1], tau, false).z;
+  const to::ArcState ref = td::burn_arc(s, is, ev.z[1], tau, false).z;
   double err[4];
   for (int i = 0; i < 4; ++i) {
     td::ModelOptions om;
     om.omega_segments = 4 << i;  // 4, 8, 16, 32
-    const td::ArcState z = td::burn_arc(s, om, ev.z[1], tau, false).z;
+    const to::ArcState z = td::burn_arc(s, om, ev.z[1], tau, false).z;
     err[i] = (z.head<12>() - ref.head<12>()).norm();
   }
   for (int i = 1; i < 4; ++i) {

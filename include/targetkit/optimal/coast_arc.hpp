@@ -5,11 +5,9 @@
 /// exact partial derivatives of both with respect to z(0) and tau, including the second-order
 /// dependence of Phi lambda on the state (needed for the Newton matrix df/dalpha).
 #include "targetkit/core/types.hpp"
-#include "targetkit/propagation/linear_gravity_arc.hpp"
+#include "targetkit/optimal/linear_gravity_arc.hpp"
 
 namespace targetkit::optimal {
-
-using propagation::ArcState;
 
 /// End point of a coast arc and its partials.
 struct CoastArcResult {

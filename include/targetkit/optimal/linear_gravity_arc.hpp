@@ -15,7 +15,7 @@
 /// constants solution of Rddot + w^2 R = (T/m) L, derived in docs/methods-opburn.md.
 #include "targetkit/core/types.hpp"
 
-namespace targetkit::propagation {
+namespace targetkit::optimal {
 
 /// Augmented arc state z = [R (3); V (3); P (3); Pdot (3); m (1)], any consistent units
 /// (SI: m, m/s, -, 1/s, kg), inertial axes centered on the attracting body.
@@ -54,4 +54,4 @@ LinearGravityArcResult linear_gravity_arc(double omega, double thrust, double ex
 /// @throws InputError unless mu > 0 and |R0| > 0.
 double schuler_frequency(double mu, const Vec3& r0, Vec3* domega_dr0 = nullptr);
 
-}  // namespace targetkit::propagation
+}  // namespace targetkit::optimal

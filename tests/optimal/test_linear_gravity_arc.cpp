@@ -7,11 +7,11 @@
 #include <functional>
 
 #include "targetkit/core/error.hpp"
-#include "targetkit/propagation/linear_gravity_arc.hpp"
+#include "targetkit/optimal/linear_gravity_arc.hpp"
 
-namespace tp = targetkit::propagation;
+namespace to = targetkit::optimal;
 using targetkit::VecN;
-using Z = tp::ArcState;
+using Z = to::ArcState;
 
 namespace {
 
@@ -59,10 +59,10 @@ constexpr double kMu = 3.986004415e14;
 
 TEST(LinearGravityArc, AgreesWithNumericalIntegration) {
   const Z z0 = sample_state();
-  const double omega = tp::schuler_frequency(kMu, z0.head<3>());
+  const double omega = to::schuler_frequency(kMu, z0.head<3>());
   const double thrust = 133447.0, c = 420.0 * 9.80665;
   for (double tau : {50.0, 635.0, 1200.0, -300.0}) {
-    const auto arc = tp::linear_gravity_arc(omega, thrust, c, z0, tau);
+    const auto arc = to::linear_gravity_arc(omega, thrust, c, z0, tau);
     const Z ref = rk4(omega, thrust, c, z0, tau, 40000);
     for (int i = 0; i < 13; ++i) {
       const double scale = std::max(1.0, std::abs(ref[i]));
@@ -80,7 +80,7 @@ TEST(LinearGravityArc, CoastLimitIsHarmonicOscillator) {
   // With T = 0, eq 25 reduces to x = Psi x0 (eq 27): R = R0 cos wt + V0 sin(wt)/w.
   const Z z0 = sample_state();
   const double omega = 1.1e-3, tau = 700.0;
-  const auto arc = tp::linear_gravity_arc(omega, 0.0, 3000.0, z0, tau);
+  const auto arc = to::linear_gravity_arc(omega, 0.0, 3000.0, z0, tau);
   const Eigen::Vector3d r =
       z0.head<3>() * std::cos(omega * tau) + z0.segment<3>(3) * std::sin(omega * tau) / omega;
   EXPECT_LT((arc.z.head<3>() - r).norm(), 1e-8 * r.norm());
@@ -89,14 +89,14 @@ TEST(LinearGravityArc, CoastLimitIsHarmonicOscillator) {
 
 TEST(LinearGravityArc, PartialsMatchCentralDifferences) {
   const Z z0 = sample_state();
-  const double omega = tp::schuler_frequency(kMu, z0.head<3>());
+  const double omega = to::schuler_frequency(kMu, z0.head<3>());
   const double thrust = 133447.0, c = 420.0 * 9.80665, tau = 635.0;
-  const auto arc = tp::linear_gravity_arc(omega, thrust, c, z0, tau);
+  const auto arc = to::linear_gravity_arc(omega, thrust, c, z0, tau);
   // Inputs: z0 (13), tau, omega; scale steps to each variable's magnitude.
   VecN<15> x;
   x << z0, tau, omega;
   auto f = [&](const VecN<15>& y) {
-    return tp::linear_gravity_arc(y[14], thrust, c, y.head<13>(), y[13]).z;
+    return to::linear_gravity_arc(y[14], thrust, c, y.head<13>(), y[13]).z;
   };
   Eigen::Matrix<double, 13, 15> analytic;
   analytic << arc.dz_dz0, arc.dz_dtau, arc.dz_domega;
@@ -117,14 +117,14 @@ TEST(LinearGravityArc, PartialsMatchCentralDifferences) {
 TEST(LinearGravityArc, RejectsBadInput) {
   const Z z0 = sample_state();
   try {
-    (void)tp::linear_gravity_arc(-1.0, 1.0, 3000.0, z0, 10.0);
+    (void)to::linear_gravity_arc(-1.0, 1.0, 3000.0, z0, 10.0);
     FAIL() << "expected InputError";
   } catch (const targetkit::InputError& e) {
     EXPECT_STREQ(e.what(), "linear_gravity_arc: omega [rad/s] must be > 0 and finite, got -1");
   }
   // Burning longer than the propellant allows.
-  EXPECT_THROW((void)tp::linear_gravity_arc(1e-3, 1e6, 1000.0, z0, 100.0), targetkit::InputError);
+  EXPECT_THROW((void)to::linear_gravity_arc(1e-3, 1e6, 1000.0, z0, 100.0), targetkit::InputError);
   Z zp = z0;
   zp.segment<3>(6).setZero();
-  EXPECT_THROW((void)tp::linear_gravity_arc(1e-3, 1.0, 1000.0, zp, 10.0), targetkit::InputError);
+  EXPECT_THROW((void)to::linear_gravity_arc(1e-3, 1.0, 1000.0, zp, 10.0), targetkit::InputError);
 }

@@ -1,4 +1,4 @@
-#include "targetkit/propagation/linear_gravity_arc.hpp"
+#include "targetkit/optimal/linear_gravity_arc.hpp"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 
-namespace targetkit::propagation {
+namespace targetkit::optimal {
 namespace {
 
 struct GaussRule {
@@ -192,4 +192,4 @@ LinearGravityArcResult linear_gravity_arc(double omega, double thrust, double ex
   return out;
 }
 
-}  // namespace targetkit::propagation
+}  // namespace targetkit::optimal
