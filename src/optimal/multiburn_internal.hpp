@@ -1,5 +1,6 @@
 #pragma once
 // Internal pieces of the OPBURN solver shared by multiburn_*.cpp (not installed API).
+#include <string>
 #include <vector>
 
 #include "targetkit/optimal/linear_gravity_arc.hpp"
@@ -94,5 +95,31 @@ EstimateResult estimate_costate(const Setup& s, const MultiburnOptions& options)
 
 /// Direction unit vector of a burn at state x (canonical, inertial).
 Vec3 burn_direction(const BurnEstimate& b, const Vec6& x);
+
+/// Validates a problem and its options (throws InputError naming the field).
+void validate(const MultiburnProblem& p, const MultiburnOptions& o);
+
+/// The stage chain costate estimate -> omega -> inverse square at the problem's thrust
+/// (multiburn.cpp).
+MultiburnResult solve_chain(const MultiburnProblem& problem, const MultiburnOptions& options);
+
+/// Outcome of one stage's modified Newton/gradient iteration (multiburn_iteration.cpp).
+struct LmOutcome {
+  VecX alpha;
+  SolveResult solve;
+  double max_error = 0.0;
+};
+LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const MultiburnOptions& o,
+                 const std::string& stage_name);
+
+/// Report of one stage at its solution (multiburn_report.cpp).
+StageReport make_stage_report(Stage st, const Setup& s, const MultiburnProblem& p,
+                              const Evaluation& ev, const VecX& alpha);
+/// Fills the result from the final stage (result.stages.back()) and its evaluation: burns,
+/// orbits, samples, negative coasts, minimum radius, maneuvers, final-state constraints and the
+/// trajectory table (multiburn_report.cpp).
+void assemble_result(const Setup& s, const MultiburnProblem& problem,
+                     const MultiburnOptions& options, const ModelOptions& last_model,
+                     const Evaluation& last_ev, MultiburnResult& result);
 
 }  // namespace targetkit::optimal::detail
