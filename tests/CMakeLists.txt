@@ -1,7 +1,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # One test executable per module: tests/<module>/*.cpp -> test_<module>, linked to that
-# module's library (and so to every module below it). tests/cli drives the built command.
+# module's library (and so to the modules it uses). tests/cli drives the built command;
+# tests/support holds what the tests share (its own tests: test_support).
 file(GLOB TK_TEST_MODULES LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
      CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(mod IN LISTS TK_TEST_MODULES)
@@ -10,6 +11,8 @@ foreach(mod IN LISTS TK_TEST_MODULES)
     file(GLOB TK_TEST_SRC CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${mod}/*.cpp)
     if(TK_TEST_SRC)
       add_executable(test_${mod} ${TK_TEST_SRC})
+      # tests/support: what the tests share (the derivative checker, derivative_check.hpp)
+      target_include_directories(test_${mod} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
       if(TARGET tk_${mod})
         target_link_libraries(test_${mod} PRIVATE tk_${mod})
       else()

@@ -14,7 +14,7 @@
 #include "targetkit/descent/guidance.hpp"
 #include "targetkit/descent/minimum_time.hpp"
 #include "targetkit/descent/thrust_plane.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 
 using namespace targetkit;
 using namespace targetkit::descent;
@@ -67,12 +67,12 @@ TEST(DescentMinimumTime, FinalStateJacobianMatchesCentralDifferences) {
     an.block<3, 3>(3, 0) = j.dv_dcv;
     an.block<3, 3>(3, 3) = j.dv_dcr;
     an.block<3, 1>(3, 6) = j.dv_dtau;
-    propagation::DerivativeCheckOptions o;
+    targetkit::test_support::DerivativeCheckOptions o;
     o.rel_tol = 1e-6;
     o.abs_tol = 1e-6;
     o.steps = Eigen::VectorXd(7);
     o.steps << 1e-6, 1e-6, 1e-6, 1e-8, 1e-8, 1e-8, 1e-5;
-    const propagation::DerivativeCheckReport r = propagation::check_jacobian(f, x, an, o);
+    const targetkit::test_support::DerivativeCheckReport r = targetkit::test_support::check_jacobian(f, x, an, o);
     EXPECT_TRUE(r.ok) << r.text;
   }
 }

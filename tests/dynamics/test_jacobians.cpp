@@ -11,10 +11,9 @@
 #include "targetkit/dynamics/linear_gravity.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/dynamics/uniform_gravity.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 
 namespace td = targetkit::dynamics;
-namespace tp = targetkit::propagation;
 namespace tc = targetkit::constants;
 using targetkit::Body;
 using targetkit::Vec3;
@@ -65,8 +64,8 @@ class CircularEphemeris : public targetkit::Ephemeris {
 
 /// Tight comparison: SI gravity-gradient entries are ~1e-6 1/s^2 and J2 or third-body parts
 /// ~1e-9..1e-12, so the absolute floor must sit far below them.
-tp::DerivativeCheckOptions tight() {
-  tp::DerivativeCheckOptions o;
+targetkit::test_support::DerivativeCheckOptions tight() {
+  targetkit::test_support::DerivativeCheckOptions o;
   o.rel_tol = 1e-6;
   o.abs_tol = 1e-16;
   return o;
@@ -74,7 +73,7 @@ tp::DerivativeCheckOptions tight() {
 
 template <class Model>
 void expect_jacobian_ok(const Model& model, double t, const typename Model::State& x,
-                        const tp::DerivativeCheckOptions& opt = tight()) {
+                        const targetkit::test_support::DerivativeCheckOptions& opt = tight()) {
   auto f = [&](const Eigen::VectorXd& xv) {
     const typename Model::State xs = xv;
     return Eigen::VectorXd(model.derivative(t, xs));
@@ -86,7 +85,7 @@ void expect_jacobian_ok(const Model& model, double t, const typename Model::Stat
   for (int i = 0; i < Model::kDim; ++i) {
     EXPECT_NEAR(dx[i], model.derivative(t, x)[i], 1e-15 * (1.0 + std::abs(dx[i])));
   }
-  const auto rep = tp::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), opt);
+  const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), opt);
   EXPECT_TRUE(rep.ok) << rep.text;
 }
 
@@ -225,7 +224,7 @@ TEST(Jacobian, CheckerSeesJ2AndThirdBodyTerms) {
   auto f = [&](const Eigen::VectorXd& xv) {
     return Eigen::VectorXd(with_j2.derivative(0.0, Vec6(xv)));
   };
-  EXPECT_FALSE(tp::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), tight()).ok);
+  EXPECT_FALSE(targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), tight()).ok);
 
   CircularEphemeris eph;
   td::EphemerisModelOptions o;
@@ -238,7 +237,7 @@ TEST(Jacobian, CheckerSeesJ2AndThirdBodyTerms) {
   auto g = [&](const Eigen::VectorXd& xv) {
     return Eigen::VectorXd(full.derivative(7.3e5, Vec6(xv)));
   };
-  const auto rep = tp::check_jacobian(g, Eigen::VectorXd(xc), Eigen::MatrixXd(a), tight());
+  const auto rep = targetkit::test_support::check_jacobian(g, Eigen::VectorXd(xc), Eigen::MatrixXd(a), tight());
   EXPECT_FALSE(rep.ok);
   EXPECT_GE(rep.worst_row, 3);  // only the acceleration rows differ
   EXPECT_LE(rep.worst_col, 2);  // with respect to position

@@ -8,7 +8,7 @@
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 
 namespace tk = targetkit;
@@ -264,10 +264,10 @@ TEST(Kepler, StmPassesSharedDerivativeChecker) {
     const auto f = [dt](const Eigen::VectorXd& x) {
       return Eigen::VectorXd(tp::kepler_propagate(1.0, Vec6(x), dt));
     };
-    tp::DerivativeCheckOptions opt;
+    targetkit::test_support::DerivativeCheckOptions opt;
     opt.rel_tol = 1e-6;
     opt.abs_tol = 1e-8;
-    const auto report = tp::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(phi), opt);
+    const auto report = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(phi), opt);
     EXPECT_TRUE(report.ok) << "case " << i << ": " << report.text;
   }
 }

@@ -10,7 +10,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/propagation/propagator.hpp"
@@ -437,11 +437,11 @@ TEST(PeriodicOrbit, FamilyEquationsJacobianAndTangent) {
   for (const Case& c : {Case{nrho, false}, Case{lyap, true}}) {
     const auto fe = tp::family_equations(kMu, c.x, c.planar);
     auto g = [&](const Eigen::VectorXd& x) { return tp::family_equations(kMu, x, c.planar).g; };
-    tp::DerivativeCheckOptions dopt;
+    targetkit::test_support::DerivativeCheckOptions dopt;
     dopt.rel_tol = 1e-6;
     dopt.abs_tol = 1e-7;
     dopt.steps = Eigen::VectorXd::Constant(c.x.size(), 1e-6);
-    const auto rep = tp::check_jacobian(g, c.x, fe.dg, dopt);
+    const auto rep = targetkit::test_support::check_jacobian(g, c.x, fe.dg, dopt);
     EXPECT_TRUE(rep.ok) << rep.text;
     EXPECT_NEAR(fe.tangent.norm(), 1.0, 1e-12);
     EXPECT_LT((fe.dg * fe.tangent).cwiseAbs().maxCoeff(), 1e-10 * fe.dg.cwiseAbs().maxCoeff());

@@ -10,7 +10,7 @@
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
 #include "targetkit/dynamics/two_body.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/propagator.hpp"
 
@@ -160,12 +160,12 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
       return Eigen::VectorXd(tp::propagate(model, 0.0, Vec6(x), t1, tight(1e-13), false).x);
     };
     const auto r = tp::propagate(model, 0.0, x0, t1, tight(1e-13));
-    tp::DerivativeCheckOptions o;
+    targetkit::test_support::DerivativeCheckOptions o;
     o.rel_tol = 1e-6;
     o.abs_tol = 1e-9;
     o.steps = Eigen::VectorXd(6);
     o.steps << 10.0, 10.0, 10.0, 1e-2, 1e-2, 1e-2;  // 10 m, 1 cm/s
-    const auto rep = tp::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
+    const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
     EXPECT_TRUE(rep.ok) << rep.text;
   }
   {
@@ -183,7 +183,7 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
       return Eigen::VectorXd(tp::propagate(model, 0.0, Model::State(x), t1, tight(1e-13), false).x);
     };
     const auto r = tp::propagate(model, 0.0, x0, t1, tight(1e-13));
-    tp::DerivativeCheckOptions o;
+    targetkit::test_support::DerivativeCheckOptions o;
     o.rel_tol = 1e-6;
     // The mass row is exactly 0 against the other inputs; its difference quotients carry the
     // rounding of a 25 t mass (~1e-11 kg) over a 1e-4 step, ~1e-7. Every non-zero entry here
@@ -191,7 +191,7 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
     o.abs_tol = 1e-6;
     o.steps = Eigen::VectorXd(10);
     o.steps << 10.0, 10.0, 10.0, 1e-2, 1e-2, 1e-2, 1.0, 1e-4, 1e-4, 1e-4;  // m, m/s, kg, -
-    const auto rep = tp::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
+    const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
     EXPECT_TRUE(rep.ok) << rep.text;
     // Mass after the burn: m0 - T/(Isp g0) t (constant flow).
     EXPECT_NEAR(r.x[6], 25000.0 - 33361.6621 / (326.0 * tc::kG0) * t1, 1e-9);

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "targetkit/core/error.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/targeting/level2_layout.hpp"
 #include "targetkit/targeting/targeter.hpp"
 
@@ -76,11 +76,11 @@ inline void expect_column_blocks(const std::function<VecX(const VecX&)>& fun, co
       yy.segment(blk.first, blk.count) = z;
       return fun(yy);
     };
-    propagation::DerivativeCheckOptions opt;
+    targetkit::test_support::DerivativeCheckOptions opt;
     opt.rel_tol = rel_tol;
     opt.abs_tol = abs_tol;
     opt.steps = steps.segment(blk.first, blk.count);
-    const auto rep = propagation::check_jacobian(part, y.segment(blk.first, blk.count),
+    const auto rep = targetkit::test_support::check_jacobian(part, y.segment(blk.first, blk.count),
                                                  analytic.middleCols(blk.first, blk.count), opt);
     EXPECT_TRUE(rep.ok) << blk.name << ": " << rep.text;
   }

@@ -7,7 +7,7 @@
 
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"

@@ -125,11 +125,11 @@ TEST(CustomProblem, LeoGeoJacobianMatchesFiniteDifferencesThroughLevelOne) {
     }
   }
   const auto fun = level2_fd::errors_through_level1(tlt, base, slacks, lay, 1e3);
-  propagation::DerivativeCheckOptions co;
+  targetkit::test_support::DerivativeCheckOptions co;
   co.rel_tol = 1e-4;
   co.abs_tol = 1e-6;
   co.steps = VecX::Constant(x.size(), 1e-3);  // 1 m, 1 ms
-  const auto rep = propagation::check_jacobian(fun, x, sys.df * scale.asDiagonal(), co);
+  const auto rep = targetkit::test_support::check_jacobian(fun, x, sys.df * scale.asDiagonal(), co);
   EXPECT_TRUE(rep.ok) << rep.text;
 }
 

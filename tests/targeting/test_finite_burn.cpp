@@ -10,7 +10,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/two_body.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/targeting/burn_seed.hpp"
 #include "targetkit/targeting/constraints.hpp"
@@ -21,8 +21,8 @@ namespace {
 
 using namespace targetkit;
 using namespace targetkit::targeting;
-using propagation::check_jacobian;
-using propagation::DerivativeCheckOptions;
+using targetkit::test_support::check_jacobian;
+using targetkit::test_support::DerivativeCheckOptions;
 
 constexpr double kGm = constants::kGmMoon;
 

@@ -13,7 +13,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 #include "targetkit/targeting/targeter.hpp"
@@ -22,8 +22,8 @@ namespace {
 
 using namespace targetkit;
 using namespace targetkit::targeting;
-using propagation::check_jacobian;
-using propagation::DerivativeCheckOptions;
+using targetkit::test_support::check_jacobian;
+using targetkit::test_support::DerivativeCheckOptions;
 
 using Cr3bpArcs = ModelArcPropagator<dynamics::Cr3bp>;
 

@@ -14,7 +14,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/tei.hpp"
 
@@ -161,12 +161,12 @@ TEST(OrionTei, EntryInterfaceRowsMatchFiniteDifferences) {
       ff[0] *= 1e-3;
       return ff;
     };
-    propagation::DerivativeCheckOptions opt;
+    targetkit::test_support::DerivativeCheckOptions opt;
     // The core's epoch column neglects precession-nutation rates: the altitude rate it omits is
     // ~2e-8 m/s, inside abs_tol 1e-10 km/s.
     opt.rel_tol = 1e-5;
     opt.abs_tol = 1e-10;
-    const auto rep = propagation::check_jacobian(fun, x, analytic, opt);
+    const auto rep = targetkit::test_support::check_jacobian(fun, x, analytic, opt);
     EXPECT_TRUE(rep.ok) << to_string(centre) << ": " << rep.text;
   }
 }
@@ -233,11 +233,11 @@ TEST(OrionTei, LevelTwoJacobianMatchesFiniteDifferencesInEphemerisModel) {
     return VecX(row_scale.asDiagonal() * tight.level2_system(q, r.ends, sl).f);
   };
   // Fixed steps of 100 m and 6 s (the flyby arcs are too curved for kilometre steps).
-  propagation::DerivativeCheckOptions opt;
+  targetkit::test_support::DerivativeCheckOptions opt;
   opt.rel_tol = 1e-4;
   opt.abs_tol = 1e-7;
   opt.step = 0.1;
-  const auto rep = propagation::check_jacobian(
+  const auto rep = targetkit::test_support::check_jacobian(
       fun, x, row_scale.asDiagonal() * sys.df * scale.asDiagonal(), opt);
   EXPECT_TRUE(rep.ok) << rep.text;
 }

@@ -13,7 +13,7 @@
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
@@ -84,7 +84,7 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
     out << ev.objective, ev.g;
     return out;
   };
-  propagation::DerivativeCheckOptions o;
+  targetkit::test_support::DerivativeCheckOptions o;
   // Steps of 100 m and 1 s (the flyby arcs are too curved for kilometre steps).
   o.steps = VecX::Constant(nlp.variables(), 0.1);
   for (int j = 0; j < nlp.variables(); ++j) {
@@ -92,7 +92,7 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   }
   o.rel_tol = 1e-4;
   o.abs_tol = 1e-3;
-  const auto rep = propagation::check_jacobian(fg, x0, analytic, o);
+  const auto rep = targetkit::test_support::check_jacobian(fg, x0, analytic, o);
   EXPECT_TRUE(rep.ok) << rep.text;
   // The structure holds every entry that is nonzero.
   MatX mask = MatX::Zero(nlp.constraints(), nlp.variables());
@@ -145,12 +145,12 @@ TEST(ArcMinimumAltitude, FindsTheKeplerPeriapsisAndItsPartials) {
     out << row.closest(q, false).rho;
     return out;
   };
-  propagation::DerivativeCheckOptions o;
+  targetkit::test_support::DerivativeCheckOptions o;
   o.steps = Eigen::VectorXd(6);
   o.steps << 10.0, 10.0, 10.0, 0.01, 0.01, 0.01;
   o.rel_tol = 1e-5;
   o.abs_tol = 1e-6;
-  const auto rep = propagation::check_jacobian(rho, x0, MatX(c.d_state.head<6>()), o);
+  const auto rep = targetkit::test_support::check_jacobian(rho, x0, MatX(c.d_state.head<6>()), o);
   EXPECT_TRUE(rep.ok) << rep.text;
   EXPECT_GT(c.d_state.head<6>().norm(), 0.1);
   // Autonomous dynamics: delaying the start with the same state delays the whole arc, so

@@ -10,7 +10,7 @@
 #include "design_vector.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/constraints.hpp"
@@ -21,14 +21,14 @@ namespace {
 
 using namespace targetkit;
 using namespace targetkit::targeting;
-using propagation::check_jacobian;
-using propagation::DerivativeCheckOptions;
+using targetkit::test_support::check_jacobian;
+using targetkit::test_support::DerivativeCheckOptions;
 
 constexpr double kGm = constants::kGmEarth;
 
 // The shared checker in scaled variables y = x / scale (positions in km keep the automatic
 // steps well above the Level I convergence noise).
-propagation::DerivativeCheckReport check_scaled(const std::function<VecX(const VecX&)>& f,
+targetkit::test_support::DerivativeCheckReport check_scaled(const std::function<VecX(const VecX&)>& f,
                                                 const VecX& x, const MatX& analytic,
                                                 const VecX& scale,
                                                 const DerivativeCheckOptions& opt) {

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "targetkit/core/error.hpp"
-#include "targetkit/propagation/derivative_check.hpp"
+#include "derivative_check.hpp"
 
-namespace tp = targetkit::propagation;
+namespace tp = targetkit::test_support;
 
 namespace {
 // f(x) = [x0^2 x1, sin(x1) + x2, exp(x0) x2]; its Jacobian by hand.
@@ -28,7 +28,7 @@ Eigen::MatrixXd jac(const Eigen::VectorXd& x) {
 TEST(DerivativeCheck, AcceptsCorrectJacobian) {
   Eigen::VectorXd x(3);
   x << 0.7, -1.3, 2.1;
-  const auto rep = tp::check_jacobian(f, x, jac(x));
+  const auto rep = targetkit::test_support::check_jacobian(f, x, jac(x));
   EXPECT_TRUE(rep.ok) << rep.text;
   EXPECT_LE(rep.max_error, 1.0);
   EXPECT_NE(rep.text.find("OK"), std::string::npos);
@@ -39,7 +39,7 @@ TEST(DerivativeCheck, RejectsWrongEntryAndNamesIt) {
   x << 0.7, -1.3, 2.1;
   Eigen::MatrixXd wrong = jac(x);
   wrong(2, 0) *= 1.001;  // a 0.1 % error in one entry
-  const auto rep = tp::check_jacobian(f, x, wrong);
+  const auto rep = targetkit::test_support::check_jacobian(f, x, wrong);
   EXPECT_FALSE(rep.ok);
   EXPECT_EQ(rep.worst_row, 2);
   EXPECT_EQ(rep.worst_col, 0);
@@ -55,7 +55,7 @@ TEST(DerivativeCheck, RejectsSwappedColumns) {
   x << 0.7, -1.3, 2.1;
   Eigen::MatrixXd wrong = jac(x);
   wrong.col(0).swap(wrong.col(1));
-  const auto rep = tp::check_jacobian(f, x, wrong);
+  const auto rep = targetkit::test_support::check_jacobian(f, x, wrong);
   EXPECT_FALSE(rep.ok);
   EXPECT_TRUE(rep.worst_col == 0 || rep.worst_col == 1);
 }
@@ -64,7 +64,7 @@ TEST(DerivativeCheck, SizeMismatchThrowsWithSizes) {
   Eigen::VectorXd x(3);
   x << 0.7, -1.3, 2.1;
   try {
-    tp::check_jacobian(f, x, Eigen::MatrixXd::Zero(3, 2));
+    targetkit::test_support::check_jacobian(f, x, Eigen::MatrixXd::Zero(3, 2));
     FAIL() << "expected InputError";
   } catch (const targetkit::InputError& e) {
     EXPECT_STREQ(e.what(),

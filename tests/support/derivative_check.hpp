@@ -1,5 +1,6 @@
 #pragma once
-/// @file The shared derivative checker (header-only, usable from every module's tests): compares an
+/// @file The shared derivative checker of the tests (tests/support, header-only, on every test
+/// executable's include path): compares an
 /// analytic Jacobian with central finite differences, entry by entry, and reports the worst entry
 /// in readable text.
 #include <Eigen/Dense>
@@ -12,7 +13,7 @@
 
 #include "targetkit/core/error.hpp"
 
-namespace targetkit::propagation {
+namespace targetkit::test_support {
 
 /// Settings of check_jacobian(). An entry passes when
 /// |analytic - numeric| <= abs_tol + rel_tol * max(|analytic|, |numeric|).
@@ -154,4 +155,4 @@ inline DerivativeCheckReport check_jacobian(
   return rep;
 }
 
-}  // namespace targetkit::propagation
+}  // namespace targetkit::test_support
