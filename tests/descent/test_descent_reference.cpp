@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "descent_cases.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/reference/ipopt_descent.hpp"
@@ -38,32 +39,46 @@ TEST(DescentReference, JacobianAndHessianMatchCentralDifferences) {
   const auto H = transcription_hessian(p, o, x, objf, lambda);
   std::vector<double> grad;
   (void)transcription_objective(p, o, x, &grad);
-  for (int j = 0; j < n; ++j) {
-    const double h = 1e-5 * std::max(1.0, std::abs(x[j]));
-    std::vector<double> xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const auto gp = transcription_constraints(p, o, xp), gm = transcription_constraints(p, o, xm);
-    for (int i = 0; i < m; ++i) {
-      EXPECT_NEAR(J[i][j], (gp[i] - gm[i]) / (2 * h), 1e-6 * std::max(1.0, std::abs(J[i][j])))
-          << "row " << i << " col " << j;
-    }
-    std::vector<double> gradp, gradm;
-    const double fp = transcription_objective(p, o, xp, &gradp);
-    const double fm = transcription_objective(p, o, xm, &gradm);
-    EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-6 * std::max(1.0, std::abs(grad[j])));
-    // Hessian column j: d/dx_j of (objf grad f + J^T lambda)
-    const auto Jp = transcription_jacobian(p, o, xp), Jm = transcription_jacobian(p, o, xm);
-    for (int k = 0; k < n; ++k) {
-      double lp = objf * gradp[k], lm = objf * gradm[k];
-      for (int i = 0; i < m; ++i) {
-        lp += lambda[i] * Jp[i][k];
-        lm += lambda[i] * Jm[i][k];
-      }
-      EXPECT_NEAR(H[k][j], (lp - lm) / (2 * h), 1e-6 * std::max(1.0, std::abs(H[k][j])))
-          << "H(" << k << "," << j << ")";
-    }
-  }
+  // The shared checker on the constraints (J), the objective (its gradient) and the gradient of
+  // the Lagrangian objf f + lambda^T g (H), steps 1e-5 max(1, |x_j|).
+  const auto vec = [](const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())).eval();
+  };
+  const auto stl = [](const Eigen::VectorXd& v) {
+    return std::vector<double>(v.data(), v.data() + v.size());
+  };
+  const auto rows = [](const std::vector<std::vector<double>>& a) {
+    Eigen::MatrixXd mat(static_cast<Eigen::Index>(a.size()),
+                        a.empty() ? 0 : static_cast<Eigen::Index>(a.front().size()));
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (std::size_t k = 0; k < a[i].size(); ++k)
+        mat(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) = a[i][k];
+    return mat;
+  };
+  targetkit::test_support::DerivativeCheckOptions opt;
+  opt.rel_tol = 1e-6;
+  opt.abs_tol = 1e-6;
+  opt.steps = (1e-5 * vec(x).cwiseAbs().cwiseMax(1.0)).eval();
+  const auto rj = targetkit::test_support::check_jacobian(
+      [&](const Eigen::VectorXd& y) { return vec(transcription_constraints(p, o, stl(y))); },
+      vec(x), rows(J), opt);
+  EXPECT_TRUE(rj.ok) << "constraint Jacobian: " << rj.text;
+  const auto rg = targetkit::test_support::check_jacobian(
+      [&](const Eigen::VectorXd& y) {
+        return Eigen::VectorXd::Constant(1, transcription_objective(p, o, stl(y), nullptr));
+      },
+      vec(x), vec(grad).transpose(), opt);
+  EXPECT_TRUE(rg.ok) << "objective gradient: " << rg.text;
+  const Eigen::VectorXd lam = vec(lambda);
+  const auto rh = targetkit::test_support::check_jacobian(
+      [&](const Eigen::VectorXd& y) {
+        std::vector<double> g;
+        (void)transcription_objective(p, o, stl(y), &g);
+        return (objf * vec(g) + rows(transcription_jacobian(p, o, stl(y))).transpose() * lam)
+            .eval();
+      },
+      vec(x), rows(H), opt);
+  EXPECT_TRUE(rh.ok) << "Hessian of the Lagrangian: " << rh.text;
 }
 
 namespace {

@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
 #include "targetkit/propagation/kepler.hpp"
@@ -55,25 +56,18 @@ TEST(KeplerCoastArc, PartialsMatchCentralDifferences) {
   const auto arc = to::kepler_coast_arc(1.0, z0, tau);
   Eigen::Matrix<double, 13, 14> analytic;
   analytic << arc.dz_dz0, arc.dz_dtau;
-  for (int j = 0; j < 14; ++j) {
-    const double h = 1e-6;
-    Z zp = z0, zm = z0;
-    double tp_ = tau, tm = tau;
-    if (j < 13) {
-      zp[j] += h;
-      zm[j] -= h;
-    } else {
-      tp_ += h;
-      tm -= h;
-    }
-    const Z num =
-        (to::kepler_coast_arc(1.0, zp, tp_, false).z - to::kepler_coast_arc(1.0, zm, tm, false).z) /
-        (2.0 * h);
-    for (int i = 0; i < 13; ++i) {
-      EXPECT_NEAR(analytic(i, j), num[i], 1e-6 * std::max(1.0, std::abs(num[i])))
-          << "row " << i << " col " << j;
-    }
-  }
+  Eigen::VectorXd x(14);
+  x << z0, tau;
+  targetkit::test_support::DerivativeCheckOptions opt;
+  opt.rel_tol = 1e-6;
+  opt.abs_tol = 1e-6;
+  opt.step = 1e-6;
+  const auto rep = targetkit::test_support::check_jacobian(
+      [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+        return to::kepler_coast_arc(1.0, Z(y.head<13>()), y[13], false).z;
+      },
+      x, Eigen::MatrixXd(analytic), opt);
+  EXPECT_TRUE(rep.ok) << rep.text;
 }
 
 TEST(KeplerCoastArc, ZeroDurationOnHyperbolaAndEllipseIsIdentity) {
@@ -85,11 +79,16 @@ TEST(KeplerCoastArc, ZeroDurationOnHyperbolaAndEllipseIsIdentity) {
     const auto arc = to::kepler_coast_arc(1.0, z0, 0.0);
     EXPECT_LT((arc.z - z0).norm(), 1e-15);
     EXPECT_LT((arc.dz_dz0 - Eigen::Matrix<double, 13, 13>::Identity()).norm(), 1e-12);
-    const double h = 1e-6;
-    const auto ap = to::kepler_coast_arc(1.0, z0, h, false);
-    const auto am = to::kepler_coast_arc(1.0, z0, -h, false);
-    const Z rate = (ap.z - am.z) / (2.0 * h);
-    EXPECT_LT((arc.dz_dtau - rate).norm(), 1e-7 * std::max(1.0, rate.norm()));
+    targetkit::test_support::DerivativeCheckOptions opt;
+    opt.rel_tol = 1e-7;
+    opt.abs_tol = 1e-7;
+    opt.step = 1e-6;
+    const auto rep = targetkit::test_support::check_jacobian(
+        [&](const Eigen::VectorXd& t) -> Eigen::VectorXd {
+          return to::kepler_coast_arc(1.0, z0, t[0], false).z;
+        },
+        Eigen::VectorXd::Zero(1), Eigen::MatrixXd(arc.dz_dtau), opt);
+    EXPECT_TRUE(rep.ok) << rep.text;
   }
 }
 

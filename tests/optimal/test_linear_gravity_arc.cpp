@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/linear_gravity_arc.hpp"
 
@@ -95,23 +96,22 @@ TEST(LinearGravityArc, PartialsMatchCentralDifferences) {
   // Inputs: z0 (13), tau, omega; scale steps to each variable's magnitude.
   VecN<15> x;
   x << z0, tau, omega;
-  auto f = [&](const VecN<15>& y) {
-    return to::linear_gravity_arc(y[14], thrust, c, y.head<13>(), y[13]).z;
-  };
   Eigen::Matrix<double, 13, 15> analytic;
   analytic << arc.dz_dz0, arc.dz_dtau, arc.dz_domega;
+  targetkit::test_support::DerivativeCheckOptions opt;
+  opt.rel_tol = 2e-6;
+  opt.abs_tol = 1e-9;
+  opt.steps = Eigen::VectorXd(15);
   for (int j = 0; j < 15; ++j) {
     const double floor = (j >= 6 && j < 12) ? 1e-4 : (j == 14 ? 1e-4 : 1.0);
-    const double h = 1e-5 * std::max(std::abs(x[j]), floor);
-    VecN<15> xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    const Z num = (f(xp) - f(xm)) / (2.0 * h);
-    for (int i = 0; i < 13; ++i) {
-      const double scale = std::max({std::abs(num[i]), std::abs(analytic(i, j)), 1e-12});
-      EXPECT_NEAR(analytic(i, j), num[i], 2e-6 * scale + 1e-9) << "row " << i << " col " << j;
-    }
+    opt.steps[j] = 1e-5 * std::max(std::abs(x[j]), floor);
   }
+  const auto rep = targetkit::test_support::check_jacobian(
+      [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
+        return to::linear_gravity_arc(y[14], thrust, c, Z(y.head<13>()), y[13]).z;
+      },
+      Eigen::VectorXd(x), Eigen::MatrixXd(analytic), opt);
+  EXPECT_TRUE(rep.ok) << rep.text;
 }
 
 TEST(LinearGravityArc, RejectsBadInput) {

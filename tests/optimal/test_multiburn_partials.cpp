@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "../../src/optimal/multiburn_internal.hpp"
+#include "derivative_check.hpp"
 #include "opburn_cases.hpp"
 #include "targetkit/optimal/primer_thrust_model.hpp"
 
@@ -13,19 +14,9 @@ namespace to = targetkit::optimal;
 namespace td = targetkit::optimal::detail;
 
 namespace {
-// Central differences, column by column (test-local; the shared checker is not built yet).
-template <class F>
-Eigen::MatrixXd central_differences(const F& f, const Eigen::VectorXd& x, double rel_step) {
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), x.size());
-  for (int j = 0; j < x.size(); ++j) {
-    const double h = rel_step * std::max(1.0, std::abs(x[j]));
-    Eigen::VectorXd xp = x, xm = x;
-    xp[j] += h;
-    xm[j] -= h;
-    J.col(j) = (f(xp) - f(xm)) / (2.0 * h);
-  }
-  return J;
+// Central-difference steps rel_step * max(1, |x_j|) for the shared checker.
+Eigen::VectorXd relative_steps(const Eigen::VectorXd& x, double rel_step) {
+  return (rel_step * x.cwiseAbs().cwiseMax(1.0)).eval();
 }
 }  // namespace
 
@@ -36,12 +27,16 @@ TEST(PrimerThrustModel, JacobianMatchesCentralDifferences) {
   to::PrimerThrustModel::State dz;
   to::PrimerThrustModel::Jacobian J;
   model.derivative_and_jacobian(0.0, z, dz, J);
-  const auto num = central_differences(
+  targetkit::test_support::DerivativeCheckOptions opt;
+  opt.rel_tol = 0.0;
+  opt.abs_tol = 1e-8;
+  opt.steps = relative_steps(Eigen::VectorXd(z), 1e-6);
+  const auto rep = targetkit::test_support::check_jacobian(
       [&](const Eigen::VectorXd& y) -> Eigen::VectorXd {
         return model.derivative(0.0, to::PrimerThrustModel::State(y));
       },
-      Eigen::VectorXd(z), 1e-6);
-  EXPECT_LT((J - num).cwiseAbs().maxCoeff(), 1e-8);
+      Eigen::VectorXd(z), Eigen::MatrixXd(J), opt);
+  EXPECT_TRUE(rep.ok) << rep.text;
   EXPECT_LT((dz - model.derivative(0.0, z)).norm(), 1e-15);
 }
 
@@ -62,16 +57,14 @@ TEST_P(BoundaryConditionPartials, MatchCentralDifferences) {
     m.omega_segments = which == 1 ? 2 : 1;
     m.integration_tolerance = 1e-13;
     const auto ev = td::evaluate(s, m, alpha, true);
-    const auto num = central_differences(
+    targetkit::test_support::DerivativeCheckOptions opt;
+    opt.rel_tol = 2e-6;
+    opt.abs_tol = 2e-6;
+    opt.steps = relative_steps(alpha, 1e-6);
+    const auto rep = targetkit::test_support::check_jacobian(
         [&](const Eigen::VectorXd& a) -> Eigen::VectorXd { return td::evaluate(s, m, a, false).f; },
-        alpha, 1e-6);
-    for (int i = 0; i < ev.F.rows(); ++i) {
-      for (int j = 0; j < ev.F.cols(); ++j) {
-        const double scale = std::max(1.0, std::abs(num(i, j)));
-        EXPECT_NEAR(ev.F(i, j), num(i, j), 2e-6 * scale)
-            << "case " << which << " row " << i << " col " << j;
-      }
-    }
+        alpha, ev.F, opt);
+    EXPECT_TRUE(rep.ok) << "case " << which << ": " << rep.text;
   }
 }
 
