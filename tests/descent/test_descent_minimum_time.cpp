@@ -8,13 +8,13 @@
 #include <cmath>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "descent_cases.hpp"
 #include "targetkit/descent/bounds.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/guidance.hpp"
 #include "targetkit/descent/minimum_time.hpp"
 #include "targetkit/descent/thrust_plane.hpp"
-#include "derivative_check.hpp"
 
 using namespace targetkit;
 using namespace targetkit::descent;
@@ -72,7 +72,8 @@ TEST(DescentMinimumTime, FinalStateJacobianMatchesCentralDifferences) {
     o.abs_tol = 1e-6;
     o.steps = Eigen::VectorXd(7);
     o.steps << 1e-6, 1e-6, 1e-6, 1e-8, 1e-8, 1e-8, 1e-5;
-    const targetkit::test_support::DerivativeCheckReport r = targetkit::test_support::check_jacobian(f, x, an, o);
+    const targetkit::test_support::DerivativeCheckReport r =
+        targetkit::test_support::check_jacobian(f, x, an, o);
     EXPECT_TRUE(r.ok) << r.text;
   }
 }
@@ -87,11 +88,16 @@ TEST(DescentMinimumTime, SeparationAgreesWithMidpointQuadratureAndItsDerivative)
     EXPECT_NEAR(s.phi, brute_phi(p, 5.5, lv, lr, tau), 1e-6 * s.scale);
     // the same phi with the lower-bound reference direction
     EXPECT_NEAR(separation(p, 5.5, lv, lr, tau, vo.direction).phi, s.phi, 1e-10 * s.scale);
-    const double h = 1e-4;
-    const double num =
-        (separation(p, 5.5, lv, lr, tau + h).phi - separation(p, 5.5, lv, lr, tau - h).phi) /
-        (2 * h);
-    EXPECT_NEAR(s.dphi, num, 1e-6 * std::abs(num) + 1e-8);
+    targetkit::test_support::DerivativeCheckOptions opt;
+    opt.rel_tol = 1e-6;
+    opt.abs_tol = 1e-8;
+    opt.step = 1e-4;
+    const auto rep = targetkit::test_support::check_jacobian(
+        [&](const Eigen::VectorXd& t) {
+          return Eigen::VectorXd::Constant(1, separation(p, 5.5, lv, lr, t[0]).phi);
+        },
+        Eigen::VectorXd::Constant(1, tau), Eigen::MatrixXd::Constant(1, 1, s.dphi), opt);
+    EXPECT_TRUE(rep.ok) << "dphi/dtau at tau " << tau << ": " << rep.text;
   }
 }
 
