@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
@@ -11,7 +12,6 @@
 #include "targetkit/dynamics/linear_gravity.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/dynamics/uniform_gravity.hpp"
-#include "derivative_check.hpp"
 
 namespace td = targetkit::dynamics;
 namespace tc = targetkit::constants;
@@ -85,7 +85,8 @@ void expect_jacobian_ok(const Model& model, double t, const typename Model::Stat
   for (int i = 0; i < Model::kDim; ++i) {
     EXPECT_NEAR(dx[i], model.derivative(t, x)[i], 1e-15 * (1.0 + std::abs(dx[i])));
   }
-  const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), opt);
+  const auto rep =
+      targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), opt);
   EXPECT_TRUE(rep.ok) << rep.text;
 }
 
@@ -224,7 +225,9 @@ TEST(Jacobian, CheckerSeesJ2AndThirdBodyTerms) {
   auto f = [&](const Eigen::VectorXd& xv) {
     return Eigen::VectorXd(with_j2.derivative(0.0, Vec6(xv)));
   };
-  EXPECT_FALSE(targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), tight()).ok);
+  EXPECT_FALSE(
+      targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x), Eigen::MatrixXd(a), tight())
+          .ok);
 
   CircularEphemeris eph;
   td::EphemerisModelOptions o;
@@ -237,7 +240,8 @@ TEST(Jacobian, CheckerSeesJ2AndThirdBodyTerms) {
   auto g = [&](const Eigen::VectorXd& xv) {
     return Eigen::VectorXd(full.derivative(7.3e5, Vec6(xv)));
   };
-  const auto rep = targetkit::test_support::check_jacobian(g, Eigen::VectorXd(xc), Eigen::MatrixXd(a), tight());
+  const auto rep =
+      targetkit::test_support::check_jacobian(g, Eigen::VectorXd(xc), Eigen::MatrixXd(a), tight());
   EXPECT_FALSE(rep.ok);
   EXPECT_GE(rep.worst_row, 3);  // only the acceleration rows differ
   EXPECT_LE(rep.worst_col, 2);  // with respect to position

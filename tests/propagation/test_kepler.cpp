@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 
 namespace tk = targetkit;
@@ -267,7 +267,8 @@ TEST(Kepler, StmPassesSharedDerivativeChecker) {
     targetkit::test_support::DerivativeCheckOptions opt;
     opt.rel_tol = 1e-6;
     opt.abs_tol = 1e-8;
-    const auto report = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(phi), opt);
+    const auto report =
+        targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(phi), opt);
     EXPECT_TRUE(report.ok) << "case " << i << ": " << report.text;
   }
 }

@@ -7,10 +7,10 @@
 #include <complex>
 #include <vector>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/propagation/propagator.hpp"

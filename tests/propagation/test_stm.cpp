@@ -6,11 +6,11 @@
 #include <cmath>
 #include <vector>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
 #include "targetkit/dynamics/two_body.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/events.hpp"
 #include "targetkit/propagation/propagator.hpp"
 
@@ -165,7 +165,8 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
     o.abs_tol = 1e-9;
     o.steps = Eigen::VectorXd(6);
     o.steps << 10.0, 10.0, 10.0, 1e-2, 1e-2, 1e-2;  // 10 m, 1 cm/s
-    const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
+    const auto rep =
+        targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
     EXPECT_TRUE(rep.ok) << rep.text;
   }
   {
@@ -191,7 +192,8 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
     o.abs_tol = 1e-6;
     o.steps = Eigen::VectorXd(10);
     o.steps << 10.0, 10.0, 10.0, 1e-2, 1e-2, 1e-2, 1.0, 1e-4, 1e-4, 1e-4;  // m, m/s, kg, -
-    const auto rep = targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
+    const auto rep =
+        targetkit::test_support::check_jacobian(f, Eigen::VectorXd(x0), Eigen::MatrixXd(r.stm), o);
     EXPECT_TRUE(rep.ok) << rep.text;
     // Mass after the burn: m0 - T/(Isp g0) t (constant flow).
     EXPECT_NEAR(r.x[6], 25000.0 - 33361.6621 / (326.0 * tc::kG0) * t1, 1e-9);

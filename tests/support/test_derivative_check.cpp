@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "targetkit/core/error.hpp"
 #include "derivative_check.hpp"
+#include "targetkit/core/error.hpp"
 
 namespace tp = targetkit::test_support;
 

@@ -8,8 +8,8 @@
 #include <initializer_list>
 #include <vector>
 
-#include "targetkit/core/error.hpp"
 #include "derivative_check.hpp"
+#include "targetkit/core/error.hpp"
 #include "targetkit/targeting/level2_layout.hpp"
 #include "targetkit/targeting/targeter.hpp"
 
@@ -80,8 +80,8 @@ inline void expect_column_blocks(const std::function<VecX(const VecX&)>& fun, co
     opt.rel_tol = rel_tol;
     opt.abs_tol = abs_tol;
     opt.steps = steps.segment(blk.first, blk.count);
-    const auto rep = targetkit::test_support::check_jacobian(part, y.segment(blk.first, blk.count),
-                                                 analytic.middleCols(blk.first, blk.count), opt);
+    const auto rep = targetkit::test_support::check_jacobian(
+        part, y.segment(blk.first, blk.count), analytic.middleCols(blk.first, blk.count), opt);
     EXPECT_TRUE(rep.ok) << blk.name << ": " << rep.text;
   }
 }

@@ -5,9 +5,9 @@
 
 #include <random>
 
+#include "derivative_check.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/cr3bp_families.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/periodic_orbit.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"

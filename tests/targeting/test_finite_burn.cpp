@@ -6,11 +6,11 @@
 
 #include <cmath>
 
+#include "derivative_check.hpp"
 #include "design_vector.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/two_body.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/targeting/burn_seed.hpp"
 #include "targetkit/targeting/constraints.hpp"

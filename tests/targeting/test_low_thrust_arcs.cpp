@@ -9,11 +9,11 @@
 
 #include <cmath>
 
+#include "derivative_check.hpp"
 #include "design_vector.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 #include "targetkit/targeting/targeter.hpp"

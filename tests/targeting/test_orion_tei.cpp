@@ -9,12 +9,12 @@
 #include <cstdio>
 #include <tuple>
 
+#include "derivative_check.hpp"
 #include "orion_mission.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/ephemeris_model.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/tei.hpp"
 

@@ -8,12 +8,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "derivative_check.hpp"
 #include "orion_mission.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/two_body.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"

@@ -7,10 +7,10 @@
 #include <cmath>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "design_vector.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
-#include "derivative_check.hpp"
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/propagation/lambert.hpp"
 #include "targetkit/targeting/constraints.hpp"
@@ -28,10 +28,9 @@ constexpr double kGm = constants::kGmEarth;
 
 // The shared checker in scaled variables y = x / scale (positions in km keep the automatic
 // steps well above the Level I convergence noise).
-targetkit::test_support::DerivativeCheckReport check_scaled(const std::function<VecX(const VecX&)>& f,
-                                                const VecX& x, const MatX& analytic,
-                                                const VecX& scale,
-                                                const DerivativeCheckOptions& opt) {
+targetkit::test_support::DerivativeCheckReport check_scaled(
+    const std::function<VecX(const VecX&)>& f, const VecX& x, const MatX& analytic,
+    const VecX& scale, const DerivativeCheckOptions& opt) {
   const VecX y = x.cwiseQuotient(scale);
   return check_jacobian([&](const VecX& z) { return f(VecX(z.cwiseProduct(scale))); }, y,
                         analytic * scale.asDiagonal(), opt);
