@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
@@ -268,35 +269,41 @@ TEST(Entry, JacobianMatchesCentralDifferences) {
     for (const EntryState& target : targets) {
       const Vec6 x = entry_to_icrf(target, rot, kind);
       const MatN<6, 7> j = icrf_to_entry_jacobian(x, t, kind, eop);
-      MatN<6, 7> fd;
-      for (int c = 0; c < 7; ++c) {
-        const double h = c < 3 ? 100.0 : (c < 6 ? 0.1 : 1.0);
-        Vec6 f_plus, f_minus;
-        if (c < 6) {
-          Vec6 xp = x, xm = x;
-          xp(c) += h;
-          xm(c) -= h;
-          f_plus = to_vector(icrf_to_entry(xp, rot, kind));
-          f_minus = to_vector(icrf_to_entry(xm, rot, kind));
-        } else {
-          f_plus = to_vector(icrf_to_entry(x, t + h, kind, eop));
-          f_minus = to_vector(icrf_to_entry(x, t - h, kind, eop));
-        }
-        fd.col(c) = (f_plus - f_minus) / (2 * h);
-      }
+      // State columns: each row within 1e-6 of its largest state gradient (rows measured in
+      // units of that gradient; steps 100 m and 0.1 m/s).
+      Eigen::VectorXd row_scale(6), epoch_bound(6);
       for (int r = 0; r < 6; ++r) {
-        // State columns: 1e-6 of the row's scale.
-        const double scale_state = j.row(r).head<6>().cwiseAbs().maxCoeff();
-        for (int c = 0; c < 6; ++c)
-          EXPECT_NEAR(j(r, c), fd(r, c), 1e-6 * scale_state) << "row " << r << " col " << c;
+        row_scale[r] = j.row(r).head<6>().cwiseAbs().maxCoeff();
         // Epoch column: the analytic rate omits the precession-nutation and polar-motion rates,
         // below 1e-11 rad/s (precession 20"/yr in X = 3e-12 rad/s; largest nutation-rate terms
         // ~2e-12 rad/s). Their effect is bounded by 4e-11 rad/s times |r| and |v| through the
         // state gradients.
-        const double bound = 4e-11 * (j.row(r).head<3>().norm() * x.head<3>().norm() +
-                                      j.row(r).segment<3>(3).norm() * x.tail<3>().norm());
-        EXPECT_NEAR(j(r, 6), fd(r, 6), bound + 1e-6 * std::abs(fd(r, 6))) << "row " << r;
+        epoch_bound[r] = 4e-11 * (j.row(r).head<3>().norm() * x.head<3>().norm() +
+                                  j.row(r).segment<3>(3).norm() * x.tail<3>().norm());
       }
+      const auto of_state = [&](const Eigen::VectorXd& s) {
+        return Eigen::VectorXd(to_vector(icrf_to_entry(Vec6(s), rot, kind)));
+      };
+      targetkit::test_support::DerivativeCheckOptions so;
+      so.steps = (Eigen::VectorXd(6) << 100.0, 100.0, 100.0, 0.1, 0.1, 0.1).finished();
+      so.rel_tol = 0.0;
+      so.abs_tol = 1e-6;
+      const auto state_rep = targetkit::test_support::check_jacobian_scaled(
+          of_state, Eigen::VectorXd(x), Eigen::MatrixXd(j.leftCols<6>()), Eigen::VectorXd::Ones(6),
+          row_scale, so);
+      EXPECT_TRUE(state_rep.ok) << state_rep.text;
+      // Epoch column: within the bound plus 1e-6 relative (rows in units of their bound).
+      const auto of_epoch = [&](const Eigen::VectorXd& dt) {
+        return Eigen::VectorXd(to_vector(icrf_to_entry(x, t + dt[0], kind, eop)));
+      };
+      targetkit::test_support::DerivativeCheckOptions eo;
+      eo.step = 1.0;
+      eo.rel_tol = 1e-6;
+      eo.abs_tol = 1.0;
+      const auto epoch_rep = targetkit::test_support::check_jacobian_scaled(
+          of_epoch, Eigen::VectorXd::Zero(1), Eigen::MatrixXd(j.rightCols<1>()),
+          Eigen::VectorXd::Ones(1), epoch_bound, eo);
+      EXPECT_TRUE(epoch_rep.ok) << epoch_rep.text;
     }
   }
 }

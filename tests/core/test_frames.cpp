@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/frames.hpp"
@@ -82,9 +83,21 @@ TEST(Frames, IcrfItrfInvariants) {
 TEST(Frames, RotationRateMatchesFiniteDifferences) {
   const Epoch t = parse_epoch("2024-04-04T15:30:00 TDT");
   const EarthRotation rot = earth_rotation(t);
-  const double h = 10.0;
-  const Mat3 fd = (icrf_to_itrf_matrix(t + h) - icrf_to_itrf_matrix(t - h)) / (2.0 * h);
-  EXPECT_LT((fd + rot.rate_term).norm(), 1e-6 * rot.rate_term.norm());
+  // The nine entries of R(t) against the nine of -A (column-major), each within a third of
+  // 1e-6 |A| (so the whole difference is within 1e-6 |A|, Frobenius), step 10 s.
+  const auto rotation = [&](const Eigen::VectorXd& dt) {
+    const Mat3 r = icrf_to_itrf_matrix(t + dt[0]);
+    return Eigen::VectorXd(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(r.data()));
+  };
+  const Mat3 minus_a = -rot.rate_term;
+  targetkit::test_support::DerivativeCheckOptions o;
+  o.step = 10.0;
+  o.rel_tol = 0.0;
+  o.abs_tol = 1e-6 * rot.rate_term.norm() / 3.0;
+  const auto rep = targetkit::test_support::check_jacobian(
+      rotation, Eigen::VectorXd::Zero(1),
+      Eigen::MatrixXd(Eigen::Map<const Eigen::Matrix<double, 9, 1>>(minus_a.data())), o);
+  EXPECT_TRUE(rep.ok) << rep.text;
 }
 
 // UT1 - UTC shifts the Earth rotation angle by dERA = w * dUT1; polar motion tilts the pole.
@@ -264,19 +277,20 @@ TEST(Geodesy, JacobianMatchesFiniteDifferences) {
                       Vec3(2e5, -3e5, 6.45e6), Vec3(4e7, 1e6, -2e7)};
   for (const Vec3& r : pts) {
     const Mat3 j = itrf_to_geodetic_jacobian(r);
-    Mat3 fd;
-    const double step = 1.0;
-    for (int i = 0; i < 3; ++i) {
-      Vec3 rp = r, rm = r;
-      rp(i) += step;
-      rm(i) -= step;
-      const Geodetic gp = itrf_to_geodetic(rp), gm = itrf_to_geodetic(rm);
-      fd(0, i) = (gp.longitude_rad - gm.longitude_rad) / (2 * step);
-      fd(1, i) = (gp.latitude_rad - gm.latitude_rad) / (2 * step);
-      fd(2, i) = (gp.height_m - gm.height_m) / (2 * step);
-    }
-    for (int a = 0; a < 3; ++a)
-      EXPECT_LT((j.row(a) - fd.row(a)).norm(), 1e-7 * j.row(a).norm()) << a;
+    // Each row within 1e-7 of its norm (rows in units of their norm, every entry within
+    // 1e-7 / sqrt(3)), step 1 m.
+    const auto geodetic = [](const Eigen::VectorXd& p) {
+      const Geodetic g = itrf_to_geodetic(Vec3(p));
+      return Eigen::VectorXd(Vec3(g.longitude_rad, g.latitude_rad, g.height_m));
+    };
+    const Eigen::VectorXd row_norm = j.rowwise().norm();
+    targetkit::test_support::DerivativeCheckOptions o;
+    o.step = 1.0;
+    o.rel_tol = 0.0;
+    o.abs_tol = 1e-7 / std::sqrt(3.0);
+    const auto rep = targetkit::test_support::check_jacobian_scaled(
+        geodetic, Eigen::VectorXd(r), Eigen::MatrixXd(j), Eigen::VectorXd::Ones(3), row_norm, o);
+    EXPECT_TRUE(rep.ok) << rep.text;
   }
   EXPECT_THROW(itrf_to_geodetic_jacobian(Vec3(0, 0, 6.4e6)), NumericalError);
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "de440s_published.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -139,15 +140,26 @@ TEST(AnalyticEphemeris, PairsAreConsistent) {
 TEST(AnalyticEphemeris, VelocityIsPositionDerivative) {
   const AnalyticEphemeris eph;
   const Epoch t = parse_epoch("2024-04-04T15:30:00 TDT");
-  const double h = 60.0;
-  auto mismatch = [&](Body target, Body center) {
-    const Vec3 fd =
-        (eph.position(target, center, t + h) - eph.position(target, center, t - h)) / (2 * h);
-    return (fd - eph.state(target, center, t).tail<3>()).norm();
+  // Each velocity component within tol of the differenced position (the bounds above bound the
+  // vector, so each of its components), step 60 s. Measured: Sun 1.1e-5 m/s, Moon 1.9e-3 m/s
+  // (the y component; 2.8e-3 m/s for the whole vector).
+  auto velocity_check = [&](Body target, Body center, double tol) {
+    const auto position = [&](const Eigen::VectorXd& dt) {
+      return Eigen::VectorXd(eph.position(target, center, t + dt[0]));
+    };
+    targetkit::test_support::DerivativeCheckOptions o;
+    o.step = 60.0;
+    o.rel_tol = 0.0;
+    o.abs_tol = tol;
+    return targetkit::test_support::check_jacobian(
+        position, Eigen::VectorXd::Zero(1), Eigen::MatrixXd(eph.state(target, center, t).tail<3>()),
+        o);
   };
-  EXPECT_LT(mismatch(Body::Sun, Body::Earth), 1e-4);
+  const auto sun = velocity_check(Body::Sun, Body::Earth, 1e-4);
+  EXPECT_TRUE(sun.ok) << sun.text;
   const double moon_r = eph.position(Body::Moon, Body::Earth, t).norm();
-  EXPECT_LT(mismatch(Body::Moon, Body::Earth), 7.7e-12 * moon_r * 1.2);
+  const auto moon = velocity_check(Body::Moon, Body::Earth, 7.7e-12 * moon_r * 1.2);
+  EXPECT_TRUE(moon.ok) << moon.text;
 }
 
 TEST(AnalyticEphemeris, FactoryAndErrors) {

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "de440s_published.hpp"
+#include "derivative_check.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
@@ -72,23 +73,31 @@ TEST(Spk, ReadsBackTheFitToItsAccuracy) {
     moon_r = std::max(moon_r, (m.head<3>() - a.head<3>()).norm());
     // Type 2 velocity is the derivative of the fitted position: compare with a central
     // difference of the analytic positions (Moon98's own velocity omits ~3 mm/s).
-    const double h = 30.0;
-    const Vec3 vd = (eph.state(Body::Moon, Body::Earth, e + h).head<3>() -
-                     eph.state(Body::Moon, Body::Earth, e - h).head<3>()) /
-                    (2 * h);
-    moon_v = std::max(moon_v, (m.tail<3>() - vd).norm());
+    // (Per component, step 30 s; the worst component error in m/s is kept.)
+    const auto analytic_position = [&](const Eigen::VectorXd& dt) {
+      return Eigen::VectorXd(eph.state(Body::Moon, Body::Earth, e + dt[0]).head<3>());
+    };
+    targetkit::test_support::DerivativeCheckOptions o;
+    o.step = 30.0;
+    o.rel_tol = 0.0;
+    o.abs_tol = 1e-5 / std::sqrt(3.0);
+    const auto rep = targetkit::test_support::check_jacobian(
+        analytic_position, Eigen::VectorXd::Zero(1), Eigen::MatrixXd(m.tail<3>()), o);
+    moon_v = std::max(moon_v, rep.max_error * o.abs_tol);
     moon_v_analytic = std::max(moon_v_analytic, (m.tail<3>() - a.tail<3>()).norm());
     // Sun relative to Earth: through EMB and the Sun (three segments).
     const Vec6 s = spk.state(Body::Sun, Body::Earth, e);
     sun_r = std::max(sun_r, (s.head<3>() - eph.state(Body::Sun, Body::Earth, e).head<3>()).norm());
   }
   std::printf(
-      "SPK fit vs analytic: Moon %.3g m, %.3g m/s (vs differenced positions), %.3g m/s "
+      "SPK fit vs analytic: Moon %.3g m, %.3g m/s (worst component, vs differenced positions), "
+      "%.3g m/s "
       "(vs Moon98 velocity); Sun %.3g m\n",
       moon_r, moon_v, moon_v_analytic, sun_r);
   // Fit accuracy: degree 14 on 2-day intervals for the Moon, degree 12 on 8 days for the EMB.
   EXPECT_LT(moon_r, 1e-3) << "Moon position [m]";
-  EXPECT_LT(moon_v, 1e-5) << "Moon velocity vs differenced positions [m/s]";
+  EXPECT_LT(moon_v, 1e-5 / std::sqrt(3.0))
+      << "Moon velocity vs differenced positions [m/s], worst component";
   EXPECT_LT(moon_v_analytic, 5e-3) << "Moon velocity vs Moon98's velocity [m/s]";
   EXPECT_LT(sun_r, 0.05) << "Sun position [m] (Epv00 noise ~1 cm at 1 AU)";
   // Symmetry and identity.

@@ -76,41 +76,6 @@ double mean_anomaly(double gm, const Vec6& x) {
   return e * std::sinh(h) - h;
 }
 
-// Central finite-difference Jacobian of kepler_propagate with respect to x0 (steps relative
-// to |r0| and |v0|).
-Mat6 fd_stm(double gm, const Vec6& x0, double dt, double rel_step) {
-  Mat6 j;
-  const double hr = rel_step * x0.head<3>().norm();
-  const double hv = rel_step * x0.tail<3>().norm();
-  for (int k = 0; k < 6; ++k) {
-    const double h = k < 3 ? hr : hv;
-    Vec6 xp = x0, xm = x0;
-    xp[k] += h;
-    xm[k] -= h;
-    j.col(k) = (tp::kepler_propagate(gm, xp, dt) - tp::kepler_propagate(gm, xm, dt)) / (2 * h);
-  }
-  return j;
-}
-
-// Max element of |A - B| after scaling rows and columns by the size of the state
-// components they belong to (position ~ L, velocity ~ V): a dimensionless error.
-double scaled_error(const Mat6& a, const Mat6& b, double l_out, double v_out, double l_in,
-                    double v_in) {
-  double worst = 0.0;
-  for (int i = 0; i < 6; ++i) {
-    for (int k = 0; k < 6; ++k) {
-      const double out = i < 3 ? l_out : v_out;
-      const double in = k < 3 ? l_in : v_in;
-      worst = std::max(worst, std::abs(a(i, k) - b(i, k)) * in / out);
-    }
-  }
-  return worst;
-}
-
-double scaled_norm_max(const Mat6& a, double l_out, double v_out, double l_in, double v_in) {
-  return scaled_error(a, Mat6::Zero(), l_out, v_out, l_in, v_in);
-}
-
 }  // namespace
 
 // Vallado, Fundamentals of Astrodynamics and Applications, 4th ed. (2013), Example 2-4
@@ -237,13 +202,26 @@ TEST(Kepler, StmMatchesCentralDifferences) {
     const double dt = (2.0 * uni(rng) - 1.0) * (kind == 0 ? 3.0 : 0.7) * t_scale;
     const auto res = tp::kepler_propagate_with_stm(gm, x0, dt);
     EXPECT_LT((res.x - tp::kepler_propagate(gm, x0, dt)).norm(), 1e-9 * res.x.norm());
-    const Mat6 fd = fd_stm(gm, x0, dt, 1e-6);
+    // Inputs in units of |r0| and |v0|, outputs of |r| and |v|: every entry dimensionless.
     const double l_in = x0.head<3>().norm(), v_in = x0.tail<3>().norm();
     const double l_out = res.x.head<3>().norm(), v_out = res.x.tail<3>().norm();
-    const double size = std::max(1.0, scaled_norm_max(res.stm, l_out, v_out, l_in, v_in));
-    const double err = scaled_error(res.stm, fd, l_out, v_out, l_in, v_in) / size;
-    worst = std::max(worst, err);
-    EXPECT_LT(err, 1e-7) << "case " << i << " kind " << kind << " e " << e << " dt " << dt;
+    Eigen::VectorXd in(6), out(6);
+    in << l_in, l_in, l_in, v_in, v_in, v_in;
+    out << l_out, l_out, l_out, v_out, v_out, v_out;
+    const double size = std::max(
+        1.0, (out.cwiseInverse().asDiagonal() * res.stm * in.asDiagonal()).cwiseAbs().maxCoeff());
+    targetkit::test_support::DerivativeCheckOptions opt;
+    opt.step = 1e-6;  // relative to |r0| and |v0|
+    opt.rel_tol = 0.0;
+    opt.abs_tol = 1e-7 * size;
+    const auto f = [gm, dt](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd(tp::kepler_propagate(gm, Vec6(x), dt));
+    };
+    const auto rep = targetkit::test_support::check_jacobian_scaled(
+        f, Eigen::VectorXd(x0), Eigen::MatrixXd(res.stm), in, out, opt);
+    worst = std::max(worst, rep.max_error * 1e-7);
+    EXPECT_TRUE(rep.ok) << "case " << i << " kind " << kind << " e " << e << " dt " << dt << ": "
+                        << rep.text;
   }
   RecordProperty("worst_scaled_fd_error", sci(worst));
 }

@@ -445,9 +445,18 @@ TEST(PeriodicOrbit, FamilyEquationsJacobianAndTangent) {
     EXPECT_TRUE(rep.ok) << rep.text;
     EXPECT_NEAR(fe.tangent.norm(), 1.0, 1e-12);
     EXPECT_LT((fe.dg * fe.tangent).cwiseAbs().maxCoeff(), 1e-10 * fe.dg.cwiseAbs().maxCoeff());
-    const double h = 1e-5;
-    const Eigen::VectorXd along = (g(c.x + h * fe.tangent) - g(c.x - h * fe.tangent)) / (2.0 * h);
-    EXPECT_LT(along.cwiseAbs().maxCoeff(), 1e-6);
+    // Along the tangent: d/ds G(X + s t) at s = 0 is DG t = 0, by central differences
+    // (step 1e-5, each entry within 1e-6).
+    const auto along = [&](const Eigen::VectorXd& s) {
+      return Eigen::VectorXd(g(c.x + s[0] * fe.tangent));
+    };
+    targetkit::test_support::DerivativeCheckOptions topt;
+    topt.step = 1e-5;
+    topt.rel_tol = 0.0;
+    topt.abs_tol = 1e-6;
+    const auto along_rep = targetkit::test_support::check_jacobian(
+        along, Eigen::VectorXd::Zero(1), Eigen::MatrixXd::Zero(fe.dg.rows(), 1), topt);
+    EXPECT_TRUE(along_rep.ok) << along_rep.text;
   }
 }
 

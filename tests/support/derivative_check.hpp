@@ -38,6 +38,19 @@ struct DerivativeCheckReport {
   std::string text;  ///< one line per failing entry (at most 20) plus a summary
 };
 
+/// check_jacobian() on the dimensionless problem: inputs measured in units of `input_scale`
+/// (size n, > 0) and outputs in units of `output_scale` (size m, > 0), i.e. the Jacobian
+/// diag(output_scale)^-1 * analytic * diag(input_scale) against central differences of
+/// y -> f(diag(input_scale) y) / output_scale. Use when the components have different units
+/// (position next to velocity, an angle next to a distance): the tolerances and steps then
+/// mean the same for every entry. `options.step` is in the scaled units, `options.steps` in x's.
+/// The report's entries are those of the scaled matrix.
+/// @throws InputError if sizes disagree or a scale is not finite and positive.
+DerivativeCheckReport check_jacobian_scaled(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    const Eigen::MatrixXd& analytic, const Eigen::VectorXd& input_scale,
+    const Eigen::VectorXd& output_scale, const DerivativeCheckOptions& options = {});
+
 /// Checks `analytic` (m x n) against central differences of f: R^n -> R^m at x.
 /// The numeric derivative of column j is (f(x + h e_j) - f(x - h e_j)) / (2h), refined by one
 /// Richardson step (4 D(h/2) - D(h)) / 3 when the plain estimate fails.
@@ -153,6 +166,39 @@ inline DerivativeCheckReport check_jacobian(
   }
   rep.text = text.str();
   return rep;
+}
+
+inline DerivativeCheckReport check_jacobian_scaled(
+    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x,
+    const Eigen::MatrixXd& analytic, const Eigen::VectorXd& input_scale,
+    const Eigen::VectorXd& output_scale, const DerivativeCheckOptions& options) {
+  auto positive = [](const Eigen::VectorXd& v) {
+    for (int i = 0; i < v.size(); ++i) {
+      if (!(v[i] > 0.0) || !std::isfinite(v[i])) return false;
+    }
+    return true;
+  };
+  if (input_scale.size() != x.size() || output_scale.size() != analytic.rows() ||
+      analytic.cols() != x.size()) {
+    std::ostringstream m;
+    m << "check_jacobian_scaled: input_scale must have " << x.size() << " entries and output_scale "
+      << analytic.rows() << " (analytic is " << analytic.rows() << " x " << analytic.cols()
+      << "), got " << input_scale.size() << " and " << output_scale.size();
+    throw InputError(m.str());
+  }
+  if (!positive(input_scale) || !positive(output_scale)) {
+    throw InputError("check_jacobian_scaled: every scale must be finite and > 0");
+  }
+  const Eigen::VectorXd y = x.cwiseQuotient(input_scale);
+  const Eigen::MatrixXd scaled =
+      output_scale.cwiseInverse().asDiagonal() * analytic * input_scale.asDiagonal();
+  DerivativeCheckOptions o = options;
+  if (o.steps.size() == input_scale.size()) o.steps = o.steps.cwiseQuotient(input_scale);
+  return check_jacobian(
+      [&](const Eigen::VectorXd& yy) {
+        return Eigen::VectorXd(f(yy.cwiseProduct(input_scale)).cwiseQuotient(output_scale));
+      },
+      y, scaled, o);
 }
 
 }  // namespace targetkit::test_support

@@ -71,3 +71,38 @@ TEST(DerivativeCheck, SizeMismatchThrowsWithSizes) {
                  "check_jacobian: analytic Jacobian must be 3 x 3 (outputs x inputs), got 3 x 2");
   }
 }
+
+// The scaled form on a Jacobian with inputs and outputs of different units (a position in m next
+// to a velocity in m/s): the correct matrix passes, a 1e-5 relative error in one entry is found
+// and named (in the scaled matrix's indices), and bad scales are refused.
+TEST(DerivativeCheck, ScaledFormJudgesEveryEntryInItsOwnUnits) {
+  const auto g = [](const Eigen::VectorXd& x) {
+    Eigen::VectorXd y(2);
+    y << x[0] + 1e3 * x[1], 1e-3 * x[0] * x[0] * 1e-7 + x[1];
+    return y;
+  };
+  Eigen::VectorXd x(2);
+  x << 7e6, 7.5e3;
+  Eigen::MatrixXd j(2, 2);
+  j << 1.0, 1e3, 2e-10 * x[0], 1.0;
+  Eigen::VectorXd in(2), out(2);
+  in << 7e6, 7.5e3;
+  out << 7e6, 7.5e3;
+  tp::DerivativeCheckOptions o;
+  o.rel_tol = 1e-8;
+  o.abs_tol = 1e-12;
+  const auto good = tp::check_jacobian_scaled(g, x, j, in, out, o);
+  EXPECT_TRUE(good.ok) << good.text;
+  Eigen::MatrixXd wrong = j;
+  wrong(1, 0) *= 1.0 + 1e-5;
+  const auto bad = tp::check_jacobian_scaled(g, x, wrong, in, out, o);
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.worst_row, 1);
+  EXPECT_EQ(bad.worst_col, 0);
+  Eigen::VectorXd short_scale(1);
+  short_scale << 1.0;
+  EXPECT_THROW(tp::check_jacobian_scaled(g, x, j, short_scale, out, o), targetkit::InputError);
+  Eigen::VectorXd zero = in;
+  zero[1] = 0.0;
+  EXPECT_THROW(tp::check_jacobian_scaled(g, x, j, zero, out, o), targetkit::InputError);
+}
