@@ -317,17 +317,24 @@ TEST(Kepler, CostateTransport) {
     EXPECT_NEAR(nu.dot(res.stm * dx0), nu0.dot(dx0), 1e-11 * (1.0 + nu.norm() * dx0.norm()));
     const Vec6 primer = tp::kepler_primer_propagate(gm, x0, j * nu0, dt);
     EXPECT_LT((primer - j * nu).norm(), 1e-11 * (1.0 + primer.norm()));
-    // Time derivative of the primer by central differences.
-    const double h = 1e-4;
-    const Vec6 pp = tp::kepler_primer_propagate(gm, x0, j * nu0, dt + h);
-    const Vec6 pm = tp::kepler_primer_propagate(gm, x0, j * nu0, dt - h);
-    const Vec6 dpdt = (pp - pm) / (2 * h);
+    // Time derivative of the primer, [Pdot, G P], against central differences in time (step
+    // 1e-4; each entry within 1e-6 (1 + |P|) / sqrt(3), so each half within 1e-6 (1 + |P|)).
     const Vec3 r = res.x.head<3>();
     const double rn = r.norm();
     const Eigen::Matrix3d g =
         gm / (rn * rn * rn) * (3.0 * r * r.transpose() / (rn * rn) - Eigen::Matrix3d::Identity());
-    EXPECT_LT((dpdt.head<3>() - primer.tail<3>()).norm(), 1e-6 * (1.0 + primer.norm()));
-    EXPECT_LT((dpdt.tail<3>() - g * primer.head<3>()).norm(), 1e-6 * (1.0 + primer.norm()));
+    Vec6 dpdt;
+    dpdt << primer.tail<3>(), g * primer.head<3>();
+    const auto primer_at = [&](const Eigen::VectorXd& s) {
+      return Eigen::VectorXd(tp::kepler_primer_propagate(gm, x0, j * nu0, dt + s[0]));
+    };
+    targetkit::test_support::DerivativeCheckOptions o;
+    o.step = 1e-4;
+    o.rel_tol = 0.0;
+    o.abs_tol = 1e-6 * (1.0 + primer.norm()) / std::sqrt(3.0);
+    const auto rep = targetkit::test_support::check_jacobian(primer_at, Eigen::VectorXd::Zero(1),
+                                                             Eigen::MatrixXd(dpdt), o);
+    EXPECT_TRUE(rep.ok) << "case " << i << ": " << rep.text;
   }
 }
 
