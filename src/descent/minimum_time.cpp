@@ -9,19 +9,12 @@
 #include <cstdio>
 #endif
 
+#include "targetkit/core/quadrature.hpp"
 #include "targetkit/descent/thrust_plane.hpp"
 
 namespace targetkit::descent {
 
 namespace {
-
-/// 12-point Gauss-Legendre nodes and weights on [-1, 1] (Abramowitz & Stegun Table 25.4).
-constexpr std::array<double, 6> kGlX{0.1252334085114689154724414, 0.3678314989981801937526915,
-                                     0.5873179542866174472967024, 0.7699026741943046870368938,
-                                     0.9041172563704748566784659, 0.9815606342467192506905491};
-constexpr std::array<double, 6> kGlW{0.2491470458134027850005624, 0.2334925365383548087608499,
-                                     0.2031674267230659217490645, 0.1600783285433462263346525,
-                                     0.1069393259953184309602547, 0.0471753363865118271946160};
 
 /// Adds the Gauss-Legendre sums A_j = int s^j/|w| ds (j = 0..2) and B_j = int s^j/|w|^3 ds
 /// (j = 0..4) over [s1, s2], w = c_v + c_r s.
@@ -29,21 +22,20 @@ void add_weight_sums(const Vec3& c_v, const Vec3& c_r, double s1, double s2,
                      std::array<double, 3>& A, std::array<double, 5>& B) {
   const double half = 0.5 * (s2 - s1), mid = 0.5 * (s2 + s1);
   const double D = c_v.squaredNorm(), E = c_v.dot(c_r), F = c_r.squaredNorm();
-  for (int i = 0; i < 6; ++i) {
-    for (int sg = -1; sg <= 1; sg += 2) {
-      const double s = mid + sg * half * kGlX[i];
-      const double n2 = D + 2.0 * E * s + F * s * s;
-      if (!(n2 > 0.0)) continue;
-      const double inv = 1.0 / std::sqrt(n2);
-      const double wa = kGlW[i] * half * inv, wb = wa * inv * inv;
-      A[0] += wa;
-      A[1] += wa * s;
-      A[2] += wa * s * s;
-      double sp = 1.0;
-      for (int k = 0; k < 5; ++k) {
-        B[k] += wb * sp;
-        sp *= s;
-      }
+  const GaussLegendreRule& gl = gauss_legendre_rule(12);
+  for (int i = 0; i < gl.n; ++i) {
+    const double s = mid + half * gl.x[i];
+    const double n2 = D + 2.0 * E * s + F * s * s;
+    if (!(n2 > 0.0)) continue;
+    const double inv = 1.0 / std::sqrt(n2);
+    const double wa = gl.w[i] * half * inv, wb = wa * inv * inv;
+    A[0] += wa;
+    A[1] += wa * s;
+    A[2] += wa * s * s;
+    double sp = 1.0;
+    for (int k = 0; k < 5; ++k) {
+      B[k] += wb * sp;
+      sp *= s;
     }
   }
 }
@@ -116,19 +108,18 @@ Excess support_excess(const Vec3& c_v, const Vec3& c_r, double tau, const Vec3& 
       c_v.dot(u) >= 0.9 * cvn) {
     for (int half_i = 0; half_i < 2; ++half_i) {
       const double s1 = 0.5 * tau * half_i, half = 0.25 * tau, mid = s1 + half;
-      for (int i = 0; i < 6; ++i) {
-        for (int sg = -1; sg <= 1; sg += 2) {
-          const double s = mid + sg * half * kGlX[i];
-          const double wgt = kGlW[i] * half;
-          const Vec3 w = c_v + c_r * s;
-          const double n = w.norm(), wu = w.dot(u);
-          const Vec3 wp = w - wu * u;
-          const double ex = wp.squaredNorm() / (n + wu);  // |w| - w.u
-          const Vec3 dg = wp / n - (ex / n) * u;          // w^ - u
-          e.value += wgt * ex;
-          e.grad_v += wgt * dg;
-          e.grad_r += (wgt * s) * dg;
-        }
+      const GaussLegendreRule& gl = gauss_legendre_rule(12);
+      for (int i = 0; i < gl.n; ++i) {
+        const double s = mid + half * gl.x[i];
+        const double wgt = gl.w[i] * half;
+        const Vec3 w = c_v + c_r * s;
+        const double n = w.norm(), wu = w.dot(u);
+        const Vec3 wp = w - wu * u;
+        const double ex = wp.squaredNorm() / (n + wu);  // |w| - w.u
+        const Vec3 dg = wp / n - (ex / n) * u;          // w^ - u
+        e.value += wgt * ex;
+        e.grad_v += wgt * dg;
+        e.grad_r += (wgt * s) * dg;
       }
     }
     return e;

@@ -1,46 +1,12 @@
 #include "targetkit/descent/thrust_plane.hpp"
 
-#include <array>
 #include <cmath>
+
+#include "targetkit/core/quadrature.hpp"
 
 namespace targetkit::descent {
 
-namespace {
-
-/// 12-point Gauss-Legendre nodes and weights on [-1, 1], computed once by Newton iteration
-/// on P_12 (Abramowitz & Stegun 25.4.29).
-struct GaussLegendre12 {
-  std::array<double, 12> x{};
-  std::array<double, 12> w{};
-  GaussLegendre12() {
-    constexpr int n = 12;
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(3.14159265358979323846 * (i + 0.75) / (n + 0.5));
-      double dp = 1.0;
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1.0, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-          p0 = p1;
-          p1 = p2;
-        }
-        dp = n * (z * p1 - p0) / (z * z - 1.0);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) break;
-      }
-      x[i] = z;
-      w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-    }
-  }
-};
-
-const GaussLegendre12& gauss_legendre() {
-  static const GaussLegendre12 gl;
-  return gl;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 TildeVectors tilde_vectors(const Vec3& r0, const Vec3& v0, const Vec3& rf, const Vec3& vf,
                            const Vec3& g, double tau) {
@@ -79,7 +45,7 @@ PrimerIntegrals integrate_thrust_direction(const Vec3& c_v, const Vec3& c_r, dou
 
   if (cn > 0.0 && rn * smax < 0.1 * cn) {
     // Nearly constant direction: Gauss-Legendre (integrand analytic, primer far from zero).
-    const auto& gl = gauss_legendre();
+    const GaussLegendreRule& gl = gauss_legendre_rule(12);
     const double half = 0.5 * (s2 - s1), mid = 0.5 * (s2 + s1);
     for (int i = 0; i < 12; ++i) {
       const double s = mid + half * gl.x[i];

@@ -2,58 +2,13 @@
 
 #include <fmt/format.h>
 
-#include <array>
 #include <cmath>
-#include <mutex>
-#include <vector>
 
-#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/quadrature.hpp"
 
 namespace targetkit::optimal {
 namespace {
-
-struct GaussRule {
-  std::vector<double> x;  // nodes on [-1, 1]
-  std::vector<double> w;  // weights
-};
-
-// Gauss-Legendre rule of n nodes by Newton iteration on the Legendre polynomial P_n
-// (three-term recurrence; Abramowitz & Stegun 25.4.29 for the weights).
-GaussRule make_gauss_rule(int n) {
-  GaussRule rule;
-  rule.x.resize(n);
-  rule.w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    double x = std::cos(constants::kPi * (i + 0.75) / (n + 0.5));
-    double dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p0 = 1.0, p1 = x;
-      for (int k = 2; k <= n; ++k) {
-        const double p2 = ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      if (n == 1) p0 = 1.0;
-      dp = n * (x * p1 - p0) / (x * x - 1.0);
-      const double dx = p1 / dp;
-      x -= dx;
-      if (std::abs(dx) < 1e-16) break;
-    }
-    rule.x[i] = x;
-    rule.w[i] = 2.0 / ((1.0 - x * x) * dp * dp);
-  }
-  return rule;
-}
-
-const GaussRule& gauss_rule(int n) {
-  static std::array<GaussRule, 17> rules;
-  static std::once_flag flag;
-  std::call_once(flag, [] {
-    for (int k = 2; k <= 16; ++k) rules[k] = make_gauss_rule(k);
-  });
-  return rules[n];
-}
 
 void require(bool ok, const char* name, const std::string& range, double value) {
   if (!ok) {
@@ -104,13 +59,13 @@ LinearGravityArcResult linear_gravity_arc(double omega, double thrust, double ex
   Mat3 dw1_dp = Mat3::Zero(), dw1_dd = Mat3::Zero(), dw2_dp = Mat3::Zero(), dw2_dd = Mat3::Zero();
   Vec3 dw1_dm = Vec3::Zero(), dw2_dm = Vec3::Zero(), dw1_dw = Vec3::Zero(), dw2_dw = Vec3::Zero();
 
-  const GaussRule& rule = gauss_rule(options.nodes_per_panel);
+  const GaussLegendreRule& rule = gauss_legendre_rule(options.nodes_per_panel);
   const int panels =
       std::max(1, static_cast<int>(std::ceil(std::abs(omega * tau) / options.panel_angle)));
   const double h = tau / panels;
   for (int k = 0; k < panels; ++k) {
     const double a = k * h;
-    for (std::size_t q = 0; q < rule.x.size(); ++q) {
+    for (int q = 0; q < rule.n; ++q) {
       const double t = a + 0.5 * h * (rule.x[q] + 1.0);
       const double wt = 0.5 * h * rule.w[q];
       const double ct = std::cos(omega * t), st = std::sin(omega * t);
