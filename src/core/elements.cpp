@@ -83,6 +83,12 @@ Vec3 velocity_from_angles(const Vec3& r, double speed, double fpa, double az) {
 
 }  // namespace
 
+double inclination_rad(const Vec6& x) {
+  const Vec3 h = x.head<3>().cross(x.tail<3>());
+  const double hn = h.norm();
+  return hn > 0.0 ? std::acos(std::clamp(h.z() / hn, -1.0, 1.0)) : 0.0;
+}
+
 KeplerianElements cartesian_to_keplerian(const Vec6& x, double gm) {
   check_finite("cartesian_to_keplerian", x);
   check_gm("cartesian_to_keplerian", gm);
@@ -102,7 +108,7 @@ KeplerianElements cartesian_to_keplerian(const Vec6& x, double gm) {
   KeplerianElements el;
   el.eccentricity = e;
   el.semi_major_axis_m = hn * hn / gm / (1.0 - e * e);
-  el.inclination_rad = std::acos(std::clamp(hhat.z(), -1.0, 1.0));
+  el.inclination_rad = inclination_rad(x);
   const Vec3 n = Vec3::UnitZ().cross(hhat);
   const double nn = n.norm();  // = sin i
   const Vec3 node = nn > kSmall ? Vec3(n / nn) : Vec3(Vec3::UnitX());

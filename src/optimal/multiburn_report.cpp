@@ -9,6 +9,7 @@
 
 #include "multiburn_internal.hpp"
 #include "targetkit/core/constants.hpp"
+#include "targetkit/core/elements.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/gravity.hpp"
 #include "targetkit/optimal/coast_arc.hpp"
@@ -18,11 +19,6 @@
 
 namespace targetkit::optimal::detail {
 namespace {
-
-double inclination_deg(const Vec6& x) {
-  const Vec3 h = x.head<3>().cross(x.tail<3>());
-  return std::acos(std::clamp(h.z() / h.norm(), -1.0, 1.0)) * 180.0 / constants::kPi;
-}
 
 // Burns and intermediate orbits of the trajectory at alpha (SI report).
 void report(const Setup& s, const MultiburnProblem& p, const Evaluation& ev,
@@ -40,7 +36,8 @@ void report(const Setup& s, const MultiburnProblem& p, const Evaluation& ev,
     r.duration_s = r.cutoff_s - r.ignition_s;
     r.propellant_kg = (a[12] - b[12]) * p.mass_kg;
     r.dv_mps = c_si * std::log(a[12] / b[12]);
-    r.inclination_change_deg = inclination_deg(b.head<6>()) - inclination_deg(a.head<6>());
+    r.inclination_change_deg =
+        (inclination_rad(b.head<6>()) - inclination_rad(a.head<6>())) * constants::kRadToDeg;
     r.start_direction = a.segment<3>(6).normalized();
     total += r.dv_mps;
     burns.push_back(r);
@@ -54,7 +51,7 @@ void report(const Setup& s, const MultiburnProblem& p, const Evaluation& ev,
     OrbitReport o;
     o.perigee_altitude_km = (a * (1.0 - e) * s.du - p.body_radius_m) / 1000.0;
     o.apogee_altitude_km = (a * (1.0 + e) * s.du - p.body_radius_m) / 1000.0;
-    o.inclination_deg = inclination_deg(x);
+    o.inclination_deg = inclination_rad(x) * constants::kRadToDeg;
     orbits.push_back(o);
   }
 }

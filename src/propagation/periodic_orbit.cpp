@@ -12,6 +12,7 @@
 #include <limits>
 #include <string>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/cr3bp.hpp"
 #include "targetkit/propagation/propagator.hpp"
@@ -516,7 +517,7 @@ void walk(const Cr3bp& model, const PeriodicOrbit& start, bool planar,
   } else if ((tk[0] < 0.0) != (opt.direction < 0)) {
     tk = -tk;
   }
-  const double cos_max = std::cos(opt.max_turn_deg * std::acos(-1.0) / 180.0);
+  const double cos_max = std::cos(opt.max_turn_deg * constants::kDegToRad);
   double ds = opt.step;
   Vec6 xk = on_plane(start.x0, planar);
   double period_k = start.period, jacobi_k = model.jacobi_constant(xk);
@@ -534,7 +535,7 @@ void walk(const Cr3bp& model, const PeriodicOrbit& start, bool planar,
           if (tn.dot(tk) < 0.0) tn = -tn;
           if (tn.dot(tk) >= cos_max) break;
           why = fmt::format("the family tangent turned by {:.3g} deg (more than max_turn_deg {})",
-                            std::acos(std::clamp(tn.dot(tk), -1.0, 1.0)) * 180.0 / std::acos(-1.0),
+                            std::acos(std::clamp(tn.dot(tk), -1.0, 1.0)) * constants::kRadToDeg,
                             opt.max_turn_deg);
         } catch (const NumericalError&) {
           why = "the new member could not be propagated";

@@ -307,3 +307,18 @@ TEST(Entry, JacobianMatchesCentralDifferences) {
     }
   }
 }
+
+// inclination_rad: the angle of r x v from z, prograde, polar and retrograde, and 0 for a
+// rectilinear state; cartesian_to_keplerian reports the same angle.
+TEST(Elements, InclinationOfTheAngularMomentum) {
+  Vec6 x;
+  x << 7000e3, 0.0, 0.0, 0.0, 7500.0 * std::cos(0.3), 7500.0 * std::sin(0.3);
+  EXPECT_NEAR(inclination_rad(x), 0.3, 1e-15);
+  EXPECT_EQ(cartesian_to_keplerian(x, constants::kGmEarth).inclination_rad, inclination_rad(x));
+  x << 7000e3, 0.0, 0.0, 0.0, 0.0, 7500.0;
+  EXPECT_NEAR(inclination_rad(x), 0.5 * constants::kPi, 1e-15);
+  x << 7000e3, 0.0, 0.0, 0.0, -7500.0, 0.0;
+  EXPECT_NEAR(inclination_rad(x), constants::kPi, 1e-15);
+  x << 7000e3, 0.0, 0.0, -100.0, 0.0, 0.0;
+  EXPECT_EQ(inclination_rad(x), 0.0);
+}

@@ -28,6 +28,10 @@ struct KeplerianElements {
   double true_anomaly_rad = 0.0;   ///< [0, 2 pi)
 };
 
+/// Inclination of the orbit through `state` (inertial, relative to the central body): the angle
+/// between r x v and the z axis, in [0, pi] [rad]; 0 for a rectilinear state (r x v = 0).
+double inclination_rad(const Vec6& state);
+
 /// Cartesian state (inertial, relative to the central body) -> elements; `gm` [m^3/s^2].
 /// Vallado (4th ed.) Algorithm 9 (RV2COE), with the limits above.
 /// @throws InputError for gm <= 0, r = 0, a rectilinear (r x v = 0) or parabolic (|e-1| < 1e-10)

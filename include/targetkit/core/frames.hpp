@@ -12,6 +12,7 @@
 /// name says nondimensional.
 #include <string_view>
 
+#include "targetkit/core/constants.hpp"
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/core/types.hpp"
 
@@ -26,8 +27,7 @@ struct EarthOrientation {
 
 /// Earth rotation rate: the time derivative of the Earth rotation angle,
 /// 2 pi * 1.00273781191135448 rad per UT1 day (IERS Conventions 2010 eq. 5.15) [rad/s].
-inline constexpr double kEarthRotationAngleRate =
-    2.0 * 3.14159265358979323846 * 1.00273781191135448 / 86400.0;
+inline constexpr double kEarthRotationAngleRate = constants::kTwoPi * 1.00273781191135448 / 86400.0;
 
 /// The ICRF -> ITRF rotation at one epoch and its pieces. Computing it costs one IAU 2006/2000A
 /// nutation evaluation; reuse it for many vectors at the same epoch.
