@@ -9,6 +9,7 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -49,10 +50,12 @@ std::string km(double metres) {
 
 std::string format_oem(const StateHistory& h, const std::string& creation_date_utc) {
   std::string out = "CCSDS_OEM_VERS = 2.0\n";
-  for (const auto& c : h.comments) out += "COMMENT " + c + "\n";
-  out += "CREATION_DATE = " + (creation_date_utc.empty() ? utc_now() : creation_date_utc) + "\n";
+  auto it = std::back_inserter(out);
+  for (const auto& c : h.comments) fmt::format_to(it, "COMMENT {}\n", c);
+  fmt::format_to(it, "CREATION_DATE = {}\n",
+                 (creation_date_utc.empty() ? utc_now() : creation_date_utc));
   check_value("ORIGINATOR", h.originator);
-  out += "ORIGINATOR = " + h.originator + "\n";
+  fmt::format_to(it, "ORIGINATOR = {}\n", h.originator);
   if (h.segments.empty()) throw InputError("OEM: the trajectory has no samples (no segment)");
   for (std::size_t k = 0; k < h.segments.size(); ++k) {
     const StateSegment& s = h.segments[k];
@@ -74,23 +77,23 @@ std::string format_oem(const StateHistory& h, const std::string& creation_date_u
                         i, epochs[i], epochs[i - 1]));
     }
     out += "\nMETA_START\n";
-    out += "OBJECT_NAME = " + s.object_name + "\n";
-    out += "OBJECT_ID = " + s.object_id + "\n";
-    out += "CENTER_NAME = " + s.center_name + "\n";
-    out += "REF_FRAME = " + s.ref_frame + "\n";
-    out += "TIME_SYSTEM = " + std::string(to_string(s.time_scale)) + "\n";
-    out += "START_TIME = " + epochs.front() + "\n";
+    fmt::format_to(it, "OBJECT_NAME = {}\n", s.object_name);
+    fmt::format_to(it, "OBJECT_ID = {}\n", s.object_id);
+    fmt::format_to(it, "CENTER_NAME = {}\n", s.center_name);
+    fmt::format_to(it, "REF_FRAME = {}\n", s.ref_frame);
+    fmt::format_to(it, "TIME_SYSTEM = {}\n", to_string(s.time_scale));
+    fmt::format_to(it, "START_TIME = {}\n", epochs.front());
     if (s.useable_start)
-      out += "USEABLE_START_TIME = " + oem_epoch(*s.useable_start, s.time_scale) + "\n";
+      fmt::format_to(it, "USEABLE_START_TIME = {}\n", oem_epoch(*s.useable_start, s.time_scale));
     if (s.useable_stop)
-      out += "USEABLE_STOP_TIME = " + oem_epoch(*s.useable_stop, s.time_scale) + "\n";
-    out += "STOP_TIME = " + epochs.back() + "\n";
+      fmt::format_to(it, "USEABLE_STOP_TIME = {}\n", oem_epoch(*s.useable_stop, s.time_scale));
+    fmt::format_to(it, "STOP_TIME = {}\n", epochs.back());
     out += "META_STOP\n\n";
-    for (const auto& c : s.comments) out += "COMMENT " + c + "\n";
+    for (const auto& c : s.comments) fmt::format_to(it, "COMMENT {}\n", c);
     for (std::size_t i = 0; i < s.samples.size(); ++i) {
       const Vec6& x = s.samples[i].state;
       out += epochs[i];
-      for (int c = 0; c < 6; ++c) out += " " + km(x[c]);
+      for (int c = 0; c < 6; ++c) fmt::format_to(it, " {}", km(x[c]));
       out += "\n";
     }
   }
