@@ -51,8 +51,8 @@ const GaussLegendreRule& gauss_legendre_rule(int n) {
         fmt::format("gauss_legendre_rule: the number of nodes must be in [1, {}], got {}",
                     kMaxGaussLegendreNodes, n));
   }
-  static const Rules rules;
-  return rules.by_n[n];
+  static const Rules kRules;
+  return kRules.by_n[n];
 }
 
 }  // namespace targetkit
