@@ -1,8 +1,9 @@
 // Optimization on the targeter's discretization (docs/methods-optimization.md), Orion impulsive
 // TEI (Scarritt, Marchand & Weeks sec. IV.A, 1.40 km/s ΔV-sum limit), after the targeter: one
 // NLP evaluation (Level I re-converged at a moved point, Level II rows and DF = U V, the lunar
-// arc minimum-altitude rows, the ΣΔV gradient), and a fixed 300-iteration Ipopt run (not
-// converged, docs/methods-optimization.md "Status") with the re-flight and the primer.
+// arc minimum-altitude rows, the ΣΔV gradient), and the converged optimization with the
+// settings of scenarios/orion-tei-impulsive-optimal.yaml (coast epochs held, epoch bounds,
+// re-spreads) including the targeter check, the re-flight and the primer.
 // Run on one core: taskset -c 0 ./bench_optimization
 #include <benchmark/benchmark.h>
 
@@ -59,19 +60,26 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_OrionTeiNlpEvaluation)->Unit(benchmark::kMillisecond);
 
-void BM_OrionTeiOptimization300(benchmark::State& state) {
+void BM_OrionTeiOptimum(benchmark::State& state) {
   const auto& f = feasible();
-  TrajectoryOptimizationOptions o;
-  o.max_iterations = 300;
+  const TrajectoryOptimizationOptions o = test::orion_optimum_options();
   double dv = 0.0;
+  int iterations = 0, evaluations = 0;
   for (auto _ : state) {
     const auto r = optimize_tei(f.pb, f.stages.back(), o);
+    if (r.optimization.status != SolveStatus::Converged) {
+      state.SkipWithError(r.optimization.message.c_str());
+    }
     dv = r.optimization.objective;
+    iterations = r.optimization.iterations;
+    evaluations = r.optimization.evaluations;
     benchmark::DoNotOptimize(r);
   }
   state.counters["delta_v_sum_mps"] = dv;
+  state.counters["ipopt_iterations"] = iterations;
+  state.counters["level1_evaluations"] = evaluations;
 }
-BENCHMARK(BM_OrionTeiOptimization300)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

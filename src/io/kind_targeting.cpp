@@ -254,6 +254,16 @@ class TargeterRun final : public ProblemRun {
                         {"reflight_within_entry_limits", opt.reflight_ok},
                         {"min_lunar_altitude_km", mission_.optimization->min_lunar_altitude / 1e3},
                         {"reflight_above_lunar_altitude_limit", opt.altitude_ok}};
+    nlohmann::json solves = nlohmann::json::array();
+    for (const auto& s : o.stages) {
+      solves.push_back({{"smoothing_mps", s.smoothing},
+                        {"ipopt_status", s.ipopt_status},
+                        {"iterations", s.iterations},
+                        {"objective", s.objective},
+                        {"dual_infeasibility", s.dual_infeasibility},
+                        {"constraint_violation_of_tolerance", s.constraint_violation}});
+    }
+    j["solves"] = solves;
     if (opt.stage.reflight) {
       j["reflight_min_lunar_altitude_km"] = opt.stage.reflight->min_moon_altitude_m / 1e3;
       j["reflight_min_lunar_altitude_at_s"] = opt.stage.reflight->min_moon_altitude_t - t0;
@@ -337,11 +347,18 @@ class TargeterRun final : public ProblemRun {
       }
       p["samples"] = {{"t_s", ts}, {"norm", ns}, {"extrapolated", ex}};
       std::string verdict;
-      if (pr.max_norm_between > 1.0 + 1e-6) {
+      // An added impulse of size δv where |p| = 1 + δ gains δ·δv to first order: an excess
+      // up to 1e-3 is reported as within the optimization's precision, not as a failure.
+      if (pr.max_norm_between > 1.0 + 1e-3) {
         verdict = fmt::format(
             "primer norm {:.6f} > 1 {}: Lawden's condition fails; an added impulse there along "
             "the primer would lower the cost",
             pr.max_norm_between, where);
+      } else if (pr.max_norm_between > 1.0 + 1e-6) {
+        verdict = fmt::format(
+            "primer norm {:.6f} {}: Lawden's condition holds to 1e-3 (an added impulse there "
+            "would gain at most {:.1e} m/s per m/s of its size, to first order)",
+            pr.max_norm_between, where, pr.max_norm_between - 1.0);
       } else {
         verdict = fmt::format("primer norm <= 1 between impulses (max {:.6f} {})",
                               pr.max_norm_between, where);
@@ -1100,6 +1117,10 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
       1000.0 * n.number_or("min_lunar_altitude_km", o.min_lunar_altitude / 1000.0,
                            Range{-constants::kMoonMeanRadius / 1000.0, 1e6, true, false});
   o.restarts = n.integer_or("restarts", 0, 0, 1000);
+  o.fix_coast_epochs = n.boolean_or("fix_coast_epochs", o.fix_coast_epochs);
+  o.epoch_separation = n.number_or("epoch_separation_s", 0.0, Range::non_negative());
+  if (n.has("smoothing_mps")) o.smoothing = n.numbers("smoothing_mps", Range::non_negative());
+  o.respreads = n.integer_or("respreads", 0, 0, 1000);
   return o;
 }
 

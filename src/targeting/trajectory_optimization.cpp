@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
@@ -40,6 +41,16 @@ void check_options(const TrajectoryOptimizationOptions& o) {
     throw InputError(fmt::format("trajectory optimization: hessian_memory must be >= 1, got {}",
                                  o.hessian_memory));
   }
+  if (!(o.epoch_separation >= 0.0) || !std::isfinite(o.epoch_separation)) {
+    throw InputError(fmt::format("trajectory optimization: epoch_separation must be >= 0, got {}",
+                                 o.epoch_separation));
+  }
+  for (const double e : o.smoothing) {
+    if (!(e >= 0.0) || !std::isfinite(e)) {
+      throw InputError(
+          fmt::format("trajectory optimization: every smoothing value must be >= 0, got {}", e));
+    }
+  }
   if (!(o.max_cpu_time_s >= 0.0)) {
     throw InputError(fmt::format("trajectory optimization: max_cpu_time_s must be >= 0, got {}",
                                  o.max_cpu_time_s));
@@ -47,6 +58,42 @@ void check_options(const TrajectoryOptimizationOptions& o) {
 }
 
 }  // namespace
+
+std::vector<PatchPoint> respread_coast_points(const ArcPropagator& propagator,
+                                              const std::vector<PatchPoint>& points) {
+  std::vector<PatchPoint> out = points;
+  const int n = static_cast<int>(points.size());
+  auto anchor = [&](int i) {
+    const auto& p = points[static_cast<std::size_t>(i)];
+    return i == 0 || i == n - 1 || p.maneuver || p.burn || !p.free_epoch;
+  };
+  int a = 0;
+  for (int b = 1; b < n; ++b) {
+    if (!anchor(b)) continue;
+    bool movable = b - a >= 2 && !points[static_cast<std::size_t>(a)].burn;
+    for (int i = a + 1; i < b; ++i) {
+      const auto& p = points[static_cast<std::size_t>(i)];
+      movable = movable && p.free_position[0] && p.free_position[1] && p.free_position[2];
+    }
+    if (movable) {
+      const double ta = points[static_cast<std::size_t>(a)].t;
+      const double tb = points[static_cast<std::size_t>(b)].t;
+      for (int i = a + 1; i < b; ++i) {
+        const double t = ta + (tb - ta) * (i - a) / (b - a);
+        int j = a;
+        while (j + 1 < b && points[static_cast<std::size_t>(j + 1)].t <= t) ++j;
+        const auto& from = points[static_cast<std::size_t>(j)];
+        const ArcEnd end = propagator.propagate(from.t, make_state(from.r, from.v_plus), t, false);
+        auto& p = out[static_cast<std::size_t>(i)];
+        p.t = t;
+        p.r = end.x.head<3>();
+        p.v_minus = p.v_plus = end.x.tail<3>();
+      }
+    }
+    a = b;
+  }
+  return out;
+}
 
 TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoint> start,
                          const TrajectoryOptimizationOptions& options)
@@ -56,6 +103,17 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   to.level1.position_tolerance = options.level1_position_tolerance;
   targeter_ = std::make_shared<TwoLevelTargeter>(targeter.propagator_ptr(), to);
   for (const auto& c : targeter.constraints()) targeter_->add_constraint(c);
+  held_epoch_.assign(start.size(), false);
+  if (options.fix_coast_epochs) {
+    for (std::size_t i = 1; i + 1 < start.size(); ++i) {
+      auto& p = start[i];
+      if (!p.maneuver && !p.burn && p.free_epoch) {
+        p.free_epoch = false;
+        held_epoch_[i] = true;
+      }
+    }
+  }
+  if (!options.smoothing.empty()) epsilon_ = options.smoothing.front();
   const Level1Report l1 = targeter_->level1(start);
   if (!l1.converged) {
     throw InputError("trajectory optimization: Level I does not converge at the start: " +
@@ -77,6 +135,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     if (d != 0.0) sense_[static_cast<std::size_t>(i)] = d > 0.0 ? 1 : -1;
   }
   scale_ = VecX::Ones(n_);
+  origin_ = VecX::Zero(n_);
   x0_ = VecX::Zero(n_);
   const VecX lle = options.lyapunov_scaling ? local_lyapunov_weights(start, l1.ends)
                                             : VecX::Ones(layout_.point_count());
@@ -92,8 +151,33 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     }
     const int j = layout_.design_t(i);
     if (j >= 0) {
+      // Epochs as offsets from the start (x = (t - t_start) / scale): absolute TDB seconds
+      // (~1e9) would put Ipopt's relative bound push and relaxation at minutes.
       scale_[j] = options.time_scale * f;
-      x0_[j] = p.t / scale_[j];
+      origin_[j] = p.t;
+      x0_[j] = 0.0;
+    }
+  }
+  constexpr double kUnbounded = std::numeric_limits<double>::infinity();
+  lower_ = VecX::Constant(n_, -kUnbounded);
+  upper_ = VecX::Constant(n_, kUnbounded);
+  if (options.fix_coast_epochs && options.epoch_separation > 0.0) {
+    const double s = options.epoch_separation;
+    for (int i = 1; i < layout_.point_count(); ++i) {
+      const int j = layout_.design_t(i);
+      if (j < 0) continue;
+      const auto& prev = start[static_cast<std::size_t>(i - 1)];
+      if (!prev.free_epoch) lower_[j] = (prev.t + s - origin_[j]) / scale_[j];
+      if (i + 1 < layout_.point_count()) {
+        const auto& next = start[static_cast<std::size_t>(i + 1)];
+        if (!next.free_epoch) upper_[j] = (next.t - s - origin_[j]) / scale_[j];
+      }
+      if (!(lower_[j] < x0_[j] && x0_[j] < upper_[j])) {
+        throw InputError(fmt::format(
+            "trajectory optimization: patch point {} is within epoch_separation = {} s of a "
+            "neighbour at the start",
+            start[static_cast<std::size_t>(i)].name, s));
+      }
     }
   }
   for (int i = 0; i < m_; ++i) {
@@ -112,6 +196,27 @@ void TargeterNlp::constraint_bounds(VecX& lower, VecX& upper, double infinity) c
     lower[i] = s > 0 ? -infinity : 0.0;
     upper[i] = s < 0 ? infinity : 0.0;
   }
+}
+
+void TargeterNlp::variable_bounds(VecX& lower, VecX& upper, double infinity) const {
+  lower = lower_.cwiseMax(-infinity);
+  upper = upper_.cwiseMin(infinity);
+}
+
+void TargeterNlp::set_smoothing(double epsilon) {
+  if (!(epsilon >= 0.0) || !std::isfinite(epsilon)) {
+    throw InputError(
+        fmt::format("trajectory optimization: smoothing must be >= 0, got {}", epsilon));
+  }
+  epsilon_ = epsilon;
+  cached_x_.reset();
+}
+
+std::vector<PatchPoint> TargeterNlp::with_start_flags(std::vector<PatchPoint> points) const {
+  for (std::size_t i = 0; i < points.size() && i < held_epoch_.size(); ++i) {
+    if (held_epoch_[i]) points[i].free_epoch = true;
+  }
+  return points;
 }
 
 double TargeterNlp::objective_of(const std::vector<PatchPoint>& points) const {
@@ -141,7 +246,7 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
       if (j >= 0) p.r[c] = x[j] * scale_[j];
     }
     const int j = layout_.design_t(i);
-    if (j >= 0) p.t = x[j] * scale_[j];
+    if (j >= 0) p.t = origin_[j] + x[j] * scale_[j];
     if (i > 0 && !(p.t > pts[static_cast<std::size_t>(i - 1)].t)) {
       e.message = fmt::format("epochs out of order at patch point {}", p.name);
       return;
@@ -174,6 +279,19 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
   if (options_.objective == OptimizationObjective::DeltaVSum) {
     MatX u = MatX::Zero(1, lay.intermediate_size());
     e.objective = DeltaVSumLimit::delta_v_sum_partials(pts, lay, u);
+    if (epsilon_ > 0.0) {
+      // Σ(√(|ΔV|² + ε²) − ε) on the impulses: d/dΔV = ΔV / √(|ΔV|² + ε²).
+      for (int k = 0; k < lay.point_count(); ++k) {
+        const auto& p = pts[static_cast<std::size_t>(k)];
+        if (!p.maneuver || p.burn) continue;
+        const Vec3 dv = delta_v(p);
+        const double m = dv.norm();
+        const double h = std::hypot(m, epsilon_);
+        e.objective += h - epsilon_ - m;
+        u.block<1, 3>(0, lay.v_plus(k)) = (dv / h).transpose();
+        u.block<1, 3>(0, lay.v_minus(k)) = (-dv / h).transpose();
+      }
+    }
     e.gradient = (u * v).transpose().cwiseProduct(scale_);
   } else {
     e.objective = PropellantBudget::used(pts);

@@ -1389,6 +1389,29 @@ TEST_F(CliTest, FailingSolvePrintsSummaryAndLastIterations) {
   EXPECT_TRUE(repeated_lines(o.out).empty()) << o.out;
 }
 
+// The conditioning keys of the optimization block (docs/methods-optimization.md, "Scenario
+// block"): a negative smoothing ε is bad input, named with file:line:key.
+TEST_F(CliTest, OptimizationNegativeSmoothingIsBadInput) {
+  std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive-optimal.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string body = text.str();
+  const auto lines = static_cast<int>(std::count(body.begin(), body.end(), '\n'));
+  ASSERT_NE(body.find("\n  min_lunar_altitude_km: 90\n"), std::string::npos);
+  // Appended inside the optimization block (the scenario's last key before `output:` is
+  // replaced by a block that ends the file).
+  std::string edited = body.substr(0, body.find("output:\n"));
+  const auto before = static_cast<int>(std::count(edited.begin(), edited.end(), '\n'));
+  edited += "  smoothing_mps: [1, -0.5]\n";
+  ASSERT_LT(before, lines);
+  const auto p = write("opt.yaml", edited);
+  const auto o = run_cli({"check", p});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("opt.yaml:" + std::to_string(before + 1) + ": optimization.smoothing_mps"),
+            std::string::npos)
+      << o.out;
+}
+
 // The optimization block's lunar altitude limit is validated at load with file:line:key
 // (docs/methods-optimization.md, "Scenario block"); below the Moon's centre is bad input.
 TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {

@@ -4,6 +4,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/epoch.hpp"
 #include "targetkit/targeting/tei.hpp"
+#include "targetkit/targeting/trajectory_optimization.hpp"
 
 namespace targetkit::targeting::test {
 
@@ -24,6 +25,21 @@ inline TeiMission orion_mission() {
   m.entry.velocity = EntryVelocity::Inertial;
   m.max_delta_v_sum_mps = 1400.0;
   return m;
+}
+
+/// The optimization settings of scenarios/orion-tei-impulsive-optimal.yaml (use with a 300 s
+/// ephemeris cache; docs/methods-optimization.md, "Status").
+inline TrajectoryOptimizationOptions orion_optimum_options() {
+  TrajectoryOptimizationOptions o;
+  o.max_iterations = 1000;
+  o.tolerance = 1e-4;
+  o.dual_tolerance = 1e-4;
+  o.constraint_tolerance = 0.1;
+  o.fix_coast_epochs = true;
+  o.epoch_separation = 600.0;
+  o.respreads = 5;
+  o.min_lunar_altitude = 90e3;
+  return o;
 }
 
 }  // namespace targetkit::targeting::test

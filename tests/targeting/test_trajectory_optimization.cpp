@@ -42,15 +42,28 @@ const Chain& impulsive_chain() {
   return c;
 }
 
-TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
-  const auto& c = impulsive_chain();
-  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
-  // The same problem with a tighter integrator (rel 1e-13) so that Level I noise stays far
-  // below the finite-difference steps (as OrionTei.LevelTwoJacobianMatchesFiniteDifferences...).
+// The same problem with a tighter integrator (rel 1e-13) so that Level I noise stays far below
+// the finite-difference steps (as OrionTei.LevelTwoJacobianMatchesFiniteDifferences...).
+TeiProblem tight_problem() {
   auto m = orion_mission();
   m.integrator.rel_tol = 1e-13;
   m.integrator.abs_tol = 1e-9;
-  const TeiProblem tight = build_tei_problem(m, std::make_shared<AnalyticEphemeris>());
+  return build_tei_problem(m, std::make_shared<AnalyticEphemeris>());
+}
+
+// Finite-difference steps of 100 m and 1 s (the flyby arcs are too curved for kilometre steps).
+VecX check_steps(const TargeterNlp& nlp, const TrajectoryOptimizationOptions& opts) {
+  VecX steps = VecX::Constant(nlp.variables(), 0.1);
+  for (int j = 0; j < nlp.variables(); ++j) {
+    if (nlp.variable_scales()[j] == opts.time_scale) steps[j] = 1.0;
+  }
+  return steps;
+}
+
+TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
+  const auto& c = impulsive_chain();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  const TeiProblem tight = tight_problem();
   TrajectoryOptimizationOptions opts;
   opts.level1_position_tolerance = 1e-3;
   // The optimization's constraints: the targeter's and the lunar arc minimum-altitude rows.
@@ -85,11 +98,7 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
     return out;
   };
   targetkit::test_support::DerivativeCheckOptions o;
-  // Steps of 100 m and 1 s (the flyby arcs are too curved for kilometre steps).
-  o.steps = VecX::Constant(nlp.variables(), 0.1);
-  for (int j = 0; j < nlp.variables(); ++j) {
-    if (nlp.variable_scales()[j] == opts.time_scale) o.steps[j] = 1.0;
-  }
+  o.steps = check_steps(nlp, opts);
   o.rel_tol = 1e-4;
   o.abs_tol = 1e-3;
   const auto rep = targetkit::test_support::check_jacobian(fg, x0, analytic, o);
@@ -98,6 +107,137 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   MatX mask = MatX::Zero(nlp.constraints(), nlp.variables());
   for (const auto& [i, j] : nlp.jacobian_structure()) mask(i, j) = 1.0;
   EXPECT_EQ((e.jacobian.array() * (1.0 - mask.array())).abs().maxCoeff(), 0.0);
+}
+
+// The smoothed objective Σ(√(|ΔV|² + ε²) − ε) with the coast epochs held: its gradient
+// against central differences (shared checker). ε = 100 m/s, comparable to the impulses, so
+// that ΔV/√(|ΔV|² + ε²) differs from the unit vector by tens of percent; the held epochs are no
+// longer variables, and the maneuver epochs are bounded by their held neighbours.
+TEST(TrajectoryOptimization, SmoothedObjectiveGradientMatchesFiniteDifferences) {
+  const auto& c = impulsive_chain();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  const TeiProblem tight = tight_problem();
+  TrajectoryOptimizationOptions opts;
+  opts.fix_coast_epochs = true;
+  opts.epoch_separation = 600.0;
+  opts.smoothing = {100.0};
+  TeiStage stage = c.stages.back();
+  stage.targeter = tight.targeter;
+  const auto targeter = tei_optimization_targeter(tight, stage, opts);
+  const auto& pts = c.stages.back().solved.points;
+  const TargeterNlp nlp(*targeter, pts, opts);
+  TrajectoryOptimizationOptions free_epochs = opts;
+  free_epochs.fix_coast_epochs = false;
+  const TargeterNlp all(*targeter, pts, free_epochs);
+  int maneuver_epochs = 0;
+  for (std::size_t i = 1; i < pts.size(); ++i) maneuver_epochs += pts[i].maneuver ? 1 : 0;
+  // Every interior coast epoch is held: only the maneuver epochs and the last one remain.
+  int coast = 0;
+  for (std::size_t i = 1; i + 1 < pts.size(); ++i) coast += pts[i].maneuver ? 0 : 1;
+  EXPECT_EQ(nlp.variables(), all.variables() - coast);
+  VecX lo, hi;
+  nlp.variable_bounds(lo, hi, 1e20);
+  int bounded = 0;
+  for (int j = 0; j < nlp.variables(); ++j) {
+    if (hi[j] < 1e20) {
+      ++bounded;
+      EXPECT_GT(hi[j], nlp.start()[j]);
+      EXPECT_LT(lo[j], nlp.start()[j]);
+    }
+  }
+  EXPECT_EQ(bounded, maneuver_epochs);
+  const VecX x0 = nlp.start();
+  const auto& e = nlp.evaluate(x0);
+  ASSERT_TRUE(e.ok) << e.message;
+  double expected = 0.0;
+  for (const auto& p : e.points) {
+    if (p.maneuver) expected += std::hypot(delta_v(p).norm(), 100.0) - 100.0;
+  }
+  EXPECT_NEAR(e.objective, expected, 1e-9 * expected);
+  EXPECT_LT(e.objective, DeltaVSumLimit::delta_v_sum(e.points) - 50.0);
+  auto f = [&nlp](const VecX& x) {
+    const auto& ev = nlp.evaluate(x);
+    if (!ev.ok) throw NumericalError(ev.message);
+    return VecX::Constant(1, ev.objective);
+  };
+  targetkit::test_support::DerivativeCheckOptions o;
+  o.steps = check_steps(nlp, opts);
+  o.rel_tol = 1e-4;
+  o.abs_tol = 1e-3;
+  const auto rep = targetkit::test_support::check_jacobian(f, x0, e.gradient.transpose(), o);
+  EXPECT_TRUE(rep.ok) << rep.text;
+}
+
+// Re-spreading the coast points: equally spaced epochs between the anchors (maneuvers, the
+// first and last points), the anchors untouched, and the points still on the converged
+// trajectory: Level I from them needs no velocity jump at a coast point beyond the targeter's
+// own continuity residuals, and the ΔV sum is unchanged.
+TEST(TrajectoryOptimization, RespreadCoastPointsStayOnTheTrajectory) {
+  const auto& c = impulsive_chain();
+  const auto& st = c.stages.back();
+  const auto& pts = st.solved.points;
+  auto out = respread_coast_points(st.targeter->propagator(), pts);
+  ASSERT_EQ(out.size(), pts.size());
+  std::vector<std::size_t> anchors;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (i == 0 || i + 1 == pts.size() || pts[i].maneuver) anchors.push_back(i);
+  }
+  int moved = 0;
+  for (std::size_t k = 0; k + 1 < anchors.size(); ++k) {
+    const std::size_t a = anchors[k], b = anchors[k + 1];
+    EXPECT_EQ(out[a].t, pts[a].t);
+    EXPECT_EQ((out[a].r - pts[a].r).norm(), 0.0);
+    const double h = (pts[b].t - pts[a].t) / static_cast<double>(b - a);
+    for (std::size_t i = a + 1; i < b; ++i) {
+      EXPECT_NEAR(out[i].t - out[i - 1].t, h, 1e-6) << pts[i].name;
+      if (std::abs(out[i].t - pts[i].t) > 60.0) ++moved;
+    }
+  }
+  EXPECT_GE(moved, 3);
+  const Level1Report l1 = st.targeter->level1(out);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  double worst = 0.0;
+  for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+    if (!out[i].maneuver) worst = std::max(worst, delta_v(out[i]).norm());
+  }
+  EXPECT_LT(worst, 0.05);
+  EXPECT_NEAR(DeltaVSumLimit::delta_v_sum(out), DeltaVSumLimit::delta_v_sum(pts), 0.1);
+}
+
+// The Orion impulsive optimum (scenarios/orion-tei-impulsive-optimal.yaml's settings): coast
+// epochs held, maneuver epochs 10 min from them, re-spreads when one reaches its bound. Ipopt
+// must report Solve_Succeeded, the plan must beat the targeter's feasible ΔV sum, re-fly on the
+// uncached ephemeris within the 10 m / 1e-3 deg and stay above 90 km, and satisfy
+// Lawden's conditions: |p| <= 1 between impulses (1e-3 of slack for the sampled STMs) and
+// p·ṗ = 0 at the free interior impulse.
+TEST(TrajectoryOptimization, OrionImpulsiveOptimumIsCertified) {
+  static const Chain c = [] {
+    auto m = orion_mission();
+    m.ephemeris_cache_step_s = 300.0;
+    Chain out{build_tei_problem(m, std::make_shared<AnalyticEphemeris>()), {}};
+    out.stages = solve_tei(out.pb);
+    return out;
+  }();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  const TrajectoryOptimizationOptions o = test::orion_optimum_options();
+  const TeiOptimization opt = optimize_tei(c.pb, c.stages.back(), o);
+  const auto& r = opt.optimization;
+  EXPECT_EQ(r.ipopt_status, "Solve_Succeeded") << r.message;
+  EXPECT_EQ(r.status, SolveStatus::Converged) << r.message;
+  EXPECT_LE(r.dual_infeasibility, 1e-4);
+  EXPECT_LE(r.constraint_violation, 0.1);
+  const double feasible = DeltaVSumLimit::delta_v_sum(c.stages.back().solved.points);
+  EXPECT_LT(r.objective, feasible - 200.0);
+  EXPECT_TRUE(opt.reflight_ok);
+  EXPECT_TRUE(opt.altitude_ok);
+  ASSERT_TRUE(opt.primer.has_value());
+  EXPECT_LE(opt.primer->max_norm_between, 1.0 + 1e-3);
+  ASSERT_EQ(opt.primer->impulses.size(), 3u);
+  const auto& mid = opt.primer->impulses[1];
+  EXPECT_LT(std::abs(mid.slope_before), 1e-6);
+  EXPECT_LT(std::abs(mid.slope_after), 1e-6);
+  std::printf("optimum %.3f m/s (feasible %.3f) in %d iterations, %zu solves; primer max %.5f\n",
+              r.objective, feasible, r.iterations, r.stages.size(), opt.primer->max_norm_between);
 }
 
 // Two-body lunar hyperbola with its periapsis at 90 km (r_p known exactly): the arc's closest

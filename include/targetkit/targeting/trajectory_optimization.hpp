@@ -58,9 +58,34 @@ struct TrajectoryOptimizationOptions {
   /// from the targeter's re-convergence of the previous solve's last iterate when every targeter
   /// constraint is met there; each runs up to max_iterations.
   int restarts = 0;
+  /// Hold the epoch of every coast point (neither a maneuver nor a burn, nor the last point).
+  /// Sliding a coast point along its trajectory changes no constraint and not the objective: at
+  /// a feasible point each such epoch is an exact null direction of the NLP (the targeter's
+  /// minimum-norm Level II update copes with it, a Newton-type optimizer does not).
+  bool fix_coast_epochs = false;
+  /// With fix_coast_epochs: each free maneuver or burn epoch bounded to
+  /// [t_prev + s, t_next - s] by the (held) epochs of its neighbours [s]; 0: no bounds.
+  double epoch_separation = 0.0;
+  /// Smoothed impulsive objective Σ(√(|ΔV_k|² + ε²) − ε), solved in turn for each ε of this
+  /// list [m/s] (each solve warm-started from the last), then for the exact Σ|ΔV| only if the
+  /// last ε is 0. Empty: the exact Σ|ΔV| (ε = 0). Burn terms are never smoothed.
+  std::vector<double> smoothing;
+  /// With fix_coast_epochs and epoch_separation: when a maneuver epoch ends within
+  /// 1.5 epoch_separation of a held neighbour (at or near its bound), re-spread the coast points
+  /// (respread_coast_points) and solve again, up to this many times.
+  int respreads = 0;
 };
 
-/// The NLP seen by the solver: scaled variables x_j = X_II_j / scale_j, scaled constraints
+/// The coast points between consecutive anchors (the first and last points, maneuvers, burns,
+/// held epochs) moved to equally spaced epochs between their anchors, each state propagated
+/// from the latest original point at or before its new epoch (so the points stay on the
+/// Level-I-converged trajectory, up to its continuity residuals). Runs next to a burn, or with a
+/// held position component, are left as they are. @throws NumericalError if a propagation fails.
+std::vector<PatchPoint> respread_coast_points(const ArcPropagator& propagator,
+                                              const std::vector<PatchPoint>& points);
+
+/// The NLP seen by the solver: scaled variables x_j = (X_II_j - origin_j) / scale_j (origin: the
+/// start's epoch for an epoch column, 0 for a position), scaled constraints
 /// g_i = F_i / tol_i, objective in its own units. Evaluations are cached on x; the Level I
 /// warm start is the last successful evaluation.
 class TargeterNlp {
@@ -82,8 +107,15 @@ class TargeterNlp {
   [[nodiscard]] const std::vector<std::string>& row_names() const { return row_names_; }
   /// +1 (s g <= 0 with s = 1), -1, or 0 (equality) per row.
   [[nodiscard]] const std::vector<int>& row_sense() const { return sense_; }
-  /// Scale of each variable (x = X_II / scale).
+  /// Scale of each variable (x = (X_II - origin) / scale).
   [[nodiscard]] const VecX& variable_scales() const { return scale_; }
+  /// Scaled variable bounds (±infinity where unbounded; epoch_separation).
+  void variable_bounds(VecX& lower, VecX& upper, double infinity) const;
+  /// Smoothing ε of the impulsive terms of the objective [m/s] (0: exact Σ|ΔV|).
+  void set_smoothing(double epsilon);
+  [[nodiscard]] double smoothing() const { return epsilon_; }
+  /// The points of an evaluation with the epoch flags of the caller's start restored.
+  [[nodiscard]] std::vector<PatchPoint> with_start_flags(std::vector<PatchPoint> points) const;
 
   /// Everything at one x.
   struct Evaluation {
@@ -116,7 +148,7 @@ class TargeterNlp {
   TrajectoryOptimizationOptions options_;
   Level2Layout layout_;  ///< of the start (the design columns do not change)
   int n_ = 0, m_ = 0, slack_count_ = 0;
-  VecX x0_, scale_;
+  VecX x0_, scale_, origin_;
   std::vector<std::string> row_names_;
   std::vector<int> sense_;
   VecX row_tol_;
@@ -125,7 +157,20 @@ class TargeterNlp {
   mutable std::optional<VecX> cached_x_;
   mutable Evaluation cached_;
   mutable int evaluations_ = 0, failures_ = 0;
+  double epsilon_ = 0.0;          ///< smoothing of the impulsive |ΔV| terms [m/s]
+  std::vector<bool> held_epoch_;  ///< per point: epoch held by fix_coast_epochs
+  VecX lower_, upper_;            ///< scaled variable bounds (±inf: none)
   void fill(const VecX& x, Evaluation& e) const;
+};
+
+/// One Ipopt solve of an optimization (a smoothing stage or a restart).
+struct TrajectoryOptimizationStage {
+  double smoothing = 0.0;  ///< ε of the impulsive terms [m/s]
+  std::string ipopt_status;
+  int iterations = 0;
+  double objective = 0.0;  ///< exact objective (Σ|ΔV|, not smoothed) of its answer
+  double dual_infeasibility = 0.0;
+  double constraint_violation = 0.0;
 };
 
 /// Outcome of an optimization (targeting/optimization/ipopt_trajectory_optimizer.hpp).
@@ -151,7 +196,8 @@ struct TrajectoryOptimizationResult {
   /// inequality margins), so that reports, re-flights and primer vectors treat it as a
   /// targeter solution; result.history holds one record per Ipopt iteration.
   TargeterResult solved;
-  std::vector<double> multipliers;  ///< λ per constraint row (scaled rows)
+  std::vector<double> multipliers;                  ///< λ per constraint row (scaled rows)
+  std::vector<TrajectoryOptimizationStage> stages;  ///< the solves, in order (the last: this)
 };
 
 }  // namespace targetkit::targeting

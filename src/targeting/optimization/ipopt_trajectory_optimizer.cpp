@@ -69,9 +69,10 @@ class TargeterTnlp final : public Ipopt::TNLP {
   }
   bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
                        Ipopt::Number* gl, Ipopt::Number* gu) override {
-    std::fill(xl, xl + n, -kInf);
-    std::fill(xu, xu + n, kInf);
     VecX lo, hi;
+    nlp_.variable_bounds(lo, hi, kInf);
+    std::copy(lo.data(), lo.data() + n, xl);
+    std::copy(hi.data(), hi.data() + n, xu);
     nlp_.constraint_bounds(lo, hi, kInf);
     for (Ipopt::Index i = 0; i < m; ++i) {
       gl[i] = lo[i];
@@ -134,14 +135,17 @@ class TargeterTnlp final : public Ipopt::TNLP {
     return true;
   }
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index m,
+                         const Ipopt::Number* z_l, const Ipopt::Number* z_u, Ipopt::Index m,
                          const Ipopt::Number*, const Ipopt::Number* lambda, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     x_ = Eigen::Map<const VecX>(x, n);
     lambda_ = Eigen::Map<const VecX>(lambda, m);
+    // Bound multipliers (zero where a variable has no bound).
+    bound_ = Eigen::Map<const VecX>(z_u, n) - Eigen::Map<const VecX>(z_l, n);
   }
   [[nodiscard]] const VecX& x() const { return x_; }
   [[nodiscard]] const VecX& lambda() const { return lambda_; }
+  [[nodiscard]] const VecX& bound_multipliers() const { return bound_; }
 
  private:
   const TargeterNlp::Evaluation& at(Ipopt::Index n, const Ipopt::Number* x) {
@@ -149,7 +153,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
   }
   const TargeterNlp& nlp_;
   std::vector<IterationRecord>& history_;
-  VecX x_, lambda_;
+  VecX x_, lambda_, bound_;
 };
 
 }  // namespace
@@ -166,8 +170,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   out.variables = nlp.variables();
   out.constraint_rows = nlp.constraints();
   out.jacobian_nonzeros = static_cast<int>(nlp.jacobian_structure().size());
-  const auto& e0 = nlp.evaluate(nlp.start());
-  out.objective_start = e0.objective;
+  out.objective_start = nlp.objective_of(start);
 
   std::vector<IterationRecord> history;
   Ipopt::SmartPtr<TargeterTnlp> tnlp = new TargeterTnlp(nlp, history);
@@ -186,6 +189,10 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   // Orion case and never recovered from the restoration phase.
   opt->SetStringValue("limited_memory_initialization", "constant");
   opt->SetNumericValue("limited_memory_init_val", options.hessian_initial_value);
+  // Start where asked: the default push into the bounds' interior (1 % of a bound interval)
+  // moves an epoch near its bound by minutes at a fixed position, where Level I fails.
+  opt->SetNumericValue("bound_push", 1e-8);
+  opt->SetNumericValue("bound_frac", 1e-8);
   if (options.max_cpu_time_s > 0.0) opt->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
   Ipopt::ApplicationReturnStatus st = app->Initialize();
   if (st == Ipopt::Solve_Succeeded) st = app->OptimizeTNLP(tnlp);
@@ -215,7 +222,8 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   }
   // Certificates, recomputed at the answer from the same derivatives Ipopt used.
   out.multipliers.assign(tnlp->lambda().data(), tnlp->lambda().data() + tnlp->lambda().size());
-  const VecX lagrangian = e.gradient + e.jacobian.transpose() * tnlp->lambda();
+  const VecX lagrangian =
+      e.gradient + e.jacobian.transpose() * tnlp->lambda() + tnlp->bound_multipliers();
   out.dual_infeasibility = lagrangian.lpNorm<Eigen::Infinity>();
   for (int i = 0; i < nlp.constraints(); ++i) {
     const int s = nlp.row_sense()[static_cast<std::size_t>(i)];
@@ -228,7 +236,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   }
   out.objective = e.objective;
   // The targeter's own check of the answer (its tolerances, its records).
-  out.solved = targeter.solve(e.points);
+  out.solved = targeter.solve(nlp.with_start_flags(e.points));
   res.history = history;
   const int check_iterations = res.iterations;
   res.iterations = out.iterations;
@@ -263,10 +271,68 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
 TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targeter,
                                                  const std::vector<PatchPoint>& start,
                                                  const TrajectoryOptimizationOptions& options) {
-  TrajectoryOptimizationResult out = solve_once(targeter, start, options);
+  // Smoothing continuation: one solve per ε, each from the targeter's re-convergence of the
+  // last answer.
+  std::vector<double> eps = options.smoothing;
+  if (eps.empty()) eps.push_back(0.0);
+  std::vector<TrajectoryOptimizationStage> stages;
+  auto one = [&](const std::vector<PatchPoint>& from, double e) {
+    TrajectoryOptimizationOptions o = options;
+    o.smoothing = {e};
+    TrajectoryOptimizationResult r = solve_once(targeter, from, o);
+    stages.push_back({e, r.ipopt_status, r.iterations, r.objective, r.dual_infeasibility,
+                      r.constraint_violation});
+    return r;
+  };
+  TrajectoryOptimizationResult out = one(start, eps.front());
   const double first_objective = out.objective_start;
   std::vector<IterationRecord> history = out.solved.result.history;
   int iterations = out.iterations, evaluations = out.evaluations, failed = out.failed_evaluations;
+  auto append = [&](const TrajectoryOptimizationResult& next) {
+    for (auto h : next.solved.result.history) {
+      h.iteration += iterations;
+      history.push_back(h);
+    }
+    iterations += next.iterations;
+    evaluations += next.evaluations;
+    failed += next.failed_evaluations;
+  };
+  for (std::size_t k = 1; k < eps.size(); ++k) {
+    if (out.solved.points.empty()) break;
+    TrajectoryOptimizationResult next;
+    try {
+      next = one(out.solved.points, eps[k]);
+    } catch (const InputError&) {
+      break;  // Level I fails at the new start
+    }
+    append(next);
+    out = std::move(next);
+  }
+  // An answer with a maneuver epoch on its bound (held coast neighbours) is re-spread and
+  // solved again.
+  auto on_bound = [&](const std::vector<PatchPoint>& pts) {
+    if (!options.fix_coast_epochs || !(options.epoch_separation > 0.0)) return false;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+      if (!(pts[i].maneuver || pts[i].burn) || !pts[i].free_epoch) continue;
+      const bool near_prev = !pts[i - 1].maneuver && !pts[i - 1].burn &&
+                             pts[i].t - pts[i - 1].t < 1.5 * options.epoch_separation;
+      const bool near_next = i + 1 < pts.size() && !pts[i + 1].maneuver && !pts[i + 1].burn &&
+                             pts[i + 1].t - pts[i].t < 1.5 * options.epoch_separation;
+      if (near_prev || near_next) return true;
+    }
+    return false;
+  };
+  for (int r = 0;
+       r < options.respreads && !out.solved.points.empty() && on_bound(out.solved.points); ++r) {
+    TrajectoryOptimizationResult next;
+    try {
+      next = one(respread_coast_points(targeter.propagator(), out.solved.points), eps.back());
+    } catch (const Error&) {
+      break;  // a propagation or Level I fails at the re-spread points
+    }
+    append(next);
+    out = std::move(next);
+  }
   for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded"; ++r) {
     // A restart needs a Level-I-converged, targeter-feasible point: the targeter's check of the
     // last iterate.
@@ -276,17 +342,11 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     if (!met) break;
     TrajectoryOptimizationResult next;
     try {
-      next = solve_once(targeter, out.solved.points, options);
+      next = one(out.solved.points, eps.back());
     } catch (const InputError&) {
       break;  // Level I fails at the restart point
     }
-    for (auto h : next.solved.result.history) {
-      h.iteration += iterations;
-      history.push_back(h);
-    }
-    iterations += next.iterations;
-    evaluations += next.evaluations;
-    failed += next.failed_evaluations;
+    append(next);
     out = std::move(next);
   }
   out.objective_start = first_objective;
@@ -295,6 +355,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
   out.failed_evaluations = failed;
   out.solved.result.history = std::move(history);
   out.solved.result.iterations = iterations;
+  out.stages = std::move(stages);
   return out;
 }
 
