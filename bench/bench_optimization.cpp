@@ -42,7 +42,10 @@ const Feasible& feasible() {
 
 void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   const auto& f = feasible();
-  const TrajectoryOptimizationOptions o;
+  TrajectoryOptimizationOptions o;
+  // 1 cm: at the default 1 mm, Level I on the 21 h return-3 -> entry arc stopped at 1.7 mm (the
+  // integrator's noise floor) at one of the two points; this measures the cost of an evaluation.
+  o.level1_position_tolerance = 1e-2;
   const auto targeter = tei_optimization_targeter(f.pb, f.stages.back(), o);
   const TargeterNlp nlp(*targeter, f.stages.back().solved.points, o);
   VecX x = nlp.start();
