@@ -37,7 +37,9 @@ struct StmSystem {
     typename Model::Jacobian a;
     model->derivative_and_jacobian(t, x, f, a);
     dy.col(0) = f;
-    dy.template rightCols<N>().noalias() = a * y.template rightCols<N>();
+    // Coefficient-based (unrolled fixed-size) product: Eigen's default sends a 7x7 or larger
+    // product to its blocked GEMM kernel, whose packing dominates the STM integration.
+    dy.template rightCols<N>().noalias() = a.lazyProduct(y.template rightCols<N>());
   }
   double error(const Y& e5, const Y& e3, const Y& y0, const Y& y1, double abs_h, double rel_tol,
                double abs_tol) const {
