@@ -1,8 +1,12 @@
 // The EM-1-like DRO mission (York & Howell, "Translunar Finite Burn Mission"): the impulsive
 // reference (generator and targeter), the finite-burn solve from it (the 0.5 s aim),
-// and the whole Isp and thrust continuation (aim: 60 s to 75 N), with iterations and members.
+// and the whole Isp and thrust continuation (aim: 60 s to 75 N), with iterations and members;
+// the continuation from 1e-12-perturbed starts (robustness).
 // Run on one core: taskset -c 0 ./bench_dro_mission
 #include <benchmark/benchmark.h>
+
+#include <cstdint>
+#include <random>
 
 #include "targetkit/targeting/dro_mission.hpp"
 
@@ -43,21 +47,64 @@ void BM_DroFiniteBurnSolveWithoutPolish(benchmark::State& s) { finite_burn(s, fa
 BENCHMARK(BM_DroFiniteBurnSolve)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroFiniteBurnSolveWithoutPolish)->Unit(benchmark::kMillisecond);
 
-void BM_DroContinuation(benchmark::State& state) {
-  const DroMissionOptions o;
-  const auto ref = build_dro_reference(o);
+// The converged finite-burn mission the continuation starts from, and its problem.
+struct ContinuationStart {
+  DroMissionOptions o;
+  CustomProblemSpec finite;
+  std::vector<PatchPoint> points;
+};
+ContinuationStart continuation_start() {
+  ContinuationStart s;
+  const auto ref = build_dro_reference(s.o);
   const auto imp = solve_custom_problem(ref.spec);
-  const auto fb = dro_finite_burn_problem(o, ref.spec, imp.solved.points, ref.events);
-  const auto fin = solve_custom_problem(fb);
+  s.finite = dro_finite_burn_problem(s.o, ref.spec, imp.solved.points, ref.events);
+  s.points = solve_custom_problem(s.finite).solved.points;
+  return s;
+}
+
+// The whole continuation from `points` with `co`; counters: members, lowest thrust, milestone.
+void continuation(benchmark::State& state, const ContinuationStart& s,
+                  const std::vector<PatchPoint>& points, const DroContinuationOptions& co) {
   DroContinuation c;
   for (auto _ : state) {
-    c = continue_dro_mission(o, fb, fin.solved.points, DroContinuationOptions{});
+    c = continue_dro_mission(s.o, s.finite, points, co);
     benchmark::DoNotOptimize(c);
   }
   state.counters["members"] = static_cast<double>(c.members.size());
   state.counters["lowest_thrust_N"] = c.lowest_thrust_n;
+  state.counters["reached_75N"] = c.reached_milestone ? 1.0 : 0.0;
+}
+
+void BM_DroContinuation(benchmark::State& state) {
+  const auto s = continuation_start();
+  continuation(state, s, s.points, DroContinuationOptions{});
 }
 BENCHMARK(BM_DroContinuation)->Unit(benchmark::kSecond)->Iterations(1);
+
+// The continuation stopped at the 75 N milestone (thrust_floor_N = 75): the 60 s aim.
+void BM_DroContinuationTo75N(benchmark::State& state) {
+  const auto s = continuation_start();
+  DroContinuationOptions co;
+  co.thrust_floor_n = co.thrust_milestone_n;
+  continuation(state, s, s.points, co);
+}
+BENCHMARK(BM_DroContinuationTo75N)->Unit(benchmark::kSecond)->Iterations(1);
+
+// Robustness of the family to its start: the converged mission's burn angles each multiplied by
+// 1 + 1e-12 u, u uniform in [-1, 1] from the seed (the benchmark's argument), then the whole
+// continuation.
+void BM_DroContinuationPerturbed(benchmark::State& state) {
+  const auto s = continuation_start();
+  auto start = s.points;
+  std::mt19937_64 rng(static_cast<std::uint64_t>(state.range(0)));
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (auto& p : start) {
+    if (!p.burn) continue;
+    for (int i = 0; i < 3; ++i) p.burn->angles[i] *= 1.0 + 1e-12 * u(rng);
+  }
+  continuation(state, s, start, DroContinuationOptions{});
+}
+BENCHMARK(BM_DroContinuationPerturbed)->DenseRange(1, 8)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 

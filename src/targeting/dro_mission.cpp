@@ -481,6 +481,68 @@ std::vector<std::string> predict_thrust_step(std::vector<PatchPoint>& pts,
   return notes;
 }
 
+// Whether two members have the same discretization: the same patch points (by name), the same
+// arc types, burn axes and velocity designs.
+bool same_discretization(const std::vector<PatchPoint>& a, const std::vector<PatchPoint>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const auto &p = a[k], &q = b[k];
+    if (p.name != q.name || p.burn.has_value() != q.burn.has_value()) return false;
+    if (p.burn && (p.burn->whole_arc != q.burn->whole_arc ||
+                   p.burn->velocity_design != q.burn->velocity_design ||
+                   p.burn->axes.axes != q.burn->axes.axes))
+      return false;
+  }
+  return true;
+}
+
+// The secant predictor along the family: every patch point's epoch, position, velocities and
+// mass and every burn's angles and duration extrapolated linearly in ln T_max from the last two
+// members (`last` at s1, `prev` at s0, the guess at s2; same discretization). γ stays in
+// (0, π/2], epochs stay increasing and split burns within `split_fill` of their arcs; nullopt where
+// the extrapolation would break one of these (the caller then uses the impulse predictor).
+std::optional<std::vector<PatchPoint>> secant_prediction(const std::vector<PatchPoint>& last,
+                                                         const std::vector<PatchPoint>& prev,
+                                                         double s0, double s1, double s2,
+                                                         double split_fill) {
+  const double f = (s2 - s1) / (s1 - s0);
+  if (!std::isfinite(f) || f <= 0.0) return std::nullopt;
+  std::vector<PatchPoint> g = last;
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    auto& p = g[k];
+    const auto& q = prev[k];
+    p.t += f * (p.t - q.t);
+    p.r += f * (p.r - q.r);
+    p.v_minus += f * (p.v_minus - q.v_minus);
+    p.v_plus += f * (p.v_plus - q.v_plus);
+    p.mass += f * (p.mass - q.mass);
+    p.mass_minus += f * (p.mass_minus - q.mass_minus);
+    if (p.burn) {
+      Burn& b = *p.burn;
+      const Burn& c = *q.burn;
+      // The angles as they are: α may have wrapped by 2π between the members.
+      Vec3 d = b.angles - c.angles;
+      for (int i = 1; i < 3; ++i) d[i] = std::remainder(d[i], 2.0 * constants::kPi);
+      b.angles += f * d;
+      b.angles[0] = std::min(b.angles[0], 0.5 * constants::kPi);
+      if (!(b.angles[0] > 0.0)) return std::nullopt;
+      b.duration += f * (b.duration - c.duration);
+    }
+  }
+  for (std::size_t k = 0; k + 1 < g.size(); ++k) {
+    const double arc = g[k + 1].t - g[k].t;
+    if (!(arc > 0.0)) return std::nullopt;
+    auto& b = g[k].burn;
+    if (!b) continue;
+    if (b->whole_arc) {
+      b->duration = arc;
+    } else if (!(b->duration > 0.0 && b->duration <= split_fill * arc)) {
+      return std::nullopt;  // a split arc to turn into a thrust arc: the impulse predictor's work
+    }
+  }
+  return g;
+}
+
 // Cuts arc k at t_cut (inside it) by a new patch point flown from P_k: exact, the trajectory
 // is unchanged. A thrust arc becomes two thrust arcs; a split arc becomes a thrust arc and a
 // split arc (cut inside the burn) or a thrust arc and a coast arc (cut at the burn end); a coast
@@ -726,8 +788,8 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       const Vec3 d =
           dynamics::FiniteThrustAngles<Cr3bp>::direction_in_axes(b.angles[1], b.angles[2]);
       const Vec3 dv = vnb_to_icrf_matrix(make_state(p.r - moon, p.v_plus)).transpose() * d;
-      // (α, β) of the rotated unit vector as it is: renormalizing it moves β by an ulp, and the
-      // family's lowest thrust moves with it (74.74 N as is, 78.80 N renormalized).
+      // (α, β) of the rotated unit vector as it is (with the impulse predictor alone the
+      // family's lowest thrust moved with that ulp: 74.74 N as is, 78.80 N renormalized).
       b.angles[1] = std::atan2(dv.y(), dv.x());
       b.angles[2] = std::asin(std::clamp(dv.z(), -1.0, 1.0));
       b.axes.axes = dynamics::ThrustAxes::Vnb;
@@ -790,13 +852,33 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       if (!rnotes.empty()) {
         out.problem.constraints = refined_spec.constraints;
         out.members.back().points = refined_spec.points;
+        count_arcs(refined_spec.points, out.members.back());  // the same trajectory, cut
         out.members.back().repairs.insert(out.members.back().repairs.end(), rnotes.begin(),
                                           rnotes.end());
       }
     }
     auto guess = out.members.back().points;
     const auto engine = dynamics::cr3bp_engine(o.system, next, isp, o.mass_kg, o.g0_mps2);
-    auto notes = predict_thrust_step(guess, engine, co.split_fill, o.initial_gamma, *prop);
+    std::vector<std::string> notes;
+    // The secant predictor from the last two thrust members where their discretization is the
+    // same (no refinement in between), else the impulse predictor.
+    std::optional<std::vector<PatchPoint>> secant;
+    const std::size_t nm = out.members.size();
+    if (co.secant_predictor && nm >= 2 && out.members[nm - 2].isp_s == isp &&
+        out.members[nm - 2].thrust_n > thrust &&
+        same_discretization(out.members[nm - 1].points, out.members[nm - 2].points)) {
+      secant = secant_prediction(out.members[nm - 1].points, out.members[nm - 2].points,
+                                 std::log(out.members[nm - 2].thrust_n), std::log(thrust),
+                                 std::log(next), co.split_fill);
+    }
+    if (secant) {
+      guess = std::move(*secant);
+      for (auto& p : guess) {
+        if (p.burn) p.burn->engine_parameters = engine;
+      }
+    } else {
+      notes = predict_thrust_step(guess, engine, co.split_fill, o.initial_gamma, *prop);
+    }
     if (attempt(next, isp, notes, guess)) {
       thrust = next;
       step = std::min(co.largest_step, step * 1.5);
@@ -825,6 +907,7 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
     }
     out.problem.constraints = refined_spec.constraints;
     out.members.back().points = refined_spec.points;
+    count_arcs(refined_spec.points, out.members.back());
     out.members.back().repairs.insert(out.members.back().repairs.end(), rnotes.begin(),
                                       rnotes.end());
     ++refinements;

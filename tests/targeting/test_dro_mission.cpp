@@ -219,6 +219,28 @@ TEST(DroMission, ContinuationStepsIspAndThrustDown) {
             m.finite.constraints.size() - 2);
 }
 
+// The secant predictor (the last two members extrapolated in ln T_max) is the better guess: down
+// to 250 N (step control as usual) the continuation needs fewer solves (members and failed
+// attempts) than with the impulse-keeping predictor alone (29 against 34 when measured).
+TEST(DroMission, SecantPredictorNeedsFewerSolves) {
+  const auto& m = mission();
+  ASSERT_EQ(m.solved.solved.result.status, tk::SolveStatus::Converged);
+  DroContinuationOptions co;
+  co.isp_s = {500, 1000, 1500, 2000, 2500, 3000};
+  co.thrust_milestone_n = 250.0;
+  co.thrust_floor_n = 250.0;
+  const auto solves = [&](bool secant) {
+    DroContinuationOptions c = co;
+    c.secant_predictor = secant;
+    const auto f = continue_dro_mission(m.o, m.finite, m.solved.solved.points, c);
+    EXPECT_TRUE(f.reached_milestone) << f.stop_reason;
+    int n = 0;
+    for (const auto& mem : f.members) n += 1 + mem.failed_attempts;
+    return n;
+  };
+  EXPECT_LT(solves(true), solves(false));
+}
+
 TEST(DroMission, InvalidOptionsAreNamed) {
   DroMissionOptions o;
   o.dro_x_km = 100.0;  // inside the Moon

@@ -110,13 +110,14 @@ void set_dro_engine(const DroMissionOptions& options, double thrust_n, double is
 
 /// Thrust and Isp continuation of the finite-burn mission (York & Howell, "Thrust Parameter
 /// Continuation", then past it): Isp steps at the mission's thrust, then T_max lowered with
-/// automatic step control. Before each solve a predictor keeps each burn's impulse T·Δt (the
-/// same ΔV) at the new T_max: it raises γ where the new T_max allows, lengthens the burns, turns
-/// a split arc whose burn would pass `split_fill` of its arc into a thrust arc and carries the
-/// rest of the burn into the next arc (coast -> split -> thrust). A step that does not converge
-/// within `max_iterations` is halved. Before each step the burns' arcs are refined by exact
-/// patch-point insertion: a split arc whose burn passes half its arc is cut at the burn end (a
-/// thrust arc and a coast arc), a burn over which the velocity turns by more than
+/// automatic step control. Before each solve the secant predictor extrapolates the last two
+/// members in ln T_max where they share a discretization; otherwise a predictor keeps each burn's
+/// impulse T·Δt (the same ΔV) at the new T_max: it raises γ where the new T_max allows, lengthens
+/// the burns, turns a split arc whose burn would pass `split_fill` of its arc into a thrust arc and
+/// carries the rest of the burn into the next arc (coast -> split -> thrust). A step that does not
+/// converge within `max_iterations` is halved. Before each step the burns' arcs are refined by
+/// exact patch-point insertion: a split arc whose burn passes half its arc is cut at the burn end
+/// (a thrust arc and a coast arc), a burn over which the velocity turns by more than
 /// `max_burn_turn_deg` is halved (two arcs, two directions). Below `smallest_step` every burn is
 /// halved and the step retried, up to `max_refinements` times; then the continuation stops and
 /// says why.
@@ -148,6 +149,10 @@ struct DroContinuationOptions {
   /// Shortest arc a cut may leave inside a burn [h] (a thrust arc varies only its angles in
   /// Level I: a short one cannot take up a position error).
   double min_burn_arc_hours = 2.0;
+  /// Predict each thrust member by extrapolating the last two members linearly in ln T_max
+  /// (every patch point and burn variable), where both have the same discretization; else (and
+  /// when false) by the impulse-keeping predictor.
+  bool secant_predictor = true;
   int max_members = 300;
   int max_patch_points = 200;
 };
