@@ -13,7 +13,8 @@ point (their Fig 8); history.png, the constraint norm per iteration of both re-t
 EM-1-like DRO mission (York & Howell, case dro_mission): mission.png, the finite-burn answer in
 the rotating frame with the burns in red and their names, the impulsive reference dashed, the
 DRO, the Earth and the Moon, and a close-up of the Moon (their Fig 10); with a continuation,
-family.png, the family's trajectories coloured by T_max, and family_propellant.png, the
+family.png, the family's trajectories coloured by T_max, family_milestone.png, the member at the
+milestone thrust with its thrust arcs (the paper's Fig 11 at 75 N), and family_propellant.png, the
 propellant against T_max (log axis) with the Isp steps marked.
 
 Optimized impulsive plans (block `optimization.primer`): primer.png, Lawden's primer-vector
@@ -52,6 +53,12 @@ def runs_of(flags):
     if cur:
         runs.append(cur)
     return runs
+
+
+def milestone_member(members, milestone_n):
+    """The family member nearest the milestone thrust (in ln T_max) at the last member's Isp."""
+    same_isp = [m for m in members if m["isp_s"] == members[-1]["isp_s"]]
+    return min(same_isp, key=lambda m: abs(math.log(m["thrust_N"] / milestone_n)))
 
 
 def draw_l1_l2(ax, mu, l_km):
@@ -261,6 +268,38 @@ def plot_dro(d, res, block):
         ax.set_title(f"{name}: thrust continuation at Isp {mem[-1]['isp_s']:.0f} s, "
                      f"{max(thrusts):.0f} N down to {min(thrusts):.4g} N")
         out = pl.save_figure(fig, os.path.join(d, "family.png"))
+        written.append(out)
+
+        # The Fig 11 analogue: the member at the milestone thrust (the one nearest it at the
+        # family's Isp), thrust arcs in red on the coasts, whole and around the Moon.
+        at = milestone_member(mem, cont.get("milestone_N", 75.0))
+        path = at["path"]
+        thr = path.get("thrusting", [False] * len(path["x_km"]))
+        fig, axes = plt.subplots(1, 2, figsize=(15, 6.5))
+        for ax in axes:
+            x, y = path["x_km"], path["y_km"]
+            ax.plot(x, y, lw=0.8, color="tab:blue", label="coast")
+            for k, r in enumerate(runs_of([f > 0 for f in thr])):
+                lo = max(r[0] - 1, 0)
+                ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=2.0, color="tab:red",
+                        label="thrust" if k == 0 else None)
+            ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
+            ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
+            draw_l1_l2(ax, mu, l_km)
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.grid(True, lw=0.3)
+            ax.set_xlabel("x [km], rotating frame, barycentric")
+            ax.set_ylabel("y [km]")
+        axes[0].add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
+        axes[0].annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
+        axes[0].legend(fontsize=8, loc="lower left")
+        axes[0].set_title(f"{name}: member at T_max {at['thrust_N']:.4g} N, Isp "
+                          f"{at['isp_s']:.0f} s\n{at['coast_arcs']} coast, {at['split_arcs']} split, "
+                          f"{at['thrust_arcs']} thrust arcs; propellant {at['propellant_kg']:.0f} kg")
+        axes[1].set_xlim(moon_x - 120000, moon_x + 120000)
+        axes[1].set_ylim(-120000, 120000)
+        axes[1].set_title("around the Moon")
+        out = pl.save_figure(fig, os.path.join(d, "family_milestone.png"))
         written.append(out)
 
         fig, ax = plt.subplots(figsize=(8, 5))

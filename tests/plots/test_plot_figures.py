@@ -360,3 +360,33 @@ def test_suptitle_is_not_drawn_over_the_first_panel(tmp_path):
     views = plot.trajectory_views(result("two_level_targeter", {"central_body": "earth"}),
                                   tei_cols())
     assert suptitle_overlaps(plot.draw_trajectory, str(tmp_path), "t", "converged", views) == []
+
+
+def test_dro_family_draws_the_milestone_member_with_its_thrust_arcs(tmp_path):
+    # three members at Isp 3000 s; the one at the 75 N milestone is drawn, its thrust run in red
+    def member(t, thrusting):
+        n = len(thrusting)
+        return {"thrust_N": t, "isp_s": 3000.0, "propellant_kg": 2500.0, "coast_arcs": 17,
+                "split_arcs": 1, "thrust_arcs": 9, "iterations": 3,
+                "path": {"x_km": [300000.0 + 1000.0 * i for i in range(n)],
+                         "y_km": [50.0 * i for i in range(n)], "thrusting": thrusting}}
+    flags = [0, 0, 1, 1, 1, 0, 0, 0]
+    block = {"system": {"mu": MU, "length_km": L_M / 1e3},
+             "continuation": {"milestone_N": 75.0, "reached_milestone": True,
+                              "lowest_thrust_N": 60.0,
+                              "members": [member(200.0, [0] * 8), member(75.0, flags),
+                                          member(60.0, [0] * 8)]}}
+    res = result("two_level_targeter", block)
+    written = targeter.plot_dro(str(tmp_path), res, block)
+    assert str(tmp_path / "family_milestone.png") in written
+    assert (tmp_path / "family_milestone.png").stat().st_size > 0
+
+
+def test_dro_milestone_member_is_the_nearest_in_log_thrust_at_the_last_isp():
+    def m(t, isp=3000.0):
+        return {"thrust_N": t, "isp_s": isp}
+    assert targeter.milestone_member([m(200.0), m(75.0), m(60.0)], 75.0)["thrust_N"] == 75.0
+    # ln(80/75) = 0.065 > ln(75/72) = 0.041
+    assert targeter.milestone_member([m(80.0), m(72.0)], 75.0)["thrust_N"] == 72.0
+    # an Isp step at 75 N is not the thrust family's member
+    assert targeter.milestone_member([m(75.0, 316.0), m(90.0), m(50.0)], 75.0)["thrust_N"] == 90.0
