@@ -180,6 +180,25 @@ def plot_dro(d, res, block):
     imp = block.get("impulsive", {})
     written = []
 
+    def draw_path_with_burns(ax, p, coast_label, burn_label, lw, burn_lw):
+        x, y = p["x_km"], p["y_km"]
+        on = p.get("thrusting", [0] * len(x))
+        ax.plot(x, y, lw=lw, color="tab:blue", label=coast_label)
+        for k, r in enumerate(runs_of([f > 0 for f in on])):
+            lo = max(r[0] - 1, 0)
+            ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=burn_lw, color="tab:red",
+                    label=burn_label if k == 0 else None)
+
+    def draw_bodies(ax, zoom):
+        ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
+        if not zoom:
+            ax.add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
+            ax.annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
+        ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
+        draw_l1_l2(ax, mu, l_km)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(True, lw=0.3)
+
     def draw(ax, zoom):
         dro = block.get("dro", {}).get("path")
         if dro:
@@ -189,20 +208,8 @@ def plot_dro(d, res, block):
             ax.plot(ip["x_km"], ip["y_km"], lw=0.8, ls="--", color="0.5", label="impulsive reference")
         p = fin.get("path")
         if p:
-            x, y, on = p["x_km"], p["y_km"], p["thrusting"]
-            ax.plot(x, y, lw=1.0, color="tab:blue", label="finite-burn mission (coast)")
-            for k, r in enumerate(runs_of([f > 0 for f in on])):
-                lo = max(r[0] - 1, 0)
-                ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=3.0, color="tab:red",
-                        label="burn" if k == 0 else None)
-        ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
-        if not zoom:
-            ax.add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
-            ax.annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
-        ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
-        draw_l1_l2(ax, mu, l_km)
-        ax.set_aspect("equal", adjustable="datalim")
-        ax.grid(True, lw=0.3)
+            draw_path_with_burns(ax, p, "finite-burn mission (coast)", "burn", 1.0, 3.0)
+        draw_bodies(ax, zoom)
         ax.set_xlabel("x [km], rotating frame, barycentric")
         ax.set_ylabel("y [km]")
 
@@ -273,25 +280,12 @@ def plot_dro(d, res, block):
         # The Fig 11 analogue: the member at the milestone thrust (the one nearest it at the
         # family's Isp), thrust arcs in red on the coasts, whole and around the Moon.
         at = milestone_member(mem, cont.get("milestone_N", 75.0))
-        path = at["path"]
-        thr = path.get("thrusting", [False] * len(path["x_km"]))
         fig, axes = plt.subplots(1, 2, figsize=(15, 6.5))
-        for ax in axes:
-            x, y = path["x_km"], path["y_km"]
-            ax.plot(x, y, lw=0.8, color="tab:blue", label="coast")
-            for k, r in enumerate(runs_of([f > 0 for f in thr])):
-                lo = max(r[0] - 1, 0)
-                ax.plot(x[lo:r[-1] + 1], y[lo:r[-1] + 1], lw=2.0, color="tab:red",
-                        label="thrust" if k == 0 else None)
-            ax.add_patch(plt.Circle((moon_x, 0), 1737.4, color="0.6", zorder=3))
-            ax.annotate("Moon", (moon_x, 0), textcoords="offset points", xytext=(6, -12))
-            draw_l1_l2(ax, mu, l_km)
-            ax.set_aspect("equal", adjustable="datalim")
-            ax.grid(True, lw=0.3)
+        for k, ax in enumerate(axes):
+            draw_path_with_burns(ax, at["path"], "coast", "thrust", 0.8, 2.0)
+            draw_bodies(ax, zoom=k == 1)
             ax.set_xlabel("x [km], rotating frame, barycentric")
             ax.set_ylabel("y [km]")
-        axes[0].add_patch(plt.Circle((earth_x, 0), 6378.1, color="tab:blue", alpha=0.5, zorder=3))
-        axes[0].annotate("Earth", (earth_x, 0), textcoords="offset points", xytext=(6, 6))
         axes[0].legend(fontsize=8, loc="lower left")
         axes[0].set_title(f"{name}: member at T_max {at['thrust_N']:.4g} N, Isp "
                           f"{at['isp_s']:.0f} s\n{at['coast_arcs']} coast, {at['split_arcs']} split, "
