@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 
 #include "targetkit/core/error.hpp"
@@ -181,16 +182,16 @@ void write_sweep_csv(const std::string& path, const SweepSpec& spec,
   std::ofstream f(path);
   if (!f) throw Error(fmt::format("cannot write '{}'", path));
   std::string head = "point";
-  for (const auto& a : spec.axes) head += "," + csv_field(a);
+  for (const auto& a : spec.axes) fmt::format_to(std::back_inserter(head), ",{}", csv_field(a));
   head += ",status,exit_code,iterations,total_dv_mps,wall_time_s";
-  for (const auto& c : spec.columns) head += "," + csv_field(c);
+  for (const auto& c : spec.columns) fmt::format_to(std::back_inserter(head), ",{}", csv_field(c));
   f << head << ",message\n";
   for (const auto& r : rows) {
     std::string line = std::to_string(r.index);
-    for (const auto& v : r.values) line += "," + csv_field(v);
+    for (const auto& v : r.values) fmt::format_to(std::back_inserter(line), ",{}", csv_field(v));
     line += fmt::format(",{},{},{},{},{:.3f}", csv_field(r.status), r.exit_code, r.iterations,
                         number_text(r.total_dv_mps), r.wall_time_s);
-    for (const auto& c : r.columns) line += "," + csv_field(c);
+    for (const auto& c : r.columns) fmt::format_to(std::back_inserter(line), ",{}", csv_field(c));
     f << line << "," << csv_field(r.message) << "\n";
   }
   if (!f) throw Error(fmt::format("cannot write '{}'", path));
