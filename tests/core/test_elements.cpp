@@ -308,8 +308,9 @@ TEST(Entry, JacobianMatchesCentralDifferences) {
   }
 }
 
-// inclination_rad: the angle of r x v from z, prograde, polar and retrograde, and 0 for a
-// rectilinear state; cartesian_to_keplerian reports the same angle.
+// inclination_rad: the angle of r x v from z (i = acos(h_z / |h|), Vallado, Fundamentals of
+// Astrodynamics and Applications, 4th ed., Algorithm 9), prograde, polar and retrograde, and 0
+// for a rectilinear state; cartesian_to_keplerian reports the same angle.
 TEST(Elements, InclinationOfTheAngularMomentum) {
   Vec6 x;
   x << 7000e3, 0.0, 0.0, 0.0, 7500.0 * std::cos(0.3), 7500.0 * std::sin(0.3);
