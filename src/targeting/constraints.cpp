@@ -408,14 +408,12 @@ void ArcMinimumAltitude::validate(const std::vector<PatchPoint>& points) const {
     throw InputError(fmt::format("arc minimum altitude: arc must be in [0, {}], got {}",
                                  static_cast<int>(points.size()) - 2, arc_));
   }
-  if (points[static_cast<std::size_t>(arc_)].burn) {
-    throw InputError(fmt::format("arc minimum altitude: arc {} starts with a burn", arc_));
-  }
 }
 
 ArcMinimumAltitude::Closest ArcMinimumAltitude::closest(const std::vector<PatchPoint>& points,
                                                         bool with_partials) const {
   const auto& p = points[static_cast<std::size_t>(arc_)];
+  if (p.burn) return closest_on_burn_arc(points, with_partials);
   const auto& q = points[static_cast<std::size_t>(arc_) + 1];
   const Vec6 x0 = make_state(p.r, p.v_plus);
   auto rel = [this](double t, const Vec6& x) { return Vec6(x - body_.state_at(t)); };
@@ -478,6 +476,102 @@ ArcMinimumAltitude::Closest ArcMinimumAltitude::closest(const std::vector<PatchP
     return out;
   }
   // No periapsis inside: the closer arc end.
+  return closest_arc_end(points, with_partials);
+}
+
+ArcMinimumAltitude::Closest ArcMinimumAltitude::closest_on_burn_arc(
+    const std::vector<PatchPoint>& points, bool with_partials) const {
+  const auto& p = points[static_cast<std::size_t>(arc_)];
+  const auto& q = points[static_cast<std::size_t>(arc_) + 1];
+  const Burn& burn = *p.burn;
+  const Vec6 x0 = make_state(p.r, p.v_plus);
+  const double t_burn_end = p.t + burn.duration;
+  auto rel = [this](double t, const Vec6& x) { return Vec6(x - body_.state_at(t)); };
+  // The arc flown from P_k to t: inside the burn a thrust arc of t - t_k, after it the split arc.
+  // Inside the burn t is first rounded to t_k + (t - t_k), the end of that thrust arc.
+  auto on_arc = [&](double t) { return t < t_burn_end ? p.t + (t - p.t) : t; };
+  auto fly = [&](double t, bool partials) {
+    if (t < t_burn_end) {
+      Burn piece = burn;
+      piece.duration = t - p.t;
+      return propagator_->propagate_burn(p.t, x0, p.mass, piece, p.t + piece.duration, partials);
+    }
+    return propagator_->propagate_burn(p.t, x0, p.mass, burn, t, partials);
+  };
+  auto g_at = [&](double t) {
+    const Vec6 d = rel(on_arc(t), fly(t, false).x);
+    return d.head<3>().dot(d.tail<3>());
+  };
+  constexpr int kSamples = 24;
+  const auto s = propagator_->sample_arc(p.t, x0, p.mass, &burn, q.t, kSamples);
+  std::size_t i_min = 0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (rel(s[i].t, s[i].x).head<3>().norm() < rel(s[i_min].t, s[i_min].x).head<3>().norm()) {
+      i_min = i;
+    }
+  }
+  Closest out;
+  const std::size_t lo = i_min == 0 ? 0 : i_min - 1;
+  const std::size_t hi = std::min(i_min + 1, s.size() - 1);
+  double ta = s[lo].t, tb = s[hi].t;
+  auto g_of_sample = [&](const ArcSample& a) {
+    const Vec6 d = rel(a.t, a.x);
+    return d.head<3>().dot(d.tail<3>());
+  };
+  double ga = g_of_sample(s[lo]), gb = g_of_sample(s[hi]);
+  if (ga < 0.0 && gb > 0.0) {
+    // Periapsis in (ta, tb): regula falsi with the Illinois modification (g is smooth across
+    // the burn end, where position and velocity are continuous), to 1e-6 s as the coast case.
+    int side = 0;
+    double t = ta;
+    for (int it = 0; it < 100 && tb - ta > 1e-6; ++it) {
+      double tn = (ta * gb - tb * ga) / (gb - ga);
+      if (!(tn > ta && tn < tb)) tn = 0.5 * (ta + tb);
+      const double g = g_at(tn);
+      const double step = std::abs(tn - t);
+      t = tn;
+      if (g == 0.0) break;
+      if (g < 0.0) {
+        ta = tn;
+        ga = g;
+        if (side == -1) gb *= 0.5;
+        side = -1;
+      } else {
+        tb = tn;
+        gb = g;
+        if (side == 1) ga *= 0.5;
+        side = 1;
+      }
+      if (step < 1e-6) break;
+    }
+    t = on_arc(t);
+    const ArcEnd e = fly(t, with_partials);
+    const Vec3 d = rel(t, e.x).head<3>();
+    out.rho = d.norm();
+    out.t = t;
+    if (with_partials) {
+      const Vec3 n = d / out.rho;
+      out.d_state.head<3>() = n.transpose() * e.stm7.block<3, 3>(0, 0);
+      out.d_state.segment<3>(3) = n.transpose() * e.stm7.block<3, 3>(0, 3);
+      out.d_burn(0) = n.dot(e.stm7.block<3, 1>(0, 6));
+      out.d_burn.segment<3>(1) = n.transpose() * e.burn_partials.block<3, 3>(0, 0);
+      // After the burn end the state at t* moves with Δt (the burn end's jump carried on);
+      // before it, it does not. Moving t_k at a fixed duration moves the burn end with it.
+      const double d_duration = t < t_burn_end ? 0.0 : n.dot(e.burn_partials.block<3, 1>(0, 3));
+      out.d_burn(4) = d_duration;
+      out.d_state(6) = -n.dot((e.stm7 * e.start_derivative).head<3>()) + d_duration;
+    }
+    return out;
+  }
+  // No periapsis inside: the closer arc end (as on a coast arc).
+  return closest_arc_end(points, with_partials);
+}
+
+ArcMinimumAltitude::Closest ArcMinimumAltitude::closest_arc_end(
+    const std::vector<PatchPoint>& points, bool with_partials) const {
+  const auto& p = points[static_cast<std::size_t>(arc_)];
+  const auto& q = points[static_cast<std::size_t>(arc_) + 1];
+  Closest out;
   const Vec3 dp = p.r - body_.state_at(p.t).head<3>();
   const Vec3 dq = q.r - body_.state_at(q.t).head<3>();
   const bool start = dp.norm() <= dq.norm();
@@ -514,6 +608,11 @@ void ArcMinimumAltitude::evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f
     u.block<1, 3>(0, c.layout.r(arc_)) = k * cl.d_state.head<3>();
     u.block<1, 3>(0, c.layout.v_plus(arc_)) = k * cl.d_state.segment<3>(3);
     u(0, c.layout.t(arc_)) = k * cl.d_state(6);
+    if (c.layout.has_burn(arc_)) {
+      u(0, c.layout.m_plus(arc_)) = k * cl.d_burn(0);
+      u.block<1, 3>(0, c.layout.burn_direction(arc_)) = k * cl.d_burn.segment<3>(1);
+      u(0, c.layout.burn_duration(arc_)) = k * cl.d_burn(4);
+    }
   } else {
     u.block<1, 3>(0, c.layout.r(cl.end_point)) = k * cl.d_state.head<3>();
     u(0, c.layout.t(cl.end_point)) = k * cl.d_state(6);

@@ -70,20 +70,28 @@ std::vector<PatchPoint> respread_coast_points(const ArcPropagator& propagator,
   int a = 0;
   for (int b = 1; b < n; ++b) {
     if (!anchor(b)) continue;
-    bool movable = b - a >= 2 && !points[static_cast<std::size_t>(a)].burn;
+    const auto& first = points[static_cast<std::size_t>(a)];
+    const double ta = first.t;
+    const double tb = points[static_cast<std::size_t>(b)].t;
+    // After a burn anchor the run is spread over the coast after the burn end: the first new
+    // epoch must come after it.
+    bool movable =
+        b - a >= 2 && (!first.burn || (!first.burn->whole_arc &&
+                                       ta + (tb - ta) / (b - a) > ta + first.burn->duration));
     for (int i = a + 1; i < b; ++i) {
       const auto& p = points[static_cast<std::size_t>(i)];
       movable = movable && p.free_position[0] && p.free_position[1] && p.free_position[2];
     }
     if (movable) {
-      const double ta = points[static_cast<std::size_t>(a)].t;
-      const double tb = points[static_cast<std::size_t>(b)].t;
       for (int i = a + 1; i < b; ++i) {
         const double t = ta + (tb - ta) * (i - a) / (b - a);
         int j = a;
         while (j + 1 < b && points[static_cast<std::size_t>(j + 1)].t <= t) ++j;
         const auto& from = points[static_cast<std::size_t>(j)];
-        const ArcEnd end = propagator.propagate(from.t, make_state(from.r, from.v_plus), t, false);
+        const ArcEnd end =
+            from.burn ? propagator.propagate_burn(from.t, make_state(from.r, from.v_plus),
+                                                  from.mass, *from.burn, t, false)
+                      : propagator.propagate(from.t, make_state(from.r, from.v_plus), t, false);
         auto& p = out[static_cast<std::size_t>(i)];
         p.t = t;
         p.r = end.x.head<3>();

@@ -27,6 +27,26 @@ inline TeiMission orion_mission() {
   return m;
 }
 
+/// The auxiliary-engine case of sec. IV.C (scenarios/orion-tei-finite-aux.yaml): every burn on
+/// the 4448 N, 309 s engines (g0 9.81, ERRATA.md), thrust continuation in 4 steps from the main
+/// engine, ΔV-sum limit 1.50 km/s, propellant budget 8063.65 kg, velocity tolerance 1e-5 m/s.
+inline TeiMission orion_aux_mission() {
+  TeiMission m = orion_mission();
+  TeiFiniteBurns fb;
+  const TeiEngine aux{"auxiliary", 4448.0, 309.0, 9.81};
+  fb.engines = {aux, aux, aux};
+  fb.placement = 0.5;
+  fb.margin_s = 60.0;
+  fb.continuation_steps = 4;
+  fb.continuation_engine = TeiEngine{"main", 33361.6621, 326.0, 9.81};
+  m.finite = fb;
+  m.max_delta_v_sum_mps = 1500.0;
+  m.propellant_budget_kg = 8063.65;
+  m.targeter.velocity_tolerance = 1e-5;
+  m.reflight = false;
+  return m;
+}
+
 /// The optimization settings of scenarios/orion-tei-impulsive-optimal.yaml (use with a 300 s
 /// ephemeris cache; docs/methods-optimization.md, "Status").
 inline TrajectoryOptimizationOptions orion_optimum_options() {

@@ -42,6 +42,17 @@ const Chain& impulsive_chain() {
   return c;
 }
 
+// The auxiliary-engine chain (sec. IV.C): impulsive, thrust continuation, finite plan.
+const Chain& aux_chain() {
+  static const Chain c = [] {
+    Chain out{build_tei_problem(test::orion_aux_mission(), std::make_shared<AnalyticEphemeris>()),
+              {}};
+    out.stages = solve_tei(out.pb);
+    return out;
+  }();
+  return c;
+}
+
 // The same problem with a tighter integrator (rel 1e-13) so that Level I noise stays far below
 // the finite-difference steps (as OrionTei.LevelTwoJacobianMatchesFiniteDifferences...).
 TeiProblem tight_problem() {
@@ -58,6 +69,32 @@ VecX check_steps(const TargeterNlp& nlp, const TrajectoryOptimizationOptions& op
     if (nlp.variable_scales()[j] == opts.time_scale) steps[j] = 1.0;
   }
   return steps;
+}
+
+// The objective and the scaled constraints stacked, [f; g](x), against central differences at
+// the NLP's start (shared checker).
+targetkit::test_support::DerivativeCheckReport check_nlp_at_start(
+    const TargeterNlp& nlp, const targetkit::test_support::DerivativeCheckOptions& o) {
+  const auto& e = nlp.evaluate(nlp.start());
+  if (!e.ok) throw NumericalError(e.message);
+  MatX analytic(1 + nlp.constraints(), nlp.variables());
+  analytic.row(0) = e.gradient.transpose();
+  analytic.bottomRows(nlp.constraints()) = e.jacobian;
+  auto fg = [&nlp](const VecX& x) {
+    const auto& ev = nlp.evaluate(x);
+    if (!ev.ok) throw NumericalError(ev.message);
+    VecX out(1 + ev.g.size());
+    out << ev.objective, ev.g;
+    return out;
+  };
+  return targetkit::test_support::check_jacobian(fg, nlp.start(), analytic, o);
+}
+
+// The largest Jacobian entry outside the NLP's sparsity structure (0 when it holds them all).
+double outside_structure(const TargeterNlp& nlp, const MatX& jacobian) {
+  MatX mask = MatX::Zero(nlp.constraints(), nlp.variables());
+  for (const auto& [i, j] : nlp.jacobian_structure()) mask(i, j) = 1.0;
+  return (jacobian.array() * (1.0 - mask.array())).abs().maxCoeff();
 }
 
 TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
@@ -81,32 +118,75 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   EXPECT_GE(interior, 1);  // the periapsis formula is checked, not only the arc-end one
   const TargeterNlp nlp(*targeter, c.stages.back().solved.points, opts);
   const VecX x0 = nlp.start();
-  const auto& e = nlp.evaluate(x0);
+  const auto e = nlp.evaluate(x0);  // a copy: the checker moves the cache
   ASSERT_TRUE(e.ok) << e.message;
   EXPECT_GT(nlp.jacobian_structure().size(), 0u);
   EXPECT_LT(nlp.jacobian_structure().size(),
             static_cast<std::size_t>(nlp.variables() * nlp.constraints()));
-  // Objective and scaled constraints stacked: [f; g](x).
-  MatX analytic(1 + nlp.constraints(), nlp.variables());
-  analytic.row(0) = e.gradient.transpose();
-  analytic.bottomRows(nlp.constraints()) = e.jacobian;
-  auto fg = [&nlp](const VecX& x) {
-    const auto& ev = nlp.evaluate(x);
-    if (!ev.ok) throw NumericalError(ev.message);
-    VecX out(1 + ev.g.size());
-    out << ev.objective, ev.g;
-    return out;
-  };
   targetkit::test_support::DerivativeCheckOptions o;
   o.steps = check_steps(nlp, opts);
   o.rel_tol = 1e-4;
   o.abs_tol = 1e-3;
-  const auto rep = targetkit::test_support::check_jacobian(fg, x0, analytic, o);
+  const auto rep = check_nlp_at_start(nlp, o);
   EXPECT_TRUE(rep.ok) << rep.text;
   // The structure holds every entry that is nonzero.
-  MatX mask = MatX::Zero(nlp.constraints(), nlp.variables());
-  for (const auto& [i, j] : nlp.jacobian_structure()) mask(i, j) = 1.0;
-  EXPECT_EQ((e.jacobian.array() * (1.0 - mask.array())).abs().maxCoeff(), 0.0);
+  EXPECT_EQ(outside_structure(nlp, e.jacobian), 0.0);
+}
+
+// The finite-burn NLP (auxiliary engines, sec. IV.C) at the targeter's converged finite plan:
+// the propellant objective and the scaled constraints, with the lunar minimum-altitude rows on
+// the burn arcs (their partials through the burn's mass, direction and duration and Level I's
+// V), against central differences (shared checker), with the coast epochs held as in the
+// shipped scenario.
+TEST(TrajectoryOptimization, FiniteBurnGradientsMatchFiniteDifferences) {
+  auto m = test::orion_aux_mission();
+  const TeiStage& finite = aux_chain().stages.back();
+  ASSERT_EQ(finite.solved.result.status, SolveStatus::Converged);
+  ASSERT_TRUE(finite.solved.points[2].burn.has_value());  // TEI-1
+  m.integrator.rel_tol = 1e-13;
+  m.integrator.abs_tol = 1e-9;
+  const TeiProblem tight = build_tei_problem(m, std::make_shared<AnalyticEphemeris>());
+  TeiStage stage = finite;
+  stage.targeter = std::make_shared<TwoLevelTargeter>(tight.propagator, finite.targeter->options());
+  for (const auto& c : finite.targeter->constraints()) stage.targeter->add_constraint(c);
+  TrajectoryOptimizationOptions opts;
+  opts.objective = OptimizationObjective::Propellant;
+  opts.fix_coast_epochs = true;
+  opts.level1_position_tolerance = 1e-3;
+  const auto targeter = tei_optimization_targeter(tight, stage, opts);
+  int burn_rows = 0;
+  const auto& p = finite.solved.points;
+  for (const auto& k : targeter->constraints()) {
+    if (dynamic_cast<const ArcMinimumAltitude*>(k.get()) == nullptr) continue;
+    for (std::size_t i = 0; i + 1 < p.size(); ++i) {
+      if (p[i].burn && k->name() == "min_altitude_arc_moon@" + std::to_string(i)) ++burn_rows;
+    }
+  }
+  EXPECT_EQ(burn_rows, 3);  // TEI-1, TEI-2, TEI-3: all start inside the sphere of influence
+  const TargeterNlp nlp(*targeter, finite.solved.points, opts);
+  const VecX x0 = nlp.start();
+  const auto e = nlp.evaluate(x0);  // a copy: the checker moves the cache
+  ASSERT_TRUE(e.ok) << e.message;
+  targetkit::test_support::DerivativeCheckOptions o;
+  // The velocity-continuity rows are divided by their 1e-5 m/s tolerance here (1e-3 m/s in the
+  // impulsive test), so Level I's 1e-3 m residuals weigh 100 times more in g: steps of 1 m and
+  // 1 s, and an absolute tolerance of 1e-2 (1e-7 m/s per metre on those rows).
+  o.steps = check_steps(nlp, opts);
+  for (int j = 0; j < nlp.variables(); ++j) {
+    if (nlp.variable_scales()[j] != opts.time_scale) o.steps[j] = 1.0;
+  }
+  o.rel_tol = 1e-4;
+  o.abs_tol = 1e-2;
+  const auto rep = check_nlp_at_start(nlp, o);
+  EXPECT_TRUE(rep.ok) << rep.text;
+  EXPECT_EQ(outside_structure(nlp, e.jacobian), 0.0);
+  // The burn-arc rows have entries (their partials reach the design through V).
+  for (int i = 0; i < nlp.constraints(); ++i) {
+    const auto& name = nlp.row_names()[static_cast<std::size_t>(i)];
+    if (name.rfind("min_altitude_arc_moon@2", 0) == 0) {
+      EXPECT_GT(e.jacobian.row(i).norm(), 0.0) << name;
+    }
+  }
 }
 
 // The smoothed objective Σ(√(|ΔV|² + ε²) − ε) with the coast epochs held: its gradient
@@ -202,6 +282,38 @@ TEST(TrajectoryOptimization, RespreadCoastPointsStayOnTheTrajectory) {
   }
   EXPECT_LT(worst, 0.05);
   EXPECT_NEAR(DeltaVSumLimit::delta_v_sum(out), DeltaVSumLimit::delta_v_sum(pts), 0.1);
+}
+
+// Re-spread on the auxiliary-engine plan: the coast points after a burn are spread over the
+// coast after the burn end, their states flown from the burn's start with the burn, so that the
+// trajectory (and the propellant) stays the same.
+TEST(TrajectoryOptimization, RespreadAfterABurnStaysOnTheTrajectory) {
+  const auto& st = aux_chain().stages.back();
+  ASSERT_EQ(st.solved.result.status, SolveStatus::Converged);
+  const auto& pts = st.solved.points;
+  auto out = respread_coast_points(st.targeter->propagator(), pts);
+  ASSERT_EQ(out.size(), pts.size());
+  int after_burn = 0;
+  for (std::size_t a = 0; a + 2 < pts.size(); ++a) {
+    if (!pts[a].burn) continue;
+    std::size_t b = a + 1;
+    while (b + 1 < pts.size() && !pts[b].burn) ++b;
+    const double h = (pts[b].t - pts[a].t) / static_cast<double>(b - a);
+    if (!(h > pts[a].burn->duration)) continue;
+    for (std::size_t i = a + 1; i < b; ++i) {
+      EXPECT_NEAR(out[i].t - pts[a].t, h * static_cast<double>(i - a), 1e-6) << pts[i].name;
+      if (std::abs(out[i].t - pts[i].t) > 60.0) ++after_burn;
+    }
+  }
+  EXPECT_GE(after_burn, 2);
+  const Level1Report l1 = st.targeter->level1(out);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  double worst = 0.0;
+  for (std::size_t i = 1; i + 1 < out.size(); ++i) {
+    if (!out[i].burn) worst = std::max(worst, delta_v(out[i]).norm());
+  }
+  EXPECT_LT(worst, 0.05);
+  EXPECT_NEAR(PropellantBudget::used(out), PropellantBudget::used(pts), 0.1);
 }
 
 // The Orion impulsive optimum (scenarios/orion-tei-impulsive-optimal.yaml's settings): coast
@@ -304,6 +416,89 @@ TEST(ArcMinimumAltitude, FindsTheKeplerPeriapsisAndItsPartials) {
   EXPECT_EQ(e.end_point, 0);
   EXPECT_NEAR(e.rho, after[0].r.norm(), 1e-9);
   EXPECT_GT(e.rho, rp + 1000.0);
+}
+
+// A burn arc (auxiliary-engine-like burn, 4448 N on 20 t) from before the periapsis of the same
+// lunar hyperbola, with the closest approach measured to a point moving at 300 m/s (so that the
+// epoch partial is not zero by symmetry): ρ and its partials with respect to the burn start's
+// state, epoch, mass, direction and duration against central differences of closest() itself
+// (shared checker), once with the closest approach after the burn end (the duration and the
+// moved burn end enter) and once inside the burn (they do not).
+TEST(ArcMinimumAltitude, BurnArcPartialsMatchFiniteDifferences) {
+  constexpr double kGm = constants::kGmMoon;
+  const double rp = constants::kMoonMeanRadius + 90e3;
+  const double vp = std::sqrt(2.0 * kGm / rp + 900.0 * 900.0);
+  Vec6 xp;
+  xp << rp, 0.0, 0.0, 0.0, vp * std::cos(0.3), vp * std::sin(0.3);
+  const double t_p = 1000.0;
+  propagation::IntegratorOptions io;
+  io.rel_tol = 1e-13;
+  io.abs_tol = 1e-9;
+  auto prop = std::make_shared<ModelArcPropagator<dynamics::TwoBody>>(dynamics::TwoBody(kGm), io,
+                                                                      "two-body Moon");
+  const Vec3 v_body(120.0, -250.0, 110.0);  // 300 m/s
+  BodyTrack body;
+  body.state = [v_body](double t) {
+    Vec6 x;
+    x << v_body * t, v_body;
+    return x;
+  };
+  const ArcMinimumAltitude row(0, prop, body, "moon", constants::kMoonMeanRadius, 80e3, rp,
+                               1.0 / rp);
+  for (const double duration : {600.0, 2500.0}) {
+    SCOPED_TRACE(duration);
+    std::vector<PatchPoint> pts(2);
+    const double t0 = t_p - 1500.0;
+    const Vec6 x0 = propagation::kepler_propagate(kGm, xp, t0 - t_p);
+    pts[0].t = t0;
+    pts[0].r = x0.head<3>();
+    pts[0].v_plus = pts[0].v_minus = x0.tail<3>();
+    pts[0].mass = 20000.0;
+    Burn b;
+    b.engine = "auxiliary";
+    b.engine_parameters = dynamics::EngineParameters::from_si(4448.0, 309.0, 9.81);
+    b.direction = Vec3(0.3, -1.0, 0.2).normalized();
+    b.duration = duration;
+    pts[0].burn = b;
+    const ArcEnd e1 = prop->propagate_burn(t0, x0, pts[0].mass, b, t0 + 5000.0, false);
+    pts[1].t = t0 + 5000.0;
+    pts[1].r = e1.x.head<3>();
+    pts[1].v_plus = pts[1].v_minus = e1.x.tail<3>();
+    const auto c = row.closest(pts, true);
+    ASSERT_EQ(c.end_point, -1);
+    EXPECT_EQ(c.t > t0 + duration, duration == 600.0);  // after the burn, then inside it
+    EXPECT_GT(c.rho, constants::kMoonMeanRadius);
+    // x = [r_0 (3), v_0 (3), t_0, m_0, u (3), Δt].
+    Eigen::VectorXd x(12);
+    x << pts[0].r, pts[0].v_plus, t0, pts[0].mass, b.direction, duration;
+    auto rho = [&](const Eigen::VectorXd& y) {
+      auto q = pts;
+      q[0].r = y.head<3>();
+      q[0].v_plus = y.segment<3>(3);
+      q[0].t = y[6];
+      q[0].mass = y[7];
+      q[0].burn->direction = y.segment<3>(8);
+      q[0].burn->duration = y[11];
+      Eigen::VectorXd out(1);
+      out << row.closest(q, false).rho;
+      return out;
+    };
+    MatX analytic(1, 12);
+    analytic << c.d_state, c.d_burn;
+    targetkit::test_support::DerivativeCheckOptions o;
+    o.steps = Eigen::VectorXd(12);
+    o.steps << 10.0, 10.0, 10.0, 0.01, 0.01, 0.01, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1.0;
+    o.rel_tol = 1e-5;
+    o.abs_tol = 1e-6;
+    const auto rep = targetkit::test_support::check_jacobian(rho, x, analytic, o);
+    EXPECT_TRUE(rep.ok) << rep.text;
+    EXPECT_GT(std::abs(c.d_state(6)), 1.0);  // the moving point: ρ changes with t_0
+    if (duration == 600.0) {
+      EXPECT_GT(std::abs(c.d_burn(4)), 1.0);
+    } else {
+      EXPECT_EQ(c.d_burn(4), 0.0);
+    }
+  }
 }
 
 // The slack rows become inequalities with the sign of dF/dψ: a MinimumAltitude row far from the

@@ -207,7 +207,7 @@ class MinimumAltitude final : public Constraint {
   double radius_, altitude_, scale_, tolerance_;
 };
 
-/// Minimum distance from a body along a whole coast arc, P_k to P_{k+1}, with a slack:
+/// Minimum distance from a body along a whole arc (coast or burn), P_k to P_{k+1}, with a slack:
 /// F = (ρ² - r_min² - ψ²) / (2 scale²), ρ = min over [t_k, t_{k+1}] of |r(t) - r_b(t)| (the form
 /// of MinimumAltitude, York & Howell eq. 35, with the arc's closest approach for |r_k - r_b|).
 /// The arc is propagated from [r_k; v_k^+] at t_k. Closest approach at an interior periapsis t*
@@ -215,10 +215,16 @@ class MinimumAltitude final : public Constraint {
 /// envelope theorem dρ = ρ̂ᵀ (Φ_rr δr_k + Φ_rv δv_k^+ - (Φ f(t_k, x_k^+))_r δt_k) with Φ = Φ(t*,
 /// t_k) (no t* term); at an arc end j: dρ = ρ̂ᵀ (δr_j - v_b δt_j). Patch-point rows miss what
 /// an arc does between its points (a departure hyperbola whose periapsis lies after the impulse).
+/// A burn arc (split or thrust arc from P_k) is flown with its burn from [r_k; v_k^+; m_k^+]; its
+/// periapsis is located by safeguarded regula falsi on the same function (the thrust
+/// acceleration is not needed), and with s = [r; v; m] and Φ₇ = ds(t*)/ds(t_k):
+/// dρ = ρ̂ᵀ (Φ₇ δs_k + G δc + (t* > T) (g_Δt δΔt + g_Δt δt_k) - (Φ₇ ṡ(t_k))_r δt_k), G the
+/// control columns and g_Δt the duration column of ArcEnd::burn_partials at t* (T = t_k + Δt, the
+/// burn end; before it the state at t* does not depend on Δt).
 class ArcMinimumAltitude final : public Constraint {
  public:
-  /// @param arc index k of the arc's first point (the arc must be a coast arc)
-  /// @param propagator the targeter's propagator (the arcs are flown with it)
+  /// @param arc index k of the arc's first point (a coast or a burn arc)
+  /// @param propagator the targeter's propagator (the arcs are flown with it, burns included)
   /// @throws InputError as MinimumAltitude, or for a null propagator.
   ArcMinimumAltitude(int arc, std::shared_ptr<const ArcPropagator> propagator, BodyTrack body,
                      std::string body_name, double body_radius, double min_altitude, double scale,
@@ -236,11 +242,13 @@ class ArcMinimumAltitude final : public Constraint {
   [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
 
   /// The arc's closest approach: distance ρ, time t*, and dρ/d[r_k; v_k^+; t_k] (interior) or
-  /// dρ/d[r_j; t_j] at the end j (`end_point` = k or k + 1; -1 for an interior periapsis).
+  /// dρ/d[r_j; t_j] at the end j (`end_point` = k or k + 1; -1 for an interior periapsis); on a
+  /// burn arc with an interior periapsis also dρ/d[m_k^+; controls (3); duration] (`d_burn`).
   struct Closest {
     double rho = 0.0, t = 0.0;
     int end_point = -1;
     Eigen::Matrix<double, 1, 7> d_state = Eigen::Matrix<double, 1, 7>::Zero();
+    Eigen::Matrix<double, 1, 5> d_burn = Eigen::Matrix<double, 1, 5>::Zero();
   };
   [[nodiscard]] Closest closest(const std::vector<PatchPoint>& points, bool with_partials) const;
 
@@ -250,6 +258,10 @@ class ArcMinimumAltitude final : public Constraint {
   BodyTrack body_;
   std::string body_name_;
   double radius_, altitude_, scale_, tolerance_;
+  [[nodiscard]] Closest closest_on_burn_arc(const std::vector<PatchPoint>& points,
+                                            bool with_partials) const;
+  [[nodiscard]] Closest closest_arc_end(const std::vector<PatchPoint>& points,
+                                        bool with_partials) const;
 };
 
 }  // namespace targetkit::targeting

@@ -78,9 +78,11 @@ struct TrajectoryOptimizationOptions {
 
 /// The coast points between consecutive anchors (the first and last points, maneuvers, burns,
 /// held epochs) moved to equally spaced epochs between their anchors, each state propagated
-/// from the latest original point at or before its new epoch (so the points stay on the
-/// Level-I-converged trajectory, up to its continuity residuals). Runs next to a burn, or with a
-/// held position component, are left as they are. @throws NumericalError if a propagation fails.
+/// from the latest original point at or before its new epoch, with its burn if it has one (so the
+/// points stay on the Level-I-converged trajectory, up to its continuity residuals). Runs that
+/// start with a thrust arc, or whose first new epoch would fall inside the burn that starts the
+/// run, or with a held position component, are left as they are. @throws NumericalError if a
+/// propagation fails.
 std::vector<PatchPoint> respread_coast_points(const ArcPropagator& propagator,
                                               const std::vector<PatchPoint>& points);
 

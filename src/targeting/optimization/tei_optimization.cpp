@@ -28,7 +28,6 @@ std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
   for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
     const auto& p = pts[k];
     if (!p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
-    if (p.burn) continue;
     if ((p.r - problem.moon.state_at(p.t).head<3>()).norm() > kLunarSphereOfInfluence) continue;
     // Row F = (ρ² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
     targeter->add_constraint(std::make_shared<ArcMinimumAltitude>(
