@@ -73,14 +73,14 @@ solver:
   weighting: local_lyapunov  # York & Howell eq. 40-41 (minimum_norm: plain eq. 37 with W = I)
 reflight: false               # the optimized plan is re-flown on the uncached ephemeris anyway
 optimization:                 # docs/methods-optimization.md, "Scenario block"
-  objective: propellant       # at one Isp for all burns the same optimum as the ΔV sum
+  objective: propellant       # one Isp for all burns: the same optimum as the ΔV sum
   max_iterations: 1000        # per Ipopt solve
-  tolerance: 1.0e-4
-  dual_tolerance: 1.0e-4
-  constraint_tolerance: 0.1
-  fix_coast_epochs: true
-  epoch_separation_s: 600
-  respreads: 5
-  min_lunar_altitude_km: 90
+  tolerance: 1.0e-4           # Ipopt tol (scaled overall NLP error)
+  dual_tolerance: 1.0e-4      # kg per km and per s
+  constraint_tolerance: 0.1   # of each targeter tolerance
+  fix_coast_epochs: true      # coast-point epochs are null directions: held
+  epoch_separation_s: 600     # burn epochs >= 10 min from their held neighbours
+  respreads: 5                # a burn epoch at its bound: re-spread the coast points, again
+  min_lunar_altitude_km: 90   # on every free arc near the Moon, burn arcs included
 output:
   samples_per_arc: 40

@@ -512,6 +512,56 @@ TEST_F(CliTest, FiniteBurnResultIsConsistent) {
   EXPECT_LE(thrust_time, burn_time * (1.0 + 1e-9));
 }
 
+// The auxiliary-engine optimization through the command (issue #14): targeter chain, then Ipopt
+// on its discretization, from one file. Expected: Ipopt's own success, a plan cheaper than the
+// feasible one of the same run, each burn's propellant ṁ Δt and rocket-equation ΔV on the
+// scenario's auxiliary engine (4448 N, 309 s, g0 9.81; sec. IV), the sums inside the 8063.65 kg
+// budget, and the independent re-flight within the issue's 10 m / 1e-3 deg at entry and above
+// the 90 km lunar limit.
+TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargets) {
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux-optimal.yaml";
+  const auto out = dir_ / "auxopt";
+  const auto o = run_cli({"run", scenario, "--out", out.string()});
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(out / "result.json");
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("status"), "converged");
+  const auto& t = j.at("two_level_targeter");
+  const auto& opt = t.at("optimization");
+  EXPECT_EQ(opt.at("ipopt_status"), "Solve_Succeeded");
+  EXPECT_EQ(opt.at("objective"), "propellant_kg");
+  EXPECT_LT(opt.at("optimal").get<double>(), opt.at("feasible").get<double>());
+  EXPECT_LT(opt.at("optimal_delta_v_sum_mps").get<double>(),
+            opt.at("feasible_delta_v_sum_mps").get<double>());
+  EXPECT_LE(opt.at("constraint_violation_of_tolerance").get<double>(), 0.1);
+  EXPECT_EQ(t.at("stages").back().at("name"), "optimized");
+  const double thrust = 4448.0, c = 309.0 * 9.81;
+  double mass = 20339.9, dv_sum = 0.0, prop_sum = 0.0;
+  ASSERT_EQ(t.at("maneuvers").size(), 3u);
+  for (const auto& m : t.at("maneuvers")) {
+    const double dt = m.at("duration_s").get<double>();
+    const double prop = m.at("propellant_kg").get<double>();
+    const double dv = m.at("delta_v_mps").get<double>();
+    EXPECT_EQ(m.at("engine"), "auxiliary");
+    EXPECT_NEAR(prop, thrust / c * dt, 1e-9 * prop) << m.at("name");
+    EXPECT_NEAR(dv, c * std::log(mass / (mass - prop)), 1e-9 * dv) << m.at("name");
+    mass -= prop;
+    dv_sum += dv;
+    prop_sum += prop;
+  }
+  EXPECT_NEAR(t.at("delta_v_sum_mps").get<double>(), dv_sum, 1e-9 * dv_sum);
+  EXPECT_NEAR(opt.at("optimal").get<double>(), prop_sum, 1e-6 * prop_sum);
+  EXPECT_LE(prop_sum, 8063.65);
+  const auto& f = t.at("stages").back().at("reflight");
+  EXPECT_LE(std::abs(f.at("altitude_error_m").get<double>()), 10.0);
+  EXPECT_LE(std::abs(f.at("longitude_error_deg").get<double>()), 1e-3);
+  EXPECT_LE(std::abs(f.at("azimuth_error_deg").get<double>()), 1e-3);
+  EXPECT_LE(std::abs(f.at("flight_path_angle_error_deg").get<double>()), 1e-3);
+  EXPECT_NEAR(f.at("final_mass_kg").get<double>(), 20339.9 - prop_sum, 1e-3);
+  EXPECT_GE(opt.at("reflight_min_lunar_altitude_km").get<double>(), 90.0 - 0.01);
+}
+
 // A propellant budget below what the plan needs: `infeasible`, exit 1, and the message names the
 // budget and the shortfall (issue 11, build item 4).
 TEST_F(CliTest, PropellantBudgetShortfallIsInfeasible) {
