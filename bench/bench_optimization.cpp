@@ -3,12 +3,14 @@
 // NLP evaluation (Level I re-converged at a moved point, Level II rows and DF = U V, the lunar
 // arc minimum-altitude rows, the ΣΔV gradient), and the converged optimization with the
 // settings of scenarios/orion-tei-impulsive-optimal.yaml (coast epochs held, epoch bounds,
-// re-spreads) including the targeter check, the re-flight and the primer.
+// re-spreads) including the targeter check, the re-flight and the primer; the finite-burn
+// optimizations on the auxiliary and main engines (sec. IV.B-C).
 // Run on one core: taskset -c 0 ./bench_optimization
 #include <benchmark/benchmark.h>
 
 #include "../tests/targeting/orion_mission.hpp"
 #include "targetkit/ephemeris/analytic_ephemeris.hpp"
+#include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/optimization/tei_optimization.hpp"
 #include "targetkit/targeting/tei.hpp"
 #include "targetkit/targeting/trajectory_optimization.hpp"
@@ -83,6 +85,46 @@ void BM_OrionTeiOptimum(benchmark::State& state) {
   state.counters["level1_evaluations"] = evaluations;
 }
 BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// The finite-burn optimizations (scenarios/orion-tei-finite-aux-optimal.yaml and
+// orion-tei-finite-main-optimal.yaml: the same settings, propellant and ΔV-sum objectives),
+// after their targeter chains, with the targeter check and the re-flight.
+const Feasible& feasible_finite(bool aux) {
+  auto build = [](TeiMission m) {
+    m.ephemeris_cache_step_s = 300.0;
+    m.reflight = false;
+    Feasible out{build_tei_problem(m, std::make_shared<AnalyticEphemeris>()), {}};
+    out.stages = solve_tei(out.pb);
+    return out;
+  };
+  static const Feasible a = build(test::orion_aux_mission());
+  static const Feasible m = build(test::orion_main_mission());
+  return aux ? a : m;
+}
+
+void BM_OrionTeiFiniteOptimum(benchmark::State& state) {
+  const bool aux = state.range(0) == 1;
+  const auto& f = feasible_finite(aux);
+  TrajectoryOptimizationOptions o = test::orion_optimum_options();
+  if (aux) o.objective = OptimizationObjective::Propellant;
+  double dv = 0.0;
+  int iterations = 0, evaluations = 0;
+  for (auto _ : state) {
+    const auto r = optimize_tei(f.pb, f.stages.back(), o);
+    if (r.optimization.status != SolveStatus::Converged) {
+      state.SkipWithError(r.optimization.message.c_str());
+    }
+    dv = DeltaVSumLimit::delta_v_sum(r.stage.solved.points);
+    iterations = r.optimization.iterations;
+    evaluations = r.optimization.evaluations;
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetLabel(aux ? "auxiliary engines" : "main engine");
+  state.counters["delta_v_sum_mps"] = dv;
+  state.counters["ipopt_iterations"] = iterations;
+  state.counters["level1_evaluations"] = evaluations;
+}
+BENCHMARK(BM_OrionTeiFiniteOptimum)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace
 

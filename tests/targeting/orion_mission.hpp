@@ -47,6 +47,18 @@ inline TeiMission orion_aux_mission() {
   return m;
 }
 
+/// The main-engine case of sec. IV.B (scenarios/orion-tei-finite-main.yaml): every burn on the
+/// 33,361.6621 N, 326 s main engine (g0 9.81), seeded directly, ΔV-sum limit 1.40 km/s,
+/// propellant budget 8063.65 kg, velocity tolerance 1e-5 m/s.
+inline TeiMission orion_main_mission() {
+  TeiMission m = orion_aux_mission();
+  const TeiEngine main{"main", 33361.6621, 326.0, 9.81};
+  m.finite->engines = {main, main, main};
+  m.finite->continuation_steps = 0;
+  m.max_delta_v_sum_mps = 1400.0;
+  return m;
+}
+
 /// The optimization settings of scenarios/orion-tei-impulsive-optimal.yaml (use with a 300 s
 /// ephemeris cache; docs/methods-optimization.md, "Status").
 inline TrajectoryOptimizationOptions orion_optimum_options() {
