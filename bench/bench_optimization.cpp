@@ -65,9 +65,9 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_OrionTeiNlpEvaluation)->Unit(benchmark::kMillisecond);
 
-void BM_OrionTeiOptimum(benchmark::State& state) {
-  const auto& f = feasible();
-  const TrajectoryOptimizationOptions o = test::orion_optimum_options();
+// optimize_tei from the last stage of `f`, with its ΔV sum, iterations and Level I passes.
+void run_optimum(benchmark::State& state, const Feasible& f,
+                 const TrajectoryOptimizationOptions& o) {
   double dv = 0.0;
   int iterations = 0, evaluations = 0;
   for (auto _ : state) {
@@ -75,7 +75,7 @@ void BM_OrionTeiOptimum(benchmark::State& state) {
     if (r.optimization.status != SolveStatus::Converged) {
       state.SkipWithError(r.optimization.message.c_str());
     }
-    dv = r.optimization.objective;
+    dv = DeltaVSumLimit::delta_v_sum(r.stage.solved.points);
     iterations = r.optimization.iterations;
     evaluations = r.optimization.evaluations;
     benchmark::DoNotOptimize(r);
@@ -83,6 +83,10 @@ void BM_OrionTeiOptimum(benchmark::State& state) {
   state.counters["delta_v_sum_mps"] = dv;
   state.counters["ipopt_iterations"] = iterations;
   state.counters["level1_evaluations"] = evaluations;
+}
+
+void BM_OrionTeiOptimum(benchmark::State& state) {
+  run_optimum(state, feasible(), test::orion_optimum_options());
 }
 BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
 
@@ -104,25 +108,10 @@ const Feasible& feasible_finite(bool aux) {
 
 void BM_OrionTeiFiniteOptimum(benchmark::State& state) {
   const bool aux = state.range(0) == 1;
-  const auto& f = feasible_finite(aux);
   TrajectoryOptimizationOptions o = test::orion_optimum_options();
   if (aux) o.objective = OptimizationObjective::Propellant;
-  double dv = 0.0;
-  int iterations = 0, evaluations = 0;
-  for (auto _ : state) {
-    const auto r = optimize_tei(f.pb, f.stages.back(), o);
-    if (r.optimization.status != SolveStatus::Converged) {
-      state.SkipWithError(r.optimization.message.c_str());
-    }
-    dv = DeltaVSumLimit::delta_v_sum(r.stage.solved.points);
-    iterations = r.optimization.iterations;
-    evaluations = r.optimization.evaluations;
-    benchmark::DoNotOptimize(r);
-  }
   state.SetLabel(aux ? "auxiliary engines" : "main engine");
-  state.counters["delta_v_sum_mps"] = dv;
-  state.counters["ipopt_iterations"] = iterations;
-  state.counters["level1_evaluations"] = evaluations;
+  run_optimum(state, feasible_finite(aux), o);
 }
 BENCHMARK(BM_OrionTeiFiniteOptimum)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
 
