@@ -49,10 +49,10 @@ struct TrajectoryOptimizationOptions {
   /// search stops without a decrease.
   double level1_position_tolerance = 1e-3;
   /// Lowest altitude above the Moon's mean radius [m] that the TEI chain's optimization
-  /// (optimize_tei) allows: an ArcMinimumAltitude row on every free coast arc near the Moon, and
-  /// the re-flight's closest approach is checked against it. The targeter's answer stays near its
-  /// guess and needs no such row; an optimizer left without it takes the flyby under the lunar
-  /// surface.
+  /// (optimize_tei) allows: an ArcMinimumAltitude row on every free arc (coast or burn) near the
+  /// Moon, and the re-flight's closest approach is checked against it. The targeter's answer stays
+  /// near its guess and needs no such row; an optimizer left without it takes the flyby under the
+  /// lunar surface.
   double min_lunar_altitude = 90e3;
   /// Successive solves: up to this many fresh Ipopt solves (new L-BFGS memory and barrier), each
   /// from the targeter's re-convergence of the previous solve's last iterate when every targeter

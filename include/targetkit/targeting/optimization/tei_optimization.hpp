@@ -26,9 +26,9 @@ struct TeiOptimization {
 };
 
 /// The NLP's constraints for a stage of the chain: `stage.targeter`'s constraints plus an
-/// ArcMinimumAltitude row (the Moon, options.min_lunar_altitude, 1 m tolerance) on every coast
-/// arc whose first point has a free position and lies inside the Moon's sphere of influence
-/// (66,100 km) at `stage.solved.points`. @throws InputError if the stage has no targeter.
+/// ArcMinimumAltitude row (the Moon, options.min_lunar_altitude, 1 m tolerance) on every arc,
+/// coast or burn, whose first point has a free position and lies inside the Moon's sphere of
+/// influence (66,100 km) at `stage.solved.points`. @throws InputError if the stage has no targeter.
 std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
     const TeiProblem& problem, const TeiStage& stage, const TrajectoryOptimizationOptions& options);
 
