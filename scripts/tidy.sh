@@ -1,25 +1,66 @@
 #!/usr/bin/env bash
-# clang-tidy (Debian's clang-tidy, .clang-tidy at the root) on the given C++ files, or, without
-# arguments, on the .cpp files changed against main (committed or not). Uses the compile
-# database of build/ (scripts/setup.sh makes it). Exit 1 when any warning is reported.
-# A file takes 20-60 s; the whole tree about an hour on 2 cores (docs/dependencies.md).
+# clang-tidy (Debian's clang-tidy, LLVM 14) with the repository's .clang-tidy.
+#
+#   scripts/tidy.sh                 # every translation unit of the project (src, apps, python,
+#                                   # tests, bench) in the build's compile database
+#   scripts/tidy.sh FILE.cpp...     # only these
+#   scripts/tidy.sh --changed       # the .cpp files changed against main (committed or not)
+#
+# Headers under include/targetkit and the private headers of src/ and tests/ are checked through
+# the translation units that include them (HeaderFilterRegex in .clang-tidy). Uses
+# $TIDY_BUILD_DIR/compile_commands.json (default build/; configured when absent). Runs
+# $TIDY_JOBS (default 2) clang-tidy processes at nice 10. Prints every warning once and exits 1
+# when there is any (warnings are errors), 0 when the files are clean. A full run takes about an
+# hour of CPU (docs/dependencies.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-if (($# > 0)); then
-  files=("$@")
-else
+build="${TIDY_BUILD_DIR:-build}"
+jobs="${TIDY_JOBS:-2}"
+command -v clang-tidy >/dev/null || { echo "tidy: clang-tidy not found (apt-get install clang-tidy)" >&2; exit 2; }
+if [ ! -f "$build/compile_commands.json" ]; then
+  echo "tidy: configuring $build for its compile database" >&2
+  cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+fi
+
+if (($# == 1)) && [ "$1" = "--changed" ]; then
   mapfile -t files < <( { git diff --name-only main -- '*.cpp'; git diff --name-only -- '*.cpp'; } |
                         sort -u | while read -r f; do [ -f "$f" ] && echo "$f"; done)
+elif (($# > 0)); then
+  files=("$@")
+else
+  # The project's own translation units, in the order of the compile database.
+  mapfile -t files < <(python3 - "$build/compile_commands.json" "$root" <<'EOF'
+import json, os, sys
+root = sys.argv[2]
+seen = []
+for entry in json.load(open(sys.argv[1])):
+    rel = os.path.relpath(os.path.join(entry["directory"], entry["file"]), root)
+    if rel.split(os.sep)[0] in ("src", "apps", "python", "tests", "bench") and rel not in seen:
+        seen.append(rel)
+print("\n".join(seen))
+EOF
+  )
 fi
-((${#files[@]})) || { echo "tidy: no changed .cpp files" >&2; exit 0; }
-log="$(mktemp)"
-trap 'rm -f "$log"' EXIT
-status=0
-for f in "${files[@]}"; do
-  clang-tidy -p build --quiet "$f" >>"$log" 2>/dev/null || status=1
-done
-grep -E "warning:|error:" "$log" | sort -u || true
-count="$(grep -cE "warning:|error:" "$log" || true)"
-echo "tidy: ${#files[@]} files, $count warnings" >&2
-((count == 0 && status == 0))
+((${#files[@]})) || { echo "tidy: no files to check" >&2; exit 0; }
+
+logs="$(mktemp -d)"
+trap 'rm -rf "$logs"' EXIT
+export logs build
+# One log per file; clang-tidy's own exit status is not used (it is non-zero for a warning and
+# for a file that does not compile alike): the logs are parsed.
+printf '%s\0' "${files[@]}" |
+  xargs -0 -n 1 -P "$jobs" sh -c \
+    'nice -n 10 clang-tidy -p "$build" --quiet "$1" >"$logs/$(echo "$1" | tr / _).log" 2>&1 || true' sh
+# A diagnostic line with its source excerpt and caret, once each (a header's warning is
+# reported by every file that includes it).
+awk '/^[^ ].*:[0-9]+:[0-9]+: (warning|error): /{show = !seen[$0]++} show && !/^[0-9]+ (warning|error)s? (generated|treated)/ && !/^Suppressed|^Use -header-filter|^Error while processing/' \
+  "$logs"/*.log
+count="$(cat "$logs"/*.log | grep -E '^[^ ].*:[0-9]+:[0-9]+: (warning|error): ' | sort -u | wc -l)"
+failed="$(grep -l '^Error while processing' "$logs"/*.log | wc -l || true)"
+if ((failed > 0)); then
+  echo "tidy: ${#files[@]} files, $count warnings, $failed files not processed" >&2
+else
+  echo "tidy: ${#files[@]} files, $count warnings" >&2
+fi
+((count == 0 && failed == 0))
