@@ -58,20 +58,22 @@ void local_axes(const Vec3& r, Vec3& up, Vec3& east, Vec3& north) {
   north = up.cross(east);
 }
 
-/// Velocity angles relative to the plane perpendicular to r.
-void velocity_angles(const Vec3& r, const Vec3& u, double& speed, double& fpa, double& az) {
-  speed = u.norm();
+/// Speed, flight-path angle and azimuth of u relative to the plane perpendicular to r.
+struct VelocityAngles {
+  double speed = 0.0, fpa = 0.0, az = 0.0;
+};
+
+VelocityAngles velocity_angles(const Vec3& r, const Vec3& u) {
+  VelocityAngles a;
+  a.speed = u.norm();
   Vec3 up, east, north;
   local_axes(r, up, east, north);
-  if (!(speed > 0.0)) {
-    fpa = 0.0;
-    az = 0.0;
-    return;
-  }
+  if (!(a.speed > 0.0)) return a;
   const double radial = u.dot(up);
   const double ue = u.dot(east), un = u.dot(north);
-  fpa = std::atan2(radial, std::hypot(ue, un));
-  az = (ue == 0.0 && un == 0.0) ? 0.0 : wrap_2pi(std::atan2(ue, un));
+  a.fpa = std::atan2(radial, std::hypot(ue, un));
+  a.az = (ue == 0.0 && un == 0.0) ? 0.0 : wrap_2pi(std::atan2(ue, un));
+  return a;
 }
 
 Vec3 velocity_from_angles(const Vec3& r, double speed, double fpa, double az) {
@@ -160,7 +162,10 @@ SphericalState cartesian_to_spherical(const Vec6& x) {
   if (!(s.radius_m > 0.0)) throw InputError("cartesian_to_spherical: position is zero");
   s.right_ascension_rad = (r.x() == 0.0 && r.y() == 0.0) ? 0.0 : wrap_2pi(std::atan2(r.y(), r.x()));
   s.declination_rad = std::atan2(r.z(), std::hypot(r.x(), r.y()));
-  velocity_angles(r, x.tail<3>(), s.speed_mps, s.flight_path_angle_rad, s.azimuth_rad);
+  const VelocityAngles a = velocity_angles(r, x.tail<3>());
+  s.speed_mps = a.speed;
+  s.flight_path_angle_rad = a.fpa;
+  s.azimuth_rad = a.az;
   return s;
 }
 
@@ -222,7 +227,10 @@ EntryState icrf_to_entry(const Vec6& x, const EarthRotation& rot, EntryVelocity 
   e.altitude_m = g.height_m;
   e.longitude_rad = g.longitude_rad;
   e.latitude_rad = g.latitude_rad;
-  velocity_angles(rho, u, e.speed_mps, e.flight_path_angle_rad, e.azimuth_rad);
+  const VelocityAngles a = velocity_angles(rho, u);
+  e.speed_mps = a.speed;
+  e.flight_path_angle_rad = a.fpa;
+  e.azimuth_rad = a.az;
   return e;
 }
 

@@ -234,9 +234,9 @@ Vec6 cr3bp_to_nondimensional(const Vec6& x, const Cr3bpSystem& s) {
 namespace {
 
 struct PrimaryFrame {
-  Mat3 c;        // columns: x, y, z of the rotating frame in ICRF components
-  Vec3 rb, vb;   // barycenter state
-  double omega;  // rad/s
+  Mat3 c;              // columns: x, y, z of the rotating frame in ICRF components
+  Vec3 rb, vb;         // barycenter state
+  double omega = 0.0;  // rad/s
 };
 
 PrimaryFrame primary_frame(const char* fn, const Vec6& p1, const Vec6& p2, const Cr3bpSystem& s) {

@@ -15,6 +15,7 @@ std::vector<std::vector<StateSample>> split_increasing(const std::vector<StateSa
                                                        const std::vector<Epoch>& impulses) {
   // Cuts: epoch and whether the state jumps there (an impulse).
   std::vector<std::pair<Epoch, bool>> cuts;
+  cuts.reserve(breaks.size() + impulses.size());
   for (const Epoch& b : breaks) cuts.emplace_back(b, false);
   for (const Epoch& b : impulses) cuts.emplace_back(b, true);
   std::sort(cuts.begin(), cuts.end());
