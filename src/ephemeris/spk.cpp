@@ -8,9 +8,11 @@
 #include <bit>
 #include <cerrno>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <ranges>
 
 #include "targetkit/core/error.hpp"
 
@@ -200,7 +202,7 @@ SpkEphemeris::SpkEphemeris(const std::string& path) : path_(path) {
         const std::size_t len = static_cast<std::size_t>(s.record_size) * s.records;
         if (!(s.interval_s > 0.0) || s.records < 1 || s.coefficients < 1 ||
             s.record_size != 2 + comps * s.coefficients ||
-            len + 4 != static_cast<std::size_t>(a1 - a0 + 1)) {
+            len + 4 != static_cast<std::size_t>(a1) - static_cast<std::size_t>(a0) + 1) {
           throw InputError(fmt::format(
               "{}: damaged type {} segment {} wrt {} (record size {}, "
               "{} records, {} words)",
@@ -221,10 +223,10 @@ SpkEphemeris::SpkEphemeris(const std::string& path) : path_(path) {
 
 const SpkSegment* SpkEphemeris::find(int body, double t, bool& known) const {
   known = false;
-  for (auto it = segments_.rbegin(); it != segments_.rend(); ++it) {  // later segments first
-    if (it->target != body) continue;
+  for (const SpkSegment& segment : std::ranges::reverse_view(segments_)) {  // later ones first
+    if (segment.target != body) continue;
     known = true;
-    if (t >= it->start_tdb_s && t <= it->end_tdb_s) return &*it;
+    if (t >= segment.start_tdb_s && t <= segment.end_tdb_s) return &segment;
   }
   return nullptr;
 }
@@ -249,7 +251,7 @@ Vec6 SpkEphemeris::evaluate(const SpkSegment& s, double t) const {
   Vec6 out = Vec6::Zero();
   const int comps = s.type == 2 ? 3 : 6;
   for (int c = 0; c < comps; ++c) {
-    const double* cf = rec + 2 + c * n;
+    const double* cf = rec + 2 + static_cast<std::ptrdiff_t>(c) * n;
     // sum c_k T_k(x) and its derivative, by the three-term recurrences.
     double t0 = 1.0, t1 = x, d0 = 0.0, d1 = 1.0;
     double value = cf[0], deriv = 0.0;
