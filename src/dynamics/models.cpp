@@ -113,14 +113,14 @@ double Cr3bp::jacobi_constant(const State& s) const {
 }
 
 Vec3 Cr3bp::primary_position(int which) const {
-  if (which == 1) return Vec3(-mu_, 0.0, 0.0);
-  if (which == 2) return Vec3(1.0 - mu_, 0.0, 0.0);
+  if (which == 1) return {-mu_, 0.0, 0.0};
+  if (which == 2) return {1.0 - mu_, 0.0, 0.0};
   throw InputError("Cr3bp::primary_position: which must be 1 or 2, got " + std::to_string(which));
 }
 
 Vec3 Cr3bp::libration_point(int index) const {
   if (index == 4 || index == 5) {
-    return Vec3(0.5 - mu_, (index == 4 ? 1.0 : -1.0) * std::sqrt(3.0) / 2.0, 0.0);
+    return {0.5 - mu_, (index == 4 ? 1.0 : -1.0) * std::sqrt(3.0) / 2.0, 0.0};
   }
   if (index < 1 || index > 5) {
     throw InputError("Cr3bp::libration_point: index must be 1..5, got " + std::to_string(index));
@@ -168,7 +168,7 @@ Vec3 Cr3bp::libration_point(int index) const {
     }
     x = xn;
   }
-  return Vec3(x, 0.0, 0.0);
+  return {x, 0.0, 0.0};
 }
 
 // ---- EphemerisModel -------------------------------------------------------------------------

@@ -78,18 +78,18 @@ PeriodicOrbitGuess lyapunov_linear_guess(double mu, LibrationPoint point, double
 PeriodicOrbit correct_lyapunov(double mu, LibrationPoint point, FixedQuantity fixed, double value,
                                const std::optional<PeriodicOrbitGuess>& guess,
                                const CorrectorOptions& options, int occurrence) {
-  constexpr const char* who = "correct_lyapunov";
-  check_mu(mu, who);
-  check_occurrence(occurrence, who);
+  constexpr const char* kWho = "correct_lyapunov";
+  check_mu(mu, kWho);
+  check_occurrence(occurrence, kWho);
   if (fixed == FixedQuantity::Z0) {
     throw InputError(
-        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", who));
+        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", kWho));
   }
   const double xl = libration_x(mu, point);
   if (fixed == FixedQuantity::X0 && value == xl) {
     throw InputError(
         fmt::format("{}: x0 must differ from the libration point x = {} (zero amplitude), got {}",
-                    who, xl, value));
+                    kWho, xl, value));
   }
   if (guess) return correct_symmetric_orbit(mu, *guess, fixed, value, true, options);
   const int side = fixed == FixedQuantity::X0 ? (value > xl ? 1 : -1) : -1;
@@ -105,8 +105,8 @@ PeriodicOrbit correct_lyapunov(double mu, LibrationPoint point, FixedQuantity fi
 }
 
 PeriodicOrbit halo_bifurcation(double mu, LibrationPoint point, const CorrectorOptions& options) {
-  constexpr const char* who = "halo_bifurcation";
-  check_mu(mu, who);
+  constexpr const char* kWho = "halo_bifurcation";
+  check_mu(mu, kWho);
   CorrectorOptions copt = options;
   copt.compute_monodromy = true;
   const double xl = libration_x(mu, point);
@@ -147,19 +147,19 @@ PeriodicOrbit halo_bifurcation(double mu, LibrationPoint point, const CorrectorO
     h_prev = h;
   }
   throw NumericalError(fmt::format(
-      "{}: no halo bifurcation found along the first 400 members of the L{} Lyapunov family", who,
+      "{}: no halo bifurcation found along the first 400 members of the L{} Lyapunov family", kWho,
       static_cast<int>(point)));
 }
 
 PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, FixedQuantity fixed,
                            double value, const std::optional<PeriodicOrbitGuess>& guess,
                            const CorrectorOptions& options, int occurrence) {
-  constexpr const char* who = "correct_halo";
-  check_mu(mu, who);
-  check_occurrence(occurrence, who);
+  constexpr const char* kWho = "correct_halo";
+  check_mu(mu, kWho);
+  check_occurrence(occurrence, kWho);
   const double zsign = branch == HaloBranch::Northern ? 1.0 : -1.0;
   if (fixed == FixedQuantity::Z0 && !(value * zsign > 0.0)) {
-    throw InputError(fmt::format("{}: z0 must be {} 0 on the {} branch, got {}", who,
+    throw InputError(fmt::format("{}: z0 must be {} 0 on the {} branch, got {}", kWho,
                                  zsign > 0 ? ">" : "<", zsign > 0 ? "northern" : "southern",
                                  value));
   }
@@ -209,17 +209,17 @@ PeriodicOrbit correct_halo(double mu, LibrationPoint point, HaloBranch branch, F
 PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
                           const std::optional<PeriodicOrbitGuess>& guess,
                           const CorrectorOptions& options, int occurrence) {
-  constexpr const char* who = "correct_dro";
-  check_mu(mu, who);
-  check_occurrence(occurrence, who);
+  constexpr const char* kWho = "correct_dro";
+  check_mu(mu, kWho);
+  check_occurrence(occurrence, kWho);
   if (fixed == FixedQuantity::Z0) {
     throw InputError(
-        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", who));
+        fmt::format("{}: fixed must be X0, Jacobi or Period for a planar orbit, got Z0", kWho));
   }
   if (fixed == FixedQuantity::X0 && !(value > 1.0 - mu)) {
     throw InputError(
         fmt::format("{}: x0 must be > 1 - mu = {} (the crossing beyond the second primary), got {}",
-                    who, 1.0 - mu, value));
+                    kWho, 1.0 - mu, value));
   }
   if (guess) return correct_symmetric_orbit(mu, *guess, fixed, value, true, options);
   const double d = 0.03;

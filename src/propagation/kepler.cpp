@@ -27,7 +27,7 @@ Stumpff stumpff(double psi) {
     // Series; |psi| < 1 so 12 terms reach ~1e-20 relative.
     double term[6];
     // c_k = 1/k! - psi/(k+2)! + psi^2/(k+4)! ...
-    static constexpr double inv_fact[] = {1.0,
+    static constexpr double kInvFact[] = {1.0,
                                           1.0,
                                           1.0 / 2.0,
                                           1.0 / 6.0,
@@ -59,7 +59,7 @@ Stumpff stumpff(double psi) {
       double sum = 0.0;
       double p = 1.0;
       for (int j = 0; j < 11; ++j) {
-        sum += p * inv_fact[k + 2 * j];
+        sum += p * kInvFact[k + 2 * j];
         p *= -psi;
       }
       term[k] = sum;
@@ -220,7 +220,7 @@ double solve_universal(double gm, double r0n, double s0, double alpha, double dt
     }
 
     // Laguerre-Conway iteration (n = 5), kept inside the bracket; bisection if it leaves.
-    constexpr double n = 5.0;
+    constexpr double kN = 5.0;
     bool converged = false;
     for (int it = 0; it < 100; ++it) {
       eval(chi, f, fp, fpp);
@@ -233,9 +233,9 @@ double solve_universal(double gm, double r0n, double s0, double alpha, double dt
       } else {
         hi = std::min(hi, chi);
       }
-      const double disc = std::abs((n - 1.0) * (n - 1.0) * fp * fp - n * (n - 1.0) * f * fpp);
+      const double disc = std::abs((kN - 1.0) * (kN - 1.0) * fp * fp - kN * (kN - 1.0) * f * fpp);
       const double den = fp + (fp >= 0.0 ? 1.0 : -1.0) * std::sqrt(disc);
-      double next = chi - n * f / den;
+      double next = chi - kN * f / den;
       if (!(next > lo && next < hi) || !std::isfinite(next)) next = 0.5 * (lo + hi);
       const double step = next - chi;
       chi = next;

@@ -285,20 +285,21 @@ bool family_exists(int m, const Geometry& g, double& t_min_out) {
 
 std::vector<LambertSolution> solve_lambert(const Vec3& r1, const Vec3& r2, double tof, double gm,
                                            bool prograde, int max_revolutions) {
-  constexpr const char* who = "solve_lambert";
+  constexpr const char* kWho = "solve_lambert";
   if (max_revolutions < 0) {
-    throw InputError(fmt::format("{}: max_revolutions must be >= 0, got {}", who, max_revolutions));
+    throw InputError(
+        fmt::format("{}: max_revolutions must be >= 0, got {}", kWho, max_revolutions));
   }
-  const Geometry g = make_geometry(r1, r2, tof, gm, prograde, who);
+  const Geometry g = make_geometry(r1, r2, tof, gm, prograde, kWho);
   int n_max = std::min(max_revolutions, static_cast<int>(std::floor(g.t / kPi)));
   double t_min;
   while (n_max > 0 && !family_exists(n_max, g, t_min)) --n_max;
   std::vector<LambertSolution> out;
   out.reserve(1 + 2 * static_cast<std::size_t>(n_max));
-  out.push_back(velocities(householder(guess_single(g), 0, g, who), 0, true, g));
+  out.push_back(velocities(householder(guess_single(g), 0, g, kWho), 0, true, g));
   for (int m = 1; m <= n_max; ++m) {
     double xl, xr;
-    solve_pair(m, g, xl, xr, who);
+    solve_pair(m, g, xl, xr, kWho);
     const bool left_low = std::abs(xl) <= std::abs(xr);
     out.push_back(velocities(xl, m, left_low, g));
     out.push_back(velocities(xr, m, !left_low, g));
@@ -308,13 +309,13 @@ std::vector<LambertSolution> solve_lambert(const Vec3& r1, const Vec3& r2, doubl
 
 LambertSolution solve_lambert_single(const Vec3& r1, const Vec3& r2, double tof, double gm,
                                      bool prograde, int revolutions, bool low_path) {
-  constexpr const char* who = "solve_lambert_single";
+  constexpr const char* kWho = "solve_lambert_single";
   if (revolutions < 0) {
-    throw InputError(fmt::format("{}: revolutions must be >= 0, got {}", who, revolutions));
+    throw InputError(fmt::format("{}: revolutions must be >= 0, got {}", kWho, revolutions));
   }
-  const Geometry g = make_geometry(r1, r2, tof, gm, prograde, who);
+  const Geometry g = make_geometry(r1, r2, tof, gm, prograde, kWho);
   if (revolutions == 0) {
-    return velocities(householder(guess_single(g), 0, g, who), 0, true, g);
+    return velocities(householder(guess_single(g), 0, g, kWho), 0, true, g);
   }
   double t_min;
   if (!family_exists(revolutions, g, t_min)) {
@@ -322,10 +323,10 @@ LambertSolution solve_lambert_single(const Vec3& r1, const Vec3& r2, double tof,
     throw InputError(fmt::format(
         "{}: no {}-revolution arc exists for tof = {} s; the family's minimum time of flight "
         "is {} s",
-        who, revolutions, tof, t_min * scale));
+        kWho, revolutions, tof, t_min * scale));
   }
   double xl, xr;
-  solve_pair(revolutions, g, xl, xr, who);
+  solve_pair(revolutions, g, xl, xr, kWho);
   const bool left_low = std::abs(xl) <= std::abs(xr);
   const double x = (low_path == left_low) ? xl : xr;
   return velocities(x, revolutions, low_path, g);

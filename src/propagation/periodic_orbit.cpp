@@ -110,10 +110,10 @@ HalfArc half_arc(const Cr3bp& model, const Vec6& x0, double tau, const Integrato
 /// for all of x, z, vy (columns 0, 1, 2) and tau (column 3).
 void crossing(const HalfArc& h, int n_cross, SmallVec& g, Eigen::Matrix<double, 3, 4>& dg) {
   g.resize(n_cross);
-  constexpr int cols[3] = {0, 2, 4};
+  constexpr int kCols[3] = {0, 2, 4};
   for (int r = 0; r < n_cross; ++r) {
     g[r] = h.xf[kRows[r]];
-    for (int c = 0; c < 3; ++c) dg(r, c) = h.stm(kRows[r], cols[c]);
+    for (int c = 0; c < 3; ++c) dg(r, c) = h.stm(kRows[r], kCols[c]);
     dg(r, 3) = h.f[kRows[r]];
   }
 }
@@ -227,26 +227,26 @@ Mat6 monodromy_matrix(double mu, const Vec6& x0, double period, const Integrator
 PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess,
                                       FixedQuantity fixed, double value, bool planar,
                                       const CorrectorOptions& options) {
-  constexpr const char* who = "correct_symmetric_orbit";
-  check_mu(mu, who);
-  if (!guess.x0.allFinite()) throw InputError(fmt::format("{}: guess.x0 must be finite", who));
+  constexpr const char* kWho = "correct_symmetric_orbit";
+  check_mu(mu, kWho);
+  if (!guess.x0.allFinite()) throw InputError(fmt::format("{}: guess.x0 must be finite", kWho));
   if (!(guess.period > 0.0) || !std::isfinite(guess.period)) {
     throw InputError(
-        fmt::format("{}: guess.period must be finite and > 0, got {}", who, guess.period));
+        fmt::format("{}: guess.period must be finite and > 0, got {}", kWho, guess.period));
   }
-  if (!std::isfinite(value)) throw InputError(fmt::format("{}: value must be finite", who));
+  if (!std::isfinite(value)) throw InputError(fmt::format("{}: value must be finite", kWho));
   if (planar && fixed == FixedQuantity::Z0) {
-    throw InputError(fmt::format("{}: fixed = Z0 needs a spatial orbit (planar = false)", who));
+    throw InputError(fmt::format("{}: fixed = Z0 needs a spatial orbit (planar = false)", kWho));
   }
   if (fixed == FixedQuantity::Period && !(value > 0.0)) {
-    throw InputError(fmt::format("{}: a fixed period must be > 0, got {}", who, value));
+    throw InputError(fmt::format("{}: a fixed period must be > 0, got {}", kWho, value));
   }
   if (!(options.tolerance > 0.0) || options.max_iterations < 1 || !(options.max_step > 0.0) ||
       !(options.noise_factor >= 1.0)) {
     throw InputError(fmt::format(
         "{}: options need tolerance > 0, max_iterations >= 1, max_step > 0, noise_factor >= 1; "
         "got {}, {}, {}, {}",
-        who, options.tolerance, options.max_iterations, options.max_step, options.noise_factor));
+        kWho, options.tolerance, options.max_iterations, options.max_step, options.noise_factor));
   }
   const Cr3bp model(mu);
   const Layout lay = make_layout(planar, fixed);
@@ -292,7 +292,7 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     throw NumericalError(fmt::format(
         "{}: the initial guess cannot be propagated over its half period (x0 = {}, z0 = {}, "
         "vy0 = {}, period = {})",
-        who, x0[0], x0[2], x0[4], 2.0 * tau));
+        kWho, x0[0], x0[2], x0[4], 2.0 * tau));
   }
   bool converged = false;
   double norm_res = scaled_max(res, lay.n_cross, vscale);
@@ -314,7 +314,7 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
           "{}: singular correction Jacobian at iteration {} (x0 = {}, z0 = {}, vy0 = {}, "
           "tau = {}); a bifurcation or fold of the family in the fixed quantity ({}), or a poor "
           "guess",
-          who, it, x0[0], x0[2], x0[4], tau, to_string(fixed)));
+          kWho, it, x0[0], x0[2], x0[4], tau, to_string(fixed)));
     }
     step = -lu.solve(res);
     const double big = step.cwiseAbs().maxCoeff();
@@ -337,7 +337,7 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
       throw NumericalError(fmt::format(
           "{}: no admissible Newton step at iteration {} (max |residual| {}; x0 = {}, z0 = {}, "
           "vy0 = {}, period = {})",
-          who, it, norm_res, x0[0], x0[2], x0[4], 2.0 * tau));
+          kWho, it, norm_res, x0[0], x0[2], x0[4], 2.0 * tau));
     }
     last_step = (x_try - x0).cwiseAbs().maxCoeff();
     if (lay.tau_free) last_step = std::max(last_step, std::abs(tau_try - tau));
@@ -353,7 +353,7 @@ PeriodicOrbit correct_symmetric_orbit(double mu, const PeriodicOrbitGuess& guess
     throw NumericalError(fmt::format(
         "{}: no convergence in {} iterations (max scaled |residual| {}, tolerance {}; x0 = {}, "
         "z0 = {}, vy0 = {}, period = {})",
-        who, options.max_iterations, norm_res, options.tolerance, x0[0], x0[2], x0[4], 2.0 * tau));
+        kWho, options.max_iterations, norm_res, options.tolerance, x0[0], x0[2], x0[4], 2.0 * tau));
   }
   out.x0 = x0;
   out.period = 2.0 * tau;
@@ -568,15 +568,16 @@ void walk(const Cr3bp& model, const PeriodicOrbit& start, bool planar,
 
 FamilyEquations family_equations(double mu, const Eigen::VectorXd& X, bool planar,
                                  const IntegratorOptions& options) {
-  constexpr const char* who = "family_equations";
-  check_mu(mu, who);
+  constexpr const char* kWho = "family_equations";
+  check_mu(mu, kWho);
   const int n = planar ? 3 : 4;
   if (X.size() != n) {
-    throw InputError(fmt::format("{}: X must have {} entries (x, {}vy, tau), got {}", who, n,
+    throw InputError(fmt::format("{}: X must have {} entries (x, {}vy, tau), got {}", kWho, n,
                                  planar ? "" : "z, ", X.size()));
   }
   if (!X.allFinite() || !(X[n - 1] > 0.0)) {
-    throw InputError(fmt::format("{}: X must be finite with tau > 0, got tau = {}", who, X[n - 1]));
+    throw InputError(
+        fmt::format("{}: X must be finite with tau > 0, got tau = {}", kWho, X[n - 1]));
   }
   const Cr3bp model(mu);
   SmallVec g;
@@ -593,9 +594,9 @@ FamilyEquations family_equations(double mu, const Eigen::VectorXd& X, bool plana
 
 std::vector<PeriodicOrbit> continue_family(double mu, const PeriodicOrbit& start, bool planar,
                                            const ContinuationOptions& options) {
-  constexpr const char* who = "continue_family";
-  check_mu(mu, who);
-  validate_continuation(options, who);
+  constexpr const char* kWho = "continue_family";
+  check_mu(mu, kWho);
+  validate_continuation(options, kWho);
   const Cr3bp model(mu);
   std::vector<PeriodicOrbit> out;
   out.reserve(static_cast<std::size_t>(options.members) + 1);
@@ -606,7 +607,7 @@ std::vector<PeriodicOrbit> continue_family(double mu, const PeriodicOrbit& start
         out.push_back(m);
         return true;
       },
-      who);
+      kWho);
   return out;
 }
 
@@ -618,21 +619,21 @@ PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar, Fi
 PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar,
                           const MemberTarget& target, const ContinuationOptions& options,
                           int max_members) {
-  constexpr const char* who = "continue_to";
-  check_mu(mu, who);
-  validate_continuation(options, who);
+  constexpr const char* kWho = "continue_to";
+  check_mu(mu, kWho);
+  validate_continuation(options, kWho);
   const FixedQuantity fixed = target.fixed;
   const double value = target.value;
   if (planar && fixed == FixedQuantity::Z0) {
-    throw InputError(fmt::format("{}: fixed = Z0 needs a spatial family (planar = false)", who));
+    throw InputError(fmt::format("{}: fixed = Z0 needs a spatial family (planar = false)", kWho));
   }
   if (target.occurrence < 1) {
     throw InputError(
         fmt::format("{}: occurrence must be >= 1 (the n-th passage of the value along the "
                     "family), got {}",
-                    who, target.occurrence));
+                    kWho, target.occurrence));
   }
-  if (!std::isfinite(value)) throw InputError(fmt::format("{}: value must be finite", who));
+  if (!std::isfinite(value)) throw InputError(fmt::format("{}: value must be finite", kWho));
   const Cr3bp model(mu);
   auto quantity = [&](const Vec6& x0, double period) {
     switch (fixed) {
@@ -696,7 +697,7 @@ PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar,
           t_prev = m.period;
           return true;
         },
-        who);
+        kWho);
   } catch (const NumericalError& e) {
     throw NumericalError(fmt::format("{} ({} = {} passed {} of {} times requested)", e.what(),
                                      to_string(fixed), value, passages, target.occurrence));
@@ -704,7 +705,7 @@ PeriodicOrbit continue_to(double mu, const PeriodicOrbit& start, bool planar,
   if (passages < target.occurrence) {
     throw NumericalError(fmt::format(
         "{}: {} = {} passed {} of {} times requested within {} continuation steps (last value {})",
-        who, to_string(fixed), value, passages, target.occurrence, max_members, q_prev));
+        kWho, to_string(fixed), value, passages, target.occurrence, max_members, q_prev));
   }
   return correct_symmetric_orbit(mu, bracket_guess, fixed, value, planar, options.corrector);
 }
