@@ -142,8 +142,9 @@ int robustness(int n) {
   const TeiProblem pb = build_tei_problem(orion(), std::make_shared<AnalyticEphemeris>());
   int ok = 0;
   for (int seed = 1; seed <= n; ++seed) {
-    const auto pts =
-        perturb_patch_points(pb.guess.points, static_cast<unsigned>(seed), 100e3, 600.0);
+    const auto pts = perturb_patch_points(
+        pb.guess.points,
+        {.max_position_m = 100e3, .max_epoch_s = 600.0, .seed = static_cast<unsigned>(seed)});
     const auto r = pb.targeter->solve(pts);
     const double dv = DeltaVSumLimit::delta_v_sum(r.points);
     const bool good = r.result.status == SolveStatus::Converged && dv <= 1400.0 + 1e-3;
@@ -168,8 +169,9 @@ int robustness_finite(bool aux, int n) {
   int ok = 0, iterations = 0;
   for (int seed = 1; seed <= n; ++seed) {
     TeiProblem pb = base;
-    pb.guess.points =
-        perturb_patch_points(base.guess.points, static_cast<unsigned>(seed), 100e3, 600.0);
+    pb.guess.points = perturb_patch_points(
+        base.guess.points,
+        {.max_position_m = 100e3, .max_epoch_s = 600.0, .seed = static_cast<unsigned>(seed)});
     std::string what;
     bool good = false;
     try {

@@ -44,6 +44,7 @@ std::vector<ArcSample> ArcPropagator::sample_arc(double t0, const Vec6& x0, doub
   // the rounding of seconds, not of absolute TDB seconds (~1e-7 s at 7.7e8 s, which would move
   // the mass at the burn end by ~1e-6 kg for a 10 kg/s engine).
   std::vector<double> taus;
+  taus.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
     taus.push_back((t1 - t0) * static_cast<double>(i) / static_cast<double>(count - 1));
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "targetkit/core/error.hpp"
 
@@ -24,9 +25,13 @@ void check_tolerance(const char* what, double tolerance) {
   }
 }
 
-// Arguments of a minimum-altitude row (MinimumAltitude, ArcMinimumAltitude).
-void check_altitude_row(const char* what, double body_radius, double min_altitude, double scale,
-                        double tolerance) {
+// Arguments of a minimum-altitude row (MinimumAltitude, ArcMinimumAltitude), named at the call.
+struct AltitudeRow {
+  double body_radius = 0.0, min_altitude = 0.0, scale = 0.0, tolerance = 0.0;
+};
+
+void check_altitude_row(const char* what, const AltitudeRow& row) {
+  const auto [body_radius, min_altitude, scale, tolerance] = row;
   check_tolerance(what, tolerance);
   if (!(body_radius > 0.0)) {
     throw InputError(fmt::format("{}: body radius must be > 0, got {}", what, body_radius));
@@ -282,7 +287,10 @@ MinimumAltitude::MinimumAltitude(int point, BodyTrack body, std::string body_nam
       altitude_(min_altitude),
       scale_(scale),
       tolerance_(tolerance) {
-  check_altitude_row("minimum altitude", body_radius, min_altitude, scale, tolerance);
+  check_altitude_row("minimum altitude", {.body_radius = body_radius,
+                                          .min_altitude = min_altitude,
+                                          .scale = scale,
+                                          .tolerance = tolerance});
 }
 void MinimumAltitude::validate(const std::vector<PatchPoint>& points) const {
   check_point("minimum altitude", point_, points);
@@ -373,7 +381,7 @@ BodyTrack ephemeris_track(std::shared_ptr<const Ephemeris> eph, Body target, Bod
   b.state = [eph, target, center](double t) {
     return eph->state(target, center, Epoch::from_tdb_seconds(t));
   };
-  b.acceleration = [eph, target, center](double t) {
+  b.acceleration = [eph = std::move(eph), target, center](double t) {
     const double h = 10.0;
     const Vec3 vp = eph->state(target, center, Epoch::from_tdb_seconds(t + h)).tail<3>();
     const Vec3 vm = eph->state(target, center, Epoch::from_tdb_seconds(t - h)).tail<3>();
@@ -398,7 +406,10 @@ ArcMinimumAltitude::ArcMinimumAltitude(int arc, std::shared_ptr<const ArcPropaga
       altitude_(min_altitude),
       scale_(scale),
       tolerance_(tolerance) {
-  check_altitude_row("arc minimum altitude", body_radius, min_altitude, scale, tolerance);
+  check_altitude_row("arc minimum altitude", {.body_radius = body_radius,
+                                              .min_altitude = min_altitude,
+                                              .scale = scale,
+                                              .tolerance = tolerance});
   if (!propagator_) throw InputError("arc minimum altitude: propagator is null");
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <ranges>
 
 #include "targetkit/core/body.hpp"
 #include "targetkit/core/constants.hpp"
@@ -81,8 +82,8 @@ std::optional<double> first_root(F&& f, double lo, double hi, int n) {
 }
 
 // Mirror image under the CR3BP symmetry (x, y, z, ẋ, ẏ, ż, t) -> (x, -y, z, -ẋ, ẏ, -ż, -t).
-Vec3 mirror_r(const Vec3& r) { return Vec3(r.x(), -r.y(), r.z()); }
-Vec3 mirror_v(const Vec3& v) { return Vec3(-v.x(), v.y(), -v.z()); }
+Vec3 mirror_r(const Vec3& r) { return {r.x(), -r.y(), r.z()}; }
+Vec3 mirror_v(const Vec3& v) { return {-v.x(), v.y(), -v.z()}; }
 
 }  // namespace
 
@@ -277,20 +278,20 @@ DroImpulsiveReference build_dro_reference(const DroMissionOptions& o) {
     pts.push_back(p);
   }
   const double t_mid = t_dri + 0.5 * ref.dro_coast_time;
-  for (auto it = half.rbegin(); it != half.rend(); ++it) {
-    PatchPoint p = *it;
-    p.t = 2.0 * t_mid - it->t;
-    p.r = mirror_r(it->r);
-    p.v_minus = mirror_v(it->v_plus);
-    p.v_plus = mirror_v(it->v_minus);
-    if (it->name == "OPF")
+  for (const PatchPoint& m : std::ranges::reverse_view(half)) {
+    PatchPoint p = m;
+    p.t = 2.0 * t_mid - m.t;
+    p.r = mirror_r(m.r);
+    p.v_minus = mirror_v(m.v_plus);
+    p.v_plus = mirror_v(m.v_minus);
+    if (m.name == "OPF")
       p.name = "RPF";
-    else if (it->name == "DRI")
+    else if (m.name == "DRI")
       p.name = "DRD";
-    else if (it->name == "departure")
+    else if (m.name == "departure")
       p.name = "arrival";
     else
-      p.name = "return-" + it->name;
+      p.name = "return-" + m.name;
     pts.push_back(p);
   }
   for (std::size_t k = 0; k < pts.size(); ++k) {
@@ -796,9 +797,9 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
       b.axes.vnb_center = moon;
     }
     std::vector<std::string> notes;
-    if (co.velocity_design) notes.push_back("v+ designed at every burn start");
+    if (co.velocity_design) notes.emplace_back("v+ designed at every burn start");
     if (co.burn_axes == dynamics::ThrustAxes::Vnb)
-      notes.push_back("burn angles held in VNB axes about the Moon");
+      notes.emplace_back("burn angles held in VNB axes about the Moon");
     if (!attempt(o.thrust_n, o.isp_s, notes, guess)) {
       out.stop_reason = "the mission did not re-converge with the continuation's burn settings";
       out.lowest_thrust_n = o.thrust_n;

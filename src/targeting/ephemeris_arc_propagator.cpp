@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <utility>
+
 #include "targetkit/core/error.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
 
@@ -29,8 +31,8 @@ std::shared_ptr<const ArcPropagator> make_ephemeris_propagator(
   // keeps the ephemeris alive as long as the propagator.
   auto* prop = new ModelArcPropagator<dynamics::EphemerisModel>(
       dynamics::EphemerisModel(ephemeris.get(), mo), integrator, desc);
-  return std::shared_ptr<const ArcPropagator>(prop,
-                                              [ephemeris](const ArcPropagator* p) { delete p; });
+  return std::shared_ptr<const ArcPropagator>(
+      prop, [ephemeris = std::move(ephemeris)](const ArcPropagator* p) { delete p; });
 }
 
 }  // namespace targetkit::targeting

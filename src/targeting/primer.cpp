@@ -45,7 +45,7 @@ PrimerHistory impulsive_primer(const ArcPropagator& prop, const std::vector<Patc
     throw InputError(fmt::format("primer vector: needs at least two impulses, got {}", imp.size()));
   }
   // STMs along every arc, chained over the samples from the arc's own patch point.
-  std::vector<ArcStms> arcs(static_cast<std::size_t>(n - 1));
+  std::vector<ArcStms> arcs(static_cast<std::size_t>(n) - 1);
   for (int k = 0; k + 1 < n; ++k) {
     const auto& p = points[static_cast<std::size_t>(k)];
     const double t1 = points[static_cast<std::size_t>(k + 1)].t;

@@ -263,7 +263,7 @@ Level1ArcReport correct_burn_arc(const ArcPropagator& propagator, const PatchPoi
     // eq. 4-5 (York & Howell eq. 8 with v^+): dr_k = M [dv; dc; dΔt], weighted minimum norm.
     const BurnDesignVector w = burn_design_weights(d.b, m0);
     const BurnDesignRows m = burn_design_columns(d.b, end).topRows<3>();
-    const BurnDesignVector dy = weighted_right_inverse(m, w) * err;
+    BurnDesignVector dy = weighted_right_inverse(m, w) * err;
     if (!d.b.whole_arc) {
       // Keep the duration inside (0, available): at most half-way to either bound per step.
       const double dd = dy[dy.size() - 1];
@@ -362,7 +362,7 @@ void TwoLevelTargeter::validate(const std::vector<PatchPoint>& points) const {
             "not an impulsive maneuver, got point {} ({})",
             n - 2, i, p.name));
       }
-      const double available = points[static_cast<std::size_t>(i + 1)].t - p.t;
+      const double available = points[static_cast<std::size_t>(i) + 1].t - p.t;
       if (!b.whole_arc && (!(b.duration > 0.0) || !(b.duration < available))) {
         throw InputError(fmt::format(
             "two-level targeter: the burn at point {} ({}) must last > 0 s and end before the "
@@ -420,7 +420,7 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
   points.front().mass_minus = points.front().mass;
   for (int k = 0; k + 1 < n; ++k) {
     auto& from = points[static_cast<std::size_t>(k)];
-    auto& to = points[static_cast<std::size_t>(k + 1)];
+    auto& to = points[static_cast<std::size_t>(k) + 1];
     Level1ArcReport arc;
     if (from.burn) {
       // At the start of every burn without a velocity design v^+ is overwritten by v^- (no
@@ -542,7 +542,7 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   auto rows = [&](int first, int count) { return sys.v.middleRows(first, count); };
   for (int k = 0; k + 1 < n; ++k) {
     const auto& p = points[static_cast<std::size_t>(k)];
-    const auto& q = points[static_cast<std::size_t>(k + 1)];
+    const auto& q = points[static_cast<std::size_t>(k) + 1];
     const ArcEnd& end = ends[static_cast<std::size_t>(k)];
     const Vec6 f_q = propagator_->derivative(q.t, end.x);  // the burn ends before t_q
     if (p.burn) {
@@ -638,7 +638,7 @@ VecX local_lyapunov_weights(const std::vector<PatchPoint>& points,
     }
     if (i + 1 < n) {
       phi = ends[static_cast<std::size_t>(i)].stm * phi;
-      t1 = points[static_cast<std::size_t>(i + 1)].t;
+      t1 = points[static_cast<std::size_t>(i) + 1].t;
     }
     Eigen::JacobiSVD<Mat6> svd(phi);
     const double norm = svd.singularValues()[0];  // eq. 39

@@ -727,7 +727,7 @@ std::pair<double, double> lunar_closest_approach(const dynamics::EphemerisModel&
 }  // namespace
 
 TeiReflight reflight_tei(const TeiProblem& pb, const TeiStage& stage,
-                         std::shared_ptr<const Ephemeris> ephemeris, bool closest_approach) {
+                         const std::shared_ptr<const Ephemeris>& ephemeris, bool closest_approach) {
   if (!ephemeris) throw InputError("TEI re-flight: ephemeris is null");
   const auto& m = pb.mission;
   const ModelArcPropagator<dynamics::EphemerisModel> prop(
@@ -836,14 +836,14 @@ SolveResult tei_stage_report(const TeiProblem& pb, const TeiStage& stage, int sa
   return r;
 }
 
-std::vector<PatchPoint> perturb_patch_points(const std::vector<PatchPoint>& points, unsigned seed,
-                                             double max_position_m, double max_epoch_s) {
+std::vector<PatchPoint> perturb_patch_points(const std::vector<PatchPoint>& points,
+                                             const PatchPointPerturbation& perturbation) {
+  const auto [max_position_m, max_epoch_s, seed] = perturbation;
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::uniform_real_distribution<double> u01(0.0, 1.0);
   std::vector<PatchPoint> out = points;
-  for (std::size_t i = 0; i < out.size(); ++i) {
-    auto& p = out[i];
+  for (PatchPoint& p : out) {
     Vec3 dir;
     do {
       dir = Vec3(u(rng), u(rng), u(rng));

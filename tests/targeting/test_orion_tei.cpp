@@ -249,8 +249,9 @@ TEST(OrionTei, RobustToSeededPerturbationsOfTheGuess) {
   int converged = 0;
   const int n = 12;  // see the bench for 200
   for (int seed = 1; seed <= n; ++seed) {
-    const auto pts =
-        perturb_patch_points(s.pb.guess.points, static_cast<unsigned>(seed), 100e3, 600.0);
+    const auto pts = perturb_patch_points(
+        s.pb.guess.points,
+        {.max_position_m = 100e3, .max_epoch_s = 600.0, .seed = static_cast<unsigned>(seed)});
     const auto r = s.pb.targeter->solve(pts);
     bool ok = r.result.status == SolveStatus::Converged &&
               DeltaVSumLimit::delta_v_sum(r.points) <= 1400.0 + 1e-3;

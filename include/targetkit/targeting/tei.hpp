@@ -199,7 +199,8 @@ std::vector<TeiStage> solve_tei(const TeiProblem& problem,
 /// min_moon_altitude_m; one more propagation of every arc, about 3x the re-flight's cost on the
 /// finite plans), else those fields stay 0.
 TeiReflight reflight_tei(const TeiProblem& problem, const TeiStage& stage,
-                         std::shared_ptr<const Ephemeris> ephemeris, bool closest_approach = false);
+                         const std::shared_ptr<const Ephemeris>& ephemeris,
+                         bool closest_approach = false);
 
 /// The solve result with maneuvers (ignition epoch, ΔV in ICRF and in the Moon-relative VNB
 /// axes of the pre-burn state, magnitude, propellant), the constraint records and the
@@ -213,11 +214,18 @@ SolveResult tei_report(const TeiProblem& problem, const TargeterResult& solved,
 SolveResult tei_stage_report(const TeiProblem& problem, const TeiStage& stage,
                              int samples_per_arc = 40);
 
+/// Bounds and seed of perturb_patch_points.
+struct PatchPointPerturbation {
+  double max_position_m = 0.0;  ///< largest position shift [m]
+  double max_epoch_s = 0.0;     ///< largest epoch shift [s]
+  unsigned seed = 0;            ///< std::mt19937_64 seed
+};
+
 /// Copies patch points and shifts their free positions and epochs by seeded perturbations: a
 /// uniformly random direction (rejection-sampled in the unit ball) times a magnitude uniform in
 /// [0, max_position_m], and an epoch shift uniform in [-max_epoch_s, max_epoch_s]. Held
 /// components (the fixed initial point) are untouched. Used by the robustness study.
-std::vector<PatchPoint> perturb_patch_points(const std::vector<PatchPoint>& points, unsigned seed,
-                                             double max_position_m, double max_epoch_s);
+std::vector<PatchPoint> perturb_patch_points(const std::vector<PatchPoint>& points,
+                                             const PatchPointPerturbation& perturbation);
 
 }  // namespace targetkit::targeting
