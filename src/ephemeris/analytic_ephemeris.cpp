@@ -63,8 +63,8 @@ Vec6 AnalyticEphemeris::state(Body target, Body center, const Epoch& epoch) cons
   const double t = epoch.tdb_seconds();
   const bool need_moon = target == Body::Moon || center == Body::Moon;
   const bool need_sun = target == Body::Sun || center == Body::Sun;
-  const Vec6 moon = need_moon ? moon_gcrs(t) : Vec6::Zero();
-  const Vec6 sun = need_sun ? Vec6(-earth_helio(t)) : Vec6::Zero();
+  Vec6 moon = need_moon ? moon_gcrs(t) : Vec6::Zero();
+  Vec6 sun = need_sun ? Vec6(-earth_helio(t)) : Vec6::Zero();
   auto geocentric = [&](Body b) -> Vec6 {
     switch (b) {
       case Body::Earth:

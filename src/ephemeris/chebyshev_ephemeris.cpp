@@ -94,8 +94,8 @@ Vec6 ChebyshevEphemeris::state(Body target, Body center, const Epoch& epoch) con
   if (target == center) return Vec6::Zero();
   const bool need_moon = target == Body::Moon || center == Body::Moon;
   const bool need_sun = target == Body::Sun || center == Body::Sun;
-  const Vec6 moon = need_moon ? geocentric(0, t) : Vec6::Zero();
-  const Vec6 sun = need_sun ? geocentric(1, t) : Vec6::Zero();
+  Vec6 moon = need_moon ? geocentric(0, t) : Vec6::Zero();
+  Vec6 sun = need_sun ? geocentric(1, t) : Vec6::Zero();
   auto geo = [&](Body b) -> Vec6 {
     switch (b) {
       case Body::Earth:

@@ -66,7 +66,7 @@ Vec6 HermiteEphemerisCache::node(const Track& track, std::size_t i) const {
   // Lock-free fill on first use: whoever wins the empty -> writing exchange stores the value
   // and publishes it; a thread that loses the race uses its own (identical) evaluation.
   if (track.ready[i].load(std::memory_order_acquire) == kReady) return track.nodes[i];
-  const Vec6 x = evaluate_node(track, i);
+  Vec6 x = evaluate_node(track, i);
   std::uint8_t expected = kEmpty;
   if (track.ready[i].compare_exchange_strong(expected, kWriting, std::memory_order_acq_rel)) {
     track.nodes[i] = x;  // mutable: filling a node changes no value the cache returns

@@ -228,8 +228,7 @@ PeriodicOrbit correct_dro(double mu, FixedQuantity fixed, double value,
   g.x0[0] = 1.0 - mu + d;
   g.x0[4] = -(std::sqrt(mu / d) + d);
   g.period = constants::kTwoPi / (std::sqrt(mu / (d * d * d)) + 1.0);
-  const PeriodicOrbit start =
-      correct_symmetric_orbit(mu, g, FixedQuantity::X0, g.x0[0], true, options);
+  PeriodicOrbit start = correct_symmetric_orbit(mu, g, FixedQuantity::X0, g.x0[0], true, options);
   if (fixed == FixedQuantity::X0 && value == start.x0[0] && occurrence == 1) return start;
   return continue_to(mu, start, true, MemberTarget{fixed, value, occurrence},
                      walk_options(options));
