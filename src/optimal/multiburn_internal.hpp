@@ -23,7 +23,7 @@ struct Setup {
   double body_radius = 0.0;         ///< canonical
   std::vector<BurnEstimate> burns;  ///< times canonical
   std::vector<int> constrained_arcs;
-  int unknowns() const { return 2 * n + 7; }
+  [[nodiscard]] int unknowns() const { return 2 * n + 7; }
 };
 
 Setup make_setup(const MultiburnProblem& problem);

@@ -18,7 +18,13 @@ namespace {
 struct PenaltyTerm {
   double v = 0.0, d1 = 0.0, d2 = 0.0;
 };
-PenaltyTerm penalty_term(double d, int k, double a) {
+// Weight d and exponent k of the penalty, named at the call.
+struct PenaltyShape {
+  double d = 0.0;
+  int k = 0;
+};
+PenaltyTerm penalty_term(const PenaltyShape& shape, double a) {
+  const auto [d, k] = shape;
   PenaltyTerm t;
   if (d <= 0.0) return t;
   const double q = 1.0 + a;
@@ -76,7 +82,7 @@ LmOutcome run_lm(const Setup& s, const ModelOptions& m, VecX alpha, const Multib
   auto penalty = [&](const VecX& a, double dd, VecX* grad, MatX* hess) {
     double total = 0.0;
     for (int arc : s.constrained_arcs) {
-      const auto t = penalty_term(dd, o.penalty_k, duration_s(a, arc));
+      const auto t = penalty_term({.d = dd, .k = o.penalty_k}, duration_s(a, arc));
       total += t.v;
       if (grad) {
         (*grad)[6 + arc] += s.tu * t.d1;

@@ -262,7 +262,7 @@ Evaluation evaluate(const Setup& s, const ModelOptions& m, const VecX& alpha, bo
       ev.g_burn_end[k / 2] = b.g_end;
       if (partials) {
         S[k + 1] = b.dz_dz0 * S[k] + b.dz_dtau * dtau.transpose();
-        dG.push_back(b.dg_dz0 * S[k] + b.dg_dtau * dtau.transpose());
+        dG.emplace_back(b.dg_dz0 * S[k] + b.dg_dtau * dtau.transpose());
       }
     }
   }

@@ -156,6 +156,7 @@ class DirectNlp : public Ipopt::TNLP {
   // Constraints: 6 final-state rows, then one row per burn and interior coast duration.
   [[nodiscard]] int linear_rows() const { return 2 * k_.burns - 1; }
 
+  // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = n_;
@@ -238,7 +239,7 @@ class DirectNlp : public Ipopt::TNLP {
         const double h = o_.fd_step * std::max(1.0, std::abs(x[j]));
         auto at = [&](double dx) {
           xp[j] = x[j] + dx;
-          const Vec6 v = fly(k_, xp.data()).final_state;
+          Vec6 v = fly(k_, xp.data()).final_state;
           xp[j] = x[j];
           return v;
         };
@@ -335,7 +336,7 @@ std::vector<double> initial_variables(const Canonical& k, const DirectMultiburnS
   for (const auto& [index, t] : o.fixed_switch_times) x[index - 1] = t / k.time;
   const int nc = k.degree + 1;
   const int base = 2 * k.burns + 1;
-  if (s.steering.size() == static_cast<std::size_t>(2 * k.burns * nc)) {
+  if (s.steering.size() == 2 * static_cast<std::size_t>(k.burns) * static_cast<std::size_t>(nc)) {
     std::copy(s.steering.begin(), s.steering.end(), x.begin() + base);
     return x;
   }
