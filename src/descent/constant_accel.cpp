@@ -147,7 +147,8 @@ bool certify_solution(const DescentProblem& p, double a, const DescentSolution& 
                       const Vec3& u_lb) {
   if (from >= s.time_of_flight) return from <= s.time_of_flight * (1.0 + 1e-9);
   const double t =
-      certify_unreachable(p, a, -s.c_v, -s.c_r, from, s.time_of_flight, 200, nullptr, u_lb);
+      certify_unreachable(p, a, -s.c_v, -s.c_r,
+                          {.t0 = from, .t_end = s.time_of_flight, .max_steps = 200}, nullptr, u_lb);
   return t >= s.time_of_flight * (1.0 - 1e-9);
 }
 
@@ -204,7 +205,8 @@ EatonResult eaton_iteration(const DescentProblem& p, double a, double tau_lb, co
       out.converged = true;  // no separating direction at t
       break;
     }
-    const double tn = certify_unreachable(p, a, lv, lr, t, t_max, 60, nullptr, u_lb);
+    const double tn = certify_unreachable(p, a, lv, lr, {.t0 = t, .t_end = t_max, .max_steps = 60},
+                                          nullptr, u_lb);
 #ifdef TK_MARGIN_DEBUG
     std::fprintf(stderr, "eaton k=%d t=%.12f margin %.3e it %d conv %d -> %.12f\n", k, t, m.margin,
                  m.iterations, m.converged, tn);

@@ -9,7 +9,7 @@ namespace targetkit::descent::detail {
 /// The problem, the thrust acceleration and the options of one section X search.
 struct Ctx {
   const DescentProblem& p;
-  double a;
+  double a = 0.0;
   const ConstantAccelOptions& opt;
   int evals = 0;
   SectionXEvaluation eval(double tau) {

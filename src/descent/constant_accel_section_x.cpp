@@ -24,7 +24,7 @@ using constants::kPi;
 /// negative (both factors rationalized with 1 - Phi^2 = sin^2(theta_CV - theta_CR)).
 double log_ratio_eq62(double ss, double rt, double phi, double sin_d) {
   const double one_m_phi2 = sin_d * sin_d;
-  const double num_direct = rt + phi >= 0.0;
+  const bool num_direct = rt + phi >= 0.0;
   if (phi >= 0.0) return std::log((ss + rt + phi) / (1.0 + phi));
   if (num_direct) return std::log(ss + rt + phi) - std::log(one_m_phi2 / (1.0 - phi));
   return std::log(1.0 - phi) - std::log(ss - rt - phi);
@@ -42,16 +42,18 @@ SectionXEvaluation evaluate_section_x(const Vec3& r0, const Vec3& v0, const Vec3
     return out;
   }
   const double V = tv.v_tilde.norm(), R = tv.r_tilde.norm();
-  const double sR = tv.r_tilde.dot(fr.y) / R, cR = tv.r_tilde.dot(fr.x) / R;
-  const double thR = std::atan2(sR, cR);
+  // theta_r: the angle of r-tilde in the thrust plane (sin_tr, cos_tr its sine and cosine).
+  const double sin_tr = tv.r_tilde.dot(fr.y) / R, cos_tr = tv.r_tilde.dot(fr.x) / R;
+  const double theta_r = std::atan2(sin_tr, cos_tr);
   const double a = accel, t = tau, a2 = a * a;
   // eq 71
-  const double A = 2.0 * R * V * cR - V * V * t, B = R * V * sR, C = a * R * t * sR;
-  const double Dc = -2.0 * R * V * sR, Ec = R * V * cR, Fc = a * R * t * cR;
+  const double A = 2.0 * R * V * cos_tr - V * V * t, B = R * V * sin_tr, C = a * R * t * sin_tr;
+  const double Dc = -2.0 * R * V * sin_tr, Ec = R * V * cos_tr, Fc = a * R * t * cos_tr;
   // eq 76
-  const double CS0 = a2 * t * t * V - V * V * V, CC0 = 2.0 * a2 * t * R * sR,
-               C0 = 2.0 * a * R * V * sR, CS1 = 2.0 * a2 * t * R * sR, CC1 = -2.0 * a2 * t * R * cR,
-               C1 = -2.0 * a * R * V * cR, CS2 = a2 * t * t * V - 2.0 * a2 * t * R * cR;
+  const double CS0 = a2 * t * t * V - V * V * V, CC0 = 2.0 * a2 * t * R * sin_tr,
+               C0 = 2.0 * a * R * V * sin_tr, CS1 = 2.0 * a2 * t * R * sin_tr,
+               CC1 = -2.0 * a2 * t * R * cos_tr, C1 = -2.0 * a * R * V * cos_tr,
+               CS2 = a2 * t * t * V - 2.0 * a2 * t * R * cos_tr;
   // eq 78
   const double D30 = CS0 * Dc * Dc + CS1 * A * Dc + CS2 * A * A;
   const double D21 = CC0 * Dc * Dc + 2.0 * CS0 * Dc * Ec + CC1 * A * Dc + CS1 * (A * Ec + B * Dc) +
@@ -104,7 +106,7 @@ SectionXEvaluation evaluate_section_x(const Vec3& r0, const Vec3& v0, const Vec3
       // eq 72 (tan theta_CR) and eq 69 (rho > 0 selects the sign of cos theta_CR, eq 83)
       const double num = A * s + B * c + C, den = Dc * s + Ec * c + Fc;
       double thcr = std::atan2(num, den);
-      double sd = std::sin(thR - thcr);
+      double sd = std::sin(theta_r - thcr);
       if (sd * s < 0.0) {
         thcr = wrap_pi(thcr + kPi);
         sd = -sd;

@@ -79,7 +79,8 @@ DescentSolution solve_general_switches(const DescentProblem& p, const ConstantAc
   double t = t0;
   Vec3 lv = Vec3::Zero(), lr = Vec3::Zero();
   for (int k = 0; k < 40 && !best.certified_minimum; ++k) {
-    if (certify_unreachable(p, a, -best.c_v, -best.c_r, t, tc, 400) >= tc * (1.0 - 1e-9)) {
+    if (certify_unreachable(p, a, -best.c_v, -best.c_r, {.t0 = t, .t_end = tc, .max_steps = 400}) >=
+        tc * (1.0 - 1e-9)) {
       best.certified_minimum = true;
       break;
     }
@@ -88,7 +89,7 @@ DescentSolution solve_general_switches(const DescentProblem& p, const ConstantAc
     if (!(m.margin > 0.0)) break;
     lv = m.lambda_v;
     lr = m.lambda_r;
-    const double tn = certify_unreachable(p, a, lv, lr, t, tc, 200);
+    const double tn = certify_unreachable(p, a, lv, lr, {.t0 = t, .t_end = tc, .max_steps = 200});
     if (tn >= tc * (1.0 - 1e-9)) {
       best.certified_minimum = true;
       break;

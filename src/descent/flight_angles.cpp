@@ -62,28 +62,28 @@ std::vector<FlatSample> flat_samples(const DescentSolution& sol, int count) {
 }
 
 const std::vector<std::string>& flight_sample_columns() {
-  static const std::vector<std::string> c = {"t_s",
-                                             "east_m",
-                                             "north_m",
-                                             "altitude_m",
-                                             "range_m",
-                                             "speed_mps",
-                                             "flight_path_angle_deg",
-                                             "thrust_pitch_deg",
-                                             "thrust_azimuth_deg",
-                                             "angle_of_attack_deg",
-                                             "time_to_go_s",
-                                             "thrust_accel_mps2"};
-  return c;
+  static const std::vector<std::string> kColumns = {"t_s",
+                                                    "east_m",
+                                                    "north_m",
+                                                    "altitude_m",
+                                                    "range_m",
+                                                    "speed_mps",
+                                                    "flight_path_angle_deg",
+                                                    "thrust_pitch_deg",
+                                                    "thrust_azimuth_deg",
+                                                    "angle_of_attack_deg",
+                                                    "time_to_go_s",
+                                                    "thrust_accel_mps2"};
+  return kColumns;
 }
 
 const std::vector<std::string>& flat_sample_columns() {
-  static const std::vector<std::string> c = [] {
+  static const std::vector<std::string> kColumns = [] {
     std::vector<std::string> v = flight_sample_columns();
     v.insert(v.end(), {"vx_mps", "vy_mps", "vz_mps"});
     return v;
   }();
-  return c;
+  return kColumns;
 }
 
 std::vector<double> to_row(const FlatSample& s) {

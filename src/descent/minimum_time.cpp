@@ -153,7 +153,8 @@ Separation separation(const DescentProblem& p, double a, const Vec3& lv, const V
 }
 
 double certify_unreachable(const DescentProblem& p, double a, const Vec3& lv, const Vec3& lr,
-                           double t0, double t_end, int max_steps, int* steps, const Vec3& u_ref) {
+                           const UnreachableWalk& walk, int* steps, const Vec3& u_ref) {
+  const auto [t0, t_end, max_steps] = walk;
   const double curvature = lr.norm() * (p.gravity.norm() + a);  // bound on |phi''|
   double t = t0;
   int n = 0;

@@ -8,8 +8,8 @@
 
 namespace targetkit::descent {
 
-ManeuverRecord descent_maneuver(double time_of_flight_s, double performance_index_mps,
-                                double propellant_kg) {
+ManeuverRecord descent_maneuver(const DescentManeuverFigures& figures) {
+  const auto [time_of_flight_s, performance_index_mps, propellant_kg] = figures;
   ManeuverRecord m;
   m.name = "powered descent";
   m.start_epoch = Epoch::from_tdb_seconds(0.0);
@@ -48,7 +48,9 @@ PoweredDescentReport solve_powered_descent(const DescentProblem& problem, int sa
   // vehicle can fly): the lowest Z of the arc against the surface.
   r.constraints.push_back(
       {"minimum_z_m", sol.min_z, problem.surface_z, 0.0, !sol.passes_below_surface, "lower_bound"});
-  r.maneuvers.push_back(descent_maneuver(sol.time_of_flight, sol.performance_index, 0.0));
+  r.maneuvers.push_back(descent_maneuver({.time_of_flight_s = sol.time_of_flight,
+                                          .performance_index_mps = sol.performance_index,
+                                          .propellant_kg = 0.0}));
   return out;
 }
 

@@ -223,7 +223,8 @@ TEST(DescentMinimumTime, CertificateStepsNeverSkipAZeroOfPhi) {
   const Vec3 lv = -s.c_v, lr = -s.c_r;
   const double t_end = 1.5 * s.time_of_flight;
   const double t0 = s.tau_lower_bound;
-  const double tz = certify_unreachable(p, 5.5, lv, lr, t0, t_end, 500);
+  const double tz =
+      certify_unreachable(p, 5.5, lv, lr, {.t0 = t0, .t_end = t_end, .max_steps = 500});
   double first = t_end;
   for (double t = t0; t < t_end; t += 1e-3) {
     if (separation(p, 5.5, lv, lr, t).phi <= 0.0) {

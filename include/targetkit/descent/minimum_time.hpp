@@ -31,14 +31,21 @@ struct Separation {
 Separation separation(const DescentProblem& problem, double accel, const Vec3& lambda_v,
                       const Vec3& lambda_r, double tau, const Vec3& u_ref = Vec3::Zero());
 
+/// Where certify_unreachable walks: from t0 toward t_end [s] in at most max_steps steps.
+struct UnreachableWalk {
+  double t0 = 0.0;
+  double t_end = 0.0;
+  int max_steps = 0;
+};
+
 /// Walks from t0 toward t_end with steps that keep the quadratic lower bound
 /// phi + phi' d - M d^2 / 2 positive, M = |lambda_R| (|g| + a) >= |phi''|, so phi > 0 (the
 /// target unreachable) is proven on [t0, returned value). Stops where phi <= 1e-12 x its
 /// rounding scale (the first zero of phi, to that accuracy), at t_end, or after max_steps.
 /// @param steps  number of phi evaluations made (out)
 double certify_unreachable(const DescentProblem& problem, double accel, const Vec3& lambda_v,
-                           const Vec3& lambda_r, double t0, double t_end, int max_steps,
-                           int* steps = nullptr, const Vec3& u_ref = Vec3::Zero());
+                           const Vec3& lambda_r, const UnreachableWalk& walk, int* steps = nullptr,
+                           const Vec3& u_ref = Vec3::Zero());
 
 /// Reachability margin at tau: with x = lambda_V, y = tau lambda_R and the normalized
 /// f(x, y) = int_0^1 |x + y w| dw - x.V~/(a tau) - y.R~/(a tau^2), the strongly convex

@@ -8,11 +8,17 @@
 
 namespace targetkit::descent {
 
+/// What descent_maneuver records, named at the call.
+struct DescentManeuverFigures {
+  double time_of_flight_s = 0.0;
+  double performance_index_mps = 0.0;
+  double propellant_kg = 0.0;
+};
+
 /// The powered descent as one maneuver: from the start for the time of flight [s], delta-V =
 /// the performance index [m/s] (the integral of the thrust acceleration, Rea & Bishop eq 2). A
 /// steered burn has no single direction: dv_vector is zero in frame "none".
-ManeuverRecord descent_maneuver(double time_of_flight_s, double performance_index_mps,
-                                double propellant_kg);
+ManeuverRecord descent_maneuver(const DescentManeuverFigures& figures);
 
 /// The powered_descent kind's solve: the constant-acceleration solution and what it reports.
 struct PoweredDescentReport {

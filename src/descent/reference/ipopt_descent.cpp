@@ -28,7 +28,7 @@ struct Transcription {
   [[nodiscard]] int var(int pt, int field) const { return 10 * pt + field; }
   [[nodiscard]] int tau_index() const { return 10 * points; }
   [[nodiscard]] Vec3 vec(const double* x, int pt, int field) const {
-    return Vec3(x[var(pt, field)], x[var(pt, field + 1)], x[var(pt, field + 2)]);
+    return {x[var(pt, field)], x[var(pt, field + 1)], x[var(pt, field + 2)]};
   }
   [[nodiscard]] double weight(int pt) const {  // Simpson weight of a point (sum over segments)
     if (pt % 2 == 1) return 4.0;
@@ -132,6 +132,7 @@ struct Transcription {
     int e = 0;
     const int T = tau_index();
     const double tau = x ? x[T] : 0.0, h = tau / N, c = 1.0 / (6.0 * N), d = 1.0 / (8.0 * N);
+    // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): a sparse triplet's (row, col, value)
     auto put = [&](int r, int col, double v) {
       if (rows) {
         rows[e] = r;
@@ -237,6 +238,7 @@ struct Transcription {
 class DescentNlp : public Ipopt::TNLP {
  public:
   DescentNlp(const Transcription& tr, IpoptDescentResult& out) : tr_(tr), out_(out) {}
+  // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = tr_.n;
