@@ -124,12 +124,12 @@ Vec6 initial_fixed_state(const LandingConfig& config, const ApproachState& s) {
 }
 
 const std::vector<std::string>& landing_sample_columns() {
-  static const std::vector<std::string> c = [] {
+  static const std::vector<std::string> kColumns = [] {
     std::vector<std::string> v = descent::flight_sample_columns();
     v.insert(v.end(), {"latitude_deg", "longitude_deg", "altitude_rate_mps", "target"});
     return v;
   }();
-  return c;
+  return kColumns;
 }
 
 std::vector<double> to_row(const LandingSample& s) {
@@ -156,6 +156,11 @@ namespace {
 using State = Vec7;  // planet-fixed position, velocity, int |a_T| dt
 
 /// The flight's moving parts: the active guidance solution and the frame it was computed in.
+// f at the two ends of one step, for Flight::event_step.
+struct EventBracket {
+  double f0 = 0.0, f1 = 0.0;
+};
+
 struct Flight {
   const LandingConfig& cfg;
   std::array<TopocentricFrame, 2> frames;
@@ -180,13 +185,13 @@ struct Flight {
     m.col(2) = up;
     return m;
   }
-  Vec3 command_fixed(double t, const Vec3& r) const {
+  [[nodiscard]] Vec3 command_fixed(double t, const Vec3& r) const {
     if (!have_solution) return Vec3::Zero();
     const Vec3 a = sol.thrust_accel(t - t_call);
     if (cfg.guidance_frame == GuidanceFrame::VehicleCurvilinear) return local_axes(r) * a;
     return cmd_frame * a;
   }
-  State derivative(const State& x, double t) const {
+  [[nodiscard]] State derivative(const State& x, double t) const {
     const Vec3 a = command_fixed(t, x.head<3>());
     const Vec6 d6 = fixed_frame_derivative(x.head<6>(), a, cfg.planet);
     State d;
@@ -194,24 +199,27 @@ struct Flight {
     d[6] = a.norm();
     return d;
   }
-  State rk4(const State& x, double t, double h) const {
+  [[nodiscard]] State rk4(const State& x, double t, double h) const {
     const State k1 = derivative(x, t);
     const State k2 = derivative(x + 0.5 * h * k1, t + 0.5 * h);
     const State k3 = derivative(x + 0.5 * h * k2, t + 0.5 * h);
     const State k4 = derivative(x + h * k3, t + h);
     return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
   }
-  double altitude(const State& x) const { return x.head<3>().norm() - cfg.planet.radius; }
-  double range(const State& x) const {
+  [[nodiscard]] double altitude(const State& x) const {
+    return x.head<3>().norm() - cfg.planet.radius;
+  }
+  [[nodiscard]] double range(const State& x) const {
     const Vec3 p =
         frames[active].enu_to_fixed.transpose() * (x.head<3>() - frames[active].origin_fixed);
     return std::hypot(p.x(), p.y());
   }
-  /// Step length in (0, h] at which f(rk4(x, t, s)) = 0, given f(x) > 0 >= f(rk4(x, t, h))
-  /// (Illinois variant of regula falsi on one RK4 step of variable length).
+  /// Step length in (0, h] at which f(rk4(x, t, s)) = 0, given f0 = f(x) > 0 >= f1 =
+  /// f(rk4(x, t, h)) (Illinois variant of regula falsi on one RK4 step of variable length).
   template <class F>
-  double event_step(const State& x, double t, double h, double f0, double f1, F f) const {
-    double a = 0.0, b = h, fa = f0, fb = f1;
+  [[nodiscard]] double event_step(const State& x, double t, double h, const EventBracket& fs,
+                                  F f) const {
+    double a = 0.0, b = h, fa = fs.f0, fb = fs.f1;
     int side = 0;
     for (int it = 0; it < 60 && b - a > 1e-9; ++it) {
       const double c = (fa * b - fb * a) / (fa - fb);
@@ -410,8 +418,8 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
     const double alt0 = fl.altitude(x), alt1 = fl.altitude(x1);
     bool touchdown = false;
     if (alt0 > 0.0 && alt1 <= 0.0) {
-      const double hs =
-          fl.event_step(x, t, h, alt0, alt1, [&](const State& s) { return fl.altitude(s); });
+      const double hs = fl.event_step(x, t, h, {.f0 = alt0, .f1 = alt1},
+                                      [&](const State& s) { return fl.altitude(s); });
       x1 = fl.rk4(x, t, hs);
       t1 = t + hs;
       touchdown = true;
@@ -422,7 +430,7 @@ LandingResult simulate_landing(const LandingConfig& cfg, const ApproachState& in
       const double f0 = fl.range(x) - cfg.redesignation_range_m;
       const double f1 = fl.range(x1) - cfg.redesignation_range_m;
       if (f0 > 0.0 && f1 <= 0.0) {
-        const double hs = fl.event_step(x, t, h, f0, f1, [&](const State& s) {
+        const double hs = fl.event_step(x, t, h, {.f0 = f0, .f1 = f1}, [&](const State& s) {
           return fl.range(s) - cfg.redesignation_range_m;
         });
         x1 = fl.rk4(x, t, hs);

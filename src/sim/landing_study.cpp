@@ -60,7 +60,7 @@ namespace {
 void append_samples(TrajectoryTable& t, const LandingResult& r, double run) {
   if (t.columns.empty()) {
     t.columns = landing_sample_columns();
-    t.columns.push_back("run");
+    t.columns.emplace_back("run");
   }
   for (const auto& s : r.trajectory) {
     auto row = to_row(s);
@@ -83,7 +83,9 @@ ManeuverRecord descent_of(const LandingOutcome& o, const LandingReportOptions& o
       opt.initial_mass_kg > 0.0 && opt.isp_s > 0.0
           ? propellant_kg(o.performance_index_mps, opt.initial_mass_kg, opt.isp_s)
           : 0.0;
-  return descent::descent_maneuver(o.time_of_flight_s, o.performance_index_mps, propellant);
+  return descent::descent_maneuver({.time_of_flight_s = o.time_of_flight_s,
+                                    .performance_index_mps = o.performance_index_mps,
+                                    .propellant_kg = propellant});
 }
 
 }  // namespace

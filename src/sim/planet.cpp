@@ -76,8 +76,8 @@ SphericalPoint fixed_to_spherical(const Vec3& r, const Planet& planet) {
 
 Vec3 spherical_to_fixed(double lat, double lon, double alt, const Planet& planet) {
   const double rr = planet.radius + alt;
-  return Vec3(rr * std::cos(lat) * std::cos(lon), rr * std::cos(lat) * std::sin(lon),
-              rr * std::sin(lat));
+  return {rr * std::cos(lat) * std::cos(lon), rr * std::cos(lat) * std::sin(lon),
+          rr * std::sin(lat)};
 }
 
 TopocentricFrame topocentric_frame(double lat, double lon, const Planet& planet) {

@@ -28,8 +28,8 @@ class SingleProcess final : public ProcessGroup {
 }  // namespace
 
 const ProcessGroup& single_process() {
-  static const SingleProcess group;
-  return group;
+  static const SingleProcess kGroup;
+  return kGroup;
 }
 
 bool launched_by_mpi() {
