@@ -568,7 +568,7 @@ json summary_json(const sim::MonteCarloSummary& s) {
           {"propellant_kg", statistic_json(s.propellant_kg)}};
 }
 
-const char* kRunColumns =
+constexpr const char* kRunColumns =
     "run,range_north_m,range_east_m,altitude0_m,speed0_mps,flight_path0_deg,azimuth0_deg,"
     "status,time_of_flight_s,performance_index_mps,total_range_m,north_range_m,east_range_m,"
     "altitude_m,altitude_rate_mps,horizontal_speed_mps,position_error_m,velocity_error_mps,"
@@ -667,7 +667,7 @@ class LandingMonteCarloRun final : public ProblemRun {
         "{:.3f}/{:.3f}/{:.3f} m/s",
         sm.time_of_flight_s.min, sm.time_of_flight_s.mean, sm.time_of_flight_s.max,
         sm.performance_index_mps.min, sm.performance_index_mps.mean, sm.performance_index_mps.max));
-    out.summary.push_back("per-run rows: runs.csv");
+    out.summary.emplace_back("per-run rows: runs.csv");
     return out;
   }
 

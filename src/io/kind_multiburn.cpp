@@ -16,8 +16,6 @@
 
 namespace targetkit::io {
 
-KindHandler kind_multiburn_optimization();
-
 namespace {
 
 using optimal::MultiburnOptions;

@@ -28,8 +28,6 @@
 
 namespace targetkit::io {
 
-KindHandler kind_two_level_targeter();
-
 namespace {
 
 using namespace targetkit::targeting;

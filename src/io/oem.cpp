@@ -147,8 +147,8 @@ class Parser {
     throw InputError(fmt::format("{}: {} (end of file reached)", source_, what));
   }
 
-  bool done() const { return i_ >= lines_.size(); }
-  const Line& peek() const { return lines_[i_]; }
+  [[nodiscard]] bool done() const { return i_ >= lines_.size(); }
+  [[nodiscard]] const Line& peek() const { return lines_[i_]; }
   void next() { ++i_; }
 
   static bool is_comment(const Line& l) {
@@ -196,7 +196,7 @@ class Parser {
     return true;
   }
 
-  Epoch epoch(const std::string& text, TimeScale scale, int line) const {
+  [[nodiscard]] Epoch epoch(const std::string& text, TimeScale scale, int line) const {
     // YYYY-MM-DDThh:mm:ss[.d*] or YYYY-DDDThh:mm:ss[.d*], optionally ending in Z.
     std::string t = text;
     if (!t.empty() && t.back() == 'Z') t.pop_back();
@@ -360,8 +360,8 @@ class Parser {
                                    tok.size(), l.text));
       StateSample smp;
       smp.epoch = epoch(tok[0], s.time_scale, l.number);
-      static const char* kWhat[6] = {"X [km]",       "Y [km]",       "Z [km]",
-                                     "X_DOT [km/s]", "Y_DOT [km/s]", "Z_DOT [km/s]"};
+      static constexpr const char* kWhat[6] = {"X [km]",       "Y [km]",       "Z [km]",
+                                               "X_DOT [km/s]", "Y_DOT [km/s]", "Z_DOT [km/s]"};
       for (int c = 0; c < 6; ++c) smp.state[c] = 1000.0 * number(tok[c + 1], l.number, kWhat[c]);
       for (std::size_t c = 7; c < tok.size(); ++c) (void)number(tok[c], l.number, "acceleration");
       if (!s.samples.empty() && !(smp.epoch > s.samples.back().epoch))

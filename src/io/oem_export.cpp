@@ -31,8 +31,8 @@ std::string upper(std::string_view s) {
 std::vector<StateSample> table_samples(const TrajectoryTable& table, const Epoch& epoch0) {
   const int te = column(table, "epoch_tdb_s"), tr = column(table, "t_s");
   if (te < 0 && tr < 0) throw Error("OEM export: the trajectory has no t_s or epoch_tdb_s column");
-  static const char* kSi[6] = {"x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"};
-  static const char* kKm[6] = {"x_km", "y_km", "z_km", "vx_kmps", "vy_kmps", "vz_kmps"};
+  static constexpr const char* kSi[6] = {"x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"};
+  static constexpr const char* kKm[6] = {"x_km", "y_km", "z_km", "vx_kmps", "vy_kmps", "vz_kmps"};
   int idx[6];
   double scale = 1.0;
   for (int c = 0; c < 6; ++c) idx[c] = column(table, kSi[c]);
@@ -78,7 +78,7 @@ StateHistory inertial_history(const std::vector<StateSample>& samples,
   }
   StateHistory h;
   h.comments = std::move(notes);
-  h.comments.push_back(
+  h.comments.emplace_back(
       "Positions in km, velocities in km/s; a new segment starts at each maneuver (impulsive, "
       "or a burn's ignition and cutoff).");
   for (const auto& m : maneuvers) h.comments.push_back(maneuver_comment(m));
@@ -129,7 +129,7 @@ StateHistory cr3bp_earth_history(const std::vector<StateSample>& rotating_sample
       "axes; A = Earth-Moon rotating axes (x Earth to Moon, z along the Moon's orbital angular "
       "momentum) of the analytic ephemeris (ERFA Moon98) at that epoch, in ICRF components.",
       format_epoch(epoch0, TimeScale::TDB, 3)));
-  notes.push_back(
+  notes.emplace_back(
       "The model's Moon moves on a circle of radius l*; the real Moon departs from it, so these "
       "states follow the CR3BP, not the ephemeris model.");
   return inertial_history(inertial, maneuvers, Body::Earth, "ICRF", std::move(notes));
@@ -176,7 +176,7 @@ StateHistory moon_landing_history(const std::vector<sim::LandingSample>& samples
       (by_sim - by_iau).norm()));
   // The flight is one powered descent from the first state to the last: one segment (a split at
   // its cutoff would leave a one-state segment), the maneuver in the comments.
-  notes.push_back("The whole flight is the powered descent: one segment.");
+  notes.emplace_back("The whole flight is the powered descent: one segment.");
   for (const auto& m : maneuvers) notes.push_back(maneuver_comment(m));
   return inertial_history(inertial, {}, Body::Moon, "ICRF", std::move(notes));
 }

@@ -47,9 +47,10 @@ struct Column {
   int slot;
 };
 constexpr int kNumbers = 17, kFlags = 3, kTexts = 3;
-enum NumberSlot { kT = 0, kPos = 1, kVel = 4, kVout = 7, kDuration = 10, kAngles = 11, kDir = 14 };
-enum FlagSlot { kManeuver = 0, kWholeArc = 1, kVelocityDesign = 2 };
-enum TextSlot { kName = 0, kEngine = 1, kAxes = 2 };
+// Slots in the number, flag and text arrays of a row.
+constexpr int kT = 0, kPos = 1, kVel = 4, kVout = 7, kDuration = 10, kAngles = 11, kDir = 14;
+constexpr int kManeuver = 0, kWholeArc = 1, kVelocityDesign = 2;
+constexpr int kName = 0, kEngine = 1, kAxes = 2;
 
 std::vector<Column> known_columns(bool nd) {
   const std::string pos = nd ? "_nd" : "_km";
@@ -104,8 +105,8 @@ std::vector<PatchPointRow> parse_patch_point_csv(const std::string& text,
   // A group of three number columns: all or none in the header.
   auto triple_in_header = [&](int slot, const char* what, int ln) {
     const int n = has_number[static_cast<std::size_t>(slot)] +
-                  has_number[static_cast<std::size_t>(slot + 1)] +
-                  has_number[static_cast<std::size_t>(slot + 2)];
+                  has_number[static_cast<std::size_t>(slot) + 1] +
+                  has_number[static_cast<std::size_t>(slot) + 2];
     if (n != 0 && n != 3) fail(ln, fmt::format("give all three {} columns or none", what));
   };
   while (std::getline(in, line)) {
@@ -363,6 +364,7 @@ std::vector<PatchPointRow> oem_patch_point_rows(const StateHistory& history,
   }
   if (count <= 0 || static_cast<std::size_t>(count) >= all.size()) return all;
   std::vector<std::size_t> keep;
+  keep.reserve(static_cast<std::size_t>(count) + all.size());
   for (int i = 0; i < count; ++i) {
     keep.push_back(static_cast<std::size_t>(
         std::lround(static_cast<double>(i) * static_cast<double>(all.size() - 1) / (count - 1))));
@@ -372,6 +374,7 @@ std::vector<PatchPointRow> oem_patch_point_rows(const StateHistory& history,
   std::sort(keep.begin(), keep.end());
   keep.erase(std::unique(keep.begin(), keep.end()), keep.end());
   std::vector<PatchPointRow> out;
+  out.reserve(keep.size());
   for (const auto i : keep) out.push_back(all[i]);
   return out;
 }

@@ -12,12 +12,12 @@
 namespace targetkit::io {
 
 const std::vector<KindHandler>& problem_kinds() {
-  static const std::vector<KindHandler> kinds = [] {
+  static const std::vector<KindHandler> kKinds = [] {
     std::vector<KindHandler> k;
     for (auto make : all_kind_factories()) k.push_back(make());
     return k;
   }();
-  return kinds;
+  return kKinds;
 }
 
 void read_inertial_frame(const ScenarioNode& state) {

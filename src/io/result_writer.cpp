@@ -146,7 +146,7 @@ std::vector<std::string> remove_previous_results(const std::string& dir) {
   // A sweep's per-point results.
   const auto points = std::filesystem::path(dir) / "points";
   if (std::filesystem::is_directory(points, ec) && std::filesystem::remove_all(points, ec) > 0) {
-    removed.push_back("points/");
+    removed.emplace_back("points/");
   }
   std::sort(removed.begin(), removed.end());
   return removed;

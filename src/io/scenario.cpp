@@ -117,7 +117,7 @@ std::string unit_hint(std::string_view key) {
   const auto pos = key.rfind('_');
   if (pos == std::string_view::npos) return "";
   const std::string_view suffix = key.substr(pos + 1);
-  static const std::vector<std::pair<std::string_view, std::string_view>> units = {
+  static const std::vector<std::pair<std::string_view, std::string_view>> kUnits = {
       {"m", "metres"},
       {"km", "kilometres"},
       {"s", "seconds"},
@@ -131,7 +131,7 @@ std::string unit_hint(std::string_view key) {
       {"min", "minutes"},
       {"days", "days"},
       {"nd", "nondimensional units"}};
-  for (const auto& [s, name] : units) {
+  for (const auto& [s, name] : kUnits) {
     if (suffix == s) return fmt::format(" {} (the unit is fixed by the key suffix _{})", name, s);
   }
   return "";
@@ -285,7 +285,7 @@ std::string ScenarioNode::string(std::string_view key,
   if (!allowed.empty()) expected = "one of " + fmt::format("{}", fmt::join(allowed, ", "));
   const YAML::Node v = require(*this, *impl_, key, expected);
   if (!v.IsScalar()) fail(key, fmt::format("expected {}, found {}", expected, describe_found(v)));
-  const std::string s = v.Scalar();
+  std::string s = v.Scalar();
   if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
     std::set<std::string> cands(allowed.begin(), allowed.end());
     const std::string near = nearest(s, cands);
@@ -372,7 +372,7 @@ std::vector<std::string> ScenarioNode::strings(std::string_view key,
 
 Vec3 ScenarioNode::vec3(std::string_view key, Range range) const {
   const auto v = numbers(key, range, 3, 3);
-  return Vec3(v[0], v[1], v[2]);
+  return {v[0], v[1], v[2]};
 }
 
 ScenarioNode ScenarioNode::child(std::string_view key) const {
@@ -427,7 +427,7 @@ void ScenarioNode::accept(std::initializer_list<std::string_view> keys) const {
 
 void ScenarioNode::finish() const {
   for (const auto& kv : impl_->node) {
-    const std::string key = kv.first.as<std::string>();
+    const auto key = kv.first.as<std::string>();
     if (impl_->requested.count(key)) continue;
     const std::string near = nearest(key, impl_->requested);
     std::string msg = fmt::format("unknown key '{}'", key);
@@ -483,6 +483,7 @@ YAML::Node parse_override_value(const std::string& path, const std::string& valu
 /// mappings): whether the problem kind knows it is decided by the loader itself, which reports a
 /// key it never reads as unknown (ScenarioNode::finish), so the documented keys have one home.
 /// Records in `overridden` the canonical path of the value and of every mapping it created.
+// NOLINTNEXTLINE(performance-unnecessary-value-param): YAML::Node is a handle to the tree
 void apply_override(YAML::Node root, const std::string& display, const std::string& text,
                     std::set<std::string>& overridden) {
   const auto eq = text.find('=');
@@ -521,7 +522,7 @@ void apply_override(YAML::Node root, const std::string& display, const std::stri
         cur.reset(cur[idx]);
       }
     } else {
-      const std::string here = walked.empty() ? p : walked + "." + p;
+      const std::string here = walked.empty() ? p : fmt::format("{}.{}", walked, p);
       if (!cur.IsMap()) {
         throw InputError(fmt::format("{}: --set {}: '{}' is not a mapping, so it has no key '{}'",
                                      display, path, walked, p),

@@ -99,7 +99,7 @@ SweepSpec read_sweep(const ScenarioNode& sweep) {
       for (const auto& key : spec.axes) {
         const std::string v = pn.string(key);
         p.values.push_back(v);
-        p.overrides.push_back(key + "=" + v);
+        p.overrides.push_back(fmt::format("{}={}", key, v));
       }
       spec.points.push_back(std::move(p));
     }
