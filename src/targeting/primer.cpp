@@ -48,7 +48,7 @@ PrimerHistory impulsive_primer(const ArcPropagator& prop, const std::vector<Patc
   std::vector<ArcStms> arcs(static_cast<std::size_t>(n) - 1);
   for (int k = 0; k + 1 < n; ++k) {
     const auto& p = points[static_cast<std::size_t>(k)];
-    const double t1 = points[static_cast<std::size_t>(k + 1)].t;
+    const double t1 = points[static_cast<std::size_t>(k) + 1].t;
     auto& a = arcs[static_cast<std::size_t>(k)];
     Vec6 x = make_state(p.r, p.v_plus);
     Mat6 phi = Mat6::Identity();
