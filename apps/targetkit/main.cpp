@@ -37,8 +37,6 @@
 #include "targetkit/sim/mpi_process_group.hpp"
 #endif
 
-extern char** environ;
-
 namespace {
 
 using namespace targetkit;
@@ -539,7 +537,8 @@ struct ProcessSetup {
   }
 };
 
-int main(int argc, char** argv) {
+// The command; main() adds the last guard against an exception escaping it.
+static int run_main(int argc, char** argv) {
   ProcessSetup setup;
   try {
     setup.start();
@@ -608,4 +607,14 @@ int main(int argc, char** argv) {
     return kExitInternal;
   }
   return kExitInternal;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (...) {
+    // Setting up the command line itself failed (std::bad_alloc, a CLI11 construction error).
+    std::fputs("internal error: unexpected exception\n", stderr);
+    return kExitInternal;
+  }
 }

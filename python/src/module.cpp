@@ -43,11 +43,12 @@ PyObject* g_input_error = nullptr;
 PyObject* g_numerical_error = nullptr;
 PyObject* g_error = nullptr;
 
+// NOLINTNEXTLINE(performance-unnecessary-value-param): pybind11's translator signature
 void translate(std::exception_ptr p) {
   try {
     if (p) std::rethrow_exception(p);
   } catch (const InputError& e) {
-    py::object cls = py::reinterpret_borrow<py::object>(g_input_error);
+    auto cls = py::reinterpret_borrow<py::object>(g_input_error);
     py::object inst = cls(e.what());
     inst.attr("file") = e.file().empty() ? py::object(py::none()) : py::object(py::str(e.file()));
     inst.attr("line") = e.line() > 0 ? py::object(py::int_(e.line())) : py::object(py::none());
@@ -138,7 +139,7 @@ Vec3 vec3_of(py::handle h, const char* name) {
     for (int i = 0; i < 3; ++i) v(i) = *reinterpret_cast<const double*>(base + i * a.strides(0));
     return v;
   }
-  py::object seq = py::reinterpret_steal<py::object>(PySequence_Fast(h.ptr(), ""));
+  auto seq = py::reinterpret_steal<py::object>(PySequence_Fast(h.ptr(), ""));
   if (!seq || PySequence_Fast_GET_SIZE(seq.ptr()) != 3) {
     PyErr_Clear();
     throw InputError(std::string(name) + ": expected 3 numbers, found " + std::string(py::repr(h)));
@@ -216,8 +217,13 @@ class DictArg {
       const auto k = py::str(item.first).cast<std::string>();
       if (!used_.count(k)) {
         std::string list;
-        for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
-        throw InputError(name_ + ": unknown key '" + k + "'; expected one of " + list);
+        for (const auto& n : known) {
+          if (!list.empty()) list += ", ";
+          list += n;
+        }
+        std::string msg = name_;
+        msg.append(": unknown key '").append(k).append("'; expected one of ").append(list);
+        throw InputError(msg);
       }
     }
   }
@@ -266,6 +272,8 @@ Vec6 multiburn_state_of(py::handle h, const char* name) {
 
 /// The multiburn problem and options from the Python arguments (defaults: the library's
 /// MultiburnProblem, BurnEstimate, ThrustContinuation and MultiburnOptions).
+// multiburn()'s Python keyword arguments, in their order:
+// NOLINTBEGIN(bugprone-easily-swappable-parameters)
 std::pair<optimal::MultiburnProblem, optimal::MultiburnOptions> multiburn_of(
     py::handle initial_state, py::handle final_state, double thrust_N, double isp_s, double mass_kg,
     const py::list& burns, std::optional<double> gm, std::optional<double> body_radius_m,
@@ -273,6 +281,7 @@ std::pair<optimal::MultiburnProblem, optimal::MultiburnOptions> multiburn_of(
     std::optional<double> final_time_estimate_s, const std::vector<int>& nonnegative_arcs,
     std::optional<Vec6> initial_costate, const std::vector<double>& initial_switch_times_s,
     py::handle thrust_continuation, py::handle options, const std::string& name) {
+  // NOLINTEND(bugprone-easily-swappable-parameters)
   optimal::MultiburnProblem p;
   optimal::MultiburnOptions o;
   p.name = name;
@@ -302,7 +311,7 @@ std::pair<optimal::MultiburnProblem, optimal::MultiburnOptions> multiburn_of(
   }
   p.final_time_estimate_s = final_time_estimate_s;
   p.nonnegative_arcs = nonnegative_arcs;
-  p.initial_costate = initial_costate;
+  p.initial_costate = std::move(initial_costate);
   p.initial_switch_times_s = initial_switch_times_s;
   if (!thrust_continuation.is_none()) {
     DictArg a(thrust_continuation, "thrust_continuation");
@@ -568,9 +577,10 @@ passage along the family). Same dict as correct_periodic_orbit. GIL released.)")
       "propagate",
       [](const Vec6& x0, double duration, const std::string& model, const std::string& central_body,
          bool j2, const std::vector<std::string>& third_bodies, const std::string& ephemeris,
-         const std::string& epoch, std::optional<double> mu, std::optional<std::string> system,
-         bool stm, std::optional<int> samples, std::optional<std::vector<double>> times,
-         std::optional<double> rel_tol, std::optional<double> abs_tol) {
+         const std::string& epoch, std::optional<double> mu,
+         const std::optional<std::string>& system, bool stm, std::optional<int> samples,
+         std::optional<std::vector<double>> times, std::optional<double> rel_tol,
+         std::optional<double> abs_tol) {
         const propagation::ModelChoice mc =
             model_of(model, central_body, j2, third_bodies, ephemeris, mu, system);
         if (samples && times) throw InputError("propagate: give samples or times, not both");
@@ -669,7 +679,7 @@ Raises InputError for bad input, NumericalError when the integrator fails.)");
          const std::string& epoch) {
         const auto [p, o] = multiburn_of(
             initial_state, final_state, thrust_N, isp_s, mass_kg, burns, gm, body_radius_m, g0,
-            stages, final_time_estimate_s, nonnegative_arcs, initial_costate,
+            std::move(stages), final_time_estimate_s, nonnegative_arcs, std::move(initial_costate),
             initial_switch_times_s, thrust_continuation, options, name);
         const Epoch e = parse_epoch(epoch);
         std::optional<io::RunOutput> out;
@@ -766,15 +776,16 @@ target [m], altitude [m], speed [m/s], flight-path angle [deg] (positive up), az
 (from north toward east). Returns (position [m], velocity [m/s]), X east, Y north, Z up.)");
   m.def(
       "descent_guidance",
+      // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): the Python keyword arguments
       [](py::handle position, py::handle velocity, py::handle target_position,
          py::handle target_velocity, py::handle gravity, double thrust_accel,
          std::optional<double> min_thrust_accel, const descent::DescentSolution* previous,
          double since_previous) {
         // The closed-loop simulation's own guidance laws (sim/guidance.hpp), called as the
         // simulation calls them.
-        static const sim::GuidanceLaw constant =
+        static const sim::GuidanceLaw kConstant =
             sim::constant_acceleration_guidance(descent::guidance_default_options(), true);
-        static const sim::GuidanceLaw bounded = sim::bounded_acceleration_guidance();
+        static const sim::GuidanceLaw kBounded = sim::bounded_acceleration_guidance();
         descent::DescentProblem p;
         p.position = vec3_of(position, "position");
         p.velocity = vec3_of(velocity, "velocity");
@@ -784,7 +795,7 @@ target [m], altitude [m], speed [m/s], flight-path angle [deg] (positive up), az
         p.accel = {min_thrust_accel.value_or(thrust_accel), thrust_accel};
         const sim::GuidanceContext ctx{previous, since_previous};
         py::gil_scoped_release release;
-        return min_thrust_accel ? bounded(p, ctx) : constant(p, ctx);
+        return min_thrust_accel ? kBounded(p, ctx) : kConstant(p, ctx);
       },
       py::arg("position"), py::arg("velocity"), py::arg("target_position"),
       py::arg("target_velocity"), py::arg("gravity"), py::arg("thrust_accel"),
