@@ -12,7 +12,6 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <ranges>
 
 #include "targetkit/core/error.hpp"
 
@@ -223,10 +222,10 @@ SpkEphemeris::SpkEphemeris(const std::string& path) : path_(path) {
 
 const SpkSegment* SpkEphemeris::find(int body, double t, bool& known) const {
   known = false;
-  for (const SpkSegment& segment : std::ranges::reverse_view(segments_)) {  // later ones first
-    if (segment.target != body) continue;
+  for (auto it = segments_.rbegin(); it != segments_.rend(); ++it) {  // later segments first
+    if (it->target != body) continue;
     known = true;
-    if (t >= segment.start_tdb_s && t <= segment.end_tdb_s) return &segment;
+    if (t >= it->start_tdb_s && t <= it->end_tdb_s) return &*it;
   }
   return nullptr;
 }

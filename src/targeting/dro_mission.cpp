@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <optional>
-#include <ranges>
 
 #include "targetkit/core/body.hpp"
 #include "targetkit/core/constants.hpp"
@@ -278,7 +277,8 @@ DroImpulsiveReference build_dro_reference(const DroMissionOptions& o) {
     pts.push_back(p);
   }
   const double t_mid = t_dri + 0.5 * ref.dro_coast_time;
-  for (const PatchPoint& m : std::ranges::reverse_view(half)) {
+  for (auto it = half.rbegin(); it != half.rend(); ++it) {
+    const PatchPoint& m = *it;
     PatchPoint p = m;
     p.t = 2.0 * t_mid - m.t;
     p.r = mirror_r(m.r);
