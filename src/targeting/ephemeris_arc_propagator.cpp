@@ -31,8 +31,7 @@ std::shared_ptr<const ArcPropagator> make_ephemeris_propagator(
   // keeps the ephemeris alive as long as the propagator.
   auto* prop = new ModelArcPropagator<dynamics::EphemerisModel>(
       dynamics::EphemerisModel(ephemeris.get(), mo), integrator, desc);
-  return std::shared_ptr<const ArcPropagator>(
-      prop, [ephemeris = std::move(ephemeris)](const ArcPropagator* p) { delete p; });
+  return {prop, [ephemeris = std::move(ephemeris)](const ArcPropagator* p) { delete p; }};
 }
 
 }  // namespace targetkit::targeting
