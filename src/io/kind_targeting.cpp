@@ -1442,7 +1442,10 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
   const auto st = root.child("initial_state");
   (void)st.string("center", {"moon"});  // validated: states are Moon-centred
   read_inertial_frame(st);
-  m.initial_state_moon << vec_km(st, "position_km"), vec_km(st, "velocity_kmps");
+  // Both read before the comma initializer starts: an InputError thrown between its terms
+  // would unwind through an unfinished initializer (an assertion in Debug builds).
+  const Vec3 r0 = vec_km(st, "position_km"), v0 = vec_km(st, "velocity_kmps");
+  m.initial_state_moon << r0, v0;
   require_outside_body(st, "position_km", m.initial_state_moon.head<3>(), Body::Moon);
   if (auto v = root.child_opt("vehicle")) {
     m.initial_mass_kg = v->number_or("mass_kg", m.initial_mass_kg, Range::positive());
