@@ -86,7 +86,7 @@ std::vector<PatchPoint> respread_coast_points(const ArcPropagator& propagator,
       for (int i = a + 1; i < b; ++i) {
         const double t = ta + (tb - ta) * (i - a) / (b - a);
         int j = a;
-        while (j + 1 < b && points[static_cast<std::size_t>(j + 1)].t <= t) ++j;
+        while (j + 1 < b && points[static_cast<std::size_t>(j) + 1].t <= t) ++j;
         const auto& from = points[static_cast<std::size_t>(j)];
         const ArcEnd end =
             from.burn ? propagator.propagate_burn(from.t, make_state(from.r, from.v_plus),
@@ -177,7 +177,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
       const auto& prev = start[static_cast<std::size_t>(i - 1)];
       if (!prev.free_epoch) lower_[j] = (prev.t + s - origin_[j]) / scale_[j];
       if (i + 1 < layout_.point_count()) {
-        const auto& next = start[static_cast<std::size_t>(i + 1)];
+        const auto& next = start[static_cast<std::size_t>(i) + 1];
         if (!next.free_epoch) upper_[j] = (next.t - s - origin_[j]) / scale_[j];
       }
       if (!(lower_[j] < x0_[j] && x0_[j] < upper_[j])) {

@@ -58,6 +58,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
   TargeterTnlp(const TargeterNlp& nlp, std::vector<IterationRecord>& history)
       : nlp_(nlp), history_(history) {}
 
+  // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
     n = nlp_.variables();
@@ -116,6 +117,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
     for (std::size_t k = 0; k < s.size(); ++k) vals[k] = e.jacobian(s[k].first, s[k].second);
     return true;
   }
+  // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
                              Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
                              Ipopt::Number d_norm, Ipopt::Number, Ipopt::Number,
