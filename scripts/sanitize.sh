@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The test suite built with AddressSanitizer and UndefinedBehaviorSanitizer (any report fails
-# its test): a Debug build at -O1 in build-sanitize/, without the benchmarks and the Python
-# module (a sanitized extension would need the runtime preloaded into python3). Run after
-# scripts/setup.sh (the packages). Not yet part of the README's test command: see
-# docs/dependencies.md "Development tools" for its status.
+# its test): a Debug build (assertions on) at -O1 in build-sanitize/, without the benchmarks and
+# the Python module (a sanitized extension would need the runtime preloaded into python3). Run
+# after scripts/setup.sh (the packages); the README's test command runs it after the release
+# suite. Arguments go to ctest (e.g. -R 'Descent'). docs/dependencies.md, "Sanitizers".
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$root/build-sanitize"
@@ -15,4 +15,17 @@ cmake --build "$build" -j"$(nproc)"
 export ASAN_OPTIONS="abort_on_error=0:detect_leaks=1:strict_string_checks=1"
 export LSAN_OPTIONS="suppressions=$root/scripts/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
-ctest --test-dir "$build" --output-on-failure -j"$(nproc)" "$@"
+# OpenMPI's components (PMIx, hwloc, the transports) are built without frame pointers: the fast
+# unwinder stops inside them, and their start-up allocations reach LSan without the library
+# frames the suppressions name. The MPI campaigns (tests Campaigns.*) are therefore run with the
+# full unwinder, which is slower at every allocation, so only there.
+slow_unwind="$LSAN_OPTIONS:fast_unwind_on_malloc=0"
+if (($# > 0)); then
+  LSAN_OPTIONS="$slow_unwind" ctest --test-dir "$build" --output-on-failure -j"$(nproc)" "$@"
+  exit
+fi
+status=0
+ctest --test-dir "$build" --output-on-failure -j"$(nproc)" -E '^Campaigns\.' || status=1
+LSAN_OPTIONS="$slow_unwind" ctest --test-dir "$build" --output-on-failure -j"$(nproc)" \
+  -R '^Campaigns\.' || status=1
+exit "$status"

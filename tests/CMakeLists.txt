@@ -69,10 +69,14 @@ if(TK_PLOTS_PYTHON)
 endif()
 
 # The installed library used by another CMake project (find_package(targetkit)): install into a
-# scratch prefix, configure, build and run tests/package/consumer against it.
-add_test(NAME Package.FindPackageConsumer
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
-                 -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
-                 -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
-set_tests_properties(Package.FindPackageConsumer PROPERTIES TIMEOUT 600)
+# scratch prefix, configure, build and run tests/package/consumer against it. Not in the
+# sanitized build (scripts/sanitize.sh): its static libraries need the sanitizer runtimes, which
+# a consumer project does not link; the release suite runs it.
+if(NOT TARGETKIT_SANITIZE)
+  add_test(NAME Package.FindPackageConsumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+                   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/package-test
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run_consumer.cmake)
+  set_tests_properties(Package.FindPackageConsumer PROPERTIES TIMEOUT 600)
+endif()
