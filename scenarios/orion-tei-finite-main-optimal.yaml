@@ -75,9 +75,9 @@ solver:
 reflight: false               # the optimized plan is re-flown on the uncached ephemeris anyway
 optimization:                 # docs/methods-optimization.md, "Scenario block"
   objective: delta_v_sum      # one Isp for all burns: the same optimum as the propellant
-  max_iterations: 1000        # per Ipopt solve
+  max_iterations: 3000        # per Ipopt solve
   tolerance: 1.0e-4
-  dual_tolerance: 1.0e-4      # m/s per km and per s
+  dual_tolerance: 1.0e-5      # m/s per km and per s (1e-4 stops on the flat TEI-2/TEI-3 split)
   constraint_tolerance: 0.1
   fix_coast_epochs: true      # coast-point epochs are null directions: held
   epoch_separation_s: 600     # burn epochs >= 10 min from their held neighbours

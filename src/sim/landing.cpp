@@ -9,6 +9,7 @@
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/core/geodesy.hpp"
+#include "targetkit/core/roots.hpp"
 #include "targetkit/descent/flight_angles.hpp"
 
 namespace targetkit::sim {
@@ -215,29 +216,14 @@ struct Flight {
     return std::hypot(p.x(), p.y());
   }
   /// Step length in (0, h] at which f(rk4(x, t, s)) = 0, given f0 = f(x) > 0 >= f1 =
-  /// f(rk4(x, t, h)) (Illinois variant of regula falsi on one RK4 step of variable length).
+  /// f(rk4(x, t, h)): the upper end (the event's side) of the root's bracket, to 1e-9 s
+  /// (core/roots.hpp on one RK4 step of variable length).
   template <class F>
   [[nodiscard]] double event_step(const State& x, double t, double h, const EventBracket& fs,
                                   F f) const {
-    double a = 0.0, b = h, fa = fs.f0, fb = fs.f1;
-    int side = 0;
-    for (int it = 0; it < 60 && b - a > 1e-9; ++it) {
-      const double c = (fa * b - fb * a) / (fa - fb);
-      const double fc = f(rk4(x, t, c));
-      if (fc > 0.0) {
-        a = c;
-        fa = fc;
-        if (side == -1) fb *= 0.5;
-        side = -1;
-      } else {
-        b = c;
-        fb = fc;
-        if (side == 1) fa *= 0.5;
-        side = 1;
-      }
-      if (fc == 0.0) return c;
-    }
-    return b;
+    return bracketed_root([&](double s) { return f(rk4(x, t, s)); },
+                          {.a = 0.0, .fa = fs.f0, .b = h, .fb = fs.f1}, 1e-9, 60)
+        .hi;
   }
 };
 

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "targetkit/core/error.hpp"
+#include "targetkit/core/roots.hpp"
 
 namespace targetkit::targeting {
 namespace {
@@ -50,6 +51,28 @@ const PatchPoint& at(const ConstraintContext& c, int i) {
 std::string point_label(const ConstraintContext& c, int i) {
   const auto& name = at(c, i).name;
   return name.empty() ? std::to_string(i) : name;
+}
+
+/// The sample closest to the body and its neighbours: the bracket a periapsis search on an arc
+/// starts from (ArcMinimumAltitude, coast and burn arcs).
+struct SampleBracket {
+  std::size_t closest = 0, lo = 0, hi = 0;
+};
+
+template <class Distance>
+SampleBracket closest_sample(std::size_t n, Distance distance) {
+  SampleBracket b;
+  double best = distance(0);
+  for (std::size_t i = 1; i < n; ++i) {
+    const double d = distance(i);
+    if (d < best) {
+      best = d;
+      b.closest = i;
+    }
+  }
+  b.lo = b.closest == 0 ? 0 : b.closest - 1;
+  b.hi = std::min(b.closest + 1, n - 1);
+  return b;
 }
 
 }  // namespace
@@ -439,16 +462,10 @@ ArcMinimumAltitude::Closest ArcMinimumAltitude::closest(const std::vector<PatchP
   };
   constexpr int kSamples = 24;
   const auto s = propagator_->sample(p.t, x0, q.t, kSamples);
-  std::size_t i_min = 0;
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    if (rel(s[i].first, s[i].second).head<3>().norm() <
-        rel(s[i_min].first, s[i_min].second).head<3>().norm()) {
-      i_min = i;
-    }
-  }
+  const SampleBracket sb = closest_sample(
+      s.size(), [&](std::size_t i) { return rel(s[i].first, s[i].second).head<3>().norm(); });
+  const std::size_t i_min = sb.closest, lo = sb.lo, hi = sb.hi;
   Closest out;
-  const std::size_t lo = i_min == 0 ? 0 : i_min - 1;
-  const std::size_t hi = std::min(i_min + 1, s.size() - 1);
   double ta = s[lo].first, tb = s[hi].first;
   const double ga = g_of(ta, s[lo].second, nullptr), gb = g_of(tb, s[hi].second, nullptr);
   if (ga < 0.0 && gb > 0.0) {
@@ -515,47 +532,20 @@ ArcMinimumAltitude::Closest ArcMinimumAltitude::closest_on_burn_arc(
   };
   constexpr int kSamples = 24;
   const auto s = propagator_->sample_arc(p.t, x0, p.mass, &burn, q.t, kSamples);
-  std::size_t i_min = 0;
-  for (std::size_t i = 1; i < s.size(); ++i) {
-    if (rel(s[i].t, s[i].x).head<3>().norm() < rel(s[i_min].t, s[i_min].x).head<3>().norm()) {
-      i_min = i;
-    }
-  }
+  const SampleBracket sb =
+      closest_sample(s.size(), [&](std::size_t i) { return rel(s[i].t, s[i].x).head<3>().norm(); });
   Closest out;
-  const std::size_t lo = i_min == 0 ? 0 : i_min - 1;
-  const std::size_t hi = std::min(i_min + 1, s.size() - 1);
-  double ta = s[lo].t, tb = s[hi].t;
   auto g_of_sample = [&](const ArcSample& a) {
     const Vec6 d = rel(a.t, a.x);
     return d.head<3>().dot(d.tail<3>());
   };
-  double ga = g_of_sample(s[lo]), gb = g_of_sample(s[hi]);
+  const double ga = g_of_sample(s[sb.lo]), gb = g_of_sample(s[sb.hi]);
   if (ga < 0.0 && gb > 0.0) {
-    // Periapsis in (ta, tb): regula falsi with the Illinois modification (g is smooth across
-    // the burn end, where position and velocity are continuous), to 1e-6 s as the coast case.
-    int side = 0;
-    double t = ta;
-    for (int it = 0; it < 100 && tb - ta > 1e-6; ++it) {
-      double tn = (ta * gb - tb * ga) / (gb - ga);
-      if (!(tn > ta && tn < tb)) tn = 0.5 * (ta + tb);
-      const double g = g_at(tn);
-      const double step = std::abs(tn - t);
-      t = tn;
-      if (g == 0.0) break;
-      if (g < 0.0) {
-        ta = tn;
-        ga = g;
-        if (side == -1) gb *= 0.5;
-        side = -1;
-      } else {
-        tb = tn;
-        gb = g;
-        if (side == 1) ga *= 0.5;
-        side = 1;
-      }
-      if (step < 1e-6) break;
-    }
-    t = on_arc(t);
+    // Periapsis in (ta, tb): a bracketed root of g (smooth across the burn end, where position
+    // and velocity are continuous), to 1e-6 s as the coast case (core/roots.hpp).
+    const RootInterval root =
+        bracketed_root(g_at, {.a = s[sb.lo].t, .fa = ga, .b = s[sb.hi].t, .fb = gb}, 1e-6, 100);
+    const double t = on_arc(0.5 * (root.lo + root.hi));
     const ArcEnd e = fly(t, with_partials);
     const Vec3 d = rel(t, e.x).head<3>();
     out.rho = d.norm();

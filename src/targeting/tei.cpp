@@ -846,7 +846,11 @@ std::vector<PatchPoint> perturb_patch_points(const std::vector<PatchPoint>& poin
   for (PatchPoint& p : out) {
     Vec3 dir;
     do {
-      dir = Vec3(u(rng), u(rng), u(rng));
+      // One draw per statement: the order of a constructor's arguments is unspecified.
+      const double dx = u(rng);
+      const double dy = u(rng);
+      const double dz = u(rng);
+      dir = Vec3(dx, dy, dz);
     } while (dir.norm() < 1e-3 || dir.norm() > 1.0);
     const double mag = max_position_m * u01(rng);
     const double dt = max_epoch_s * u(rng);

@@ -216,7 +216,7 @@ class MinimumAltitude final : public Constraint {
 /// t_k) (no t* term); at an arc end j: dρ = ρ̂ᵀ (δr_j - v_b δt_j). Patch-point rows miss what
 /// an arc does between its points (a departure hyperbola whose periapsis lies after the impulse).
 /// A burn arc (split or thrust arc from P_k) is flown with its burn from [r_k; v_k^+; m_k^+]; its
-/// periapsis is located by safeguarded regula falsi on the same function (the thrust
+/// periapsis is the bracketed root (TOMS 748, core/roots.hpp) of the same function (the thrust
 /// acceleration is not needed), and with s = [r; v; m] and Φ₇ = ds(t*)/ds(t_k):
 /// dρ = ρ̂ᵀ (Φ₇ δs_k + G δc + (t* > T) (g_Δt δΔt + g_Δt δt_k) - (Φ₇ ṡ(t_k))_r δt_k), G the
 /// control columns and g_Δt the duration column of ArcEnd::burn_partials at t* (T = t_k + Δt, the
