@@ -23,6 +23,7 @@
 #include "targetkit/targeting/custom_problem.hpp"
 #include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
+#include "targetkit/targeting/optimization/dro_optimization.hpp"
 #include "targetkit/targeting/optimization/tei_case.hpp"
 #include "targetkit/targeting/tei.hpp"
 
@@ -1129,16 +1130,20 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
 class DroMissionRun final : public ProblemRun {
  public:
   DroMissionRun(DroMissionOptions options, std::optional<DroContinuationOptions> continuation,
-                int samples)
-      : o_(std::move(options)), co_(std::move(continuation)), samples_(samples) {}
+                std::optional<DroOptimizationSpec> optimization, int samples)
+      : o_(std::move(options)),
+        co_(std::move(continuation)),
+        opt_(std::move(optimization)),
+        samples_(samples) {}
 
   RunOutput solve(const RunContext& ctx) override {
     RunOutput out;
     const auto& sys = o_.system;
     const double l_km = sys.length_m / 1000.0, v_mps = sys.velocity_mps();
     const double days = sys.time_s / 86400.0;
-    const DroMissionCase c = solve_dro_mission_case(o_, co_, samples_, ctx.progress,
-                                                    ctx.status ? ctx.status : ctx.progress);
+    const DroMissionOptimalCase oc = solve_dro_mission_optimal_case(
+        o_, co_, opt_, samples_, ctx.progress, ctx.status ? ctx.status : ctx.progress);
+    const DroMissionCase& c = oc.mission;
     const DroImpulsiveReference& ref = c.reference;
     const CustomSolution& imp = c.impulsive;
     auto& b = out.block;
@@ -1306,6 +1311,7 @@ class DroMissionRun final : public ProblemRun {
             cont.lowest_thrust_n, co_->thrust_milestone_n, cont.stop_reason);
       }
     }
+    if (oc.optimization) render_optimization(*oc.optimization, path_json, out);
     attach_ephemeris(out, [&] {
       return cr3bp_earth_history(
           table_samples(out.result.trajectory, Epoch::from_tdb_seconds(o_.epoch_tdb_s)),
@@ -1315,9 +1321,119 @@ class DroMissionRun final : public ProblemRun {
     return out;
   }
 
+  // result.json block `optimization` and its console lines; the optimized design becomes the
+  // run's result (status, constraints, maneuvers, trajectory).
+  template <class PathJson>
+  void render_optimization(const DroOptimization& d, const PathJson& path_json,
+                           RunOutput& out) const {
+    const auto& o = d.optimization;
+    const double l_km = o_.system.length_m / 1000.0, v_mps = o_.system.velocity_mps();
+    nlohmann::json j = {
+        {"status", std::string(to_string(d.report.status))},
+        {"message", d.report.message},
+        {"ipopt_status", o.ipopt_status},
+        {"iterations", o.iterations},
+        {"level1_evaluations", o.evaluations},
+        {"failed_level1_evaluations", o.failed_evaluations},
+        {"objective", o.objective_name},
+        {"from", d.start == DroOptimizationStart::Mission ? "mission" : "lowest_thrust"},
+        {"thrust_N", d.thrust_n},
+        {"isp_s", d.isp_s},
+        {"held_dro_points", d.held_dro_points},
+        {"feasible", o.objective_start},
+        {"optimal", o.objective},
+        {"improvement", o.objective_start - o.objective},
+        {"feasible_delta_v_sum_mps", d.feasible_delta_v_mps},
+        {"optimal_delta_v_sum_mps", d.optimal_delta_v_mps},
+        {"polished_propellant_kg", d.polished_propellant_kg},
+        {"dual_infeasibility", o.dual_infeasibility},
+        {"complementarity", o.complementarity},
+        {"constraint_violation_of_tolerance", o.constraint_violation},
+        {"variables", o.variables},
+        {"constraint_rows", o.constraint_rows},
+        {"jacobian_nonzeros", o.jacobian_nonzeros},
+        {"feasible_min_moon_altitude_km", d.feasible_altitudes.moon_km},
+        {"optimal_min_moon_altitude_km", d.optimal_altitudes.moon_km},
+        {"optimal_min_earth_altitude_km", d.optimal_altitudes.earth_km}};
+    nlohmann::json solves = nlohmann::json::array();
+    for (const auto& s : o.stages) {
+      solves.push_back({{"ipopt_status", s.ipopt_status},
+                        {"iterations", s.iterations},
+                        {"objective", s.objective},
+                        {"dual_infeasibility", s.dual_infeasibility},
+                        {"constraint_violation_of_tolerance", s.constraint_violation}});
+    }
+    j["solves"] = solves;
+    const auto& fl = d.optimal.reflight;
+    j["reflight_position_gap_km"] = fl.max_position_gap * l_km;
+    j["reflight_velocity_gap_mps"] = fl.max_velocity_gap * v_mps;
+    if (const auto& pl = d.optimal.polish; pl.attempted) {
+      nlohmann::json steps = nlohmann::json::array();
+      for (const auto& st : pl.steps) {
+        steps.push_back({{"tolerance_nd", st.tolerance},
+                         {"status", std::string(to_string(st.status))},
+                         {"iterations", st.iterations},
+                         {"message", st.message}});
+      }
+      j["polish"] = {
+          {"closes", pl.closes},
+          {"steps", steps},
+          {"iterations", pl.iterations},
+          {"continuity_tolerance_nd", pl.steps.empty() ? 0.0 : pl.steps.back().tolerance},
+          {"reflight_position_gap_km", pl.reflight.max_position_gap * l_km},
+          {"reflight_velocity_gap_mps", pl.reflight.max_velocity_gap * v_mps}};
+    }
+    nlohmann::json man = nlohmann::json::array();
+    for (std::size_t k = 0; k < d.optimal_burns.size(); ++k) {
+      const auto& a = d.optimal_burns[k];
+      nlohmann::json m = {{"name", a.name},
+                          {"optimal_start_days", a.start_days},
+                          {"optimal_duration_s", a.duration_s},
+                          {"optimal_delta_v_mps", a.delta_v_mps},
+                          {"optimal_propellant_kg", a.propellant_kg}};
+      if (k < d.feasible_burns.size() && d.feasible_burns[k].name == a.name) {
+        const auto& f = d.feasible_burns[k];
+        m["feasible_start_days"] = f.start_days;
+        m["feasible_duration_s"] = f.duration_s;
+        m["feasible_delta_v_mps"] = f.delta_v_mps;
+        m["feasible_propellant_kg"] = f.propellant_kg;
+      }
+      man.push_back(m);
+    }
+    j["maneuvers"] = man;
+    if (!d.optimization.solved.points.empty()) {
+      j["path"] = path_json(d.optimal_path);
+    }
+    out.block["optimization"] = j;
+    out.result = d.report;
+    out.summary.push_back(
+        fmt::format("optimization (from the {}, T_max {:.6g} N): Ipopt {} after {} iterations",
+                    d.start == DroOptimizationStart::Mission ? "mission" : "lowest-thrust member",
+                    d.thrust_n, o.ipopt_status, o.iterations));
+    out.summary.push_back(fmt::format(
+        "propellant feasible {:.3f} kg -> {} {:.3f} kg ({:+.3f} kg); ΔV sum {:.2f} -> {:.2f} m/s",
+        o.objective_start,
+        o.status == SolveStatus::Converged ? "optimal" : "last iterate (not converged)",
+        o.objective, o.objective - o.objective_start, d.feasible_delta_v_mps,
+        d.optimal_delta_v_mps));
+    out.summary.push_back(
+        fmt::format("KKT at the answer: dual infeasibility {:.2e} kg per variable unit, "
+                    "complementarity {:.2e}, constraint violation {:.2e} of the tolerances",
+                    o.dual_infeasibility, o.complementarity, o.constraint_violation));
+    if (const auto& pl = d.optimal.polish; pl.attempted) {
+      out.summary.push_back(fmt::format(
+          "optimum re-flown: gaps {:.3g} km, {:.3g} m/s; polished ({} iterations, {:.3f} kg) "
+          "re-flight gaps {:.3g} m, {:.3g} mm/s ({})",
+          fl.max_position_gap * l_km, fl.max_velocity_gap * v_mps, pl.iterations,
+          d.polished_propellant_kg, pl.reflight.max_position_gap * l_km * 1e3,
+          pl.reflight.max_velocity_gap * v_mps * 1e3, pl.closes ? "closes" : "does NOT close"));
+    }
+  }
+
  private:
   DroMissionOptions o_;
   std::optional<DroContinuationOptions> co_;
+  std::optional<DroOptimizationSpec> opt_;
   int samples_;
 };
 
@@ -1390,6 +1506,26 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
     }
     co = d;
   }
+  std::optional<DroOptimizationSpec> opt;
+  if (auto op = root.child_opt("optimization")) {
+    for (const char* key : {"min_lunar_altitude_km", "smoothing_mps"}) {
+      if (op->has(key))
+        op->fail(key,
+                 "not used by case dro_mission (its flyby_altitude_km rows bound the flybys; its "
+                 "burns are finite)");
+    }
+    DroOptimizationSpec d;
+    if (op->has("objective")) (void)op->string("objective", {"propellant"});
+    d.start = op->string_or("from", "mission", {"mission", "lowest_thrust"}) == "mission"
+                  ? DroOptimizationStart::Mission
+                  : DroOptimizationStart::LowestThrust;
+    if (d.start == DroOptimizationStart::LowestThrust && !co)
+      op->fail("from", "lowest_thrust needs a continuation block");
+    d.hold_dro = op->boolean_or("hold_dro", d.hold_dro);
+    d.options = read_optimization(*op);
+    d.options.objective = OptimizationObjective::Propellant;
+    opt = d;
+  }
   int samples = DroMissionSpec{}.samples_per_arc;
   if (auto out = root.child_opt("output"))
     samples = out->integer_or("samples_per_arc", samples, 2, 10000);
@@ -1398,7 +1534,7 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
   } catch (const InputError& e) {
     root.fail("mission", e.what());
   }
-  return {o, co, samples};
+  return {o, co, opt, samples};
 }
 
 namespace {
@@ -1406,7 +1542,7 @@ namespace {
 std::unique_ptr<ProblemRun> load_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
   auto s = parse_dro_mission(root, epoch);
   return std::make_unique<DroMissionRun>(std::move(s.options), std::move(s.continuation),
-                                         s.samples_per_arc);
+                                         std::move(s.optimization), s.samples_per_arc);
 }
 
 // ------------------------------------------------------------ case: trans_earth_injection

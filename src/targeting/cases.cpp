@@ -51,10 +51,8 @@ LowThrustCase solve_l1_l2_case(const LowThrustTransferOptions& o, int samples_pe
   return c;
 }
 
-namespace {
-
-RotatingPath path_of(const ArcPropagator& propagator, const std::vector<PatchPoint>& points,
-                     int samples_per_arc) {
+RotatingPath rotating_path(const ArcPropagator& propagator, const std::vector<PatchPoint>& points,
+                           int samples_per_arc) {
   RotatingPath p;
   for (const auto& ps : sample_patch_points(propagator, points, samples_per_arc)) {
     p.x.push_back(ps.sample.x[0]);
@@ -63,8 +61,6 @@ RotatingPath path_of(const ArcPropagator& propagator, const std::vector<PatchPoi
   }
   return p;
 }
-
-}  // namespace
 
 DroMissionCase solve_dro_mission_case(const DroMissionOptions& o,
                                       const std::optional<DroContinuationOptions>& co,
@@ -88,7 +84,8 @@ DroMissionCase solve_dro_mission_case(const DroMissionOptions& o,
     c.dro_path.x.push_back(x[0]);
     c.dro_path.y.push_back(x[1]);
   }
-  c.impulsive_path = path_of(*c.impulsive.propagator, c.impulsive.solved.points, samples_per_arc);
+  c.impulsive_path =
+      rotating_path(*c.impulsive.propagator, c.impulsive.solved.points, samples_per_arc);
   if (c.impulsive.solved.result.status != SolveStatus::Converged) {
     c.impulsive_report =
         custom_problem_report(ref.spec, c.impulsive, o.epoch_tdb_s, samples_per_arc);
@@ -105,13 +102,13 @@ DroMissionCase solve_dro_mission_case(const DroMissionOptions& o,
       c.finite_report.constraints.push_back(std::move(r));
     }
   }
-  c.finite_path = path_of(*c.finite.propagator, c.finite.solved.points, samples_per_arc);
+  c.finite_path = rotating_path(*c.finite.propagator, c.finite.solved.points, samples_per_arc);
   if (co && c.finite.solved.result.status == SolveStatus::Converged) {
     c.continuation = continue_dro_mission(o, c.finite_problem, c.finite.solved.points, *co, status);
     const auto propagator = make_custom_targeter(c.continuation->problem).propagator_ptr();
     c.member_paths.reserve(c.continuation->members.size());
     for (const auto& m : c.continuation->members) {
-      c.member_paths.push_back(path_of(*propagator, m.points, samples_per_arc));
+      c.member_paths.push_back(rotating_path(*propagator, m.points, samples_per_arc));
     }
   }
   return c;

@@ -684,6 +684,19 @@ std::vector<std::string> simplify_arcs(CustomProblemSpec& spec, double min_arc) 
 
 }  // namespace
 
+DroAltitudes dro_min_altitudes(const DroMissionOptions& o, const ArcPropagator& propagator,
+                               const std::vector<PatchPoint>& points, int samples_per_arc) {
+  const Vec3 moon(1.0 - o.system.mu, 0.0, 0.0), earth(-o.system.mu, 0.0, 0.0);
+  const double l_km = o.system.length_m / 1000.0;
+  double dm = std::numeric_limits<double>::infinity(), de = dm;
+  for (const auto& ps : sample_patch_points(propagator, points, samples_per_arc)) {
+    dm = std::min(dm, (ps.sample.x.head<3>() - moon).norm());
+    de = std::min(de, (ps.sample.x.head<3>() - earth).norm());
+  }
+  return {dm * l_km - body_data(Body::Moon).radius / 1000.0,
+          de * l_km - body_data(Body::Earth).radius / 1000.0};
+}
+
 DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomProblemSpec& finite,
                                      const std::vector<PatchPoint>& start,
                                      const DroContinuationOptions& co,
@@ -695,15 +708,9 @@ DroContinuation continue_dro_mission(const DroMissionOptions& o, const CustomPro
   const double min_arc = co.min_burn_arc_hours * 3600.0 / o.system.time_s;
   // Lowest altitudes along a member from its arcs' samples.
   const auto altitudes = [&](DroFamilyMember& m) {
-    const Vec3 moon(1.0 - o.system.mu, 0.0, 0.0), earth(-o.system.mu, 0.0, 0.0);
-    const double l_km = o.system.length_m / 1000.0;
-    double dm = std::numeric_limits<double>::infinity(), de = dm;
-    for (const auto& ps : sample_patch_points(*prop, m.points, 50)) {
-      dm = std::min(dm, (ps.sample.x.head<3>() - moon).norm());
-      de = std::min(de, (ps.sample.x.head<3>() - earth).norm());
-    }
-    m.min_moon_altitude_km = dm * l_km - body_data(Body::Moon).radius / 1000.0;
-    m.min_earth_altitude_km = de * l_km - body_data(Body::Earth).radius / 1000.0;
+    const DroAltitudes a = dro_min_altitudes(o, *prop, m.points);
+    m.min_moon_altitude_km = a.moon_km;
+    m.min_earth_altitude_km = a.earth_km;
   };
   const auto member_of = [&](const CustomSolution& s, double thrust, double isp) {
     DroFamilyMember m;

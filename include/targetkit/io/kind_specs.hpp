@@ -25,6 +25,7 @@
 #include "targetkit/targeting/custom_problem.hpp"
 #include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/low_thrust_transfer.hpp"
+#include "targetkit/targeting/optimization/dro_optimization.hpp"
 #include "targetkit/targeting/tei.hpp"
 
 namespace targetkit::io {
@@ -116,6 +117,8 @@ LowThrustSpec parse_l1_l2_low_thrust(const ScenarioNode& root, const Epoch& epoc
 struct DroMissionSpec {
   targeting::DroMissionOptions options;
   std::optional<targeting::DroContinuationOptions> continuation;
+  /// The `optimization:` block (SI options; targeting/optimization/dro_optimization.hpp).
+  std::optional<targeting::DroOptimizationSpec> optimization;
   int samples_per_arc = 20;
 };
 DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch);

@@ -46,6 +46,10 @@ struct RotatingPath {
   std::vector<int> thrusting;  ///< 1 on a burn (empty for an orbit)
 };
 
+/// The rotating-frame path of `points`, `samples_per_arc` per arc, with the thrusting flags.
+RotatingPath rotating_path(const ArcPropagator& propagator, const std::vector<PatchPoint>& points,
+                           int samples_per_arc);
+
 /// `case: dro_mission` (York & Howell, "Translunar Finite Burn Mission" and "Thrust Parameter
 /// Continuation"): the impulsive reference, the finite-burn mission from it and the optional
 /// continuation.

@@ -108,6 +108,16 @@ CustomProblemSpec dro_finite_burn_problem(const DroMissionOptions& options,
 void set_dro_engine(const DroMissionOptions& options, double thrust_n, double isp_s,
                     std::vector<PatchPoint>& points);
 
+/// Lowest altitudes above the Moon's and the Earth's mean radii over a design's trajectory
+/// samples (`samples_per_arc` per arc, patch points included: an upper bound of the true
+/// minimum) [km]; negative: through the body.
+struct DroAltitudes {
+  double moon_km = 0.0;
+  double earth_km = 0.0;
+};
+DroAltitudes dro_min_altitudes(const DroMissionOptions& options, const ArcPropagator& propagator,
+                               const std::vector<PatchPoint>& points, int samples_per_arc = 50);
+
 /// Thrust and Isp continuation of the finite-burn mission (York & Howell, "Thrust Parameter
 /// Continuation", then past it): Isp steps at the mission's thrust, then T_max lowered with
 /// automatic step control. Before each solve the secant predictor extrapolates the last two

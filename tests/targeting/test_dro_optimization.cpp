@@ -1,0 +1,72 @@
+// The EM-1-like DRO mission optimized on its own discretization (issue #14): the NLP's
+// derivatives on the mission (shared derivative checker) and the optimization end to end.
+#include <gtest/gtest.h>
+
+#include "derivative_check.hpp"
+#include "targetkit/core/error.hpp"
+#include "targetkit/targeting/optimization/dro_optimization.hpp"
+
+namespace tk = targetkit;
+using namespace targetkit::targeting;
+
+namespace {
+
+const DroMissionCase& mission() {
+  static const DroMissionCase c = solve_dro_mission_case(DroMissionOptions{}, std::nullopt, 2);
+  return c;
+}
+
+// The scenario's options (scenarios/earth-moon-dro-finite-burn-optimal.yaml), in SI.
+DroOptimizationSpec scenario_spec() {
+  DroOptimizationSpec s;
+  s.options.objective = OptimizationObjective::Propellant;
+  s.options.max_iterations = 500;
+  s.options.tolerance = 1e-6;
+  s.options.dual_tolerance = 1e-4;
+  s.options.position_scale = 100e3;
+  s.options.time_scale = 3600.0;
+  s.options.level1_position_tolerance = 0.01;
+  return s;
+}
+
+}  // namespace
+
+// The objective (propellant, units of m0) and the scaled Level II rows against central
+// differences at the targeter's answer, with the DRO coast held as the optimization holds it.
+TEST(DroOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
+  const auto& c = mission();
+  ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
+  CustomProblemSpec problem = c.finite_problem;
+  problem.points = c.finite.solved.points;
+  EXPECT_GT(hold_dro_coast(problem.points), 0);
+  const TwoLevelTargeter targeter = make_custom_targeter(problem);
+  const DroOptimizationSpec spec = scenario_spec();
+  DroOptimizationSpec tight = spec;
+  // Level I closed to 0.1 mm: its residuals then move the rows far less than the differences.
+  tight.options.level1_position_tolerance = 1e-4;
+  const auto nd = dro_nondimensional_options(DroMissionOptions{}, tight.options);
+  const TargeterNlp nlp(targeter, problem.points, nd);
+  const auto e = nlp.evaluate(nlp.start());  // a copy: the checker moves the cache
+  ASSERT_TRUE(e.ok) << e.message;
+  EXPECT_GT(e.gradient.norm(), 0.0);
+  // The objective in kg (the NLP's is in units of the 25 t initial mass), so that the absolute
+  // tolerance means 0.01 kg per variable unit.
+  const double kg = DroMissionOptions{}.mass_kg;
+  tk::MatX analytic(1 + nlp.constraints(), nlp.variables());
+  analytic.row(0) = kg * e.gradient.transpose();
+  analytic.bottomRows(nlp.constraints()) = e.jacobian;
+  auto fg = [&nlp, kg](const tk::VecX& x) {
+    const auto& ev = nlp.evaluate(x);
+    if (!ev.ok) throw tk::NumericalError(ev.message);
+    tk::VecX out(1 + ev.g.size());
+    out << kg * ev.objective, ev.g;
+    return out;
+  };
+  targetkit::test_support::DerivativeCheckOptions o;
+  // Steps of 1e-3 variable units: 100 m of position, 3.6 s of epoch.
+  o.steps = tk::VecX::Constant(nlp.variables(), 1e-3);
+  o.rel_tol = 1e-4;
+  o.abs_tol = 1e-2;
+  const auto rep = targetkit::test_support::check_jacobian(fg, nlp.start(), analytic, o);
+  EXPECT_TRUE(rep.ok) << rep.text;
+}
