@@ -21,11 +21,11 @@ DroOptimizationSpec scenario_spec() {
   DroOptimizationSpec s;
   s.options.objective = OptimizationObjective::Propellant;
   s.options.max_iterations = 500;
-  s.options.tolerance = 1e-6;
+  s.options.tolerance = 1e-4;
   s.options.dual_tolerance = 1e-4;
   s.options.position_scale = 100e3;
   s.options.time_scale = 3600.0;
-  s.options.level1_position_tolerance = 0.01;
+  s.options.level1_position_tolerance = 1e-5;
   return s;
 }
 
@@ -69,4 +69,49 @@ TEST(DroOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
   o.abs_tol = 1e-2;
   const auto rep = targetkit::test_support::check_jacobian(fg, nlp.start(), analytic, o);
   EXPECT_TRUE(rep.ok) << rep.text;
+}
+
+// The scenario's optimization end to end: Ipopt succeeds, the optimum uses no more propellant
+// than the targeter's answer it starts from, every constraint record is met and the optimum,
+// polished, re-flies within York & Howell's 1e-8 / 1e-6.
+TEST(DroOptimization, OptimumUsesNoMorePropellantMeetsTheMissionAndReflies) {
+  const auto& c = mission();
+  ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
+  DroOptimizationSpec spec = scenario_spec();
+  const DroOptimization d = optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
+  EXPECT_EQ(d.optimization.ipopt_status, "Solve_Succeeded")
+      << d.optimization.message << " feasible " << d.feasible_propellant_kg << " kg";
+  EXPECT_EQ(d.report.status, tk::SolveStatus::Converged) << d.report.message;
+  EXPECT_GT(d.held_dro_points, 0);
+  // The start is the targeter's answer, its propellant the mission's.
+  const double feasible =
+      (1.0 - c.finite.solved.points.back().mass_minus) * DroMissionOptions{}.mass_kg;
+  EXPECT_DOUBLE_EQ(d.feasible_propellant_kg, feasible);
+  EXPECT_LE(d.optimal_propellant_kg, feasible);
+  EXPECT_NEAR(d.optimization.objective, d.optimal_propellant_kg, 1e-9 * feasible);
+  ASSERT_FALSE(d.report.constraints.empty());
+  for (const auto& r : d.report.constraints) EXPECT_TRUE(r.satisfied) << r.name;
+  ASSERT_TRUE(d.optimal.polish.attempted);
+  EXPECT_TRUE(d.optimal.polish.closes);
+  EXPECT_TRUE(reflight_closes(d.optimal.polish.reflight, DroMissionOptions{}.polish.criterion));
+  // The polish moves the optimum within its tolerances only.
+  EXPECT_NEAR(d.polished_propellant_kg, d.optimal_propellant_kg, 1e-3);
+  // Held: the DRO coast's positions and epochs, and the DRO arrival and departure epochs.
+  const auto& pts = d.optimal.solved.points;
+  ASSERT_EQ(pts.size(), c.finite.solved.points.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const auto& f = c.finite.solved.points[k];
+    if (f.name.rfind("dro-", 0) == 0) {
+      EXPECT_EQ((pts[k].r - f.r).norm(), 0.0) << f.name;
+    }
+    if (f.name.rfind("dro-", 0) == 0 || f.name == "DRI" || f.name == "DRD") {
+      EXPECT_EQ(pts[k].t, f.t) << f.name;
+    }
+  }
+}
+
+TEST(DroOptimization, RejectsOptionsTheMissionHasNoUseFor) {
+  TrajectoryOptimizationOptions si;
+  si.smoothing = {1.0};
+  EXPECT_THROW((void)dro_nondimensional_options(DroMissionOptions{}, si), tk::InputError);
 }
