@@ -9,6 +9,7 @@
 #include <random>
 
 #include "targetkit/targeting/dro_mission.hpp"
+#include "targetkit/targeting/optimization/dro_optimization.hpp"
 
 namespace {
 
@@ -46,6 +47,33 @@ void BM_DroFiniteBurnSolve(benchmark::State& s) { finite_burn(s, true); }
 void BM_DroFiniteBurnSolveWithoutPolish(benchmark::State& s) { finite_burn(s, false); }
 BENCHMARK(BM_DroFiniteBurnSolve)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroFiniteBurnSolveWithoutPolish)->Unit(benchmark::kMillisecond);
+
+// The 26.7 kN mission's optimization after the targeter (scenario
+// earth-moon-dro-finite-burn-optimal.yaml): Ipopt, the re-solve, re-flight and polish of the
+// answer.
+void BM_DroMissionOptimization(benchmark::State& state) {
+  const DroMissionOptions o;
+  const auto c = solve_dro_mission_case(o, std::nullopt, 2);
+  DroOptimizationSpec spec;
+  spec.options.max_iterations = 500;
+  spec.options.tolerance = 1e-4;
+  spec.options.dual_tolerance = 1e-4;
+  spec.options.position_scale = 100e3;
+  spec.options.time_scale = 3600.0;
+  spec.options.level1_position_tolerance = 1e-5;
+  double kg = 0.0;
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto d = optimize_dro_mission(o, c, spec, 2);
+    if (d.report.status != SolveStatus::Converged) state.SkipWithError(d.report.message.c_str());
+    kg = d.optimal_propellant_kg;
+    iterations = d.optimization.iterations;
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["propellant_kg"] = kg;
+  state.counters["ipopt_iterations"] = iterations;
+}
+BENCHMARK(BM_DroMissionOptimization)->Unit(benchmark::kMillisecond);
 
 // The converged finite-burn mission the continuation starts from, and its problem.
 struct ContinuationStart {

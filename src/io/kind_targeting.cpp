@@ -1341,10 +1341,7 @@ class DroMissionRun final : public ProblemRun {
         {"isp_s", d.isp_s},
         {"held_dro_points", d.held_dro_points},
         {"feasible", o.objective_start},
-        {"optimal", o.objective},
-        {"improvement", o.objective_start - o.objective},
         {"feasible_delta_v_sum_mps", d.feasible_delta_v_mps},
-        {"optimal_delta_v_sum_mps", d.optimal_delta_v_mps},
         {"polished_propellant_kg", d.polished_propellant_kg},
         {"dual_infeasibility", o.dual_infeasibility},
         {"complementarity", o.complementarity},
@@ -1364,9 +1361,16 @@ class DroMissionRun final : public ProblemRun {
                         {"constraint_violation_of_tolerance", s.constraint_violation}});
     }
     j["solves"] = solves;
+    if (!o.solved.points.empty()) {  // else: no point, no optimal values
+      j["optimal"] = o.objective;
+      j["improvement"] = o.objective_start - o.objective;
+      j["optimal_delta_v_sum_mps"] = d.optimal_delta_v_mps;
+    }
     const auto& fl = d.optimal.reflight;
-    j["reflight_position_gap_km"] = fl.max_position_gap * l_km;
-    j["reflight_velocity_gap_mps"] = fl.max_velocity_gap * v_mps;
+    if (!o.solved.points.empty()) {
+      j["reflight_position_gap_km"] = fl.max_position_gap * l_km;
+      j["reflight_velocity_gap_mps"] = fl.max_velocity_gap * v_mps;
+    }
     if (const auto& pl = d.optimal.polish; pl.attempted) {
       nlohmann::json steps = nlohmann::json::array();
       for (const auto& st : pl.steps) {
@@ -1410,17 +1414,30 @@ class DroMissionRun final : public ProblemRun {
         fmt::format("optimization (from the {}, T_max {:.6g} N): Ipopt {} after {} iterations",
                     d.start == DroOptimizationStart::Mission ? "mission" : "lowest-thrust member",
                     d.thrust_n, o.ipopt_status, o.iterations));
-    out.summary.push_back(fmt::format(
-        "propellant feasible {:.3f} kg -> {} {:.3f} kg ({:+.3f} kg); ΔV sum {:.2f} -> {:.2f} m/s",
-        o.objective_start,
-        o.status == SolveStatus::Converged ? "optimal" : "last iterate (not converged)",
-        o.objective, o.objective - o.objective_start, d.feasible_delta_v_mps,
-        d.optimal_delta_v_mps));
+    if (o.solved.points.empty()) {
+      out.summary.push_back(fmt::format(
+          "propellant feasible {:.3f} kg; the optimization returned no point (the result is the "
+          "feasible mission's)",
+          o.objective_start));
+    } else {
+      out.summary.push_back(fmt::format(
+          "propellant feasible {:.3f} kg -> {} {:.3f} kg ({:+.3f} kg); ΔV sum {:.2f} -> {:.2f} "
+          "m/s",
+          o.objective_start,
+          o.status == SolveStatus::Converged ? "optimal" : "last iterate (not converged)",
+          o.objective, o.objective - o.objective_start, d.feasible_delta_v_mps,
+          d.optimal_delta_v_mps));
+    }
     out.summary.push_back(
         fmt::format("KKT at the answer: dual infeasibility {:.2e} kg per variable unit, "
                     "complementarity {:.2e}, constraint violation {:.2e} of the tolerances",
                     o.dual_infeasibility, o.complementarity, o.constraint_violation));
-    if (const auto& pl = d.optimal.polish; pl.attempted) {
+    if (const auto& pl = d.optimal.polish; pl.attempted && pl.solved.points.empty()) {
+      out.summary.push_back(
+          fmt::format("optimum re-flown: gaps {:.3g} km, {:.3g} m/s; no polish step converged ({})",
+                      fl.max_position_gap * l_km, fl.max_velocity_gap * v_mps,
+                      pl.steps.empty() ? std::string("no step") : pl.steps.back().message));
+    } else if (pl.attempted) {
       out.summary.push_back(fmt::format(
           "optimum re-flown: gaps {:.3g} km, {:.3g} m/s; polished ({} iterations, {:.3f} kg) "
           "re-flight gaps {:.3g} m, {:.3g} mm/s ({})",
