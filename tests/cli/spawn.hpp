@@ -4,15 +4,13 @@
 #include <fcntl.h>
 #include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
+#include <unistd.h>  // environ (declared with _GNU_SOURCE, which g++ and clang++ define)
 
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
-
-extern char** environ;
 
 namespace {
 
@@ -31,12 +29,14 @@ std::string slurp(const std::filesystem::path& p) {
 /// Starts argv[0] (searched on PATH) with `argv`, stdout and stderr into `log`, and waits.
 Proc spawn(const std::vector<std::string>& argv, const std::filesystem::path& log) {
   std::vector<char*> args;
+  args.reserve(argv.size() + 1);
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   // OpenMPI refuses root unless told (CI runs as root); the other variables pass through.
   std::vector<std::string> env_s = {"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"};
   for (char** e = environ; *e; ++e) env_s.emplace_back(*e);
   std::vector<char*> env;
+  env.reserve(env_s.size() + 1);
   for (auto& e : env_s) env.push_back(e.data());
   env.push_back(nullptr);
   posix_spawn_file_actions_t fa;

@@ -164,7 +164,7 @@ namespace {
 
 // A two-body orbit from 7000 km, with a grid over duration and sample count; the negative
 // duration is bad input, recorded as its point's row.
-const char* kLeoSweep =
+constexpr const char* kLeoSweep =
     "name: leo-sweep\n"
     "problem: propagate\n"
     "model: {type: two_body, central_body: earth}\n"

@@ -65,7 +65,7 @@ class CliTest : public TempDirTest {
   }
 };
 
-const char* kLeo =
+constexpr const char* kLeo =
     "name: leo\n"
     "problem: propagate\n"
     "epoch: 2024-01-01T00:00:00 UTC\n"
@@ -258,7 +258,7 @@ TEST_F(CliTest, EpochOutsideTheEphemerisSpanWarns) {
 }
 
 TEST_F(CliTest, PlotOfAMalformedResultIsBadInput) {
-  write("result.json", "{\"problem\": \"propagate\", \"history\": [");
+  write("result.json", R"({"problem": "propagate", "history": [)");
   write("trajectory.csv", "t_s\n0\n");
   const auto o = run_cli({"plot", dir_.string()});
   EXPECT_EQ(o.code, 2) << o.out;

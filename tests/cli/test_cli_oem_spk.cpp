@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>  // environ (declared with _GNU_SOURCE, which g++ and clang++ define)
 
 #include <cmath>
 #include <filesystem>
@@ -20,8 +21,6 @@
 #include "targetkit/ephemeris/spk_writer.hpp"
 #include "targetkit/io/oem.hpp"
 
-extern char** environ;
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -36,6 +35,7 @@ struct CliRun {
 CliRun targetkit_cli(std::vector<std::string> args, const fs::path& dir) {
   args.insert(args.begin(), TK_CLI_PATH);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   const std::string err = (dir / "stderr.txt").string();
@@ -196,7 +196,7 @@ TEST_F(OemSpkCli, LandingWritesAMoonCentredOemOnlyWithAnEpoch) {
 
 /// A kernel fitted to the analytic ephemeris around the Orion epoch (DE layout).
 std::string orion_kernel(const fs::path& dir, double start, double end) {
-  const std::string path = (dir / "orion.bsp").string();
+  std::string path = (dir / "orion.bsp").string();
   write_spk_from_ephemeris(path, AnalyticEphemeris(), start, end);
   return path;
 }
@@ -240,9 +240,9 @@ TEST_F(OemSpkCli, PropagationOnAKernelMatchesTheAnalyticOne) {
   // The kernel gives the accelerations of the analytic ephemeris to round-off (2.5e-16 m/s^2 of
   // 1.46 m/s^2 along this orbit, measured); after a day (12 revolutions) the runs differ by the
   // propagation's own round-off growth, measured at 2 mm (0.9 mm without the 720 restarts).
-  const auto fa = result(a)["propagate"]["final_state"]["position_m"];
-  const auto fs_ = result(s)["propagate"]["final_state"]["position_m"];
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(fs_[c].get<double>(), fa[c].get<double>(), 1e-2);
+  const auto final_a = result(a)["propagate"]["final_state"]["position_m"];
+  const auto final_s = result(s)["propagate"]["final_state"]["position_m"];
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(final_s[c].get<double>(), final_a[c].get<double>(), 1e-2);
 }
 
 TEST_F(OemSpkCli, BadKernelsAreBadInputNamedWithTheKey) {
