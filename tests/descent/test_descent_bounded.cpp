@@ -38,8 +38,7 @@ using descent_cases::table1;
 void expect_bounded_matches_ipopt(const DescentProblem& p, const char* what) {
   const DescentSolution b = solve_bounded_acceleration(p);
   ASSERT_TRUE(b.ok()) << what;
-  DescentProblem pc = p;
-  const DescentSolution c = solve_constant_acceleration(pc);
+  const DescentSolution c = solve_constant_acceleration(p);
   ASSERT_TRUE(c.ok()) << what;
   EXPECT_LE(b.performance_index, c.performance_index + 1e-9) << what;
   IpoptDescentOptions o;

@@ -26,7 +26,8 @@ namespace {
 /// other way). Enough to exercise the model; not an accurate ephemeris.
 class CircularEphemeris : public targetkit::Ephemeris {
  public:
-  targetkit::Vec6 state(Body target, Body center, const targetkit::Epoch& epoch) const override {
+  [[nodiscard]] targetkit::Vec6 state(Body target, Body center,
+                                      const targetkit::Epoch& epoch) const override {
     const double t = epoch.tdb_seconds();
     auto moon = [&] {
       const double n = 2.0 * tc::kPi / (27.321661 * 86400.0), a = 384400e3, inc = 0.09;
@@ -59,7 +60,7 @@ class CircularEphemeris : public targetkit::Ephemeris {
     };
     return rel_earth(target) - rel_earth(center);
   }
-  const char* name() const override { return "test circular"; }
+  [[nodiscard]] const char* name() const override { return "test circular"; }
 };
 
 /// Tight comparison: SI gravity-gradient entries are ~1e-6 1/s^2 and J2 or third-body parts
