@@ -169,6 +169,7 @@ TEST(HermiteEphemerisCache, ConcurrentFirstUseGivesTheSameValues) {
   for (double t = kT0; t <= t1; t += 977.0) times.push_back(t);
   std::vector<std::vector<Vec6>> got(4, std::vector<Vec6>(times.size()));
   std::vector<std::thread> pool;
+  pool.reserve(4);
   for (int k = 0; k < 4; ++k) {
     pool.emplace_back([&, k] {
       for (std::size_t i = 0; i < times.size(); ++i)
@@ -196,7 +197,7 @@ TEST(HermiteEphemerisCache, RejectsBadSpans) {
   EXPECT_THROW(HermiteEphemerisCache(eph, 10.0, 5.0), InputError);
   EXPECT_THROW(HermiteEphemerisCache(eph, 0.0, 86400.0, 0.0), InputError);
   try {
-    HermiteEphemerisCache(eph, 0.0, 86400.0, 900.0, -1.0);
+    const HermiteEphemerisCache cache(eph, 0.0, 86400.0, 900.0, -1.0);
     FAIL() << "no exception for a negative sun_step";
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(), "ephemeris cache: sun_step must be > 0 s, got -1");

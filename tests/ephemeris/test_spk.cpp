@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <unistd.h>  // environ (declared with _GNU_SOURCE, which g++ and clang++ define)
 
 #include <cmath>
 #include <cstdio>
@@ -28,8 +29,6 @@
 #include "targetkit/ephemeris/spk.hpp"
 #include "targetkit/ephemeris/spk_writer.hpp"
 
-extern char** environ;
-
 namespace targetkit {
 namespace {
 
@@ -41,9 +40,9 @@ constexpr double kEnd = kStart + 30.0 * 86400.0;
 
 /// A DE-layout kernel of the analytic ephemeris (EMB wrt Sun, Earth and Moon wrt EMB).
 std::string make_kernel(const std::string& name, int type = 2) {
-  static const AnalyticEphemeris eph;
-  const std::string path = (fs::temp_directory_path() / name).string();
-  write_spk_from_ephemeris(path, eph, kStart, kEnd, type);
+  static const AnalyticEphemeris kEph;
+  std::string path = (fs::temp_directory_path() / name).string();
+  write_spk_from_ephemeris(path, kEph, kStart, kEnd, type);
   return path;
 }
 
@@ -141,6 +140,7 @@ std::vector<std::string> run_jplephem(const std::string& kernel, const std::vect
     args.push_back(s.str());
   }
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   posix_spawn_file_actions_t fa;

@@ -91,14 +91,14 @@ inline std::vector<std::string> check(const std::string& text) {
     need("OBJECT_ID");
     const std::string center = need("CENTER_NAME");
     const std::string frame = need("REF_FRAME");
-    static const std::vector<std::string> frames = {
+    static const std::vector<std::string> kFrames = {
         "EME2000", "GCRF", "ICRF", "ITRF2000", "ITRF-93", "ITRF-97", "MCI", "TDR", "TEME", "TOD"};
-    if (std::find(frames.begin(), frames.end(), frame) == frames.end())
+    if (std::find(kFrames.begin(), kFrames.end(), frame) == kFrames.end())
       say(lines[i - 1].first, "REF_FRAME '" + frame + "' not a standard value");
     const std::string ts = need("TIME_SYSTEM");
-    static const std::vector<std::string> scales = {"GMST", "GPS", "MET", "MRT", "SCLK", "TAI",
-                                                    "TCB",  "TDB", "TCG", "TT",  "UT1",  "UTC"};
-    if (std::find(scales.begin(), scales.end(), ts) == scales.end())
+    static const std::vector<std::string> kScales = {"GMST", "GPS", "MET", "MRT", "SCLK", "TAI",
+                                                     "TCB",  "TDB", "TCG", "TT",  "UT1",  "UTC"};
+    if (std::find(kScales.begin(), kScales.end(), ts) == kScales.end())
       say(lines[i - 1].first, "TIME_SYSTEM '" + ts + "' not a standard value");
     const std::string start = need("START_TIME");
     std::string v;
@@ -171,7 +171,7 @@ inline std::vector<std::string> check(const std::string& text) {
         say(lines[i - 1].first, "ephemeris lines outside START_TIME..STOP_TIME");
     }
   }
-  if (segments == 0) bad.push_back("no segment");
+  if (segments == 0) bad.emplace_back("no segment");
   return bad;
 }
 

@@ -22,7 +22,7 @@ std::string error_of(const std::string& text, bool nd = false) {
   return "<no error>";
 }
 
-const char* kHeader = "name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n";
+constexpr const char* kHeader = "name,t_s,x_km,y_km,z_km,vx_kmps,vy_kmps,vz_kmps\n";
 
 }  // namespace
 

@@ -31,7 +31,7 @@ std::string error_of(const std::function<void()>& f) {
   return "<no error>";
 }
 
-const char* kVehicle =
+constexpr const char* kVehicle =
     "name: test\n"
     "vehicle:\n"
     "  thrust_N: 4448\n"
