@@ -33,10 +33,11 @@ inline targetkit::optimal::MultiburnProblem shuttle_aoa(int example, bool englis
     p.final_state = spherical_deg(6490941.0, 261.5, 0.0, 7833.0, -0.815, 90.0);
   }
   if (english_speeds) {
-    constexpr double ft = 0.3048;
-    p.initial_state = spherical_deg(6470763.0, 13.2, 0.0, 25700.0 * ft, 0.2, 90.0);
-    p.final_state = example == 1 ? spherical_deg(6490941.0, 258.5, 0.0, 25650.0 * ft, -0.715, 90.0)
-                                 : spherical_deg(6490941.0, 261.5, 0.0, 25700.0 * ft, -0.815, 90.0);
+    constexpr double kFoot = 0.3048;  // m
+    p.initial_state = spherical_deg(6470763.0, 13.2, 0.0, 25700.0 * kFoot, 0.2, 90.0);
+    p.final_state = example == 1
+                        ? spherical_deg(6490941.0, 258.5, 0.0, 25650.0 * kFoot, -0.715, 90.0)
+                        : spherical_deg(6490941.0, 261.5, 0.0, 25700.0 * kFoot, -0.815, 90.0);
   }
   p.thrust_N = 53378.0;
   p.isp_s = 313.2;

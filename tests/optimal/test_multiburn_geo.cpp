@@ -21,7 +21,7 @@ double hohmann_dv(double mu, double r1, double r2, double s_deg) {
 const to::MultiburnResult& two_burn() {
   // The inverse-square program run alone from Table V's omega solution (its costate and switch
   // times, final coast ending at the last cutoff).
-  static const to::MultiburnResult r = [] {
+  static const to::MultiburnResult kResult = [] {
     auto p = opburn_cases::geo_transfer(2);
     targetkit::Vec6 lam;
     lam << 0.699, 0.185, -0.0007, 0.173, 0.651, -0.168;
@@ -30,11 +30,11 @@ const to::MultiburnResult& two_burn() {
     p.stages = {to::Stage::InverseSquare};
     return to::solve_multiburn(p);
   }();
-  return r;
+  return kResult;
 }
 
 const to::MultiburnResult& three_burn() {
-  static const to::MultiburnResult r = [] {
+  static const to::MultiburnResult kResult = [] {
     auto p = opburn_cases::geo_transfer(3);
     targetkit::Vec6 lam;
     lam << 0.680, 0.211, 0.00023, 0.205, 0.638, -0.172;
@@ -45,7 +45,7 @@ const to::MultiburnResult& three_burn() {
     p.stages = {to::Stage::Omega, to::Stage::InverseSquare};
     return to::solve_multiburn(p);
   }();
-  return r;
+  return kResult;
 }
 }  // namespace
 

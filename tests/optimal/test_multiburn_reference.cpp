@@ -28,22 +28,24 @@ void print(const char* tag, const tr::DirectMultiburnResult& d) {
 }
 
 const to::MultiburnResult& shuttle_opburn(bool english) {
-  static const to::MultiburnResult e = to::solve_multiburn(opburn_cases::shuttle_aoa(1, true));
-  static const to::MultiburnResult m = to::solve_multiburn(opburn_cases::shuttle_aoa(1, false));
-  return english ? e : m;
+  static const to::MultiburnResult kEnglish =
+      to::solve_multiburn(opburn_cases::shuttle_aoa(1, true));
+  static const to::MultiburnResult kMetric =
+      to::solve_multiburn(opburn_cases::shuttle_aoa(1, false));
+  return english ? kEnglish : kMetric;
 }
 
 to::MultiburnProblem geo_problem() { return opburn_cases::geo_transfer_estimate(2); }
 
 const to::MultiburnResult& geo_opburn() {
-  static const to::MultiburnResult r = to::solve_multiburn(geo_problem());
-  return r;
+  static const to::MultiburnResult kResult = to::solve_multiburn(geo_problem());
+  return kResult;
 }
 
 const tr::DirectMultiburnResult& geo_direct_free() {
-  static const tr::DirectMultiburnResult d =
+  static const tr::DirectMultiburnResult kResult =
       tr::solve_direct(geo_problem(), tr::start_from(geo_opburn()));
-  return d;
+  return kResult;
 }
 
 }  // namespace

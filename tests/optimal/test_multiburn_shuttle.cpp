@@ -18,8 +18,8 @@ namespace to = targetkit::optimal;
 namespace {
 
 const to::MultiburnResult& example1() {
-  static const to::MultiburnResult r = to::solve_multiburn(opburn_cases::shuttle_aoa(1));
-  return r;
+  static const to::MultiburnResult kResult = to::solve_multiburn(opburn_cases::shuttle_aoa(1));
+  return kResult;
 }
 
 const to::StageReport& stage(const to::MultiburnResult& r, to::Stage s) {
