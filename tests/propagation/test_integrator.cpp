@@ -212,7 +212,7 @@ TEST(Integrator, DenseOutputIsSeventhOrderAndMatchesStepEnds) {
           const double c = std::cos(kW * (t - s.t_previous())),
                        sn = std::sin(kW * (t - s.t_previous()));
           Vec6 x;
-          const Vec6 y0 = s.y_previous();
+          const Vec6& y0 = s.y_previous();
           x.head<3>() = y0.head<3>() * c + y0.tail<3>() / kW * sn;
           x.tail<3>() = -y0.head<3>() * kW * sn + y0.tail<3>() * c;
           return x;

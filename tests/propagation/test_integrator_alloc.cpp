@@ -72,7 +72,7 @@ struct Counter {
     g_counting = true;
   }
   ~Counter() { g_counting = false; }
-  long count() const { return g_news.load(); }
+  [[nodiscard]] long count() const { return g_news.load(); }
 };
 }  // namespace
 

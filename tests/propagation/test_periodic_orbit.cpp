@@ -87,11 +87,16 @@ constexpr CatalogZT kRow950{-1.7059045118240915e-01, 3.049012595736, 3.059704694
 // The response's family limit "jacobi":[3.01517767456737, ...] (the fold of C).
 constexpr double kL2HaloMinJacobi = 3.01517767456737;
 
-Vec6 plane_state(double x, double z, double vy) {
+// A state in the x-z symmetry plane moving along y (named at the call: three doubles swap).
+struct PlaneState {
+  double x = 0.0, z = 0.0, vy = 0.0;
+};
+
+Vec6 plane_state(const PlaneState& p) {
   Vec6 s = Vec6::Zero();
-  s[0] = x;
-  s[2] = z;
-  s[4] = vy;
+  s[0] = p.x;
+  s[2] = p.z;
+  s[4] = p.vy;
   return s;
 }
 
@@ -127,7 +132,8 @@ void expect_symplectic_monodromy(const tp::PeriodicOrbit& o, double rel) {
 // and the period by 1 %): period and Jacobi constant reproduce the catalog to 1e-8.
 TEST(PeriodicOrbit, CatalogL2SouthernHaloFromPerturbedGuess) {
   const auto& e = kL2SouthHalo;
-  tp::PeriodicOrbitGuess g{plane_state(e.x, e.z + 1e-3, e.vy * (1.0 + 1e-3)), e.period * 1.01};
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x, .z = e.z + 1e-3, .vy = e.vy * (1.0 + 1e-3)}),
+                           e.period * 1.01};
   const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, false);
   EXPECT_NEAR(o.period, e.period, 1e-8);
   EXPECT_NEAR(o.jacobi, e.jacobi, 1e-8);
@@ -144,7 +150,7 @@ TEST(PeriodicOrbit, CatalogL2SouthernHaloFromPerturbedGuess) {
 // 1e-5 in x0 and 1e-4 (relative) in vy0 and in the period.
 TEST(PeriodicOrbit, CatalogL2SouthernNrhoFromPerturbedGuess) {
   const auto& e = kL2SouthNrho;
-  tp::PeriodicOrbitGuess g{plane_state(e.x + 1e-5, e.z, e.vy * (1.0 + 1e-4)),
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x + 1e-5, .z = e.z, .vy = e.vy * (1.0 + 1e-4)}),
                            e.period * (1.0 + 1e-4)};
   const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::Z0, e.z, false);
   EXPECT_NEAR(o.period, e.period, 1e-8);
@@ -222,7 +228,8 @@ TEST(PeriodicOrbit, DistantRetrogradeOrbitIsStable) {
 // Jacobi constant reproduce the catalog member to 1e-8.
 TEST(PeriodicOrbit, CatalogL1Lyapunov) {
   const auto& e = kL1Lyapunov;
-  tp::PeriodicOrbitGuess g{plane_state(e.x, 0.0, e.vy * (1.0 + 1e-3)), e.period * 1.01};
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x, .z = 0.0, .vy = e.vy * (1.0 + 1e-3)}),
+                           e.period * 1.01};
   const auto o = tp::correct_lyapunov(kMu, tp::LibrationPoint::L1, tp::FixedQuantity::X0, e.x, g);
   EXPECT_NEAR(o.period, e.period, 1e-8);
   EXPECT_NEAR(o.jacobi, e.jacobi, 1e-8);
@@ -240,7 +247,8 @@ TEST(PeriodicOrbit, CatalogL1Lyapunov) {
 // reports the crossing beyond the Moon): period and Jacobi constant to 1e-8.
 TEST(PeriodicOrbit, CatalogDistantRetrogradeOrbit) {
   const auto& e = kDro;
-  tp::PeriodicOrbitGuess g{plane_state(e.x, 0.0, e.vy * (1.0 + 1e-3)), e.period * 1.01};
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x, .z = 0.0, .vy = e.vy * (1.0 + 1e-3)}),
+                           e.period * 1.01};
   const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, true);
   EXPECT_NEAR(o.period, e.period, 1e-8);
   EXPECT_NEAR(o.jacobi, e.jacobi, 1e-8);
@@ -260,7 +268,7 @@ TEST(PeriodicOrbit, StabilityIndexDefinition) {
 }
 
 TEST(PeriodicOrbit, RejectsBadInput) {
-  tp::PeriodicOrbitGuess g{plane_state(0.8, 0.0, 0.3), 2.7};
+  tp::PeriodicOrbitGuess g{plane_state({.x = 0.8, .z = 0.0, .vy = 0.3}), 2.7};
   try {
     tp::correct_symmetric_orbit(0.7, g, tp::FixedQuantity::X0, 0.8, true);
     FAIL() << "expected InputError";
@@ -286,7 +294,7 @@ TEST(PeriodicOrbit, RejectsBadInput) {
   // A hopeless guess fails loudly rather than returning a non-periodic orbit.
   tp::CorrectorOptions few;
   few.max_iterations = 2;
-  tp::PeriodicOrbitGuess bad{plane_state(0.5, 0.0, 0.0), 1.0};
+  tp::PeriodicOrbitGuess bad{plane_state({.x = 0.5, .z = 0.0, .vy = 0.0}), 1.0};
   EXPECT_THROW(tp::correct_symmetric_orbit(kMu, bad, tp::FixedQuantity::X0, 0.5, true, few),
                tk::NumericalError);
 }
@@ -470,7 +478,7 @@ TEST(PeriodicOrbit, SelectionAndContinuationErrorsSayWhatAndWhere) {
                  "correct_halo: occurrence must be >= 1 (the n-th passage of the value along the "
                  "family), got 0");
   }
-  tp::PeriodicOrbitGuess g{plane_state(0.8, 0.0, 0.3), 2.7};
+  tp::PeriodicOrbitGuess g{plane_state({.x = 0.8, .z = 0.0, .vy = 0.3}), 2.7};
   try {
     tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::Period, -1.0, true);
     FAIL() << "expected InputError";
@@ -515,7 +523,7 @@ TEST(PeriodicOrbit, SelectionAndContinuationErrorsSayWhatAndWhere) {
 // approach to the Moon is the smallest distance over the samples and that crossing.
 TEST(PeriodicOrbit, SamplesOfOnePeriod) {
   const auto& e = kL2SouthHalo;
-  tp::PeriodicOrbitGuess g{plane_state(e.x, e.z, e.vy), e.period};
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x, .z = e.z, .vy = e.vy}), e.period};
   const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, false);
   const int n = 300;
   const auto s = tp::sample_periodic_orbit(kMu, o, n);
@@ -543,7 +551,7 @@ TEST(PeriodicOrbit, SamplesOfOnePeriod) {
 // modulus gives the catalog's stability index.
 TEST(PeriodicOrbit, MonodromyEigenvalues) {
   const auto& e = kL2SouthHalo;
-  tp::PeriodicOrbitGuess g{plane_state(e.x, e.z, e.vy), e.period};
+  tp::PeriodicOrbitGuess g{plane_state({.x = e.x, .z = e.z, .vy = e.vy}), e.period};
   const auto o = tp::correct_symmetric_orbit(kMu, g, tp::FixedQuantity::X0, e.x, false);
   const auto ev = tp::monodromy_eigenvalues(o.monodromy);
   std::complex<double> prod = 1.0;

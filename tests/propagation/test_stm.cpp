@@ -27,8 +27,12 @@ namespace {
 /// Independent closed form: Keplerian elements -> Cartesian state at time t, Kepler's equation
 /// M = E - e sin E solved by Newton's method (Vallado, Fundamentals of Astrodynamics, alg. 2 and
 /// eqs 2-57/2-58 for the perifocal position and velocity).
-Vec6 kepler_state(double gm, double a, double e, double inc, double raan, double argp, double m0,
-                  double t) {
+struct Orbit {
+  double a = 0.0, e = 0.0, inc = 0.0, raan = 0.0, argp = 0.0, m0 = 0.0;  // m, -, rad, rad, rad, rad
+};
+
+Vec6 kepler_state(double gm, const Orbit& orbit, double t) {
+  const auto [a, e, inc, raan, argp, m0] = orbit;
   const double n = std::sqrt(gm / (a * a * a));
   const double m = m0 + n * t;
   double ea = e < 0.8 ? m : tc::kPi;
@@ -67,8 +71,8 @@ tp::IntegratorOptions tight(double tol) {
 /// stability index 769.4. (y, vx, vz are zero to the catalog's precision, ~1e-15.)
 struct CatalogOrbit {
   Vec6 x0;
-  double jacobi;
-  double period;
+  double jacobi = 0.0;
+  double period = 0.0;
 };
 CatalogOrbit jpl_l1_lyapunov() {
   CatalogOrbit o;
@@ -89,7 +93,8 @@ double rel_diff(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 TEST(StateStm, TwoBodyEnergyAndAngularMomentumOver100Orbits) {
   const td::TwoBody model(tc::kGmEarth);
   const double a = 8000e3, e = 0.1;
-  const Vec6 x0 = kepler_state(tc::kGmEarth, a, e, 0.5, 0.3, 1.1, 0.0, 0.0);
+  const Vec6 x0 =
+      kepler_state(tc::kGmEarth, {.a = a, .e = e, .inc = 0.5, .raan = 0.3, .argp = 1.1}, 0.0);
   const double period = 2.0 * tc::kPi * std::sqrt(a * a * a / tc::kGmEarth);
   const auto r = tp::propagate(model, 0.0, x0, 100.0 * period, tight(1e-13), false);
   const double e0 = model.energy(x0), e1 = model.energy(r.x);
@@ -103,18 +108,20 @@ TEST(StateStm, TwoBodyEnergyAndAngularMomentumOver100Orbits) {
 TEST(StateStm, TwoBodyMatchesKeplerClosedForm) {
   const td::TwoBody model(tc::kGmEarth);
   struct Case {
-    double a, e, inc, raan, argp, m0, orbits;
+    Orbit orbit;
+    double orbits;
   };
-  for (const Case c : {Case{7000e3, 0.001, 0.9, 0.2, 0.0, 0.0, 10.0},
-                       Case{24400e3, 0.73, 0.1, 1.0, 2.0, 0.3, 10.0},
-                       Case{42164e3, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0}}) {
-    const double period = 2.0 * tc::kPi * std::sqrt(c.a * c.a * c.a / tc::kGmEarth);
+  for (const Case& c : {Case{{7000e3, 0.001, 0.9, 0.2, 0.0, 0.0}, 10.0},
+                        Case{{24400e3, 0.73, 0.1, 1.0, 2.0, 0.3}, 10.0},
+                        Case{{42164e3, 0.0, 0.0, 0.0, 0.0, 0.0}, 3.0}}) {
+    const double a = c.orbit.a;
+    const double period = 2.0 * tc::kPi * std::sqrt(a * a * a / tc::kGmEarth);
     const double t1 = c.orbits * period + 0.37 * period;
-    const Vec6 x0 = kepler_state(tc::kGmEarth, c.a, c.e, c.inc, c.raan, c.argp, c.m0, 0.0);
-    const Vec6 x1 = kepler_state(tc::kGmEarth, c.a, c.e, c.inc, c.raan, c.argp, c.m0, t1);
+    const Vec6 x0 = kepler_state(tc::kGmEarth, c.orbit, 0.0);
+    const Vec6 x1 = kepler_state(tc::kGmEarth, c.orbit, t1);
     const auto r = tp::propagate(model, 0.0, x0, t1, tight(1e-13), false);
     EXPECT_LT((r.x.head<3>() - x1.head<3>()).norm() / x1.head<3>().norm(), 1e-9)
-        << "a = " << c.a << ", e = " << c.e;
+        << "a = " << c.orbit.a << ", e = " << c.orbit.e;
     // Backward from the end returns to the start.
     const auto b = tp::propagate(model, t1, r.x, 0.0, tight(1e-13), false);
     EXPECT_LT((b.x.head<3>() - x0.head<3>()).norm() / x0.head<3>().norm(), 1e-9);
@@ -126,7 +133,9 @@ TEST(StateStm, TwoBodyMatchesKeplerClosedForm) {
 TEST(StateStm, CompositionTwoBodyJ2AndCr3bp) {
   {
     const td::TwoBody model(tc::kGmEarth, tc::kEarthJ2, tc::kEarthEquatorialRadius);
-    const Vec6 x0 = kepler_state(tc::kGmEarth, 9000e3, 0.2, 1.0, 0.4, 0.2, 0.1, 0.0);
+    const Vec6 x0 =
+        kepler_state(tc::kGmEarth,
+                     {.a = 9000e3, .e = 0.2, .inc = 1.0, .raan = 0.4, .argp = 0.2, .m0 = 0.1}, 0.0);
     const double t1 = 5000.0, t2 = 13000.0;
     const auto full = tp::propagate(model, 0.0, x0, t2, tight(1e-13));
     const auto a = tp::propagate(model, 0.0, x0, t1, tight(1e-13));
@@ -154,7 +163,7 @@ TEST(StateStm, CompositionTwoBodyJ2AndCr3bp) {
 TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
   {
     const td::TwoBody model(tc::kGmEarth, tc::kEarthJ2, tc::kEarthEquatorialRadius);
-    const Vec6 x0 = kepler_state(tc::kGmEarth, 7500e3, 0.05, 0.7, 0.0, 0.0, 0.0, 0.0);
+    const Vec6 x0 = kepler_state(tc::kGmEarth, {.a = 7500e3, .e = 0.05, .inc = 0.7}, 0.0);
     const double t1 = 4000.0;
     auto f = [&](const Eigen::VectorXd& x) {
       return Eigen::VectorXd(tp::propagate(model, 0.0, Vec6(x), t1, tight(1e-13), false).x);
@@ -178,7 +187,8 @@ TEST(StateStm, StmMatchesFiniteDifferencesTwoBodyAndThrust) {
     const Model model(td::TwoBody(tc::kGmEarth), td::EngineParameters::from_si(33361.6621, 326.0),
                       ax);
     Model::State x0;
-    x0 << kepler_state(tc::kGmEarth, 6700e3, 0.01, 0.5, 0.0, 0.0, 0.0, 0.0), 25000.0, 0.9, 0.3, 0.1;
+    x0 << kepler_state(tc::kGmEarth, {.a = 6700e3, .e = 0.01, .inc = 0.5}, 0.0), 25000.0, 0.9, 0.3,
+        0.1;
     const double t1 = 377.6462;  // burn duration of Scarritt et al. Table 2, first burn [s]
     auto f = [&](const Eigen::VectorXd& x) {
       return Eigen::VectorXd(tp::propagate(model, 0.0, Model::State(x), t1, tight(1e-13), false).x);

@@ -320,6 +320,7 @@ TEST(MonteCarlo, ResultsIndependentOfRankCount) {
   ThreadRanks ranks(3);
   std::vector<MonteCarloResult> results(3);
   std::vector<std::thread> threads;
+  threads.reserve(3);
   for (int r = 0; r < 3; ++r) {
     threads.emplace_back([&, r] {
       const ThreadRanks::Rank g(ranks, r);
