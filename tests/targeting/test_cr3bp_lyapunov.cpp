@@ -23,8 +23,8 @@ using namespace targetkit::targeting;
 class PlanarPeriodicity final : public Constraint {
  public:
   PlanarPeriodicity(int first, int last) : first_(first), last_(last) {}
-  std::string name() const override { return "periodicity"; }
-  int rows() const override { return 4; }
+  [[nodiscard]] std::string name() const override { return "periodicity"; }
+  [[nodiscard]] int rows() const override { return 4; }
   void validate(const std::vector<PatchPoint>&) const override {}
   void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override {
     const auto& a = c.points[static_cast<std::size_t>(first_)];
@@ -37,8 +37,10 @@ class PlanarPeriodicity final : public Constraint {
       u(2 + i, c.layout.v_plus(first_) + i) = -1.0;
     }
   }
-  VecX tolerances() const override { return VecX::Constant(4, 1e-11); }
-  std::vector<ConstraintRecord> records(const ConstraintContext&) const override { return {}; }
+  [[nodiscard]] VecX tolerances() const override { return VecX::Constant(4, 1e-11); }
+  [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext&) const override {
+    return {};
+  }
 
  private:
   int first_, last_;

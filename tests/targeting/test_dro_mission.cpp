@@ -24,7 +24,7 @@ struct Mission {
 };
 
 const Mission& mission() {
-  static const Mission m = [] {
+  static const Mission kMission = [] {
     Mission x;
     x.ref = build_dro_reference(x.o);
     x.impulsive = solve_custom_problem(x.ref.spec);
@@ -32,7 +32,7 @@ const Mission& mission() {
     x.solved = solve_custom_problem(x.finite);
     return x;
   }();
-  return m;
+  return kMission;
 }
 
 double moon_distance_km(const DroMissionOptions& o, const tk::Vec3& r) {

@@ -17,8 +17,8 @@ using namespace targetkit;
 using namespace targetkit::targeting;
 
 const LowThrustTransferProblem& problem() {
-  static const LowThrustTransferProblem pb = build_l1_l2_transfer(LowThrustTransferOptions{});
-  return pb;
+  static const LowThrustTransferProblem kProblem = build_l1_l2_transfer(LowThrustTransferOptions{});
+  return kProblem;
 }
 
 TEST(L1L2Transfer, GuessJoinsTheTwoOrbitsContinuouslyWithInertialThrustArcs) {
