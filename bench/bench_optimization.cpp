@@ -91,8 +91,10 @@ void BM_OrionTeiOptimum(benchmark::State& state) {
 BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The finite-burn optimizations (scenarios/orion-tei-finite-aux-optimal.yaml and
-// orion-tei-finite-main-optimal.yaml: the same settings, propellant and ΔV-sum objectives),
-// after their targeter chains, with the targeter check and the re-flight.
+// orion-tei-finite-main-optimal.yaml: propellant and ΔV-sum objectives), after their targeter
+// chains, with the targeter check and the re-flight. The settings of the impulsive optimum:
+// the auxiliary scenario's; the main-engine scenario has held the dual tolerance at 1e-5 (3000
+// iterations) since 2026-12-18, measured in the CLI (docs/performance.md).
 const Feasible& feasible_finite(bool aux) {
   auto build = [](TeiMission m) {
     m.ephemeris_cache_step_s = 300.0;
