@@ -237,11 +237,23 @@ def draw_trajectory(d, name, status, views):
     return p
 
 
-def draw_history(d, name, hist):
+def draw_history(d, name, hist, objective_label=None):
     """history.png from plotlib.history_series: one line per stage and quantity on a log axis,
-    stages side by side and named; a single entry as text."""
+    stages side by side and named; a single entry as text. With objective_label (an optimizer's
+    history, every entry with an `objective`), a second panel shows the objective."""
     data = pl.history_series(hist)
-    fig, ax = plt.subplots(figsize=(8, 6 if data["boundaries"] else 4.5))
+    objective = [h.get("objective") for h in hist]
+    with_objective = (objective_label is not None and data["text"] is None and
+                      len(objective) > 1 and all(pl.finite(v) for v in objective))
+    if with_objective:
+        fig, (ax, ax_obj) = plt.subplots(2, 1, figsize=(8, 8), sharex=True,
+                                         gridspec_kw={"height_ratios": [3, 2]})
+        ax_obj.plot(range(len(objective)), objective, ".-", color="tab:green", ms=3, lw=1.0)
+        ax_obj.set_ylabel(objective_label)
+        ax_obj.grid(True, lw=0.3)
+        ax_obj.set_title(f"objective: {objective[0]:.6g} -> {objective[-1]:.6g}", fontsize=9)
+    else:
+        fig, ax = plt.subplots(figsize=(8, 6 if data["boundaries"] else 4.5))
     if data["text"] is not None:
         ax.axis("off")
         ax.text(0.5, 0.5, data["text"], ha="center", va="center", fontsize=11,
@@ -270,8 +282,9 @@ def draw_history(d, name, hist):
             top.set_xticklabels([lab for _, _, lab in data["boundaries"]], rotation=90,
                                 fontsize=6 if len(data["boundaries"]) > 6 else 8)
             top.tick_params(length=2)
-        ax.set_xlabel("entry of the history (all stages, in solver order)"
-                      if data["boundaries"] else "iteration")
+        (ax_obj if with_objective else ax).set_xlabel(
+            "entry of the history (all stages, in solver order)"
+            if data["boundaries"] or with_objective else "iteration")
         ax.grid(True, which="both", lw=0.3)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="lower left")
@@ -418,7 +431,10 @@ def main():
     if views:
         written.append(draw_trajectory(d, name, res.get("status"), views))
     if res.get("history"):
-        written.append(draw_history(d, name, res["history"]))
+        opt = (res.get(kind) or {}).get("optimization") if isinstance(res.get(kind), dict) else None
+        objective = {"delta_v_sum_mps": "ΔV sum [m/s]", "propellant_kg": "propellant [kg]"}.get(
+            (opt or {}).get("objective"))
+        written.append(draw_history(d, name, res["history"], objective))
     panels, tlabel = profile_panels(res, cols)
     if panels:
         written.append(draw_profile(d, name, panels, tlabel))

@@ -178,6 +178,10 @@ def plot_dro(d, res, block):
     moon_x, earth_x = (1 - mu) * l_km, -mu * l_km
     fin = block.get("finite", {})
     imp = block.get("impulsive", {})
+    # An optimized mission (the `optimization:` block): the optimum is the mission drawn, the
+    # targeter's feasible answer beside it.
+    opt = block.get("optimization") or {}
+    opt_path = opt.get("path") if opt.get("path", {}).get("x_km") else None
     written = []
 
     def draw_path_with_burns(ax, p, coast_label, burn_label, lw, burn_lw):
@@ -207,7 +211,11 @@ def plot_dro(d, res, block):
         if ip:
             ax.plot(ip["x_km"], ip["y_km"], lw=0.8, ls="--", color="0.5", label="impulsive reference")
         p = fin.get("path")
-        if p:
+        if p and opt_path:
+            ax.plot(p["x_km"], p["y_km"], lw=0.8, ls=":", color="tab:orange",
+                    label="targeter's feasible mission")
+            draw_path_with_burns(ax, opt_path, "optimized mission (coast)", "burn", 1.0, 3.0)
+        elif p:
             draw_path_with_burns(ax, p, "finite-burn mission (coast)", "burn", 1.0, 3.0)
         draw_bodies(ax, zoom)
         ax.set_xlabel("x [km], rotating frame, barycentric")
@@ -215,9 +223,15 @@ def plot_dro(d, res, block):
 
     fig, axes = plt.subplots(1, 2, figsize=(14, 6))
     draw(axes[0], False)
-    its = fin.get("iterations")
-    axes[0].set_title(f"{name}: finite-burn mission "
-                      f"({'?' if its is None else its} iteration{'' if its == 1 else 's'})")
+    if opt_path:
+        its = opt.get("iterations")
+        axes[0].set_title(f"{name}: optimized mission\npropellant {opt.get('feasible', 0):.1f} -> "
+                          f"{opt.get('optimal', 0):.1f} kg ({'?' if its is None else its} Ipopt "
+                          f"iterations, {opt.get('status', '?')})", fontsize=10)
+    else:
+        its = fin.get("iterations")
+        axes[0].set_title(f"{name}: finite-burn mission "
+                          f"({'?' if its is None else its} iteration{'' if its == 1 else 's'})")
     axes[0].legend(loc="lower left", fontsize=8)
     draw(axes[1], True)
     # Close-up of the Moon: the DRO's extent.
@@ -226,10 +240,13 @@ def plot_dro(d, res, block):
     axes[1].set_xlim(moon_x - 1.6 * half, moon_x + 1.6 * half)
     axes[1].set_ylim(-1.6 * half, 1.6 * half)
     # Burn labels at their start (the trajectory samples where thrusting begins).
-    p = fin.get("path")
+    p = opt_path or fin.get("path")
     if p:
         starts = [r[0] for r in runs_of([f > 0 for f in p["thrusting"]])]
         burns = fin.get("burns", [])
+        if opt_path:
+            burns = [{"name": m["name"], "delta_v_mps": m["optimal_delta_v_mps"]}
+                     for m in opt.get("maneuvers", [])]
         near = 0  # burns at the Moon (the flybys): labels to the left, stacked, with arrows
         for n, (i, b) in enumerate(zip(starts, burns)):
             x, y = p["x_km"][i], p["y_km"][i]

@@ -390,3 +390,50 @@ def test_dro_milestone_member_is_the_nearest_in_log_thrust_at_the_last_isp():
     assert targeter.milestone_member([m(80.0), m(72.0)], 75.0)["thrust_N"] == 72.0
     # an Isp step at 75 N is not the thrust family's member
     assert targeter.milestone_member([m(75.0, 316.0), m(90.0), m(50.0)], 75.0)["thrust_N"] == 90.0
+
+
+def test_history_png_of_an_optimizer_draws_its_objective(tmp_path):
+    hist = [{"iteration": i, "constraint_norm": 10.0 ** -i, "step_norm": 1.0, "note": "",
+             "objective": 1243.0 - 10.0 * i} for i in range(5)]
+
+    def panels(fig):
+        return [(ax.get_ylabel(), [list(ln.get_ydata()) for ln in ax.lines]) for ax in fig.axes]
+
+    got = measured(panels, plot.draw_history, str(tmp_path), "t", hist, "ΔV sum [m/s]")
+    assert len(got) == 2
+    label, lines = got[1]
+    assert label == "ΔV sum [m/s]"
+    assert lines == [[1243.0 - 10.0 * i for i in range(5)]]
+    # without an objective name (not an optimizer's history) the figure has one panel
+    assert len(measured(panels, plot.draw_history, str(tmp_path), "t", hist)) == 1
+
+
+def test_dro_mission_of_an_optimization_draws_the_optimum_and_its_burns(tmp_path):
+    n = 8
+    flags = [0, 1, 1, 0, 0, 0, 1, 0]
+
+    def path(y0):
+        return {"x_km": [300000.0 + 1000.0 * i for i in range(n)],
+                "y_km": [y0 + 50.0 * i for i in range(n)], "thrusting": flags}
+    burns = [{"name": "DRI", "delta_v_mps": 98.0}, {"name": "DRD", "delta_v_mps": 97.7}]
+    opt = {"path": path(20000.0), "feasible": 4090.08, "optimal": 4085.26, "iterations": 14,
+           "status": "converged",
+           "maneuvers": [{"name": "DRI", "optimal_delta_v_mps": 97.66},
+                         {"name": "DRD", "optimal_delta_v_mps": 96.20}]}
+    block = {"system": {"mu": MU, "length_km": L_M / 1e3},
+             "finite": {"path": path(0.0), "burns": burns, "iterations": 1},
+             "optimization": opt}
+
+    def drawn(fig):
+        ax = fig.axes[0]
+        return {"title": ax.get_title(), "labels": [ln.get_label() for ln in ax.lines],
+                "texts": [t.get_text() for t in ax.texts],
+                "blue_y0": [ln.get_ydata()[0] for ln in ax.lines
+                            if ln.get_label() == "optimized mission (coast)"]}
+
+    got = measured(drawn, targeter.plot_dro, str(tmp_path), result("two_level_targeter", block),
+                   block)
+    assert "optimized mission" in got["title"] and "4085.3 kg" in got["title"]
+    assert "targeter's feasible mission" in got["labels"]
+    assert got["blue_y0"] == [20000.0]  # the optimum's path, not the feasible one
+    assert "DRD 96 m/s" in got["texts"]  # the optimum's burns

@@ -160,6 +160,11 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
   auto& res = out.report;
   res.iterations = opt.iterations;
   res.history = opt.solved.result.history;
+  for (auto& h : res.history) {
+    for (auto& [key, value] : h.values) {
+      if (key == "objective") value *= o.mass_kg;  // kg, as the block's objective
+    }
+  }
   std::vector<std::string> failed;
   for (const auto& r : res.constraints) {
     if (!r.satisfied) failed.push_back(r.name);
