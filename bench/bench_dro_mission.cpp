@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <random>
 
+#include "../tests/targeting/dro_optimization_spec.hpp"
 #include "targetkit/targeting/dro_mission.hpp"
 #include "targetkit/targeting/optimization/dro_optimization.hpp"
 
@@ -54,13 +55,7 @@ BENCHMARK(BM_DroFiniteBurnSolveWithoutPolish)->Unit(benchmark::kMillisecond);
 void BM_DroMissionOptimization(benchmark::State& state) {
   const DroMissionOptions o;
   const auto c = solve_dro_mission_case(o, std::nullopt, 2);
-  DroOptimizationSpec spec;
-  spec.options.max_iterations = 500;
-  spec.options.tolerance = 1e-4;
-  spec.options.dual_tolerance = 1e-4;
-  spec.options.position_scale = 100e3;
-  spec.options.time_scale = 3600.0;
-  spec.options.level1_position_tolerance = 1e-5;
+  const DroOptimizationSpec spec = test::dro_optimization_spec();
   double kg = 0.0;
   int iterations = 0;
   for (auto _ : state) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "derivative_check.hpp"
+#include "dro_optimization_spec.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/targeting/optimization/dro_optimization.hpp"
 
@@ -16,19 +17,6 @@ const DroMissionCase& mission() {
   return c;
 }
 
-// The scenario's options (scenarios/earth-moon-dro-finite-burn-optimal.yaml), in SI.
-DroOptimizationSpec scenario_spec() {
-  DroOptimizationSpec s;
-  s.options.objective = OptimizationObjective::Propellant;
-  s.options.max_iterations = 500;
-  s.options.tolerance = 1e-4;
-  s.options.dual_tolerance = 1e-4;
-  s.options.position_scale = 100e3;
-  s.options.time_scale = 3600.0;
-  s.options.level1_position_tolerance = 1e-5;
-  return s;
-}
-
 }  // namespace
 
 // The objective (propellant, units of m0) and the scaled Level II rows against central
@@ -40,7 +28,7 @@ TEST(DroOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
   problem.points = c.finite.solved.points;
   EXPECT_GT(hold_dro_coast(problem.points), 0);
   const TwoLevelTargeter targeter = make_custom_targeter(problem);
-  const DroOptimizationSpec spec = scenario_spec();
+  const DroOptimizationSpec spec = test::dro_optimization_spec();
   DroOptimizationSpec tight = spec;
   // Level I closed to 0.1 mm: its residuals then move the rows far less than the differences.
   tight.options.level1_position_tolerance = 1e-4;
@@ -77,7 +65,7 @@ TEST(DroOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
 TEST(DroOptimization, OptimumUsesNoMorePropellantMeetsTheMissionAndReflies) {
   const auto& c = mission();
   ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
-  DroOptimizationSpec spec = scenario_spec();
+  DroOptimizationSpec spec = test::dro_optimization_spec();
   const DroOptimization d = optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
   EXPECT_EQ(d.optimization.ipopt_status, "Solve_Succeeded")
       << d.optimization.message << " feasible " << d.feasible_propellant_kg << " kg";
