@@ -263,6 +263,20 @@ class TargeterRun final : public ProblemRun {
                         {"constraint_violation_of_tolerance", s.constraint_violation}});
     }
     j["solves"] = solves;
+    if (opt.retarget.attempted) {
+      const auto& rt = opt.retarget;
+      j["retarget"] = {{"status", std::string(to_string(rt.status))},
+                       {"message", rt.message},
+                       {"iterations", rt.iterations},
+                       {"from_point", rt.from_point},
+                       {"cut_position_gap_m", rt.cut_position_gap_m},
+                       {"cut_velocity_gap_mps", rt.cut_velocity_gap_mps},
+                       {"objective_optimum", rt.objective_optimum},
+                       {"objective", rt.objective},
+                       {"objective_change", rt.objective - rt.objective_optimum},
+                       {"max_position_change_m", rt.max_position_change_m},
+                       {"max_epoch_change_s", rt.max_epoch_change_s}};
+    }
     if (opt.stage.reflight) {
       j["reflight_min_lunar_altitude_km"] = opt.stage.reflight->min_moon_altitude_m / 1e3;
       j["reflight_min_lunar_altitude_at_s"] = opt.stage.reflight->min_moon_altitude_t - t0;
@@ -302,6 +316,20 @@ class TargeterRun final : public ProblemRun {
         fmt::format("KKT at the answer: dual infeasibility {:.2e}, complementarity {:.2e}, "
                     "constraint violation {:.2e} of the tolerances",
                     o.dual_infeasibility, o.complementarity, o.constraint_violation));
+    if (opt.retarget.attempted) {
+      const auto& rt = opt.retarget;
+      out.summary.push_back(
+          rt.status == SolveStatus::Converged
+              ? fmt::format("re-targeted from {} on the uncached ephemeris (flown state off by "
+                            "{:.3f} m, {:.2e} m/s) in {} iterations: {} {:.4f} -> {:.4f}, points "
+                            "moved up to {:.3f} m and {:.3f} s",
+                            rt.from_point, rt.cut_position_gap_m, rt.cut_velocity_gap_mps,
+                            rt.iterations, o.objective_name, rt.objective_optimum, rt.objective,
+                            rt.max_position_change_m, rt.max_epoch_change_s)
+              : fmt::format("re-targeting from {} on the uncached ephemeris: {} ({}); the "
+                            "optimum itself is re-flown",
+                            rt.from_point, to_string(rt.status), rt.message));
+    }
     if (opt.primer) {
       const auto& pr = *opt.primer;
       nlohmann::json p;

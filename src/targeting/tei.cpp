@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <utility>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/elements.hpp"
@@ -443,8 +444,9 @@ dynamics::EphemerisModelOptions model_options(const TeiMission& mission) {
 // flags, velocity by a constraint), ΔV-sum limit (0: none), propellant budget (0: none),
 // entry interface at the last point.
 std::shared_ptr<const EntryInterfaceConstraint> add_stage_constraints(
-    TwoLevelTargeter& targeter, const TeiProblem& pb, const std::vector<PatchPoint>& points,
-    double max_delta_v_sum_mps, double propellant_budget_kg) {
+    TwoLevelTargeter& targeter, const TeiProblem& pb, const BodyTrack& origin_wrt_earth,
+    const std::vector<PatchPoint>& points, double max_delta_v_sum_mps,
+    double propellant_budget_kg) {
   const int n = static_cast<int>(points.size());
   targeter.add_constraint(std::make_shared<FixedVelocity>(0, points.front().v_plus, true, 1e-6));
   if (max_delta_v_sum_mps > 0.0) {
@@ -454,7 +456,7 @@ std::shared_ptr<const EntryInterfaceConstraint> add_stage_constraints(
     targeter.add_constraint(std::make_shared<PropellantBudget>(propellant_budget_kg, 1e-3));
   }
   auto entry =
-      std::make_shared<EntryInterfaceConstraint>(n - 1, pb.mission.entry, pb.origin_wrt_earth);
+      std::make_shared<EntryInterfaceConstraint>(n - 1, pb.mission.entry, origin_wrt_earth);
   targeter.add_constraint(entry);
   return entry;
 }
@@ -484,9 +486,31 @@ TeiProblem build_tei_problem(const TeiMission& mission,
   pb.origin_wrt_earth = ephemeris_track(ephemeris, mission.central, Body::Earth);
   pb.moon = ephemeris_track(ephemeris, Body::Moon, mission.central);
   pb.guess = generate_tei_guess(mission, *ephemeris);
-  pb.entry =
-      add_stage_constraints(*pb.targeter, pb, pb.guess.points, mission.max_delta_v_sum_mps, 0.0);
+  pb.entry = add_stage_constraints(*pb.targeter, pb, pb.origin_wrt_earth, pb.guess.points,
+                                   mission.max_delta_v_sum_mps, 0.0);
   return pb;
+}
+
+TeiModel tei_model(const TeiProblem& pb, std::shared_ptr<const Ephemeris> ephemeris) {
+  if (!ephemeris) throw InputError("TEI model: ephemeris is null");
+  const auto& m = pb.mission;
+  TeiModel out;
+  out.propagator = make_ephemeris_propagator(ephemeris, m.central, m.sun, m.integrator);
+  out.origin_wrt_earth = ephemeris_track(ephemeris, m.central, Body::Earth);
+  out.moon = ephemeris_track(ephemeris, Body::Moon, m.central);
+  out.ephemeris = std::move(ephemeris);
+  return out;
+}
+
+TeiStageTargeter tei_stage_targeter(const TeiProblem& pb, const TeiStage& stage,
+                                    const TeiModel& model) {
+  if (!model.propagator) throw InputError("TEI stage targeter: the model has no propagator");
+  if (stage.guess.empty()) throw InputError("TEI stage targeter: the stage has no guess");
+  TeiStageTargeter out;
+  out.targeter = std::make_shared<TwoLevelTargeter>(model.propagator, pb.targeter->options());
+  out.entry = add_stage_constraints(*out.targeter, pb, model.origin_wrt_earth, stage.guess,
+                                    stage.delta_v_sum_limit_mps, stage.propellant_budget_kg);
+  return out;
 }
 
 namespace {
@@ -567,8 +591,9 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
     TeiStage st;
     st.name = last_step ? "finite" : fmt::format("continuation-{}", counter);
     st.continuation_fraction = f;
-    st.propellant_budget_kg = m.propellant_budget_kg;
-    st.delta_v_sum_limit_mps = m.max_delta_v_sum_mps;
+    // The limits as applied: on the last step only.
+    st.propellant_budget_kg = last_step ? m.propellant_budget_kg : 0.0;
+    st.delta_v_sum_limit_mps = last_step ? m.max_delta_v_sum_mps : 0.0;
     std::vector<BurnSeedRequest> req;
     for (std::size_t k = 0; k < 3; ++k)
       req.push_back({index[k], make_burn(engine_at(k, f), fb.axes)});
@@ -577,9 +602,8 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
     st.guess = seed.points;
     st.removed_points = seed.removed;
     st.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
-    st.entry = add_stage_constraints(*st.targeter, pb, st.guess,
-                                     last_step ? st.delta_v_sum_limit_mps : 0.0,
-                                     last_step ? st.propellant_budget_kg : 0.0);
+    st.entry = add_stage_constraints(*st.targeter, pb, pb.origin_wrt_earth, st.guess,
+                                     st.delta_v_sum_limit_mps, st.propellant_budget_kg);
     st.solved = st.targeter->solve(st.guess);
     return st;
   };
@@ -666,7 +690,8 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   eo.removed_points = seed2.removed;
   eo.delta_v_sum_limit_mps = 0.0;  // the remaining propellant is the limit
   eo.targeter = std::make_shared<TwoLevelTargeter>(pb.propagator, pb.targeter->options());
-  eo.entry = add_stage_constraints(*eo.targeter, pb, eo.guess, 0.0, eo.propellant_budget_kg);
+  eo.entry = add_stage_constraints(*eo.targeter, pb, pb.origin_wrt_earth, eo.guess, 0.0,
+                                   eo.propellant_budget_kg);
   eo.solved = eo.targeter->solve(eo.guess);
   if (m.reflight && eo.solved.result.status == SolveStatus::Converged) {
     eo.reflight = reflight_tei(pb, eo, pb.source_ephemeris);

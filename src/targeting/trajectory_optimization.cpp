@@ -227,10 +227,14 @@ std::vector<PatchPoint> TargeterNlp::with_start_flags(std::vector<PatchPoint> po
   return points;
 }
 
+double optimization_objective(OptimizationObjective objective,
+                              const std::vector<PatchPoint>& points) {
+  return objective == OptimizationObjective::DeltaVSum ? DeltaVSumLimit::delta_v_sum(points)
+                                                       : PropellantBudget::used(points);
+}
+
 double TargeterNlp::objective_of(const std::vector<PatchPoint>& points) const {
-  return options_.objective == OptimizationObjective::DeltaVSum
-             ? DeltaVSumLimit::delta_v_sum(points)
-             : PropellantBudget::used(points);
+  return optimization_objective(options_.objective, points);
 }
 
 const TargeterNlp::Evaluation& TargeterNlp::evaluate(const VecX& x) const {

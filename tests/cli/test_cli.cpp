@@ -516,13 +516,14 @@ TEST_F(CliTest, FiniteBurnResultIsConsistent) {
 // on its discretization, from one file. Expected: Ipopt's own success, a plan cheaper than the
 // feasible one of the same run, each burn's propellant ṁ Δt and rocket-equation ΔV on the
 // scenario's auxiliary engine (4448 N, 309 s, g0 9.81; sec. IV), the sums inside the 8063.65 kg
-// budget, and the independent re-flight within the 10 m / 1e-3 deg at entry and above
-// the 90 km lunar limit.
-// This optimization is not yet robust (docs/methods-optimization.md): a 1e-13 relative change of
-// the initial position ends it at Ipopt's iteration limit with a re-flight tens of metres off.
-// A different libm or CPU may therefore take the other path, and then the run must say so:
-// exit 1, a status other than converged and Ipopt's own failure or the re-flight miss in the
-// file. The strict checks below run whenever the command claims success.
+// budget, the re-targeting after TEI-3 converged, and the independent re-flight within the
+// issue's 10 m / 1e-3 deg at entry and above the 90 km lunar limit.
+// Ipopt's path to the optimum depends on the last digits of the start (docs/methods-
+// optimization.md): at the file's dual tolerance a 1e-13 relative change of the initial position
+// once ended it at the iteration limit. A different libm or CPU may take such a path, and then
+// the run must say so: exit 1, a status other than converged and Ipopt's own failure in the file.
+// A re-flight miss is no longer an accepted outcome: the re-targeting after the last burn
+// removes it. The strict checks below run whenever the command claims success.
 TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
   const std::string scenario =
       std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux-optimal.yaml";
@@ -535,12 +536,7 @@ TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
   const auto& opt = t.at("optimization");
   if (o.code == 1) {
     EXPECT_NE(j.at("status"), "converged") << o.out;
-    const auto& f = t.at("stages").back().at("reflight");
-    const bool reflight_off = std::abs(f.at("altitude_error_m").get<double>()) > 10.0 ||
-                              std::abs(f.at("longitude_error_deg").get<double>()) > 1e-3 ||
-                              std::abs(f.at("azimuth_error_deg").get<double>()) > 1e-3 ||
-                              std::abs(f.at("flight_path_angle_error_deg").get<double>()) > 1e-3;
-    EXPECT_TRUE(opt.at("ipopt_status") != "Solve_Succeeded" || reflight_off) << o.out;
+    EXPECT_NE(opt.at("ipopt_status"), "Solve_Succeeded") << o.out;
     GTEST_SKIP() << "the auxiliary-engine optimization took its non-converging path here "
                  << "(reported truthfully: exit 1, status " << j.at("status") << ")";
   }
@@ -552,6 +548,10 @@ TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
             opt.at("feasible_delta_v_sum_mps").get<double>());
   EXPECT_LE(opt.at("constraint_violation_of_tolerance").get<double>(), 0.1);
   EXPECT_EQ(t.at("stages").back().at("name"), "optimized");
+  const auto& rt = opt.at("retarget");
+  EXPECT_EQ(rt.at("status"), "converged") << rt;
+  EXPECT_EQ(rt.at("from_point"), "TEI-3");
+  EXPECT_LT(std::abs(rt.at("objective_change").get<double>()), 0.1) << rt;  // kg
   const double thrust = 4448.0, c = 309.0 * 9.81;
   double mass = 20339.9, dv_sum = 0.0, prop_sum = 0.0;
   ASSERT_EQ(t.at("maneuvers").size(), 3u);

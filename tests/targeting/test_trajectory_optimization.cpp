@@ -580,4 +580,63 @@ TEST(TrajectoryOptimization, RejectsBadOptions) {
   }
 }
 
+// The stage's targeter rebuilt on the problem's own model has the stage's constraints (count and
+// names) and takes its converged answer as converged at iteration 0.
+TEST(TeiStageTargeter, OnTheProblemsOwnModelIsTheStagesProblem) {
+  const auto& c = impulsive_chain();
+  const auto& st = c.stages.back();
+  ASSERT_EQ(st.solved.result.status, SolveStatus::Converged);
+  const TeiModel own{c.pb.ephemeris, c.pb.propagator, c.pb.origin_wrt_earth, c.pb.moon};
+  const TeiStageTargeter t = tei_stage_targeter(c.pb, st, own);
+  ASSERT_EQ(t.targeter->constraints().size(), st.targeter->constraints().size());
+  for (std::size_t i = 0; i < st.targeter->constraints().size(); ++i) {
+    EXPECT_EQ(t.targeter->constraints()[i]->name(), st.targeter->constraints()[i]->name());
+  }
+  const TargeterResult r = t.targeter->solve(st.solved.points);
+  EXPECT_EQ(r.result.status, SolveStatus::Converged) << r.result.message;
+  EXPECT_EQ(r.result.iterations, 0);
+}
+
+// The auxiliary-engine feasible plan with its TEI-1 burn 10 ms longer than the targeter's
+// answer: its continuous flight misses the entry by kilometres. Re-targeted after the last
+// burn (TEI-3) from the state that flight reaches, the plan re-flies on the uncached ephemeris
+// within the 10 m and 1e-3 deg; the points before TEI-3 are kept as they were.
+TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
+  const auto& c = aux_chain();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  TeiStage st = c.stages.back();
+  int first_burn = -1;
+  for (std::size_t i = 0; i < st.solved.points.size() && first_burn < 0; ++i) {
+    if (st.solved.points[i].burn) first_burn = static_cast<int>(i);
+  }
+  ASSERT_GE(first_burn, 0);
+  st.solved.points[static_cast<std::size_t>(first_burn)].burn->duration += 0.01;
+  const TeiReflight off = reflight_tei(c.pb, st, c.pb.source_ephemeris);
+  EXPECT_GT(std::abs(off.altitude_error_m), 1000.0);
+  TrajectoryOptimizationOptions o;
+  o.min_lunar_altitude = 90e3;
+  const TeiTailRetarget tr = retarget_after_last_burn(c.pb, st, o);
+  ASSERT_TRUE(tr.record.attempted);
+  EXPECT_EQ(tr.record.from_point, "TEI-3");
+  EXPECT_GT(tr.record.cut_position_gap_m, 1.0);
+  ASSERT_TRUE(tr.stage.has_value()) << tr.record.message;
+  EXPECT_EQ(tr.record.status, SolveStatus::Converged);
+  EXPECT_GE(tr.record.iterations, 1);
+  const TeiStage& re = *tr.stage;
+  const auto flown = re.flown_points();
+  ASSERT_EQ(flown.size(), st.solved.points.size());
+  const std::size_t cut = re.prefix.size();
+  for (std::size_t i = 0; i < cut; ++i) EXPECT_EQ(flown[i].r, st.solved.points[i].r);
+  const TeiReflight f = reflight_tei(c.pb, re, c.pb.source_ephemeris);
+  std::printf("re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s)\n",
+              off.altitude_error_m, f.altitude_error_m, tr.record.iterations,
+              tr.record.from_point.c_str());
+  EXPECT_LT(std::abs(f.altitude_error_m), 10.0);
+  EXPECT_LT(std::abs(f.longitude_error_deg), 1e-3);
+  EXPECT_LT(std::abs(f.azimuth_error_deg), 1e-3);
+  EXPECT_LT(std::abs(f.flight_path_angle_error_deg), 1e-3);
+  // The budget row of the tail holds what the flight to the cut left.
+  EXPECT_LT(PropellantBudget::used(flown), c.pb.mission.propellant_budget_kg);
+}
+
 }  // namespace

@@ -195,6 +195,30 @@ struct TeiStage {
 std::vector<TeiStage> solve_tei(const TeiProblem& problem,
                                 const std::function<void(const std::string&)>& progress = {});
 
+/// The problem's dynamics on another ephemeris: its propagator (same centre, Sun flag and
+/// integrator) and body tracks. For the re-targeting of an optimum found on the Hermite cache
+/// on the uncached ephemeris it samples (optimize_tei).
+struct TeiModel {
+  std::shared_ptr<const Ephemeris> ephemeris;
+  std::shared_ptr<const ArcPropagator> propagator;
+  BodyTrack origin_wrt_earth;  ///< propagation origin relative to the Earth
+  BodyTrack moon;              ///< Moon relative to the propagation origin
+};
+/// @throws InputError if `ephemeris` is null.
+TeiModel tei_model(const TeiProblem& problem, std::shared_ptr<const Ephemeris> ephemeris);
+
+/// A stage's targeter rebuilt on a model, and its entry-interface constraint.
+struct TeiStageTargeter {
+  std::shared_ptr<TwoLevelTargeter> targeter;
+  std::shared_ptr<const EntryInterfaceConstraint> entry;
+};
+/// The constraints solve_tei gave `stage` (fixed initial velocity of stage.guess's first point,
+/// the stage's ΔV-sum limit and propellant budget when > 0, the entry interface at the last
+/// point) on `model`, with the problem targeter's options.
+/// @throws InputError if the model has no propagator or the stage no guess.
+TeiStageTargeter tei_stage_targeter(const TeiProblem& problem, const TeiStage& stage,
+                                    const TeiModel& model);
+
 /// `closest_approach`: also find the closest approach to the Moon (TeiReflight::
 /// min_moon_altitude_m; one more propagation of every arc, about 3x the re-flight's cost on the
 /// finite plans), else those fields stay 0.

@@ -76,6 +76,11 @@ struct TrajectoryOptimizationOptions {
   int respreads = 0;
 };
 
+/// The objective of a Level-I-converged point set: Σ|ΔV| and the burns' rocket-equation ΔV
+/// (DeltaVSumLimit::delta_v_sum) or the propellant used (PropellantBudget::used).
+[[nodiscard]] double optimization_objective(OptimizationObjective objective,
+                                            const std::vector<PatchPoint>& points);
+
 /// The coast points between consecutive anchors (the first and last points, maneuvers, burns,
 /// held epochs) moved to equally spaced epochs between their anchors, each state propagated
 /// from the latest original point at or before its new epoch, with its burn if it has one (so the

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
@@ -16,25 +17,141 @@ namespace {
 constexpr double kLunarSphereOfInfluence = 66.1e6;
 }  // namespace
 
+namespace {
+
+// The lunar altitude rows: one ArcMinimumAltitude on every arc whose first point has a free
+// position and lies inside the Moon's sphere of influence at `pts`, on `propagator` and `moon`.
+void add_altitude_rows(TwoLevelTargeter& targeter, const std::vector<PatchPoint>& pts,
+                       const std::shared_ptr<const ArcPropagator>& propagator,
+                       const BodyTrack& moon, const TrajectoryOptimizationOptions& options) {
+  const double r_min = constants::kMoonMeanRadius + options.min_lunar_altitude;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const auto& p = pts[k];
+    if (!p.burn && !p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
+    if ((p.r - moon.state_at(p.t).head<3>()).norm() > kLunarSphereOfInfluence) continue;
+    // Row F = (ρ² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
+    targeter.add_constraint(std::make_shared<ArcMinimumAltitude>(
+        static_cast<int>(k), propagator, moon, "moon", constants::kMoonMeanRadius,
+        options.min_lunar_altitude, r_min, 1.0 / r_min));
+  }
+}
+
+// Largest position and epoch change between two point sets of one layout.
+std::pair<double, double> largest_change(const std::vector<PatchPoint>& a,
+                                         const std::vector<PatchPoint>& b) {
+  double dr = 0.0, dt = 0.0;
+  for (std::size_t i = 0; i < a.size() && i < b.size(); ++i) {
+    dr = std::max(dr, (a[i].r - b[i].r).norm());
+    dt = std::max(dt, std::abs(a[i].t - b[i].t));
+  }
+  return {dr, dt};
+}
+
+}  // namespace
+
 std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
     const TeiProblem& problem, const TeiStage& stage,
     const TrajectoryOptimizationOptions& options) {
   if (!stage.targeter) throw InputError("TEI optimization: the stage has no targeter");
-  const auto& pts = stage.solved.points;
   auto targeter = std::make_shared<TwoLevelTargeter>(stage.targeter->propagator_ptr(),
                                                      stage.targeter->options());
   for (const auto& c : stage.targeter->constraints()) targeter->add_constraint(c);
-  const double r_min = constants::kMoonMeanRadius + options.min_lunar_altitude;
-  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
-    const auto& p = pts[k];
-    if (!p.free_position[0] && !p.free_position[1] && !p.free_position[2]) continue;
-    if ((p.r - problem.moon.state_at(p.t).head<3>()).norm() > kLunarSphereOfInfluence) continue;
-    // Row F = (ρ² - r_min² - ψ²) / (2 r_min²); tolerance 1 m of distance.
-    targeter->add_constraint(std::make_shared<ArcMinimumAltitude>(
-        static_cast<int>(k), stage.targeter->propagator_ptr(), problem.moon, "moon",
-        constants::kMoonMeanRadius, options.min_lunar_altitude, r_min, 1.0 / r_min));
-  }
+  add_altitude_rows(*targeter, stage.solved.points, stage.targeter->propagator_ptr(), problem.moon,
+                    options);
   return targeter;
+}
+
+TeiStageTargeter tei_optimization_targeter(const TeiProblem& problem, const TeiStage& stage,
+                                           const TrajectoryOptimizationOptions& options,
+                                           const TeiModel& model) {
+  TeiStageTargeter out = tei_stage_targeter(problem, stage, model);
+  add_altitude_rows(*out.targeter, stage.solved.points, model.propagator, model.moon, options);
+  return out;
+}
+
+TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiStage& stage,
+                                         const TrajectoryOptimizationOptions& options) {
+  TeiTailRetarget out;
+  TeiRetarget& rt = out.record;
+  const auto& pts = stage.solved.points;
+  int cut = -1;
+  for (int i = 0; i + 1 < static_cast<int>(pts.size()); ++i) {
+    if (pts[static_cast<std::size_t>(i)].burn) cut = i;
+  }
+  if (cut < 0 || !problem.source_ephemeris) return out;
+  rt.attempted = true;
+  const auto c = static_cast<std::size_t>(cut);
+  rt.from_point = pts[c].name;
+  const TeiModel model = tei_model(problem, problem.source_ephemeris);
+  // The continuous flight from the first point to the cut, as the re-flight flies it.
+  std::vector<PatchPoint> upto = stage.flown_points();
+  upto.resize(stage.prefix.size() + c + 1);
+  ContinuousFlight flight;
+  try {
+    flight = fly_continuously(*model.propagator, upto);
+  } catch (const NumericalError& e) {
+    rt.message = fmt::format("the flight to {} failed: {}", rt.from_point, e.what());
+    return out;
+  }
+  // The tail from the cut: its first point the state and mass the flight reaches, held.
+  TeiStage tail;
+  tail.name = stage.name;
+  tail.guess.assign(pts.begin() + cut, pts.end());
+  PatchPoint& first = tail.guess.front();
+  rt.cut_position_gap_m = (flight.states.back().head<3>() - first.r).norm();
+  rt.cut_velocity_gap_mps = (flight.states.back().tail<3>() - first.v_plus).norm();
+  first.r = flight.states.back().head<3>();
+  first.v_plus = first.v_minus = flight.states.back().tail<3>();
+  first.mass = flight.masses.back();
+  first.free_position = {false, false, false};
+  first.free_epoch = false;
+  // The limits less what the flight to the cut used.
+  const double dv_before =
+      DeltaVSumLimit::delta_v_sum(pts) - DeltaVSumLimit::delta_v_sum(tail.guess);
+  const double used_before = pts.front().mass - first.mass;
+  tail.delta_v_sum_limit_mps =
+      stage.delta_v_sum_limit_mps > 0.0 ? stage.delta_v_sum_limit_mps - dv_before : 0.0;
+  tail.propellant_budget_kg =
+      stage.propellant_budget_kg > 0.0 ? stage.propellant_budget_kg - used_before : 0.0;
+  tail.solved.points = tail.guess;  // the altitude rows' arc selection
+  const TeiStageTargeter t = tei_optimization_targeter(problem, tail, options, model);
+  TargeterResult r;
+  try {
+    r = t.targeter->solve(tail.guess);
+  } catch (const NumericalError& e) {
+    rt.message = e.what();
+    return out;
+  }
+  rt.status = r.result.status;
+  rt.iterations = r.result.iterations;
+  rt.message = r.result.message;
+  if (r.result.status != SolveStatus::Converged) return out;
+  std::vector<PatchPoint> before(pts.begin(), pts.begin() + cut);
+  std::vector<PatchPoint> whole = before;
+  whole.insert(whole.end(), r.points.begin(), r.points.end());
+  rt.objective_optimum = optimization_objective(options.objective, pts);
+  rt.objective = optimization_objective(options.objective, whole);
+  const auto [dr, dt] =
+      largest_change(std::vector<PatchPoint>(pts.begin() + cut, pts.end()), r.points);
+  rt.max_position_change_m = dr;
+  rt.max_epoch_change_s = dt;
+  TeiStage st = stage;
+  st.prefix.insert(st.prefix.end(), before.begin(), before.end());
+  st.guess = tail.guess;
+  st.delta_v_sum_limit_mps = tail.delta_v_sum_limit_mps;
+  st.propellant_budget_kg = tail.propellant_budget_kg;
+  r.result.history = stage.solved.result.history;
+  r.result.iterations = stage.solved.result.iterations;
+  r.result.message = fmt::format(
+      "{}; re-targeted after the last burn on the uncached ephemeris from {} (flown state off "
+      "by {:.3f} m, {:.2e} m/s) in {} iterations",
+      stage.solved.result.message, rt.from_point, rt.cut_position_gap_m, rt.cut_velocity_gap_mps,
+      rt.iterations);
+  st.solved = std::move(r);
+  st.targeter = t.targeter;
+  st.entry = t.entry;
+  out.stage = std::move(st);
+  return out;
 }
 
 TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible,
@@ -64,6 +181,14 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   // converged optimization has its status changed by the re-flight.
   if (st.solved.points.empty()) return out;
   const bool converged = out.optimization.status == SolveStatus::Converged;
+  if (converged) {
+    TeiTailRetarget tr = retarget_after_last_burn(problem, st, options);
+    out.retarget = tr.record;
+    if (tr.stage) {
+      st = std::move(*tr.stage);
+      out.optimization.message = st.solved.result.message;
+    }
+  }
   try {
     st.reflight = reflight_tei(problem, st, problem.source_ephemeris, true);
   } catch (const NumericalError& e) {

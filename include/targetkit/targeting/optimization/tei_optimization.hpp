@@ -10,6 +10,46 @@
 
 namespace targetkit::targeting {
 
+/// The re-targeting of a finite-burn plan after its last burn, on the uncached ephemeris.
+///
+/// Why: one continuous flight of an optimum carries each arc's Level I position residual
+/// (up to the 1e-3 m tolerance) through every later arc. At the auxiliary-engine optimum, whose
+/// 61-minute inertially fixed TEI-1 starts 101 km above the Moon, the entry position moves by
+/// 2.2 to 2.7 km per millimetre of error at the lunar-orbit and TEI-1 points (0.6 to 3.2 m per
+/// mm from the first point after TEI-1 to TEI-3, about 0.01 m per mm after TEI-3), so residuals
+/// of 1e-4 m made the re-flight miss the entry altitude by 4 to 200 m depending on the path to
+/// the same optimum (docs/methods-optimization.md). Tighter Level I tolerances do not help: the
+/// integrator's noise floor is about 1e-5 m on the lunar-orbit arcs.
+///
+/// What: the plan is flown continuously on the uncached ephemeris, as the re-flight flies it, to
+/// its last burn point (TEI-3); from the state and mass reached there, held, the rest (the burn
+/// and the coast points to the entry) is solved again by the two-level targeter with the
+/// stage's constraints (entry interface, the ΔV-sum limit and propellant budget less what the
+/// flight to the cut used) and the lunar altitude rows, on the uncached ephemeris. The plan
+/// before the cut is kept as it is; its continuous flight reaches the cut exactly, so what is
+/// left to the re-flight is the tail's residuals, where the entry is insensitive.
+struct TeiRetarget {
+  bool attempted = false;  ///< a converged optimization with a burn
+  SolveStatus status = SolveStatus::NotConverged;
+  int iterations = 0;  ///< targeter iterations of the tail
+  std::string message;
+  std::string from_point;           ///< the last burn point, where the tail starts
+  double cut_position_gap_m = 0.0;  ///< flown state at the cut against the plan's point
+  double cut_velocity_gap_mps = 0.0;
+  double objective_optimum = 0.0;      ///< objective of the optimum
+  double objective = 0.0;              ///< objective of the re-targeted plan
+  double max_position_change_m = 0.0;  ///< largest tail-point displacement from the optimum
+  double max_epoch_change_s = 0.0;     ///< largest tail-point epoch change
+};
+
+/// The record, and the re-targeted stage when the tail converged: the points before the cut
+/// moved into its prefix, the tail as its solved points (the stage's history and iteration count
+/// kept), its targeter and entry constraint on the uncached ephemeris.
+struct TeiTailRetarget {
+  TeiRetarget record;
+  std::optional<TeiStage> stage;
+};
+
 struct TeiOptimization {
   TrajectoryOptimizationResult optimization;
   /// The optimized plan as a stage of the chain (name "optimized"; its targeter and entry
@@ -17,6 +57,8 @@ struct TeiOptimization {
   /// uncached ephemeris whatever TeiMission::reflight says.
   TeiStage stage;
   std::string feasible_stage;  ///< name of the stage it starts from
+  /// When attempted and converged, `stage` is the re-targeted plan; otherwise the optimum.
+  TeiRetarget retarget;
   /// Re-flight of the optimized plan within 10 m and 1e-3 deg of every entry target.
   bool reflight_ok = false;
   /// Re-flight's closest approach to the Moon no lower than 10 m below
@@ -27,13 +69,25 @@ struct TeiOptimization {
 
 /// The NLP's constraints for a stage of the chain: `stage.targeter`'s constraints plus an
 /// ArcMinimumAltitude row (the Moon, options.min_lunar_altitude, 1 m tolerance) on every arc,
-/// coast or burn, whose first point has a free position and lies inside the Moon's sphere of
-/// influence (66,100 km) at `stage.solved.points`. @throws InputError if the stage has no targeter.
+/// coast or burn, whose first point has a free position or a burn and lies inside the Moon's sphere
+/// of influence (66,100 km) at `stage.solved.points`. @throws InputError if the stage has no
+/// targeter.
 std::shared_ptr<TwoLevelTargeter> tei_optimization_targeter(
     const TeiProblem& problem, const TeiStage& stage, const TrajectoryOptimizationOptions& options);
+/// The same problem on `model` (tei_model): the stage's constraints rebuilt on it
+/// (tei_stage_targeter) and the same altitude rows on its propagator and Moon track.
+TeiStageTargeter tei_optimization_targeter(const TeiProblem& problem, const TeiStage& stage,
+                                           const TrajectoryOptimizationOptions& options,
+                                           const TeiModel& model);
+
+/// The re-targeting after the last burn of `stage` (a converged plan of `problem`) with the
+/// lunar altitude rows of `options` (TeiRetarget). Not attempted for a plan without burns.
+TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiStage& stage,
+                                         const TrajectoryOptimizationOptions& options);
 
 /// Optimizes `feasible` (a converged stage of solve_tei(problem)) with `options`, under the
-/// constraints of tei_optimization_targeter().
+/// constraints of tei_optimization_targeter(); a converged finite-burn optimum is re-targeted
+/// after its last burn (retarget_after_last_burn) before its re-flight.
 /// Status: the optimizer's; a re-flight that misses an entry target by more than 10 m or
 /// 1e-3 deg, or whose closest approach to the Moon is more than 10 m below the limit, turns a
 /// converged optimization into ConstraintsNotMet.
