@@ -59,7 +59,7 @@ BENCHMARK(BM_ChebyshevSunWrtMoon);
 // Earth-Moon barycentre, which is relative to the Sun), fitted to the analytic ephemeris over
 // 10 days: Moon wrt Earth chains two segments, Sun wrt Moon three.
 const SpkEphemeris& spk_kernel() {
-  static const SpkEphemeris eph = [] {
+  static const SpkEphemeris kKernel = [] {
     const std::string path =
         (std::filesystem::temp_directory_path() / "targetkit_bench_core.bsp").string();
     write_spk_from_ephemeris(path, AnalyticEphemeris(), kEpoch.tdb_seconds(),
@@ -68,7 +68,7 @@ const SpkEphemeris& spk_kernel() {
     std::filesystem::remove(path);
     return e;
   }();
-  return eph;
+  return kKernel;
 }
 
 void BM_SpkMoonWrtEarth(benchmark::State& state) {

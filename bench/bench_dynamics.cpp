@@ -63,32 +63,32 @@ void run_jacobian(benchmark::State& state, const Model& m, const typename Model:
 }
 
 const td::TwoBody& two_body() {
-  static const td::TwoBody m(constants::kGmEarth);
-  return m;
+  static const td::TwoBody kModel(constants::kGmEarth);
+  return kModel;
 }
 const td::TwoBody& two_body_j2() {
-  static const td::TwoBody m(constants::kGmEarth, constants::kEarthJ2,
-                             constants::kEarthEquatorialRadius);
-  return m;
+  static const td::TwoBody kModel(constants::kGmEarth, constants::kEarthJ2,
+                                  constants::kEarthEquatorialRadius);
+  return kModel;
 }
 const td::Cr3bp& cr3bp() {
-  static const td::Cr3bp m(td::earth_moon());
-  return m;
+  static const td::Cr3bp kModel(td::earth_moon());
+  return kModel;
 }
 const AnalyticEphemeris& analytic() {
-  static const AnalyticEphemeris e;
-  return e;
+  static const AnalyticEphemeris kEphemeris;
+  return kEphemeris;
 }
 const ChebyshevEphemeris& chebyshev() {
-  static const ChebyshevEphemeris e(analytic(), Epoch::from_tdb_seconds(kT0 - 86400.0),
-                                    Epoch::from_tdb_seconds(kT0 + 40.0 * 86400.0));
-  return e;
+  static const ChebyshevEphemeris kEphemeris(analytic(), Epoch::from_tdb_seconds(kT0 - 86400.0),
+                                             Epoch::from_tdb_seconds(kT0 + 40.0 * 86400.0));
+  return kEphemeris;
 }
 td::EphemerisModel moon_model(const Ephemeris* e) {
   td::EphemerisModelOptions o;
   o.central = Body::Moon;
   o.third_bodies = {Body::Earth, Body::Sun};
-  return td::EphemerisModel(e, o);
+  return {e, o};
 }
 
 }  // namespace
@@ -104,13 +104,13 @@ static void BM_TwoBodyJ2_Jacobian(benchmark::State& s) {
 static void BM_Cr3bp(benchmark::State& s) { run_derivative(s, cr3bp(), l1(), 0.0, 1e-6); }
 static void BM_Cr3bp_Jacobian(benchmark::State& s) { run_jacobian(s, cr3bp(), l1(), 0.0, 1e-6); }
 static void BM_UniformGravity_Jacobian(benchmark::State& s) {
-  static const td::UniformGravity m(1.62);
-  run_jacobian(s, m, llo(), 0.0, 1.0);
+  static const td::UniformGravity kModel(1.62);
+  run_jacobian(s, kModel, llo(), 0.0, 1.0);
 }
 static void BM_LinearGravity_Jacobian(benchmark::State& s) {
-  static const td::LinearGravity m =
+  static const td::LinearGravity kModel =
       td::LinearGravity::from_radius(constants::kGmEarth, leo().head<3>());
-  run_jacobian(s, m, leo(), 0.0, 1.0);
+  run_jacobian(s, kModel, leo(), 0.0, 1.0);
 }
 static void BM_EphemerisMoonAnalytic(benchmark::State& s) {
   const auto m = moon_model(&analytic());

@@ -105,71 +105,71 @@ void run(benchmark::State& state, const to::MultiburnProblem& p, int omega_segme
 }
 
 void BM_ShuttleAoa_CostateEstimate(benchmark::State& s) {
-  static const auto p = stage_alone(shuttle(1), to::Stage::CostateEstimate);
-  run(s, p);
+  static const auto kProblem = stage_alone(shuttle(1), to::Stage::CostateEstimate);
+  run(s, kProblem);
 }
 void BM_ShuttleAoa_Omega(benchmark::State& s) {
-  static const auto p = stage_alone(shuttle(1), to::Stage::Omega);
-  run(s, p);
+  static const auto kProblem = stage_alone(shuttle(1), to::Stage::Omega);
+  run(s, kProblem);
 }
 void BM_ShuttleAoa_InverseSquare(benchmark::State& s) {
-  static const auto p = stage_alone(shuttle(1), to::Stage::InverseSquare);
-  run(s, p);
+  static const auto kProblem = stage_alone(shuttle(1), to::Stage::InverseSquare);
+  run(s, kProblem);
 }
 void BM_ShuttleAoaConstrained_Omega(benchmark::State& s) {
-  static const auto p = stage_alone(shuttle(2), to::Stage::Omega);
-  run(s, p);
+  static const auto kProblem = stage_alone(shuttle(2), to::Stage::Omega);
+  run(s, kProblem);
 }
 void BM_ShuttleAoaConstrained_InverseSquare(benchmark::State& s) {
-  static const auto p = stage_alone(shuttle(2), to::Stage::InverseSquare);
-  run(s, p);
+  static const auto kProblem = stage_alone(shuttle(2), to::Stage::InverseSquare);
+  run(s, kProblem);
 }
 void BM_GeoTransfer2_Omega(benchmark::State& s) {
-  static const auto p = [] {
+  static const auto kProblem = [] {
     auto q = geo();
     q.stages = {to::Stage::Omega};
     return q;
   }();
-  run(s, p);
+  run(s, kProblem);
 }
 void BM_GeoTransfer2_InverseSquare(benchmark::State& s) {
-  static const auto p = stage_alone(geo(), to::Stage::InverseSquare);
-  run(s, p);
+  static const auto kProblem = stage_alone(geo(), to::Stage::InverseSquare);
+  run(s, kProblem);
 }
 // Costate estimate + omega program (the estimate takes ~0.1 ms; a failed first try is restarted
 // with a zero final coast inside the chain, so the stage is not run alone here).
 void BM_GeoTransfer2Estimate_EstimateAndOmega(benchmark::State& s) {
-  static const auto p = [] {
+  static const auto kProblem = [] {
     auto q = geo_estimate(2);
     q.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
     return q;
   }();
-  run(s, p);
+  run(s, kProblem);
 }
 void BM_GeoTransfer2Estimate_FullChain(benchmark::State& s) {
-  static const auto p = geo_estimate(2);
-  run(s, p);
+  static const auto kProblem = geo_estimate(2);
+  run(s, kProblem);
 }
 void BM_GeoTransfer3Estimate_EstimateAndOmega(benchmark::State& s) {
-  static const auto p = [] {
+  static const auto kProblem = [] {
     auto q = geo_estimate(3);
     q.stages = {to::Stage::CostateEstimate, to::Stage::Omega};
     return q;
   }();
-  run(s, p);
+  run(s, kProblem);
 }
 void BM_GeoTransfer3Estimate_InverseSquare(benchmark::State& s) {
-  static const auto p = stage_alone(geo_estimate(3), to::Stage::InverseSquare);
-  run(s, p);
+  static const auto kProblem = stage_alone(geo_estimate(3), to::Stage::InverseSquare);
+  run(s, kProblem);
 }
 void BM_GeoTransfer3_ContinuationToTW01(benchmark::State& s) {
-  static const auto p = geo_estimate(3, 44482.0);
-  run(s, p);
+  static const auto kProblem = geo_estimate(3, 44482.0);
+  run(s, kProblem);
 }
 // T/W 0.1, three burns, Table V's estimates stretched by 3 about their midpoints: the chain with
 // 16-segment omega burns (scenarios/geo-transfer-low-thrust-segmented.yaml).
 void BM_GeoTransfer3TW01_SegmentedOmegaChain(benchmark::State& s) {
-  static const auto p = [] {
+  static const auto kProblem = [] {
     auto q = geo_estimate(3);
     q.thrust_N = 44482.0;
     for (auto& b : q.burns) {
@@ -180,11 +180,11 @@ void BM_GeoTransfer3TW01_SegmentedOmegaChain(benchmark::State& s) {
     }
     return q;
   }();
-  run(s, p, 16);
+  run(s, kProblem, 16);
 }
 void BM_ShuttleAoa_FullChain(benchmark::State& s) {
-  static const auto p = shuttle(1);
-  run(s, p);
+  static const auto kProblem = shuttle(1);
+  run(s, kProblem);
 }
 
 }  // namespace

@@ -34,12 +34,12 @@ struct Feasible {
   std::vector<TeiStage> stages;
 };
 const Feasible& feasible() {
-  static const Feasible f = [] {
+  static const Feasible kFeasible = [] {
     Feasible out{build_tei_problem(orion(), std::make_shared<AnalyticEphemeris>()), {}};
     out.stages = solve_tei(out.pb);
     return out;
   }();
-  return f;
+  return kFeasible;
 }
 
 void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
@@ -103,9 +103,9 @@ const Feasible& feasible_finite(bool aux) {
     out.stages = solve_tei(out.pb);
     return out;
   };
-  static const Feasible a = build(test::orion_aux_mission());
-  static const Feasible m = build(test::orion_main_mission());
-  return aux ? a : m;
+  static const Feasible kAux = build(test::orion_aux_mission());
+  static const Feasible kMain = build(test::orion_main_mission());
+  return aux ? kAux : kMain;
 }
 
 void BM_OrionTeiFiniteOptimum(benchmark::State& state) {

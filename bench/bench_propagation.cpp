@@ -167,15 +167,15 @@ static void lunar_revolution(benchmark::State& state, const Ephemeris& eph) {
   report(state, r.stats, (r.x.head<3>() - x0.head<3>()).norm());
 }
 static void BM_LunarOrbitRevolution_EphemerisStm_Analytic_1e12(benchmark::State& state) {
-  static const AnalyticEphemeris eph;
-  lunar_revolution(state, eph);
+  static const AnalyticEphemeris kEphemeris;
+  lunar_revolution(state, kEphemeris);
 }
 BENCHMARK(BM_LunarOrbitRevolution_EphemerisStm_Analytic_1e12)->Unit(benchmark::kMicrosecond);
 static void BM_LunarOrbitRevolution_EphemerisStm_Chebyshev_1e12(benchmark::State& state) {
-  static const AnalyticEphemeris src;
-  static const ChebyshevEphemeris eph(src, Epoch::from_tdb_seconds(kT0 - 86400.0),
-                                      Epoch::from_tdb_seconds(kT0 + 10.0 * 86400.0));
-  lunar_revolution(state, eph);
+  static const AnalyticEphemeris kSource;
+  static const ChebyshevEphemeris kEphemeris(kSource, Epoch::from_tdb_seconds(kT0 - 86400.0),
+                                             Epoch::from_tdb_seconds(kT0 + 10.0 * 86400.0));
+  lunar_revolution(state, kEphemeris);
 }
 BENCHMARK(BM_LunarOrbitRevolution_EphemerisStm_Chebyshev_1e12)->Unit(benchmark::kMicrosecond);
 

@@ -8,7 +8,6 @@
 // "Fuzzing").
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <signal.h>
 #include <sys/mman.h>
 #include <sys/time.h>
 #include <sys/wait.h>
@@ -18,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -59,7 +59,9 @@ Outcome check_text(const std::string& text, std::string* message) {
 
 }  // namespace
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+// libFuzzer's entry point: the name is libFuzzer's.
+extern "C" int LLVMFuzzerTestOneInput(  // NOLINT(readability-identifier-naming)
+    const std::uint8_t* data, std::size_t size) {
   std::string message;
   if (check_text(std::string(reinterpret_cast<const char*>(data), size), &message) ==
       Outcome::Internal) {
@@ -103,7 +105,7 @@ const std::array<std::string_view, 40> kValues = {"~",
                                                   "[]",
                                                   "{}",
                                                   "'\xff'",
-                                                  "\"\\xff\"",
+                                                  R"("\xff")",
                                                   "\xc3\x28",
                                                   "yes",
                                                   "True",
@@ -170,7 +172,11 @@ std::string make_input(const std::vector<std::string>& corpus, std::uint64_t see
         auto& l = lines[pick(lines.size())];
         const auto colon = l.find(": ");
         const std::string tok(kValues[pick(kValues.size())]);
-        if (colon != std::string::npos) l = l.substr(0, colon + 2) + tok + "\n";
+        if (colon != std::string::npos) {
+          l.resize(colon + 2);
+          l += tok;
+          l += '\n';
+        }
         break;
       }
       case 1: {  // scale a number
@@ -218,7 +224,10 @@ std::string make_input(const std::vector<std::string>& corpus, std::uint64_t see
       }
       case 7: {  // flip a byte
         if (s.empty()) break;
-        s[pick(s.size())] ^= static_cast<char>(1u << pick(8));
+        // The bit first, then the byte: the order of the compound assignment's operands.
+        const unsigned bit = 1u << pick(8);
+        char& c = s[pick(s.size())];
+        c = static_cast<char>(static_cast<unsigned char>(c) ^ bit);
         continue;
       }
       case 8: {  // insert a random byte or a YAML indicator

@@ -61,7 +61,9 @@ Vec6 l1_state() {
 class LowThrustArc : public ::testing::TestWithParam<std::tuple<dynamics::ThrustAxes, bool>> {};
 
 TEST_P(LowThrustArc, ThrottleAnglePartialsMatchFiniteDifferencesBlockByBlock) {
-  const auto [axes, whole] = GetParam();
+  // Not a structured binding: the lambda below captures `whole` (clang 14 cannot).
+  const dynamics::ThrustAxes axes = std::get<0>(GetParam());
+  const bool whole = std::get<1>(GetParam());
   const auto prop = cr3bp_propagator();
   const Burn b0 = low_thrust(axes, whole, false);
   const double t0 = 0.1;

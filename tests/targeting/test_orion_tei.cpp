@@ -32,12 +32,12 @@ struct Solved {
 };
 
 const Solved& solved_case() {
-  static const Solved s = [] {
+  static const Solved kSolved = [] {
     Solved out{build_tei_problem(orion_mission(), std::make_shared<AnalyticEphemeris>()), {}};
     out.res = out.pb.targeter->solve(out.pb.guess.points);
     return out;
   }();
-  return s;
+  return kSolved;
 }
 
 TEST(OrionTei, ConvergesFromGeneratedGuessAndMeetsEntryTargets) {
@@ -64,8 +64,9 @@ TEST(OrionTei, ConvergesFromGeneratedGuessAndMeetsEntryTargets) {
       {"entry_azimuth_deg", 49.3291, 1e-3},
       {"entry_flight_path_angle_deg", -5.86, 1e-3}};
   for (const auto& [name, value, acceptance] : targets) {
+    const std::string& wanted = name;  // a structured binding is not captured (clang 14)
     const auto it = std::find_if(rep.constraints.begin(), rep.constraints.end(),
-                                 [&](const ConstraintRecord& c) { return c.name == name; });
+                                 [&](const ConstraintRecord& c) { return c.name == wanted; });
     ASSERT_NE(it, rep.constraints.end()) << name << " is not reported";
     EXPECT_DOUBLE_EQ(it->target, value) << name;
     EXPECT_GT(it->tolerance, 0.0) << name;
@@ -94,8 +95,8 @@ TEST(OrionTei, AnswerReflownThroughUncachedModelMeetsEntryTargets) {
   propagation::IntegratorOptions io;
   io.rel_tol = 1e-12;
   io.abs_tol = 1e-7;
-  for (int k = 0; k < 3; ++k) {
-    const auto& p = s.res.points[static_cast<std::size_t>(s.pb.guess.tei_index[k])];
+  for (const int index : s.pb.guess.tei_index) {
+    const auto& p = s.res.points[static_cast<std::size_t>(index)];
     x = propagation::propagate(model, t, x, p.t, io, false).x;
     t = p.t;
     x.tail<3>() += delta_v(p);

@@ -504,7 +504,7 @@ TEST(LevelTwo, LocalLyapunovWeightsFollowYorkHowellEq41) {
     phi.push_back(
         propagation::kepler_propagate_with_stm(
             kGm, state(pts[static_cast<std::size_t>(k)].r, pts[static_cast<std::size_t>(k)].v_plus),
-            pts[static_cast<std::size_t>(k + 1)].t - pts[static_cast<std::size_t>(k)].t)
+            pts[static_cast<std::size_t>(k) + 1].t - pts[static_cast<std::size_t>(k)].t)
             .stm);
   }
   std::vector<double> lam(static_cast<std::size_t>(n));
@@ -517,7 +517,7 @@ TEST(LevelTwo, LocalLyapunovWeightsFollowYorkHowellEq41) {
     }
     if (i + 1 < n) {
       m = phi[static_cast<std::size_t>(i)] * m;
-      t1 = pts[static_cast<std::size_t>(i + 1)].t;
+      t1 = pts[static_cast<std::size_t>(i) + 1].t;
     }
     const double norm =
         std::sqrt((m.transpose() * m).selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff());
