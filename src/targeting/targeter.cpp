@@ -461,6 +461,31 @@ Level1Report TwoLevelTargeter::level1(std::vector<PatchPoint>& points) const {
   return rep;
 }
 
+std::vector<ConstraintRecord> TwoLevelTargeter::records(const std::vector<PatchPoint>& points,
+                                                        const VecX& slacks) const {
+  std::vector<ConstraintRecord> out;
+  const auto all = all_constraints(points);
+  const Level2Layout layout(points, static_cast<int>(slacks.size()));
+  int off = 0;
+  for (const auto& c : all) {
+    if (c->role() == ConstraintRole::Target) {
+      const ConstraintContext ctx{points, layout, slacks, off};
+      const auto recs = c->records(ctx);
+      out.insert(out.end(), recs.begin(), recs.end());
+    }
+    off += c->slack_count();
+  }
+  double worst_dv = 0.0;
+  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
+    const auto& p = points[i];
+    if (!p.maneuver && !(p.burn && !p.burn->velocity_design))
+      worst_dv = std::max(worst_dv, (p.v_plus - p.v_minus).norm());
+  }
+  out.push_back({"velocity_discontinuity_max_mps", worst_dv, 0.0, options_.velocity_tolerance,
+                 worst_dv <= std::sqrt(3.0) * options_.velocity_tolerance, "equality"});
+  return out;
+}
+
 VecX TwoLevelTargeter::initial_slacks(const std::vector<PatchPoint>& points) const {
   const auto all = all_constraints(points);
   int ns = 0;
@@ -853,27 +878,8 @@ TargeterResult TwoLevelTargeter::solve(std::vector<PatchPoint> guess) const {
       break;
     }
   }
-  // Final records.
-  const auto all = all_constraints(points);
-  const Level2Layout layout(points, static_cast<int>(slacks.size()));
-  int off = 0;
-  for (const auto& c : all) {
-    if (c->role() == ConstraintRole::Target) {
-      const ConstraintContext ctx{points, layout, slacks, off};
-      const auto recs = c->records(ctx);
-      res.constraints.insert(res.constraints.end(), recs.begin(), recs.end());
-    }
-    off += c->slack_count();
-  }
-  double worst_dv = 0.0;
-  for (std::size_t i = 1; i + 1 < points.size(); ++i) {
-    const auto& p = points[i];
-    if (!p.maneuver && !(p.burn && !p.burn->velocity_design))
-      worst_dv = std::max(worst_dv, (p.v_plus - p.v_minus).norm());
-  }
-  res.constraints.push_back({"velocity_discontinuity_max_mps", worst_dv, 0.0,
-                             options_.velocity_tolerance,
-                             worst_dv <= std::sqrt(3.0) * options_.velocity_tolerance, "equality"});
+  const auto recs = records(points, slacks);
+  res.constraints.insert(res.constraints.end(), recs.begin(), recs.end());
   out.points = std::move(points);
   out.slacks = slacks;
   out.ends = l1.ends;

@@ -625,8 +625,20 @@ TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
   const TeiStage& re = *tr.stage;
   const auto flown = re.flown_points();
   ASSERT_EQ(flown.size(), st.solved.points.size());
-  const std::size_t cut = re.prefix.size();
+  ASSERT_EQ(re.solved.ends.size(), st.solved.ends.size());
+  std::size_t cut = 0;
+  while (flown[cut].name != "TEI-3") ++cut;
   for (std::size_t i = 0; i < cut; ++i) EXPECT_EQ(flown[i].r, st.solved.points[i].r);
+  EXPECT_EQ(flown[cut].free_epoch, st.solved.points[cut].free_epoch);
+  // The records are the whole plan's: its propellant, the stage's budget.
+  bool propellant_row = false;
+  for (const auto& rec : re.solved.result.constraints) {
+    if (rec.name != "propellant_kg") continue;
+    propellant_row = true;
+    EXPECT_DOUBLE_EQ(rec.achieved, PropellantBudget::used(flown));
+    EXPECT_NEAR(rec.target, c.pb.mission.propellant_budget_kg, 1e-2);
+  }
+  EXPECT_TRUE(propellant_row);
   const TeiReflight f = reflight_tei(c.pb, re, c.pb.source_ephemeris);
   std::printf("re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s)\n",
               off.altitude_error_m, f.altitude_error_m, tr.record.iterations,

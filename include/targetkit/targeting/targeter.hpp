@@ -125,6 +125,11 @@ class TwoLevelTargeter {
                                            const VecX& slacks) const;
   /// Initial slack values for `points`.
   [[nodiscard]] VecX initial_slacks(const std::vector<PatchPoint>& points) const;
+  /// The records solve() reports at its answer (every target constraint's, then the largest
+  /// velocity discontinuity), at Level-I-converged `points` (v_minus filled) with `slacks`,
+  /// without iterating.
+  [[nodiscard]] std::vector<ConstraintRecord> records(const std::vector<PatchPoint>& points,
+                                                      const VecX& slacks) const;
   /// Diagonal of W for the Level II update (York & Howell eq. 37, 40).
   [[nodiscard]] VecX level2_weights(const std::vector<PatchPoint>& points,
                                     const std::vector<ArcEnd>& ends,

@@ -126,30 +126,37 @@ TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiSta
   rt.iterations = r.result.iterations;
   rt.message = r.result.message;
   if (r.result.status != SolveStatus::Converged) return out;
-  std::vector<PatchPoint> before(pts.begin(), pts.begin() + cut);
-  std::vector<PatchPoint> whole = before;
+  // The whole plan: the points before the cut as they were, the re-targeted tail (its first
+  // point's freedom flags the optimum's again), the arc ends of both, and the records of the
+  // whole problem on the uncached ephemeris evaluated there (without iterating: a Level I pass
+  // would move the points before the cut, whose flight reaches the cut exactly).
+  std::vector<PatchPoint> whole(pts.begin(), pts.begin() + cut);
   whole.insert(whole.end(), r.points.begin(), r.points.end());
+  whole[c].free_position = pts[c].free_position;
+  whole[c].free_epoch = pts[c].free_epoch;
+  std::vector<ArcEnd> ends(
+      stage.solved.ends.begin(),
+      stage.solved.ends.begin() + std::min<std::ptrdiff_t>(cut, std::ssize(stage.solved.ends)));
+  ends.insert(ends.end(), r.ends.begin(), r.ends.end());
   rt.objective_optimum = optimization_objective(options.objective, pts);
   rt.objective = optimization_objective(options.objective, whole);
   const auto [dr, dt] =
       largest_change(std::vector<PatchPoint>(pts.begin() + cut, pts.end()), r.points);
   rt.max_position_change_m = dr;
   rt.max_epoch_change_s = dt;
+  const TeiStageTargeter full = tei_optimization_targeter(problem, stage, options, model);
   TeiStage st = stage;
-  st.prefix.insert(st.prefix.end(), before.begin(), before.end());
-  st.guess = tail.guess;
-  st.delta_v_sum_limit_mps = tail.delta_v_sum_limit_mps;
-  st.propellant_budget_kg = tail.propellant_budget_kg;
-  r.result.history = stage.solved.result.history;
-  r.result.iterations = stage.solved.result.iterations;
-  r.result.message = fmt::format(
+  st.solved.points = std::move(whole);
+  st.solved.ends = std::move(ends);
+  st.solved.slacks = full.targeter->initial_slacks(st.solved.points);
+  st.solved.result.constraints = full.targeter->records(st.solved.points, st.solved.slacks);
+  st.solved.result.message = fmt::format(
       "{}; re-targeted after the last burn on the uncached ephemeris from {} (flown state off "
       "by {:.3f} m, {:.2e} m/s) in {} iterations",
       stage.solved.result.message, rt.from_point, rt.cut_position_gap_m, rt.cut_velocity_gap_mps,
       rt.iterations);
-  st.solved = std::move(r);
-  st.targeter = t.targeter;
-  st.entry = t.entry;
+  st.targeter = full.targeter;
+  st.entry = full.entry;
   out.stage = std::move(st);
   return out;
 }

@@ -42,9 +42,11 @@ struct TeiRetarget {
   double max_epoch_change_s = 0.0;     ///< largest tail-point epoch change
 };
 
-/// The record, and the re-targeted stage when the tail converged: the points before the cut
-/// moved into its prefix, the tail as its solved points (the stage's history and iteration count
-/// kept), its targeter and entry constraint on the uncached ephemeris.
+/// The record, and the re-targeted stage when the tail converged: its solved points those of
+/// `stage` before the cut followed by the re-targeted tail, its arc ends likewise, its records
+/// those of the whole problem (the stage's constraints and limits, the altitude rows) evaluated
+/// at them on the uncached ephemeris without iterating; its history and iteration count the
+/// stage's; its targeter and entry constraint on the uncached ephemeris.
 struct TeiTailRetarget {
   TeiRetarget record;
   std::optional<TeiStage> stage;
