@@ -1,6 +1,7 @@
 # Minimum-propellant Orion TEI on the auxiliary engines (issue #14, docs/methods-optimization.md):
 # the finite-burn case below, targeted, then optimized on the targeter's own discretization
-# (Ipopt, exact first derivatives), re-flown on the uncached ephemeris. Compared with the
+# (Ipopt, exact first derivatives), re-targeted after TEI-3 and re-flown on the uncached
+# ephemeris (docs/methods-optimization.md). Compared with the
 # optimum of NASA's Copernicus in the paper's Table 4 (1.2413 km/s).
 # Orion trans-Earth injection from lunar orbit on the auxiliary engines (4448 N), finite-burn
 # case of Scarritt, Marchand & Weeks sec. IV.C (Table 3): impulsive plan, then finite burns

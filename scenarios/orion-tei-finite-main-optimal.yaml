@@ -1,7 +1,8 @@
 # Minimum-ΔV-sum Orion TEI on the main engine (issue #14, docs/methods-optimization.md): the
 # finite-burn case below, targeted, then optimized on the targeter's own discretization (Ipopt,
-# exact first derivatives), re-flown on the uncached ephemeris. Its ΔV sum above the impulsive
-# optimum (scenarios/orion-tei-impulsive-optimal.yaml) is the gravity loss of the finite burns.
+# exact first derivatives), re-targeted after TEI-3 and re-flown on the uncached ephemeris. Its
+# ΔV sum above the impulsive optimum (scenarios/orion-tei-impulsive-optimal.yaml) is the gravity
+# loss of the finite burns.
 # Orion trans-Earth injection from lunar orbit on the main engine, finite-burn case of Scarritt,
 # Marchand & Weeks, "An Autonomous Onboard Targeting Algorithm Using Finite Thrust Maneuvers",
 # sec. IV.B (Table 2): the impulsive plan is solved first, its maneuvers become finite burns

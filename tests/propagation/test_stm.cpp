@@ -109,7 +109,7 @@ TEST(StateStm, TwoBodyMatchesKeplerClosedForm) {
   const td::TwoBody model(tc::kGmEarth);
   struct Case {
     Orbit orbit;
-    double orbits;
+    double orbits = 0.0;
   };
   for (const Case& c : {Case{{7000e3, 0.001, 0.9, 0.2, 0.0, 0.0}, 10.0},
                         Case{{24400e3, 0.73, 0.1, 1.0, 2.0, 0.3}, 10.0},

@@ -13,8 +13,8 @@ using namespace targetkit::targeting;
 namespace {
 
 const DroMissionCase& mission() {
-  static const DroMissionCase c = solve_dro_mission_case(DroMissionOptions{}, std::nullopt, 2);
-  return c;
+  static const DroMissionCase kCase = solve_dro_mission_case(DroMissionOptions{}, std::nullopt, 2);
+  return kCase;
 }
 
 }  // namespace

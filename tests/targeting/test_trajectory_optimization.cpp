@@ -34,23 +34,23 @@ struct Chain {
 };
 
 const Chain& impulsive_chain() {
-  static const Chain c = [] {
+  static const Chain kChain = [] {
     Chain out{build_tei_problem(orion_mission(), std::make_shared<AnalyticEphemeris>()), {}};
     out.stages = solve_tei(out.pb);
     return out;
   }();
-  return c;
+  return kChain;
 }
 
 // The auxiliary-engine chain (sec. IV.C): impulsive, thrust continuation, finite plan.
 const Chain& aux_chain() {
-  static const Chain c = [] {
+  static const Chain kChain = [] {
     Chain out{build_tei_problem(test::orion_aux_mission(), std::make_shared<AnalyticEphemeris>()),
               {}};
     out.stages = solve_tei(out.pb);
     return out;
   }();
-  return c;
+  return kChain;
 }
 
 // The same problem with a tighter integrator (rel 1e-13) so that Level I noise stays far below
@@ -117,8 +117,9 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   EXPECT_GE(arc_rows, 8);
   EXPECT_GE(interior, 1);  // the periapsis formula is checked, not only the arc-end one
   const TargeterNlp nlp(*targeter, c.stages.back().solved.points, opts);
-  const VecX x0 = nlp.start();
-  const auto e = nlp.evaluate(x0);  // a copy: the checker moves the cache
+  const VecX& x0 = nlp.start();
+  // A copy: the checker moves the cache.
+  const auto e = nlp.evaluate(x0);  // NOLINT(performance-unnecessary-copy-initialization)
   ASSERT_TRUE(e.ok) << e.message;
   EXPECT_GT(nlp.jacobian_structure().size(), 0u);
   EXPECT_LT(nlp.jacobian_structure().size(),
@@ -164,8 +165,9 @@ TEST(TrajectoryOptimization, FiniteBurnGradientsMatchFiniteDifferences) {
   }
   EXPECT_EQ(burn_rows, 3);  // TEI-1, TEI-2, TEI-3: all start inside the sphere of influence
   const TargeterNlp nlp(*targeter, finite.solved.points, opts);
-  const VecX x0 = nlp.start();
-  const auto e = nlp.evaluate(x0);  // a copy: the checker moves the cache
+  const VecX& x0 = nlp.start();
+  // A copy: the checker moves the cache.
+  const auto e = nlp.evaluate(x0);  // NOLINT(performance-unnecessary-copy-initialization)
   ASSERT_TRUE(e.ok) << e.message;
   targetkit::test_support::DerivativeCheckOptions o;
   // The velocity-continuity rows are divided by their 1e-5 m/s tolerance here (1e-3 m/s in the
@@ -323,22 +325,22 @@ TEST(TrajectoryOptimization, RespreadAfterABurnStaysOnTheTrajectory) {
 // Lawden's conditions: |p| <= 1 between impulses (1e-3 of slack for the sampled STMs) and
 // p·ṗ = 0 at the free interior impulse.
 TEST(TrajectoryOptimization, OrionImpulsiveOptimumIsCertified) {
-  static const Chain c = [] {
+  static const Chain kChain = [] {
     auto m = orion_mission();
     m.ephemeris_cache_step_s = 300.0;
     Chain out{build_tei_problem(m, std::make_shared<AnalyticEphemeris>()), {}};
     out.stages = solve_tei(out.pb);
     return out;
   }();
-  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  ASSERT_EQ(kChain.stages.back().solved.result.status, SolveStatus::Converged);
   const TrajectoryOptimizationOptions o = test::orion_optimum_options();
-  const TeiOptimization opt = optimize_tei(c.pb, c.stages.back(), o);
+  const TeiOptimization opt = optimize_tei(kChain.pb, kChain.stages.back(), o);
   const auto& r = opt.optimization;
   EXPECT_EQ(r.ipopt_status, "Solve_Succeeded") << r.message;
   EXPECT_EQ(r.status, SolveStatus::Converged) << r.message;
   EXPECT_LE(r.dual_infeasibility, 1e-4);
   EXPECT_LE(r.constraint_violation, 0.1);
-  const double feasible = DeltaVSumLimit::delta_v_sum(c.stages.back().solved.points);
+  const double feasible = DeltaVSumLimit::delta_v_sum(kChain.stages.back().solved.points);
   EXPECT_LT(r.objective, feasible - 200.0);
   EXPECT_TRUE(opt.reflight_ok);
   EXPECT_TRUE(opt.altitude_ok);
