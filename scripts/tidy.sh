@@ -12,7 +12,7 @@
 # $TIDY_BUILD_DIR/compile_commands.json (default build/; configured when absent). Runs
 # $TIDY_JOBS (default 2) clang-tidy processes at nice 10. Prints every warning once and exits 1
 # when there is any (warnings are errors), 0 when the files are clean. The shipped code takes
-# about 28 CPU-minutes, --all about twice that (docs/dependencies.md).
+# 28 CPU-minutes under load, --all 34 CPU-minutes on an idle machine (docs/dependencies.md).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
