@@ -497,8 +497,7 @@ TeiModel tei_model(const TeiProblem& pb, std::shared_ptr<const Ephemeris> epheme
   TeiModel out;
   out.propagator = make_ephemeris_propagator(ephemeris, m.central, m.sun, m.integrator);
   out.origin_wrt_earth = ephemeris_track(ephemeris, m.central, Body::Earth);
-  out.moon = ephemeris_track(ephemeris, Body::Moon, m.central);
-  out.ephemeris = std::move(ephemeris);
+  out.moon = ephemeris_track(std::move(ephemeris), Body::Moon, m.central);
   return out;
 }
 

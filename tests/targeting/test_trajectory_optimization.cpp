@@ -588,7 +588,7 @@ TEST(TeiStageTargeter, OnTheProblemsOwnModelIsTheStagesProblem) {
   const auto& c = impulsive_chain();
   const auto& st = c.stages.back();
   ASSERT_EQ(st.solved.result.status, SolveStatus::Converged);
-  const TeiModel own{c.pb.ephemeris, c.pb.propagator, c.pb.origin_wrt_earth, c.pb.moon};
+  const TeiModel own{c.pb.propagator, c.pb.origin_wrt_earth, c.pb.moon};
   const TeiStageTargeter t = tei_stage_targeter(c.pb, st, own);
   ASSERT_EQ(t.targeter->constraints().size(), st.targeter->constraints().size());
   for (std::size_t i = 0; i < st.targeter->constraints().size(); ++i) {

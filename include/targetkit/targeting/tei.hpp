@@ -199,10 +199,9 @@ std::vector<TeiStage> solve_tei(const TeiProblem& problem,
 /// integrator) and body tracks. For the re-targeting of an optimum found on the Hermite cache
 /// on the uncached ephemeris it samples (optimize_tei).
 struct TeiModel {
-  std::shared_ptr<const Ephemeris> ephemeris;
-  std::shared_ptr<const ArcPropagator> propagator;
-  BodyTrack origin_wrt_earth;  ///< propagation origin relative to the Earth
-  BodyTrack moon;              ///< Moon relative to the propagation origin
+  std::shared_ptr<const ArcPropagator> propagator;  ///< keeps the ephemeris alive, as the tracks
+  BodyTrack origin_wrt_earth;                       ///< propagation origin relative to the Earth
+  BodyTrack moon;                                   ///< Moon relative to the propagation origin
 };
 /// @throws InputError if `ephemeris` is null.
 TeiModel tei_model(const TeiProblem& problem, std::shared_ptr<const Ephemeris> ephemeris);

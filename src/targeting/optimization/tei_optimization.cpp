@@ -15,12 +15,10 @@ namespace targetkit::targeting {
 namespace {
 // Radius of the Moon's sphere of influence with respect to the Earth (Laplace) [m].
 constexpr double kLunarSphereOfInfluence = 66.1e6;
-}  // namespace
-
-namespace {
 
 // The lunar altitude rows: one ArcMinimumAltitude on every arc whose first point has a free
-// position and lies inside the Moon's sphere of influence at `pts`, on `propagator` and `moon`.
+// position or a burn and lies inside the Moon's sphere of influence at `pts`, on `propagator` and
+// `moon`.
 void add_altitude_rows(TwoLevelTargeter& targeter, const std::vector<PatchPoint>& pts,
                        const std::shared_ptr<const ArcPropagator>& propagator,
                        const BodyTrack& moon, const TrajectoryOptimizationOptions& options) {
