@@ -131,6 +131,33 @@ TEST(BurnArc, RejectsABurnThatDoesNotFitAndAPropagatorWithoutBurns) {
       InputError);
 }
 
+// A braking burn held in VNB axes at a slow apoapsis (150 m/s, 20,000 km from the Moon; the
+// main engine's 300 s give ~500 m/s against the velocity) reaches zero speed, where the VNB axes
+// are undefined: the error says so instead of only reporting the integrator's failure. The same
+// burn in inertial axes flies through.
+TEST(BurnArc, BrakingThroughZeroSpeedInVnbAxesIsNamed) {
+  const auto prop = moon_propagator();
+  const Vec6 x0 = state(Vec3(20000e3, 0.0, 0.0), Vec3(0.0, 150.0, 0.0));
+  Burn b = main_engine(dynamics::ThrustAxes::Vnb);
+  b.direction = Vec3(-1.0, 0.0, 0.0);
+  EXPECT_THROW(
+      {
+        try {
+          (void)prop->propagate_burn(0.0, x0, 20339.9, b, 3600.0, false);
+        } catch (const NumericalError& e) {
+          const std::string what = e.what();
+          EXPECT_NE(what.find("held in VNB axes"), std::string::npos) << what;
+          EXPECT_NE(what.find("times the speed at ignition"), std::string::npos) << what;
+          throw;
+        }
+      },
+      NumericalError);
+  b.axes.axes = dynamics::ThrustAxes::Model;
+  b.direction = Vec3(0.0, -1.0, 0.0);
+  const ArcEnd end = prop->propagate_burn(0.0, x0, 20339.9, b, 3600.0, false);
+  EXPECT_LT(end.x[4], -300.0);  // flown through: the velocity reversed
+}
+
 // A burn problem on a lunar orbit: P0 held, a burn at P1 raising the orbit, coasts after.
 struct BurnProblem {
   std::shared_ptr<ModelArcPropagator<dynamics::TwoBody>> prop = moon_propagator();

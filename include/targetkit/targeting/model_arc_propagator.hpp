@@ -8,6 +8,7 @@
 #include <string>
 #include <utility>
 
+#include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
 #include "targetkit/propagation/propagator.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
@@ -97,7 +98,22 @@ class ModelArcPropagator final : public ArcPropagator {
     y0 << x0, m0, burn.control();
     // Thrust subarc (augmented state [r v m c], eq. 1), then the coast subarc (eq. 2), both in
     // tau = t - t0 so that the burn end is exactly `duration`.
-    const auto rb = propagation::propagate(thrust, 0.0, y0, duration, options_, with_stm);
+    const auto rb = [&] {
+      try {
+        return propagation::propagate(thrust, 0.0, y0, duration, options_, with_stm);
+      } catch (const NumericalError& e) {
+        // VNB axes are undefined where the velocity vanishes: a burn held in them that brakes
+        // more than the speed at ignition drives the integrator into that singularity.
+        const double speed = x0.template tail<3>().norm();
+        const double dv = burn.delta_v(m0);
+        if (burn.axes.axes != dynamics::ThrustAxes::Vnb || !(dv >= speed)) throw;
+        throw NumericalError(fmt::format(
+            "{}: the burn with engine '{}' is held in VNB axes, which are undefined where the "
+            "velocity vanishes, and its ΔV is {:.3g} times the speed at ignition; a burn that "
+            "brakes through zero speed cannot be flown in VNB axes (use inertial axes)",
+            e.what(), burn.engine, dv / speed));
+      }
+    }();
     ArcEnd end;
     end.burn = true;
     const Vec6 x_burn_end = rb.x.template head<6>();
