@@ -115,6 +115,10 @@ class TargeterTnlp final : public Ipopt::TNLP {
     const auto& e = at(n, x);
     if (!e.ok) return false;
     for (std::size_t k = 0; k < s.size(); ++k) vals[k] = e.jacobian(s[k].first, s[k].second);
+    // Ipopt asks for the Jacobian at the iterates it accepts: the last of them is the fallback
+    // when it ends at a trial point where Level I fails. Kept whole: Level I from another warm
+    // start need not converge there again.
+    accepted_ = e;
     return true;
   }
   // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
@@ -148,6 +152,8 @@ class TargeterTnlp final : public Ipopt::TNLP {
   [[nodiscard]] const VecX& x() const { return x_; }
   [[nodiscard]] const VecX& lambda() const { return lambda_; }
   [[nodiscard]] const VecX& bound_multipliers() const { return bound_; }
+  /// The evaluation at the last iterate whose Jacobian Ipopt asked for (not ok before the first).
+  [[nodiscard]] const TargeterNlp::Evaluation& last_accepted() const { return accepted_; }
 
  private:
   const TargeterNlp::Evaluation& at(Ipopt::Index n, const Ipopt::Number* x) {
@@ -156,6 +162,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
   const TargeterNlp& nlp_;
   std::vector<IterationRecord>& history_;
   VecX x_, lambda_, bound_;
+  TargeterNlp::Evaluation accepted_;
 };
 
 }  // namespace
@@ -199,7 +206,10 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   Ipopt::ApplicationReturnStatus st = app->Initialize();
   if (st == Ipopt::Solve_Succeeded) st = app->OptimizeTNLP(tnlp);
   out.ipopt_status = status_name(st);
-  out.iterations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
+  // Without statistics (an exit on an evaluation error) the iterations are those recorded.
+  out.iterations = Ipopt::IsValid(app->Statistics())
+                       ? app->Statistics()->IterationCount()
+                       : std::max(0, static_cast<int>(history.size()) - 1);
   out.evaluations = nlp.evaluation_count();
   out.failed_evaluations = nlp.failed_evaluation_count();
   auto& res = out.solved.result;
@@ -212,7 +222,18 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
     out.message = res.message;
     return out;
   }
-  const auto& e = nlp.evaluate(tnlp->x());
+  const auto* end = &nlp.evaluate(tnlp->x());
+  std::string fallback;
+  if (!end->ok && tnlp->last_accepted().ok) {
+    // Ipopt ended at a trial point where Level I fails: its last accepted iterate instead
+    // (not an optimum; the status below says so).
+    fallback = fmt::format(
+        "; Ipopt ended at a point where {}, so its last accepted iterate is "
+        "reported",
+        end->message);
+    end = &tnlp->last_accepted();
+  }
+  const auto& e = *end;
   if (!e.ok) {
     res.status = SolveStatus::NotConverged;
     res.message = fmt::format("optimization: Ipopt returned {} at a point where {}",
@@ -262,6 +283,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
                                   "optimization: Ipopt {} but the targeter's check of the answer "
                                   "needed {} iterations: {}",
                                   out.ipopt_status, check_iterations, res.message);
+    res.message += fallback;
   }
   out.status = res.status;
   out.message = res.message;
@@ -308,6 +330,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
       break;  // Level I fails at the new start
     }
     append(next);
+    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
     out = std::move(next);
   }
   // An answer with a maneuver epoch on its bound (held coast neighbours) is re-spread and
@@ -333,6 +356,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
       break;  // a propagation or Level I fails at the re-spread points
     }
     append(next);
+    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
     out = std::move(next);
   }
   for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded"; ++r) {
@@ -349,6 +373,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
       break;  // Level I fails at the restart point
     }
     append(next);
+    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
     out = std::move(next);
   }
   out.objective_start = first_objective;

@@ -182,9 +182,18 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   st.continuation_fraction = feasible.continuation_fraction;
   st.solved = out.optimization.solved;
   auto& res = st.solved.result;
+  // Ipopt ended where Level I fails (no point to report): the stage carries the feasible plan
+  // and its records, marked not converged, so that the chain still reports and writes a plan
+  // (and exits non-zero) instead of an empty one.
+  if (st.solved.points.empty()) {
+    st.solved.points = feasible.solved.points;
+    res.constraints = feasible.solved.result.constraints;
+    out.optimization.objective = out.optimization.objective_start;
+    res.message += fmt::format("; the plan reported is the {} stage's", feasible.name);
+    out.optimization.message = res.message;
+  }
   // The last iterate is re-flown and certified too (what it lacks is then visible), but only a
   // converged optimization has its status changed by the re-flight.
-  if (st.solved.points.empty()) return out;
   const bool converged = out.optimization.status == SolveStatus::Converged;
   if (converged) {
     TeiTailRetarget tr = retarget_after_last_burn(problem, st, options);
