@@ -1145,6 +1145,8 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
                            Range{-constants::kMoonMeanRadius / 1000.0, 1e6, true, false});
   o.restarts = n.integer_or("restarts", 0, 0, 1000);
   o.fix_coast_epochs = n.boolean_or("fix_coast_epochs", o.fix_coast_epochs);
+  o.fix_thrust_junction_epochs =
+      n.boolean_or("fix_thrust_junction_epochs", o.fix_thrust_junction_epochs);
   o.epoch_separation = n.number_or("epoch_separation_s", 0.0, Range::non_negative());
   if (n.has("smoothing_mps")) o.smoothing = n.numbers("smoothing_mps", Range::non_negative());
   o.respreads = n.integer_or("respreads", 0, 0, 1000);
@@ -1673,10 +1675,21 @@ TeiSpec parse_trans_earth_injection(const ScenarioNode& root, const Epoch& epoch
                                       names.size()));
     }
     for (std::size_t k = 0; k < 3; ++k) fb.engines[k] = engine(names[k]);
-    fb.axes = bn->string_or("axes", fb.axes == dynamics::ThrustAxes::Vnb ? "vnb" : "inertial",
-                            {"inertial", "vnb"}) == "vnb"
-                  ? dynamics::ThrustAxes::Vnb
-                  : dynamics::ThrustAxes::Model;
+    // One axes name for all three burns, or a list of three (TEI-1, TEI-2, TEI-3).
+    const auto axes_of = [](const std::string& a) {
+      return a == "vnb" ? dynamics::ThrustAxes::Vnb : dynamics::ThrustAxes::Model;
+    };
+    if (bn->is_sequence("axes")) {
+      const auto list = bn->strings("axes", {"inertial", "vnb"});
+      if (list.size() != 3) {
+        bn->fail("axes", fmt::format("give one axes name per maneuver (TEI-1, TEI-2, TEI-3) or "
+                                     "one for all, got {}",
+                                     list.size()));
+      }
+      for (std::size_t k = 0; k < 3; ++k) fb.axes[k] = axes_of(list[k]);
+    } else {
+      fb.axes.fill(axes_of(bn->string_or("axes", "inertial", {"inertial", "vnb"})));
+    }
     fb.placement = bn->number_or("placement", fb.placement, Range::closed(0.0, 1.0));
     fb.margin_s = bn->number_or("margin_s", fb.margin_s, Range::closed(0.0, 3600.0));
     fb.continuation_steps = bn->integer_or("continuation_steps", fb.continuation_steps, 0, 100);

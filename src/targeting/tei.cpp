@@ -595,7 +595,7 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
     st.delta_v_sum_limit_mps = last_step ? m.max_delta_v_sum_mps : 0.0;
     std::vector<BurnSeedRequest> req;
     for (std::size_t k = 0; k < 3; ++k)
-      req.push_back({index[k], make_burn(engine_at(k, f), fb.axes)});
+      req.push_back({index[k], make_burn(engine_at(k, f), fb.axes[k])});
     const BurnSeed seed = seed_finite_burns(*pb.propagator, from, req, so);
     for (std::size_t k = 0; k < 3; ++k) burn_points[k] = seed.burn_points[k];
     st.guess = seed.points;
@@ -682,7 +682,7 @@ std::vector<TeiStage> solve_tei(const TeiProblem& pb,
   eo.propellant_budget_kg = m.propellant_budget_kg > 0.0 ? m.propellant_budget_kg - used : 0.0;
   std::vector<BurnSeedRequest> req2;
   for (std::size_t j = 1; j < burns.size(); ++j) {
-    req2.push_back({burns[j] - burns[0] - 1, make_burn(m.engine_out->engine, fb.axes)});
+    req2.push_back({burns[j] - burns[0] - 1, make_burn(m.engine_out->engine, fb.axes[j])});
   }
   const BurnSeed seed2 = seed_finite_burns(*pb.propagator, rest, req2, so);
   eo.guess = seed2.points;

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -146,6 +147,25 @@ TEST_F(CliTest, SetReachesDocumentedKeysTheFileLacks) {
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("--set model.j3: unknown key 'j3': did you mean 'j2'?"), std::string::npos)
       << o.out;
+}
+
+// `burns.axes` takes one name for all three burns or a list of three; anything else is bad
+// input that names the key (the list form is new with the VNB-axes optimum, issue #14).
+TEST_F(CliTest, BurnAxesTakeOneNameOrOnePerManeuver) {
+  const std::string file = std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux.yaml";
+  for (const char* ok : {"burns.axes=vnb", "burns.axes=[vnb, inertial, vnb]"}) {
+    const auto o = run_cli({"check", file, "--set", ok});
+    EXPECT_EQ(o.code, 0) << ok << ": " << o.out;
+  }
+  const auto two = run_cli({"check", file, "--set", "burns.axes=[vnb, inertial]"});
+  EXPECT_EQ(two.code, 2) << two.out;
+  EXPECT_NE(two.out.find("burns.axes: give one axes name per maneuver (TEI-1, TEI-2, TEI-3) or "
+                         "one for all, got 2"),
+            std::string::npos)
+      << two.out;
+  const auto bad = run_cli({"check", file, "--set", "burns.axes=[vnb, lvlh, vnb]"});
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("lvlh"), std::string::npos) << bad.out;
 }
 
 TEST_F(CliTest, DuplicateKeyIsBadInput) {
@@ -523,24 +543,24 @@ TEST_F(CliTest, FiniteBurnResultIsConsistent) {
 // once ended it at the iteration limit. A different libm or CPU may take such a path, and then
 // the run must say so: exit 1, a status other than converged and Ipopt's own failure in the file.
 // A re-flight miss is no longer an accepted outcome: the re-targeting after the last burn
-// removes it. The strict checks below run whenever the command claims success.
-TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
-  const std::string scenario =
-      std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux-optimal.yaml";
-  const auto out = dir_ / "auxopt";
-  const auto o = run_cli({"run", scenario, "--out", out.string()});
-  ASSERT_TRUE(o.code == 0 || o.code == 1) << o.out;
+// removes it. The strict checks run whenever the command claims success; the result.json of a
+// converged run is returned, nothing when the run took the non-converging path.
+std::optional<nlohmann::json> check_aux_optimum(const Outcome& o, const fs::path& out) {
+  EXPECT_TRUE(o.code == 0 || o.code == 1) << o.out;
   std::ifstream in(out / "result.json");
-  const auto j = nlohmann::json::parse(in);
+  if (!in) {
+    ADD_FAILURE() << "no result.json: " << o.out;
+    return std::nullopt;
+  }
+  auto j = nlohmann::json::parse(in);
   const auto& t = j.at("two_level_targeter");
   const auto& opt = t.at("optimization");
-  if (o.code == 1) {
+  if (o.code != 0) {
     EXPECT_NE(j.at("status"), "converged") << o.out;
     EXPECT_NE(opt.at("ipopt_status"), "Solve_Succeeded") << o.out;
-    GTEST_SKIP() << "the auxiliary-engine optimization took its non-converging path here "
-                 << "(reported truthfully: exit 1, status " << j.at("status") << ")";
+    return std::nullopt;
   }
-  ASSERT_EQ(j.at("status"), "converged");
+  EXPECT_EQ(j.at("status"), "converged");
   EXPECT_EQ(opt.at("ipopt_status"), "Solve_Succeeded");
   EXPECT_EQ(opt.at("objective"), "propellant_kg");
   EXPECT_LT(opt.at("optimal").get<double>(), opt.at("feasible").get<double>());
@@ -554,7 +574,7 @@ TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
   EXPECT_LT(std::abs(rt.at("objective_change").get<double>()), 0.1) << rt;  // kg
   const double thrust = 4448.0, c = 309.0 * 9.81;
   double mass = 20339.9, dv_sum = 0.0, prop_sum = 0.0;
-  ASSERT_EQ(t.at("maneuvers").size(), 3u);
+  EXPECT_EQ(t.at("maneuvers").size(), 3u);
   for (const auto& m : t.at("maneuvers")) {
     const double dt = m.at("duration_s").get<double>();
     const double prop = m.at("propellant_kg").get<double>();
@@ -576,6 +596,37 @@ TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
   EXPECT_LE(std::abs(f.at("flight_path_angle_error_deg").get<double>()), 1e-3);
   EXPECT_NEAR(f.at("final_mass_kg").get<double>(), 20339.9 - prop_sum, 1e-3);
   EXPECT_GE(opt.at("reflight_min_lunar_altitude_km").get<double>(), 90.0 - 0.01);
+  return j;
+}
+
+TEST_F(CliTest, FiniteAuxOptimizationMeetsTheTargetsOrSaysItDoesNot) {
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux-optimal.yaml";
+  const auto out = dir_ / "auxopt";
+  const auto o = run_cli({"run", scenario, "--out", out.string()});
+  if (!check_aux_optimum(o, out) && o.code == 1) {
+    GTEST_SKIP() << "the auxiliary-engine optimization took its non-converging path here "
+                 << "(reported truthfully: exit 1)";
+  }
+}
+
+// The same with TEI-1 and TEI-3 held in VNB axes about the Moon (issue #14, "Steered burns"):
+// below Copernicus's 1241.3 m/s of Table 4 when it converges. Its first Ipopt solve ends at a
+// trial point where Level I fails (TEI-2 outgrows its arc): before, that left the optimized stage
+// without points and the command crashed (exit 139); now the last accepted iterate is reported
+// and the restarts go on from the targeter's re-convergence of it.
+TEST_F(CliTest, FiniteAuxOptimizationInVnbAxesGoesBelowTableFourOrSaysItDoesNot) {
+  const std::string scenario =
+      std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-finite-aux-vnb-optimal.yaml";
+  const auto out = dir_ / "auxvnb";
+  const auto o = run_cli({"run", scenario, "--out", out.string()});
+  const auto j = check_aux_optimum(o, out);
+  if (!j) {
+    if (o.code == 1) GTEST_SKIP() << "the VNB-axes optimization took a non-converging path here";
+    return;
+  }
+  const auto& opt = j->at("two_level_targeter").at("optimization");
+  EXPECT_LT(opt.at("optimal_delta_v_sum_mps").get<double>(), 1241.3);
 }
 
 // A propellant budget below what the plan needs: `infeasible`, exit 1, and the message names the

@@ -33,23 +33,34 @@ struct Chain {
   std::vector<TeiStage> stages;
 };
 
+// The targeter chain of a mission on the analytic ephemeris.
+Chain chain_of(const TeiMission& m) {
+  Chain out{build_tei_problem(m, std::make_shared<AnalyticEphemeris>()), {}};
+  out.stages = solve_tei(out.pb);
+  return out;
+}
+
 const Chain& impulsive_chain() {
-  static const Chain kChain = [] {
-    Chain out{build_tei_problem(orion_mission(), std::make_shared<AnalyticEphemeris>()), {}};
-    out.stages = solve_tei(out.pb);
-    return out;
-  }();
+  static const Chain kChain = chain_of(orion_mission());
   return kChain;
 }
 
 // The auxiliary-engine chain (sec. IV.C): impulsive, thrust continuation, finite plan.
 const Chain& aux_chain() {
-  static const Chain kChain = [] {
-    Chain out{build_tei_problem(test::orion_aux_mission(), std::make_shared<AnalyticEphemeris>()),
-              {}};
-    out.stages = solve_tei(out.pb);
-    return out;
-  }();
+  static const Chain kChain = chain_of(test::orion_aux_mission());
+  return kChain;
+}
+
+// The auxiliary-engine mission with TEI-1 and TEI-3 held in VNB axes about the Moon (TEI-2, a
+// braking burn at the apolune, stays inertial: in VNB it would brake through zero speed).
+TeiMission aux_vnb_mission() {
+  TeiMission m = test::orion_aux_mission();
+  m.finite->axes = {dynamics::ThrustAxes::Vnb, dynamics::ThrustAxes::Model,
+                    dynamics::ThrustAxes::Vnb};
+  return m;
+}
+const Chain& aux_vnb_chain() {
+  static const Chain kChain = chain_of(aux_vnb_mission());
   return kChain;
 }
 
@@ -139,9 +150,12 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
 // the burn arcs (their partials through the burn's mass, direction and duration and Level I's
 // V), against central differences (shared checker), with the coast epochs held as in the
 // shipped scenario.
-TEST(TrajectoryOptimization, FiniteBurnGradientsMatchFiniteDifferences) {
-  auto m = test::orion_aux_mission();
-  const TeiStage& finite = aux_chain().stages.back();
+class FiniteBurnGradients : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
+  const bool vnb = GetParam();
+  auto m = vnb ? aux_vnb_mission() : test::orion_aux_mission();
+  const TeiStage& finite = (vnb ? aux_vnb_chain() : aux_chain()).stages.back();
   ASSERT_EQ(finite.solved.result.status, SolveStatus::Converged);
   ASSERT_TRUE(finite.solved.points[2].burn.has_value());  // TEI-1
   m.integrator.rel_tol = 1e-13;
@@ -190,6 +204,14 @@ TEST(TrajectoryOptimization, FiniteBurnGradientsMatchFiniteDifferences) {
     }
   }
 }
+
+// Inertial burns (the paper's model) and TEI-1 / TEI-3 held in VNB axes, whose direction
+// depends on the state (the dd/dr, dd/dv terms of the burn partials).
+INSTANTIATE_TEST_SUITE_P(TrajectoryOptimization, FiniteBurnGradients, ::testing::Bool(),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? std::string("TeiOneAndThreeInVnbAxes")
+                                          : std::string("InertialBurns");
+                         });
 
 // The smoothed objective Σ(√(|ΔV|² + ε²) − ε) with the coast epochs held: its gradient
 // against central differences (shared checker). ε = 100 m/s, comparable to the impulses, so

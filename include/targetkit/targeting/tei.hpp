@@ -37,9 +37,10 @@ struct TeiEngine {
 /// (burn_seed.hpp) and solved by the same targeter with burn arcs.
 struct TeiFiniteBurns {
   std::array<TeiEngine, 3> engines;
-  /// Axes in which each burn's direction is fixed: Model (inertial ICRF, the paper's model)
-  /// or Vnb (VNB of the state relative to the propagation centre).
-  dynamics::ThrustAxes axes = dynamics::ThrustAxes::Model;
+  /// Axes in which each burn's direction is fixed (TEI-1, TEI-2, TEI-3): Model (inertial ICRF,
+  /// the paper's model) or Vnb (VNB of the state relative to the propagation centre).
+  std::array<dynamics::ThrustAxes, 3> axes{dynamics::ThrustAxes::Model, dynamics::ThrustAxes::Model,
+                                           dynamics::ThrustAxes::Model};
   double placement = 0.5;  ///< fraction of each burn before the impulsive epoch
   double margin_s = 60.0;  ///< least time between a burn and a neighbouring patch point
   /// Thrust continuation: solve first with every burn on `continuation_engine`, then step

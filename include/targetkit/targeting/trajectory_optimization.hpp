@@ -63,6 +63,11 @@ struct TrajectoryOptimizationOptions {
   /// a feasible point each such epoch is an exact null direction of the NLP (the targeter's
   /// minimum-norm Level II update copes with it, a Newton-type optimizer does not).
   bool fix_coast_epochs = false;
+  /// Hold the epoch of every point between two whole-arc thrust arcs (a junction inside a run
+  /// of thrust arcs). Sliding such a point along its trajectory only moves where the
+  /// piecewise-constant controls switch: a near-null direction of the NLP along which a
+  /// quasi-Newton method crawls (the low-thrust DRO members are made of such runs).
+  bool fix_thrust_junction_epochs = false;
   /// With fix_coast_epochs: each free maneuver or burn epoch bounded to
   /// [t_prev + s, t_next - s] by the (held) epochs of its neighbours [s]; 0: no bounds.
   double epoch_separation = 0.0;
@@ -164,9 +169,10 @@ class TargeterNlp {
   mutable std::optional<VecX> cached_x_;
   mutable Evaluation cached_;
   mutable int evaluations_ = 0, failures_ = 0;
-  double epsilon_ = 0.0;          ///< smoothing of the impulsive |ΔV| terms [m/s]
-  std::vector<bool> held_epoch_;  ///< per point: epoch held by fix_coast_epochs
-  VecX lower_, upper_;            ///< scaled variable bounds (±inf: none)
+  double epsilon_ = 0.0;  ///< smoothing of the impulsive |ΔV| terms [m/s]
+  std::vector<bool>
+      held_epoch_;      ///< per point: epoch held by fix_coast_epochs or fix_thrust_junction_epochs
+  VecX lower_, upper_;  ///< scaled variable bounds (±inf: none)
   void fill(const VecX& x, Evaluation& e) const;
 };
 
