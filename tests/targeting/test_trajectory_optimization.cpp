@@ -676,3 +676,78 @@ TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
 }
 
 }  // namespace
+
+namespace {
+
+// A run of two whole-arc thrust arcs on a low lunar orbit (two-body Moon, 4448 N on 20 t,
+// prograde): P0 held, P1 -> P2 and P2 -> P3 thrust arcs, P3 -> P4 coast. P2 is the junction
+// inside the run: with fix_thrust_junction_epochs its epoch is held (one variable fewer), the
+// run's start P1 and the coast point P3 keep theirs (P3 is held by fix_coast_epochs alone), and
+// with_start_flags gives P2 its free epoch back.
+TEST(TrajectoryOptimization, ThrustJunctionEpochsAreHeldOnlyInsideAThrustRun) {
+  constexpr double kGm = constants::kGmMoon;
+  propagation::IntegratorOptions io;
+  io.rel_tol = 1e-12;
+  io.abs_tol = 1e-9;
+  auto prop = std::make_shared<ModelArcPropagator<dynamics::TwoBody>>(dynamics::TwoBody(kGm), io,
+                                                                      "two-body Moon");
+  const double rc = constants::kMoonMeanRadius + 100e3;
+  Vec6 x;
+  x << rc, 0.0, 0.0, 0.0, std::sqrt(kGm / rc), 0.0;
+  const double times[5] = {0.0, 600.0, 1200.0, 1800.0, 3000.0};
+  std::vector<PatchPoint> pts(5);
+  double mass = 20000.0;
+  for (int i = 0; i < 5; ++i) {
+    auto& p = pts[static_cast<std::size_t>(i)];
+    p.name = "P" + std::to_string(i);
+    p.t = times[i];
+    p.r = x.head<3>();
+    p.v_plus = p.v_minus = x.tail<3>();
+    p.mass = p.mass_minus = mass;
+    if (i == 4) break;
+    if (i == 1 || i == 2) {
+      Burn b;
+      b.engine = "auxiliary";
+      b.engine_parameters = dynamics::EngineParameters::from_si(4448.0, 309.0, 9.81);
+      b.axes.axes = dynamics::ThrustAxes::Vnb;
+      // York & Howell's throttle and angles: three independent controls on a thrust arc (a
+      // normalized direction has only two).
+      b.controls = BurnControls::ThrottleAngles;
+      b.angles = Vec3(1.2, 0.0, 0.0);  // 87 % throttle along V
+      b.whole_arc = true;
+      b.duration = times[i + 1] - times[i];
+      p.burn = b;
+      const ArcEnd e = prop->propagate_burn(p.t, x, mass, b, times[i + 1], false);
+      x = e.x;
+      mass = e.mass;
+    } else {
+      x = prop->propagate(p.t, x, times[i + 1], false).x;
+    }
+  }
+  pts[0].free_position = {false, false, false};
+  pts[0].free_epoch = false;
+  TargeterOptions to;
+  to.level1.position_tolerance = 1e-4;
+  const TwoLevelTargeter targeter(prop, to);
+  TrajectoryOptimizationOptions base;
+  base.objective = OptimizationObjective::Propellant;
+  base.level1_position_tolerance = 1e-4;
+  TrajectoryOptimizationOptions junction = base;
+  junction.fix_thrust_junction_epochs = true;
+  TrajectoryOptimizationOptions both = junction;
+  both.fix_coast_epochs = true;
+  const TargeterNlp free_nlp(targeter, pts, base);
+  const TargeterNlp junction_nlp(targeter, pts, junction);
+  const TargeterNlp both_nlp(targeter, pts, both);
+  EXPECT_EQ(junction_nlp.variables(), free_nlp.variables() - 1);  // P2's epoch
+  EXPECT_EQ(both_nlp.variables(), free_nlp.variables() - 2);      // and P3's (a coast point)
+  const auto& e = junction_nlp.evaluate(junction_nlp.start());
+  ASSERT_TRUE(e.ok) << e.message;
+  EXPECT_FALSE(e.points[2].free_epoch);
+  EXPECT_TRUE(e.points[1].free_epoch);
+  EXPECT_TRUE(e.points[3].free_epoch);
+  const auto restored = junction_nlp.with_start_flags(e.points);
+  EXPECT_TRUE(restored[2].free_epoch);
+}
+
+}  // namespace
