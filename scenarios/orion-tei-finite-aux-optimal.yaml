@@ -2,7 +2,8 @@
 # the finite-burn case below, targeted, then optimized on the targeter's own discretization
 # (Ipopt, exact first derivatives), re-targeted after TEI-3 and re-flown on the uncached
 # ephemeris (docs/methods-optimization.md). Compared with the
-# optimum of NASA's Copernicus in the paper's Table 4 (1.2413 km/s).
+# optimum of NASA's Copernicus in the paper's Table 4 (1.2413 km/s). The same with TEI-1 and
+# TEI-3 held in VNB axes (steered with the velocity): orion-tei-finite-aux-vnb-optimal.yaml.
 # Orion trans-Earth injection from lunar orbit on the auxiliary engines (4448 N), finite-burn
 # case of Scarritt, Marchand & Weeks sec. IV.C (Table 3): impulsive plan, then finite burns
 # seeded from it, ΔV-sum limit 1.50 km/s, propellant budget 8063.65 kg.
