@@ -169,6 +169,16 @@ class TargeterTnlp final : public Ipopt::TNLP {
 
 namespace {
 
+// The message of a converged optimization of `solves` Ipopt solves (totals in `r`).
+std::string converged_message(const TrajectoryOptimizationResult& r, int solves) {
+  return fmt::format(
+      "optimized in {} Ipopt iterations{}: {} {:.4f} -> {:.4f}, dual infeasibility {:.2e}, "
+      "constraint violation {:.2e} of the tolerances",
+      r.iterations, solves > 1 ? fmt::format(" ({} solves)", solves) : std::string(),
+      r.objective_name, r.objective_start, r.objective, r.dual_infeasibility,
+      r.constraint_violation);
+}
+
 TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
                                         const std::vector<PatchPoint>& start,
                                         const TrajectoryOptimizationOptions& options) {
@@ -267,11 +277,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   const bool feasible = res.status == SolveStatus::Converged && check_iterations == 0;
   if (ipopt_ok && feasible) {
     res.status = SolveStatus::Converged;
-    res.message = fmt::format(
-        "optimized in {} Ipopt iterations: {} {:.4f} -> {:.4f}, dual infeasibility {:.2e}, "
-        "constraint violation {:.2e} of the tolerances",
-        out.iterations, out.objective_name, out.objective_start, out.objective,
-        out.dual_infeasibility, out.constraint_violation);
+    res.message = converged_message(out, 1);
   } else {
     res.status = SolveStatus::NotConverged;
     res.message = !ipopt_ok ? fmt::format(
@@ -382,6 +388,18 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
   out.failed_evaluations = failed;
   out.solved.result.history = std::move(history);
   out.solved.result.iterations = iterations;
+  // The messages so far are the last solve's: of several, say the whole optimization's.
+  const int solves = static_cast<int>(stages.size());
+  if (solves > 1) {
+    out.message = out.status == SolveStatus::Converged
+                      ? converged_message(out, solves)
+                      : fmt::format(
+                            "after {} Ipopt solves ({} iterations in all, {} {:.4f} -> "
+                            "{:.4f}), the last: {}",
+                            solves, iterations, out.objective_name, first_objective, out.objective,
+                            out.message);
+    out.solved.result.message = out.message;
+  }
   out.stages = std::move(stages);
   return out;
 }

@@ -5,6 +5,8 @@
 
 #include <utility>
 
+#include "targetkit/core/result.hpp"
+
 namespace targetkit::targeting {
 
 TeiCase solve_tei_case(const TeiMission& mission, std::shared_ptr<const Ephemeris> ephemeris,
@@ -24,8 +26,11 @@ TeiCase solve_tei_case(const TeiMission& mission, std::shared_ptr<const Ephemeri
   if (mission.optimization && c.stages.back().solved.result.status == SolveStatus::Converged) {
     c.optimization = optimize_tei(pb, c.stages.back(), *mission.optimization, samples_per_arc);
     if (progress) {
-      progress(fmt::format("optimization of the {} stage: {}", c.optimization->feasible_stage,
-                           c.optimization->optimization.message));
+      // Short: the summary that follows gives the whole message.
+      const auto& o = c.optimization->optimization;
+      progress(fmt::format("optimization of the {} stage: {} (Ipopt {}, {} iterations)",
+                           c.optimization->feasible_stage, to_string(o.status), o.ipopt_status,
+                           o.iterations));
     }
     c.feasible_report = tei_stage_report(pb, c.stages.back(), 2);
     c.optimal_report = tei_stage_report(pb, c.optimization->stage, 2);
