@@ -95,7 +95,9 @@ BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
 // chains, with the targeter check and the re-flight. The settings of the impulsive optimum:
 // the auxiliary scenario's; the main-engine scenario has held the dual tolerance at 1e-5 (3000
 // iterations) since 2026-12-18, measured in the CLI (docs/performance.md).
-const Feasible& feasible_finite(bool aux) {
+// 0: main engine, 1: auxiliary engines, 2: auxiliary engines with TEI-1 and TEI-3 held in VNB
+// axes (scenarios/orion-tei-finite-aux-vnb-optimal.yaml, whose restarts it uses).
+const Feasible& feasible_finite(int which) {
   auto build = [](TeiMission m) {
     m.ephemeris_cache_step_s = 300.0;
     m.reflight = false;
@@ -103,19 +105,33 @@ const Feasible& feasible_finite(bool aux) {
     out.stages = solve_tei(out.pb);
     return out;
   };
-  static const Feasible kAux = build(test::orion_aux_mission());
   static const Feasible kMain = build(test::orion_main_mission());
-  return aux ? kAux : kMain;
+  static const Feasible kAux = build(test::orion_aux_mission());
+  static const Feasible kAuxVnb = [&] {
+    TeiMission m = test::orion_aux_mission();
+    m.finite->axes = {dynamics::ThrustAxes::Vnb, dynamics::ThrustAxes::Model,
+                      dynamics::ThrustAxes::Vnb};
+    return build(m);
+  }();
+  return which == 0 ? kMain : which == 1 ? kAux : kAuxVnb;
 }
 
 void BM_OrionTeiFiniteOptimum(benchmark::State& state) {
-  const bool aux = state.range(0) == 1;
+  const int which = static_cast<int>(state.range(0));
   TrajectoryOptimizationOptions o = test::orion_optimum_options();
-  if (aux) o.objective = OptimizationObjective::Propellant;
-  state.SetLabel(aux ? "auxiliary engines" : "main engine");
-  run_optimum(state, feasible_finite(aux), o);
+  if (which > 0) o.objective = OptimizationObjective::Propellant;
+  if (which == 2) o.restarts = 3;
+  state.SetLabel(which == 0   ? "main engine"
+                 : which == 1 ? "auxiliary engines"
+                              : "auxiliary engines, TEI-1 and TEI-3 in VNB axes");
+  run_optimum(state, feasible_finite(which), o);
 }
-BENCHMARK(BM_OrionTeiFiniteOptimum)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_OrionTeiFiniteOptimum)
+    ->Arg(1)
+    ->Arg(0)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
 
 }  // namespace
 
