@@ -3,8 +3,10 @@
 # then its last (lowest-thrust) member optimized on its own discretization, the DRO coast held,
 # re-solved, re-flown and polished.
 # STATUS: does not converge (measured, docs/validation.md): at 49.71 N (194 patch points, 767
-# variables, 583 rows) Ipopt stops at its 500-iteration limit 6.2 kg below the member and the
-# polish stalls; the run exits 1. The members' DRO coast points are no longer named dro-<j>, so
+# variables, 583 rows) Ipopt stops at its 500-iteration limit 6.2 kg below the member, crawling
+# towards a later arrival (the propellant falls about 0.001 kg per second of delay); the run
+# exits 1. With `hold_arrival_epoch: true` (the fixed-time problem) the member itself is within
+# 0.01 kg of a stationary point. The members' DRO coast points are no longer named dro-<j>, so
 # hold_dro holds nothing here.
 name: earth-moon-dro-continuation-optimal
 description: The EM-1-like finite-burn DRO mission (earth-moon-dro-finite-burn.yaml), then its Isp continuation from 500 to 3000 s and its thrust continuation from 26.7 kN down to the 75 N milestone and on towards 10 N, with step control and automatic arc refinement (York & Howell, Thrust Parameter Continuation)

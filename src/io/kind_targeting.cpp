@@ -1569,6 +1569,7 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
     if (d.start == DroOptimizationStart::LowestThrust && !co)
       op->fail("from", "lowest_thrust needs a continuation block");
     d.hold_dro = op->boolean_or("hold_dro", d.hold_dro);
+    d.hold_arrival_epoch = op->boolean_or("hold_arrival_epoch", d.hold_arrival_epoch);
     d.options = read_optimization(*op);
     d.options.objective = OptimizationObjective::Propellant;
     opt = d;

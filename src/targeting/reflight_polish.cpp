@@ -59,7 +59,9 @@ std::vector<ConstraintRecord> reflight_records(const PolishResult& polish,
                                                double velocity_mps, const std::string& prefix) {
   const bool polished = !polish.solved.points.empty();
   const ContinuousFlight& f = polished ? polish.reflight : unpolished;
-  const bool closes = polished && polish.closes;
+  // Without a polished answer the unpolished one is reported, and judged by the same criterion
+  // (a polish that stalls at its first tolerance does not undo a flight that already closes).
+  const bool closes = polished ? polish.closes : reflight_closes(unpolished, criterion);
   return {{prefix + "reflight_position_gap_km", f.max_position_gap * length_km,
            criterion.position * length_km, 0.0, closes, "upper_bound"},
           {prefix + "reflight_velocity_gap_mps", f.max_velocity_gap * velocity_mps,

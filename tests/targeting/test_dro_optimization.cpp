@@ -103,3 +103,18 @@ TEST(DroOptimization, RejectsOptionsTheMissionHasNoUseFor) {
   si.smoothing = {1.0};
   EXPECT_THROW((void)dro_nondimensional_options(DroMissionOptions{}, si), tk::InputError);
 }
+
+// hold_arrival_epoch: the last point's epoch is no longer a variable, and the answer arrives
+// when the start does (one Ipopt iteration each, enough to see the NLP).
+TEST(DroOptimization, HoldArrivalEpochTakesTheArrivalEpochAway) {
+  const auto& c = mission();
+  ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
+  DroOptimizationSpec spec = test::dro_optimization_spec();
+  spec.options.max_iterations = 1;
+  const DroOptimization free_end = optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
+  spec.hold_arrival_epoch = true;
+  const DroOptimization held = optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
+  EXPECT_EQ(held.optimization.variables, free_end.optimization.variables - 1);
+  ASSERT_FALSE(held.optimization.solved.points.empty());
+  EXPECT_EQ(held.optimization.solved.points.back().t, c.finite.solved.points.back().t);
+}

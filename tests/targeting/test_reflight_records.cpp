@@ -1,6 +1,6 @@
-// The re-flight criterion as reported constraints (reflight_records): satisfied only when a
-// converged polish closes, achieved values from the polished answer or, without one, from the
-// unpolished answer, dimensionalized by the caller's scales.
+// The re-flight criterion as reported constraints (reflight_records): achieved values from the
+// polished answer or, without one, from the unpolished answer, dimensionalized by the caller's
+// scales; satisfied when the flight reported closes within the criterion.
 #include <gtest/gtest.h>
 
 #include "targetkit/targeting/reflight_polish.hpp"
@@ -28,7 +28,7 @@ PolishResult polished(double position_gap, double velocity_gap, bool closes) {
 
 }  // namespace
 
-TEST(ReflightRecords, SatisfiedOnlyWhenThePolishCloses) {
+TEST(ReflightRecords, SatisfiedWhenTheReportedFlightCloses) {
   const ReflightCriterion crit;  // 1e-8, 1e-6
   const auto ok =
       reflight_records(polished(2e-9, 4e-9, true), flight(1e-5, 1e-4), crit, 4e5, 1e3, "stage_");
@@ -53,4 +53,10 @@ TEST(ReflightRecords, SatisfiedOnlyWhenThePolishCloses) {
   EXPECT_FALSE(unpolished[0].satisfied || unpolished[1].satisfied);
   EXPECT_DOUBLE_EQ(unpolished[0].achieved, 1e-5);
   EXPECT_DOUBLE_EQ(unpolished[1].achieved, 1e-4);
+  // No polish step converged, but the unpolished flight already closes (the 49.71 N DRO optimum:
+  // 1.8e-3 km and 8.5e-5 m/s against 3.8e-3 km and 1.0e-3 m/s): met, not "NOT MET" next to a
+  // value inside its bound.
+  const auto closing = reflight_records(none, flight(5e-9, 8e-8), crit, 1.0, 1.0);
+  EXPECT_TRUE(closing[0].satisfied && closing[1].satisfied);
+  EXPECT_DOUBLE_EQ(closing[0].achieved, 5e-9);
 }

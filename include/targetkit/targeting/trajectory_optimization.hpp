@@ -205,6 +205,8 @@ struct TrajectoryOptimizationResult {
   int variables = 0;
   int constraint_rows = 0;
   int jacobian_nonzeros = 0;
+  /// Ipopt ended at a trial point where Level I fails: the answer is its last accepted iterate.
+  bool last_accepted_iterate = false;
   /// The answer with Level I converged, in targeter form (points, ends, slacks from the
   /// inequality margins), so that reports, re-flights and primer vectors treat it as a
   /// targeter solution; result.history holds one record per Ipopt iteration.

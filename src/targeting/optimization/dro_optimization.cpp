@@ -102,6 +102,7 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
   // The freedoms of the mission's own problem, for the re-solve and polish of the answer.
   const std::vector<PatchPoint> unheld = out.problem.points;
   if (spec.hold_dro) out.held_dro_points = hold_dro_coast(out.problem.points);
+  if (spec.hold_arrival_epoch) out.problem.points.back().free_epoch = false;
   const TrajectoryOptimizationOptions nd = dro_nondimensional_options(o, spec.options);
   const TwoLevelTargeter targeter = make_custom_targeter(out.problem);
   out.optimization = optimize_trajectory(targeter, out.problem.points, nd);
@@ -121,6 +122,17 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
         "{:.2e} kg per variable unit, constraint violation {:.2e} of the tolerances",
         opt.iterations, opt.objective_start, opt.objective, opt.dual_infeasibility,
         opt.constraint_violation);
+    opt.solved.result.message = opt.message;
+  } else if (!opt.solved.points.empty() && opt.ipopt_status != "Solve_Succeeded") {
+    // Ipopt's own failure: the solve's message gives the certificates in the NLP's units (of
+    // the initial mass); in kg here, as the block.
+    opt.message = fmt::format(
+        "optimization did not converge: Ipopt {} after {} iterations: propellant {:.3f} -> "
+        "{:.3f} kg, dual infeasibility {:.2e} kg per variable unit, constraint violation {:.2e} "
+        "of the tolerances{}",
+        opt.ipopt_status, opt.iterations, opt.objective_start, opt.objective,
+        opt.dual_infeasibility, opt.constraint_violation,
+        opt.last_accepted_iterate ? "; Ipopt's last accepted iterate is reported" : "");
     opt.solved.result.message = opt.message;
   }
   out.feasible_propellant_kg = propellant_kg(o, out.problem.points);

@@ -242,6 +242,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
         "reported",
         end->message);
     end = &tnlp->last_accepted();
+    out.last_accepted_iterate = true;
   }
   const auto& e = *end;
   if (!e.ok) {

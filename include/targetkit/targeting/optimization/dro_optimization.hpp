@@ -33,6 +33,10 @@ struct DroOptimizationSpec {
   /// neighbouring orbit (DRD shrinks to nothing); with their epochs free, DRI and DRD slide
   /// onto them.
   bool hold_dro = true;
+  /// Hold the arrival epoch (the last point's) at the start's: the fixed-time problem. At the
+  /// continuation's lowest thrust the propellant falls slowly and steadily as the arrival is
+  /// delayed, and with the epoch free the optimizer crawls along that direction.
+  bool hold_arrival_epoch = false;
 };
 
 /// `si` in the mission's CR3BP units: position_scale and level1_position_tolerance / l*,
