@@ -112,10 +112,10 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   targeter_ = std::make_shared<TwoLevelTargeter>(targeter.propagator_ptr(), to);
   for (const auto& c : targeter.constraints()) targeter_->add_constraint(c);
   held_epoch_.assign(start.size(), false);
+  const auto whole = [](const PatchPoint& q) { return q.burn && q.burn->whole_arc; };
   for (std::size_t i = 1; i + 1 < start.size(); ++i) {
     auto& p = start[i];
     const bool coast = !p.maneuver && !p.burn;
-    const auto whole = [](const PatchPoint& q) { return q.burn && q.burn->whole_arc; };
     const bool junction = whole(p) && whole(start[i - 1]);
     if (p.free_epoch &&
         ((options.fix_coast_epochs && coast) || (options.fix_thrust_junction_epochs && junction))) {

@@ -328,6 +328,14 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     evaluations += next.evaluations;
     failed += next.failed_evaluations;
   };
+  // Counts a further solve and takes its answer; false (the last answer kept) when it ended
+  // without a point to go on from.
+  auto adopt = [&](TrajectoryOptimizationResult& next) {
+    append(next);
+    if (next.solved.points.empty()) return false;
+    out = std::move(next);
+    return true;
+  };
   for (std::size_t k = 1; k < eps.size(); ++k) {
     if (out.solved.points.empty()) break;
     TrajectoryOptimizationResult next;
@@ -336,9 +344,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     } catch (const InputError&) {
       break;  // Level I fails at the new start
     }
-    append(next);
-    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
-    out = std::move(next);
+    if (!adopt(next)) break;
   }
   // An answer with a maneuver epoch on its bound (held coast neighbours) is re-spread and
   // solved again.
@@ -362,9 +368,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     } catch (const Error&) {
       break;  // a propagation or Level I fails at the re-spread points
     }
-    append(next);
-    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
-    out = std::move(next);
+    if (!adopt(next)) break;
   }
   for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded"; ++r) {
     // A restart needs a Level-I-converged, targeter-feasible point: the targeter's check of the
@@ -379,9 +383,7 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     } catch (const InputError&) {
       break;  // Level I fails at the restart point
     }
-    append(next);
-    if (next.solved.points.empty()) break;  // no point to go on from: keep the last answer
-    out = std::move(next);
+    if (!adopt(next)) break;
   }
   out.objective_start = first_objective;
   out.iterations = iterations;
