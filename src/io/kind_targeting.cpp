@@ -1147,6 +1147,10 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
   o.fix_coast_epochs = n.boolean_or("fix_coast_epochs", o.fix_coast_epochs);
   o.fix_thrust_junction_epochs =
       n.boolean_or("fix_thrust_junction_epochs", o.fix_thrust_junction_epochs);
+  o.condense_coast_points = n.boolean_or("condense_coast_points", o.condense_coast_points);
+  o.curvature_scaling = n.boolean_or("curvature_scaling", o.curvature_scaling);
+  o.condensation_tolerance =
+      n.number_or("condensation_tolerance", o.condensation_tolerance, Range::positive());
   o.epoch_separation = n.number_or("epoch_separation_s", 0.0, Range::non_negative());
   if (n.has("smoothing_mps")) o.smoothing = n.numbers("smoothing_mps", Range::non_negative());
   o.respreads = n.integer_or("respreads", 0, 0, 1000);

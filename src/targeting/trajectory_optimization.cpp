@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -26,6 +27,7 @@ void check_options(const TrajectoryOptimizationOptions& o) {
   positive("time_scale", o.time_scale);
   positive("level1_position_tolerance", o.level1_position_tolerance);
   positive("hessian_initial_value", o.hessian_initial_value);
+  positive("condensation_tolerance", o.condensation_tolerance);
   if (!(o.min_lunar_altitude > -constants::kMoonMeanRadius) ||
       !std::isfinite(o.min_lunar_altitude)) {
     throw InputError(fmt::format(
@@ -135,18 +137,18 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   const Level2System sys0 = targeter_->level2_system(start, l1.ends, VecX::Zero(slack_count_));
   const Level2System sys1 = targeter_->level2_system(start, l1.ends, VecX::Ones(slack_count_));
   layout_ = sys0.layout;
-  n_ = layout_.design_size() - slack_count_;
-  m_ = static_cast<int>(sys0.f.size());
-  row_names_ = sys0.row_names;
+  nd_ = layout_.design_size() - slack_count_;
+  md_ = static_cast<int>(sys0.f.size());
+  std::vector<std::string> names = sys0.row_names;
   row_tol_ = sys0.tol;
-  sense_.assign(static_cast<std::size_t>(m_), 0);
-  for (int i = 0; i < m_; ++i) {
+  std::vector<int> sense(static_cast<std::size_t>(md_), 0);
+  for (int i = 0; i < md_; ++i) {
     const double d = sys1.df.row(i).tail(slack_count_).sum();
-    if (d != 0.0) sense_[static_cast<std::size_t>(i)] = d > 0.0 ? 1 : -1;
+    if (d != 0.0) sense[static_cast<std::size_t>(i)] = d > 0.0 ? 1 : -1;
   }
-  scale_ = VecX::Ones(n_);
-  origin_ = VecX::Zero(n_);
-  x0_ = VecX::Zero(n_);
+  scale_ = VecX::Ones(nd_);
+  origin_ = VecX::Zero(nd_);
+  VecX x0 = VecX::Zero(nd_);
   const VecX lle = options.lyapunov_scaling ? local_lyapunov_weights(start, l1.ends)
                                             : VecX::Ones(layout_.point_count());
   for (int i = 0; i < layout_.point_count(); ++i) {
@@ -156,7 +158,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
       const int j = layout_.design_r(i, c);
       if (j >= 0) {
         scale_[j] = options.position_scale * f;
-        x0_[j] = p.r[c] / scale_[j];
+        x0[j] = p.r[c] / scale_[j];
       }
     }
     const int j = layout_.design_t(i);
@@ -165,24 +167,24 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
       // (~1e9) would put Ipopt's relative bound push and relaxation at minutes.
       scale_[j] = options.time_scale * f;
       origin_[j] = p.t;
-      x0_[j] = 0.0;
+      x0[j] = 0.0;
     }
   }
   constexpr double kUnbounded = std::numeric_limits<double>::infinity();
-  lower_ = VecX::Constant(n_, -kUnbounded);
-  upper_ = VecX::Constant(n_, kUnbounded);
+  VecX lower = VecX::Constant(nd_, -kUnbounded);
+  VecX upper = VecX::Constant(nd_, kUnbounded);
   if (options.fix_coast_epochs && options.epoch_separation > 0.0) {
     const double s = options.epoch_separation;
     for (int i = 1; i < layout_.point_count(); ++i) {
       const int j = layout_.design_t(i);
       if (j < 0) continue;
       const auto& prev = start[static_cast<std::size_t>(i - 1)];
-      if (!prev.free_epoch) lower_[j] = (prev.t + s - origin_[j]) / scale_[j];
+      if (!prev.free_epoch) lower[j] = (prev.t + s - origin_[j]) / scale_[j];
       if (i + 1 < layout_.point_count()) {
         const auto& next = start[static_cast<std::size_t>(i) + 1];
-        if (!next.free_epoch) upper_[j] = (next.t - s - origin_[j]) / scale_[j];
+        if (!next.free_epoch) upper[j] = (next.t - s - origin_[j]) / scale_[j];
       }
-      if (!(lower_[j] < x0_[j] && x0_[j] < upper_[j])) {
+      if (!(lower[j] < x0[j] && x0[j] < upper[j])) {
         throw InputError(fmt::format(
             "trajectory optimization: patch point {} is within epoch_separation = {} s of a "
             "neighbour at the start",
@@ -190,10 +192,77 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
       }
     }
   }
-  for (int i = 0; i < m_; ++i) {
-    for (int j = 0; j < n_; ++j) {
-      if (sys0.df(i, j) != 0.0 || sys1.df(i, j) != 0.0) structure_.emplace_back(i, j);
+  indep_.resize(static_cast<std::size_t>(nd_));
+  for (int j = 0; j < nd_; ++j) indep_[static_cast<std::size_t>(j)] = j;
+  kept_rows_.resize(static_cast<std::size_t>(md_));
+  for (int i = 0; i < md_; ++i) kept_rows_[static_cast<std::size_t>(i)] = i;
+  if (options.condense_coast_points) choose_condensation(start, sys0, sense);
+  if (options.curvature_scaling) {
+    // Units from the curvature of Σ|ΔV_k| through the first derivatives alone: with
+    // J_k = dΔV_k/dx (reduced by S when condensed), H ≈ Σ J_kᵀ (I − û_k û_kᵀ) J_k / |ΔV_k| (the
+    // norm's curvature; the second derivatives of ΔV_k(x) are left out). Each independent
+    // column is rescaled so that H_jj = 1 objective unit per unit².
+    const auto& lay = sys0.layout;
+    MatX s0;
+    if (!dep_.empty()) {
+      const MatX j0 =
+          row_tol_.cwiseInverse().asDiagonal() * sys0.df.leftCols(nd_) * scale_.asDiagonal();
+      s0 = -j0(cont_rows_, dep_).partialPivLu().solve(j0(cont_rows_, indep_));
     }
+    const int ni = static_cast<int>(indep_.size());
+    MatX h = MatX::Zero(ni, ni);
+    for (int k = 0; k < lay.point_count(); ++k) {
+      const auto& p = start[static_cast<std::size_t>(k)];
+      if (!p.maneuver || p.burn) continue;
+      const Vec3 dv = delta_v(p);
+      const double m = dv.norm();
+      if (!(m > 0.0)) continue;
+      const MatX jf = (sys0.v.middleRows(lay.v_plus(k), 3) - sys0.v.middleRows(lay.v_minus(k), 3))
+                          .leftCols(nd_) *
+                      scale_.asDiagonal();
+      MatX jk = jf(Eigen::all, indep_);
+      if (!dep_.empty()) jk += jf(Eigen::all, dep_) * s0;
+      const Vec3 u = dv / m;
+      const Mat3 proj = Mat3::Identity() - u * u.transpose();
+      h += jk.transpose() * proj * jk / m;
+    }
+    for (int j = 0; j < ni; ++j) {
+      const double hjj = h(j, j);
+      if (!(hjj > 0.0) || !std::isfinite(hjj)) continue;
+      const int c = indep_[static_cast<std::size_t>(j)];
+      const double f = 1.0 / std::sqrt(hjj);
+      scale_[c] *= f;
+      x0[c] /= f;
+      lower[c] /= f;
+      upper[c] /= f;
+    }
+  }
+  // The reduced problem: the kept rows and the independent columns.
+  n_ = static_cast<int>(indep_.size());
+  m_ = static_cast<int>(kept_rows_.size());
+  x0_ = x0(indep_);
+  lower_ = lower(indep_);
+  upper_ = upper(indep_);
+  out_scale_ = scale_(indep_);
+  for (const int i : kept_rows_) {
+    row_names_.push_back(names[static_cast<std::size_t>(i)]);
+    sense_.push_back(sense[static_cast<std::size_t>(i)]);
+  }
+  if (dep_.empty()) {
+    for (int i = 0; i < m_; ++i) {
+      for (int j = 0; j < n_; ++j) {
+        if (sys0.df(i, j) != 0.0 || sys1.df(i, j) != 0.0) structure_.emplace_back(i, j);
+      }
+    }
+  } else {
+    // The reduced Jacobian J_KI + J_KD S is dense in general.
+    for (int i = 0; i < m_; ++i) {
+      for (int j = 0; j < n_; ++j) structure_.emplace_back(i, j);
+    }
+    const MatX j0 =
+        row_tol_.cwiseInverse().asDiagonal() * sys0.df.leftCols(nd_) * scale_.asDiagonal();
+    anchors_.push_back(
+        {x0_, x0(dep_), -j0(cont_rows_, dep_).partialPivLu().solve(j0(cont_rows_, indep_)), start});
   }
   warm_ = std::move(start);
 }
@@ -220,6 +289,7 @@ void TargeterNlp::set_smoothing(double epsilon) {
   }
   epsilon_ = epsilon;
   cached_x_.reset();
+  recent_.clear();
 }
 
 std::vector<PatchPoint> TargeterNlp::with_start_flags(std::vector<PatchPoint> points) const {
@@ -242,14 +312,217 @@ double TargeterNlp::objective_of(const std::vector<PatchPoint>& points) const {
 const TargeterNlp::Evaluation& TargeterNlp::evaluate(const VecX& x) const {
   if (cached_x_ && cached_x_->size() == x.size() && *cached_x_ == x) return cached_;
   cached_x_ = x;
+  // Ipopt comes back to an accepted iterate after rejected trials: a few recent evaluations are
+  // kept (with condensation an evaluation is a Newton solve whose start depends on the history).
+  for (const auto& [rx, re] : recent_) {
+    if (rx.size() == x.size() && rx == x) {
+      cached_ = re;
+      return cached_;
+    }
+  }
   cached_ = Evaluation{};
   fill(x, cached_);
+  // Successes only: a failed trial must not push out the iterate Ipopt asks for next.
+  if (cached_.ok) {
+    if (recent_.size() >= kRecentEvaluations) recent_.pop_front();
+    recent_.emplace_back(x, cached_);
+  }
   return cached_;
+}
+
+void TargeterNlp::choose_condensation(const std::vector<PatchPoint>& start,
+                                      const Level2System& sys0, const std::vector<int>& sense) {
+  // A velocity-continuity row of point k writes U on v_k^- (and v_k^+) only: its point is the
+  // one whose v^- column it touches. Condensed: the rows of a pure coast point (no impulse, no
+  // burn) whose three position components are design columns; those columns are dependent.
+  const auto& lay = sys0.layout;
+  std::vector<bool> dependent(static_cast<std::size_t>(nd_), false);
+  std::vector<bool> eliminated(static_cast<std::size_t>(md_), false);
+  for (int i = 0; i < md_; ++i) {
+    if (sys0.row_roles[static_cast<std::size_t>(i)] != ConstraintRole::VelocityContinuity) continue;
+    int k = -1;
+    for (int q = 0; q < lay.point_count() && k < 0; ++q) {
+      for (int c = 0; c < 3; ++c) {
+        if (sys0.u(i, lay.v_minus(q) + c) != 0.0) k = q;
+      }
+    }
+    if (k < 0) continue;
+    const auto& p = start[static_cast<std::size_t>(k)];
+    if (p.maneuver || p.burn) continue;
+    bool free = true;
+    for (int c = 0; c < 3; ++c) free = free && lay.design_r(k, c) >= 0;
+    if (!free) continue;
+    eliminated[static_cast<std::size_t>(i)] = true;
+    for (int c = 0; c < 3; ++c) dependent[static_cast<std::size_t>(lay.design_r(k, c))] = true;
+  }
+  // A fixed outgoing velocity at a point with fixed position and epoch (a fixed initial state)
+  // starts a coast chain whose end is the next point that is not a condensed coast point: with
+  // the fixed state, that point's position is dependent too (it lies on the fixed trajectory).
+  int row = 0;
+  for (int i = 0; i < md_; ++i) {
+    if (sys0.row_roles[static_cast<std::size_t>(i)] == ConstraintRole::VelocityContinuity)
+      row = i + 1;
+  }
+  for (const auto& c : targeter_->constraints()) {
+    const auto* fixed = dynamic_cast<const FixedVelocity*>(c.get());
+    const int first = row;
+    row += c->rows();
+    if (fixed == nullptr || !fixed->outgoing()) continue;
+    const int k = fixed->point();
+    if (lay.design_t(k) >= 0) continue;
+    bool held = true;
+    for (int cc = 0; cc < 3; ++cc) held = held && lay.design_r(k, cc) < 0;
+    if (!held) continue;
+    int q = k + 1;
+    while (q < lay.point_count() && lay.design_r(q, 0) >= 0 &&
+           dependent[static_cast<std::size_t>(lay.design_r(q, 0))]) {
+      ++q;
+    }
+    if (q >= lay.point_count()) continue;
+    bool free = true;
+    for (int cc = 0; cc < 3; ++cc) free = free && lay.design_r(q, cc) >= 0;
+    if (!free) continue;
+    for (int r = first; r < first + 3; ++r) eliminated[static_cast<std::size_t>(r)] = true;
+    for (int cc = 0; cc < 3; ++cc) dependent[static_cast<std::size_t>(lay.design_r(q, cc))] = true;
+  }
+  // The equality targets on the last point alone (e.g. the entry interface): eliminated with
+  // the last point's free position and epoch when there are as many of those as rows.
+  const int last = lay.point_count() - 1;
+  const int block_begin = lay.v_minus(last);
+  const int block_end = lay.m_plus(last) + 1;
+  std::vector<int> end_rows;
+  for (int i = 0; i < md_; ++i) {
+    if (eliminated[static_cast<std::size_t>(i)] || sense[static_cast<std::size_t>(i)] != 0 ||
+        sys0.row_roles[static_cast<std::size_t>(i)] != ConstraintRole::Target) {
+      continue;
+    }
+    bool on_last = false, elsewhere = false;
+    for (int c = 0; c < sys0.u.cols(); ++c) {
+      if (sys0.u(i, c) == 0.0) continue;
+      (c >= block_begin && c < block_end ? on_last : elsewhere) = true;
+    }
+    if (on_last && !elsewhere) end_rows.push_back(i);
+  }
+  std::vector<int> end_columns;
+  for (int c = 0; c < 3; ++c) {
+    if (lay.design_r(last, c) >= 0) end_columns.push_back(lay.design_r(last, c));
+  }
+  if (lay.design_t(last) >= 0) end_columns.push_back(lay.design_t(last));
+  bool end_free = true;
+  for (const int j : end_columns) end_free = end_free && !dependent[static_cast<std::size_t>(j)];
+  if (end_free && !end_rows.empty() && end_rows.size() == end_columns.size()) {
+    for (const int i : end_rows) eliminated[static_cast<std::size_t>(i)] = true;
+    for (const int j : end_columns) dependent[static_cast<std::size_t>(j)] = true;
+  }
+  indep_.clear();
+  dep_.clear();
+  kept_rows_.clear();
+  cont_rows_.clear();
+  for (int j = 0; j < nd_; ++j)
+    (dependent[static_cast<std::size_t>(j)] ? dep_ : indep_).push_back(j);
+  for (int i = 0; i < md_; ++i) {
+    (eliminated[static_cast<std::size_t>(i)] ? cont_rows_ : kept_rows_).push_back(i);
+  }
+  if (dep_.size() != cont_rows_.size()) {
+    throw Error(fmt::format(
+        "trajectory optimization: condensation paired {} continuity rows with {} positions",
+        cont_rows_.size(), dep_.size()));
+  }
 }
 
 void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
   if (x.size() != n_ || !x.allFinite()) {
     e.message = fmt::format("{} finite variables expected", n_);
+    return;
+  }
+  if (dep_.empty()) {
+    fill_design(x, e);
+    return;
+  }
+  // The dependent positions x_D solve the eliminated rows g_E(x_I, x_D) = 0 (Newton, the other
+  // design columns held); S = dx_D/dx_I = -J_ED^-1 J_EI.
+  const double goal = options_.condensation_tolerance;
+  // Newton starts: the first-order prediction x_D + S (x_I - x_I,a) from the nearest of the
+  // recent successes a, then its x_D itself.
+  const Anchor& near =
+      *std::min_element(anchors_.begin(), anchors_.end(), [&](const Anchor& l, const Anchor& r) {
+        return (x - l.xi).squaredNorm() < (x - r.xi).squaredNorm();
+      });
+  std::vector<VecX> starts;
+  starts.push_back(near.xd + near.s * (x - near.xi));
+  starts.push_back(near.xd);
+  VecX xd;
+  Evaluation f;
+  double norm = std::numeric_limits<double>::infinity();
+  std::string why;
+  for (const VecX& s0 : starts) {
+    // Level I from the anchor's own converged points (its burn solutions): the branch it was on.
+    warm_ = near.points;
+    xd = s0;
+    norm = newton_condensation(x, xd, f);
+    if (norm <= goal) break;
+    why = f.ok ? "" : f.message;
+  }
+  if (!(norm <= goal)) {
+    e.message = fmt::format(
+        "the condensed rows (coast continuity, fixed initial velocity, end targets) do not close "
+        "with the free columns held (Newton from {} starts; last: largest residual {:.3g} of "
+        "their tolerance, at most {:.3g}){}",
+        starts.size(), norm, goal, why.empty() ? "" : ": " + why);
+    return;
+  }
+  const MatX s =
+      -f.jacobian(cont_rows_, dep_).partialPivLu().solve(MatX(f.jacobian(cont_rows_, indep_)));
+  e.objective = f.objective;
+  e.gradient = VecX(f.gradient(indep_)) + s.transpose() * VecX(f.gradient(dep_));
+  e.g = f.g(kept_rows_);
+  e.jacobian = MatX(f.jacobian(kept_rows_, indep_)) + MatX(f.jacobian(kept_rows_, dep_)) * s;
+  if (!e.gradient.allFinite() || !e.jacobian.allFinite()) {
+    e.message = "non-finite reduced derivatives (singular continuity block)";
+    return;
+  }
+  e.points = std::move(f.points);
+  e.ends = std::move(f.ends);
+  e.ok = true;
+  if (anchors_.size() >= kRecentEvaluations) anchors_.erase(anchors_.begin());
+  anchors_.push_back({x, xd, s, e.points});
+}
+
+double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f) const {
+  const double goal = options_.condensation_tolerance;
+  VecX xf(nd_);
+  xf(indep_) = x;
+  auto at = [&](const VecX& d, Evaluation& out) {
+    xf(dep_) = d;
+    out = Evaluation{};
+    fill_design(xf, out);
+    return out.ok ? out.g(cont_rows_).lpNorm<Eigen::Infinity>()
+                  : std::numeric_limits<double>::infinity();
+  };
+  double norm = at(xd, f);
+  if (!f.ok) return norm;
+  for (int steps = 0; steps < kCondensationIterations && !(norm <= goal); ++steps) {
+    VecX step = -f.jacobian(cont_rows_, dep_).partialPivLu().solve(VecX(f.g(cont_rows_)));
+    if (!step.allFinite()) break;
+    bool decreased = false;
+    for (int h = 0; h <= kCondensationHalvings && !decreased; ++h, step *= 0.5) {
+      Evaluation trial;
+      const double trial_norm = at(xd + step, trial);
+      if (trial_norm < norm) {
+        xd += step;
+        norm = trial_norm;
+        f = std::move(trial);
+        decreased = true;
+      }
+    }
+    if (!decreased) break;
+  }
+  return norm;
+}
+
+void TargeterNlp::fill_design(const VecX& x, Evaluation& e) const {
+  if (x.size() != nd_ || !x.allFinite()) {
+    e.message = fmt::format("{} finite variables expected", nd_);
     return;
   }
   std::vector<PatchPoint> pts = warm_;
@@ -287,9 +560,9 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
     return;
   }
   const auto& lay = sys.layout;
-  const MatX v = sys.v.leftCols(n_);
+  const MatX v = sys.v.leftCols(nd_);
   e.g = sys.f.cwiseQuotient(row_tol_);
-  e.jacobian = row_tol_.cwiseInverse().asDiagonal() * sys.df.leftCols(n_) * scale_.asDiagonal();
+  e.jacobian = row_tol_.cwiseInverse().asDiagonal() * sys.df.leftCols(nd_) * scale_.asDiagonal();
   if (options_.objective == OptimizationObjective::DeltaVSum) {
     MatX u = MatX::Zero(1, lay.intermediate_size());
     e.objective = DeltaVSumLimit::delta_v_sum_partials(pts, lay, u);

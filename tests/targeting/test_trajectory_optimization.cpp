@@ -73,6 +73,14 @@ TeiProblem tight_problem() {
   return build_tei_problem(m, std::make_shared<AnalyticEphemeris>());
 }
 
+// The optimization's targeter (the targeter's constraints and the lunar arc rows) of a solved
+// impulsive stage, on the tight problem's propagator.
+std::shared_ptr<TwoLevelTargeter> tight_optimization_targeter(
+    const TeiProblem& tight, TeiStage stage, const TrajectoryOptimizationOptions& opts) {
+  stage.targeter = tight.targeter;
+  return tei_optimization_targeter(tight, stage, opts);
+}
+
 // Finite-difference steps of 100 m and 1 s (the flyby arcs are too curved for kilometre steps).
 VecX check_steps(const TargeterNlp& nlp, const TrajectoryOptimizationOptions& opts) {
   VecX steps = VecX::Constant(nlp.variables(), 0.1);
@@ -115,14 +123,12 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   TrajectoryOptimizationOptions opts;
   opts.level1_position_tolerance = 1e-3;
   // The optimization's constraints: the targeter's and the lunar arc minimum-altitude rows.
-  TeiStage stage = c.stages.back();
-  stage.targeter = tight.targeter;
-  const auto targeter = tei_optimization_targeter(tight, stage, opts);
+  const auto targeter = tight_optimization_targeter(tight, c.stages.back(), opts);
   int arc_rows = 0, interior = 0;
   for (const auto& k : targeter->constraints()) {
     if (const auto* a = dynamic_cast<const ArcMinimumAltitude*>(k.get())) {
       ++arc_rows;
-      if (a->closest(stage.solved.points, false).end_point < 0) ++interior;
+      if (a->closest(c.stages.back().solved.points, false).end_point < 0) ++interior;
     }
   }
   EXPECT_GE(arc_rows, 8);
@@ -205,6 +211,82 @@ TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
   }
 }
 
+// Condensed coast points (condense_coast_points) with curvature scaling, the shipped impulsive
+// configuration: the coast positions, the first maneuver point (on the fixed initial orbit) and
+// the entry point are eliminated by their rows, so that only the maneuver points' free columns
+// remain; the reduced gradient and Jacobian (implicit-function theorem, S = -J_ED^-1 J_EI)
+// against central differences of the NLP's own functions, each of which is a Newton solve of
+// the eliminated rows (to 1e-2 of their tolerances: the checker's tolerances allow for that
+// noise, far below a wrong S, which is off by the whole coupling).
+TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
+  const auto& c = impulsive_chain();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  const TeiProblem tight = tight_problem();
+  TrajectoryOptimizationOptions opts;
+  opts.fix_coast_epochs = true;
+  opts.condense_coast_points = true;
+  opts.curvature_scaling = true;
+  opts.level1_position_tolerance = 1e-3;
+  const auto targeter = tight_optimization_targeter(tight, c.stages.back(), opts);
+  const auto& pts = c.stages.back().solved.points;
+  const TargeterNlp nlp(*targeter, pts, opts);
+  TrajectoryOptimizationOptions whole = opts;
+  whole.condense_coast_points = false;
+  whole.curvature_scaling = false;
+  const TargeterNlp full(*targeter, pts, whole);
+  // TEI-1's epoch (its position lies on the fixed initial orbit), TEI-2's and TEI-3's
+  // positions and epochs remain.
+  EXPECT_EQ(nlp.variables(), 9);
+  EXPECT_EQ(nlp.condensed_variables(), full.variables() - nlp.variables());
+  EXPECT_EQ(full.constraints() - nlp.constraints(), nlp.condensed_variables());
+  for (const auto& name : nlp.row_names()) {
+    EXPECT_EQ(name.find("velocity_continuity"), std::string::npos) << name;
+    EXPECT_EQ(name.find("fixed_velocity"), std::string::npos) << name;
+    EXPECT_EQ(name.find("entry"), std::string::npos) << name;
+  }
+  const auto e = nlp.evaluate(nlp.start());  // NOLINT(performance-unnecessary-copy-initialization)
+  ASSERT_TRUE(e.ok) << e.message;
+  EXPECT_NEAR(e.objective, full.evaluate(full.start()).objective, 1e-6);
+  // Curvature scaling: the units are no longer 1 km and 1 s.
+  int rescaled = 0;
+  for (int j = 0; j < nlp.variables(); ++j) {
+    const double u = nlp.variable_scales()[j];
+    rescaled += u != opts.position_scale && u != opts.time_scale ? 1 : 0;
+  }
+  EXPECT_EQ(rescaled, nlp.variables());
+  // Steps of about 100 m and 1 s in the new units (columns: TEI-1 t, TEI-2 x y z t, TEI-3 x y z
+  // t). Each row is measured in units of its largest derivative: the Newton residual (1e-2 of
+  // the tolerances) moves a day-long coast arc's points by ~1 m, i.e. ~1e-4 of the largest
+  // altitude-row derivative in a finite difference, where a wrong S errs by the whole coupling.
+  const VecX steps_x = [&] {
+    VecX st(nlp.variables());
+    for (int j = 0; j < nlp.variables(); ++j) {
+      const bool epoch = j == 0 || j == 4 || j == 8;
+      st[j] = (epoch ? 1.0 : 100.0) / nlp.variable_scales()[j];
+    }
+    return st;
+  }();
+  MatX analytic(1 + nlp.constraints(), nlp.variables());
+  analytic.row(0) = e.gradient.transpose();
+  analytic.bottomRows(nlp.constraints()) = e.jacobian;
+  VecX row_scale = analytic.rowwise().lpNorm<Eigen::Infinity>();
+  for (auto& v : row_scale) v = v > 0.0 ? v : 1.0;
+  auto fg = [&nlp](const VecX& x) {
+    const auto& ev = nlp.evaluate(x);
+    if (!ev.ok) throw NumericalError(ev.message);
+    VecX out(1 + ev.g.size());
+    out << ev.objective, ev.g;
+    return out;
+  };
+  targetkit::test_support::DerivativeCheckOptions o;
+  o.steps = steps_x;
+  o.rel_tol = 1e-3;
+  o.abs_tol = 3e-4;
+  const auto rep = targetkit::test_support::check_jacobian_scaled(
+      fg, nlp.start(), analytic, VecX::Ones(nlp.variables()), row_scale, o);
+  EXPECT_TRUE(rep.ok) << rep.text;
+}
+
 // Inertial burns (the paper's model) and TEI-1 / TEI-3 held in VNB axes, whose direction
 // depends on the state (the dd/dr, dd/dv terms of the burn partials).
 INSTANTIATE_TEST_SUITE_P(TrajectoryOptimization, FiniteBurnGradients, ::testing::Bool(),
@@ -225,9 +307,7 @@ TEST(TrajectoryOptimization, SmoothedObjectiveGradientMatchesFiniteDifferences) 
   opts.fix_coast_epochs = true;
   opts.epoch_separation = 600.0;
   opts.smoothing = {100.0};
-  TeiStage stage = c.stages.back();
-  stage.targeter = tight.targeter;
-  const auto targeter = tei_optimization_targeter(tight, stage, opts);
+  const auto targeter = tight_optimization_targeter(tight, c.stages.back(), opts);
   const auto& pts = c.stages.back().solved.points;
   const TargeterNlp nlp(*targeter, pts, opts);
   TrajectoryOptimizationOptions free_epochs = opts;

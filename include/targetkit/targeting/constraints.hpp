@@ -67,6 +67,8 @@ class FixedVelocity final : public Constraint {
   void evaluate(const ConstraintContext& c, Eigen::Ref<VecX> f, Eigen::Ref<MatX> u) const override;
   [[nodiscard]] VecX tolerances() const override;
   [[nodiscard]] std::vector<ConstraintRecord> records(const ConstraintContext& c) const override;
+  [[nodiscard]] int point() const { return point_; }
+  [[nodiscard]] bool outgoing() const { return outgoing_; }
 
  private:
   int point_;

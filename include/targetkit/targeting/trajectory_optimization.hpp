@@ -8,6 +8,7 @@
 /// constraint partials, and the objective (ΣΔV or propellant) is differentiated by the same
 /// chain (its row of U times V). A slack row F = g + s ψ² (s = ±1 times a positive factor)
 /// becomes the inequality s g <= 0 at ψ = 0.
+#include <deque>
 #include <memory>
 #include <optional>
 #include <string>
@@ -79,6 +80,21 @@ struct TrajectoryOptimizationOptions {
   /// 1.5 epoch_separation of a held neighbour (at or near its bound), re-spread the coast points
   /// (respread_coast_points) and solve again, up to this many times.
   int respreads = 0;
+  /// Eliminate the positions of the pure coast points (no impulse, no burn, all three
+  /// components free) with their velocity-continuity rows: inside every evaluation a Newton
+  /// solve on those rows (the other design columns held) closes the coast chains, and the
+  /// implicit-function theorem (S = -J_ED^-1 J_EI from the same DF) gives the reduced gradient
+  /// and Jacobian. The optimizer then sees the maneuver, burn and end points only, on the
+  /// continuity manifold of the coasts.
+  bool condense_coast_points = false;
+  /// With condense_coast_points: the Newton solve of the eliminated rows stops at this fraction
+  /// of their targeter tolerances. Its residual is the evaluation's noise (a coast point of a
+  /// day-long arc moves by ~1 m per 1e-5 m/s of continuity residual).
+  double condensation_tolerance = 1e-2;
+  /// Variable units from the curvature of the impulsive terms Σ|ΔV_k| at the start (first
+  /// derivatives only: H ≈ Σ J_kᵀ (I − û_k û_kᵀ) J_k / |ΔV_k|): each free column's unit is
+  /// 1/√H_jj, where the objective curves by one objective unit per unit².
+  bool curvature_scaling = false;
 };
 
 /// The objective of a Level-I-converged point set: Σ|ΔV| and the burns' rocket-equation ΔV
@@ -120,7 +136,9 @@ class TargeterNlp {
   /// +1 (s g <= 0 with s = 1), -1, or 0 (equality) per row.
   [[nodiscard]] const std::vector<int>& row_sense() const { return sense_; }
   /// Scale of each variable (x = (X_II - origin) / scale).
-  [[nodiscard]] const VecX& variable_scales() const { return scale_; }
+  [[nodiscard]] const VecX& variable_scales() const { return out_scale_; }
+  /// Number of design columns eliminated by condense_coast_points (0 without it).
+  [[nodiscard]] int condensed_variables() const { return static_cast<int>(dep_.size()); }
   /// Scaled variable bounds (±infinity where unbounded; epoch_separation).
   void variable_bounds(VecX& lower, VecX& upper, double infinity) const;
   /// Smoothing ε of the impulsive terms of the objective [m/s] (0: exact Σ|ΔV|).
@@ -156,14 +174,32 @@ class TargeterNlp {
   [[nodiscard]] int failed_evaluation_count() const { return failures_; }
 
  private:
+  /// Newton on the eliminated rows: at most this many steps, each halved at most this many times.
+  static constexpr int kCondensationIterations = 6;
+  static constexpr int kCondensationHalvings = 3;
   std::shared_ptr<TwoLevelTargeter> targeter_;
   TrajectoryOptimizationOptions options_;
   Level2Layout layout_;  ///< of the start (the design columns do not change)
   int n_ = 0, m_ = 0, slack_count_ = 0;
-  VecX x0_, scale_, origin_;
+  int nd_ = 0, md_ = 0;  ///< design columns (without slacks) and Level II rows
+  VecX x0_, out_scale_;  ///< the solver's variables (the independent design columns)
+  VecX scale_, origin_;  ///< per design column
   std::vector<std::string> row_names_;
   std::vector<int> sense_;
-  VecX row_tol_;
+  VecX row_tol_;  ///< per Level II row
+  /// Condensation: independent and dependent design columns, kept and eliminated rows (without
+  /// condensation: all columns independent, all rows kept).
+  std::vector<int> indep_, dep_, kept_rows_, cont_rows_;
+  /// A successful condensed evaluation: x_I, its x_D, S = dx_D/dx_I and its Level-I-converged
+  /// points (Newton and Level I start from the nearest one).
+  struct Anchor {
+    VecX xi, xd;
+    MatX s;
+    std::vector<PatchPoint> points;
+  };
+  static constexpr std::size_t kRecentEvaluations = 4;
+  mutable std::vector<Anchor> anchors_;
+  mutable std::deque<std::pair<VecX, Evaluation>> recent_;  ///< the last evaluations
   std::vector<std::pair<int, int>> structure_;
   mutable std::vector<PatchPoint> warm_;
   mutable std::optional<VecX> cached_x_;
@@ -174,6 +210,13 @@ class TargeterNlp {
       held_epoch_;      ///< per point: epoch held by fix_coast_epochs or fix_thrust_junction_epochs
   VecX lower_, upper_;  ///< scaled variable bounds (±inf: none)
   void fill(const VecX& x, Evaluation& e) const;
+  /// One evaluation at all design columns (no condensation).
+  void fill_design(const VecX& x, Evaluation& e) const;
+  /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I; f: the evaluation
+  /// at the final x_D. @return the largest eliminated residual (infinity if f failed).
+  double newton_condensation(const VecX& x, VecX& xd, Evaluation& f) const;
+  void choose_condensation(const std::vector<PatchPoint>& start, const Level2System& sys0,
+                           const std::vector<int>& sense);
 };
 
 /// One Ipopt solve of an optimization (a smoothing stage or a restart).
