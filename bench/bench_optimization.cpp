@@ -42,9 +42,16 @@ const Feasible& feasible() {
   return kFeasible;
 }
 
+// Arg 0: the whole design (56 variables, all epochs free); 1: condensed as in the scenario
+// (coast epochs held, coast / first-maneuver / entry points eliminated: 9 variables; one
+// evaluation is a Newton solve of the eliminated rows from the last one's prediction).
 void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   const auto& f = feasible();
   TrajectoryOptimizationOptions o;
+  if (state.range(0) == 1) {
+    o.fix_coast_epochs = true;
+    o.condense_coast_points = true;
+  }
   // 1 cm: at the default 1 mm, Level I on the 21 h return-3 -> entry arc stopped at 1.7 mm (the
   // integrator's noise floor) at one of the two points; this measures the cost of an evaluation.
   o.level1_position_tolerance = 1e-2;
@@ -53,7 +60,7 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   VecX x = nlp.start();
   double sign = 1.0;
   for (auto _ : state) {
-    // Alternate between two points 100 m apart in every coordinate (no cache hit).
+    // Alternate between two points 100 m (or 0.1 s) apart in every coordinate (no cache hit).
     x.array() += sign * 0.1;
     sign = -sign;
     const auto& e = nlp.evaluate(x);
@@ -63,7 +70,7 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   state.counters["variables"] = nlp.variables();
   state.counters["rows"] = nlp.constraints();
 }
-BENCHMARK(BM_OrionTeiNlpEvaluation)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OrionTeiNlpEvaluation)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // optimize_tei from the last stage of `f`, with its ΔV sum, iterations and Level I passes.
 void run_optimum(benchmark::State& state, const Feasible& f,
@@ -92,9 +99,8 @@ BENCHMARK(BM_OrionTeiOptimum)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 // The finite-burn optimizations (scenarios/orion-tei-finite-aux-optimal.yaml and
 // orion-tei-finite-main-optimal.yaml: propellant and ΔV-sum objectives), after their targeter
-// chains, with the targeter check and the re-flight. The settings of the impulsive optimum:
-// the auxiliary scenario's; the main-engine scenario has held the dual tolerance at 1e-5 (3000
-// iterations) since 2026-12-18, measured in the CLI (docs/performance.md).
+// chains, with the targeter check and the re-flight, each with its scenario's settings
+// (test::orion_finite_optimum_options).
 // 0: main engine, 1: auxiliary engines, 2: auxiliary engines with TEI-1 and TEI-3 held in VNB
 // axes (scenarios/orion-tei-finite-aux-vnb-optimal.yaml, whose restarts it uses).
 const Feasible& feasible_finite(int which) {
@@ -118,9 +124,17 @@ const Feasible& feasible_finite(int which) {
 
 void BM_OrionTeiFiniteOptimum(benchmark::State& state) {
   const int which = static_cast<int>(state.range(0));
-  TrajectoryOptimizationOptions o = test::orion_optimum_options();
-  if (which > 0) o.objective = OptimizationObjective::Propellant;
-  if (which == 2) o.restarts = 3;
+  TrajectoryOptimizationOptions o = test::orion_finite_optimum_options(which == 0);
+  if (which == 2) {
+    // scenarios/orion-tei-finite-aux-vnb-optimal.yaml: not condensed (its line searches fail
+    // in the condensed form), restarts.
+    o = test::orion_optimum_options();
+    o.condense_coast_points = false;
+    o.curvature_scaling = false;
+    o.hessian_initial_value = TrajectoryOptimizationOptions{}.hessian_initial_value;
+    o.objective = OptimizationObjective::Propellant;
+    o.restarts = 3;
+  }
   state.SetLabel(which == 0   ? "main engine"
                  : which == 1 ? "auxiliary engines"
                               : "auxiliary engines, TEI-1 and TEI-3 in VNB axes");

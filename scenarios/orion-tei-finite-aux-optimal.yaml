@@ -78,11 +78,14 @@ optimization:                 # docs/methods-optimization.md, "Scenario block"
   objective: propellant       # one Isp for all burns: the same optimum as the ΔV sum
   max_iterations: 1000        # per Ipopt solve
   tolerance: 1.0e-4           # Ipopt tol (scaled overall NLP error)
-  dual_tolerance: 1.0e-4      # kg per km and per s
+  dual_tolerance: 1.0e-4      # kg per 10 km and per s (position_scale_km, time_scale_s)
   constraint_tolerance: 0.1   # of each targeter tolerance
   fix_coast_epochs: true      # coast-point epochs are null directions: held
   epoch_separation_s: 600     # burn epochs >= 10 min from their held neighbours
   respreads: 5                # a burn epoch at its bound: re-spread the coast points, again
+  condense_coast_points: true # coast, first-burn and entry points eliminated by their rows
+                              # (Newton inside each evaluation): 9 variables instead of 46
+  position_scale_km: 10       # one variable unit of a position
   min_lunar_altitude_km: 90   # on every free arc near the Moon, burn arcs included
 output:
   samples_per_arc: 40

@@ -78,11 +78,16 @@ optimization:                 # docs/methods-optimization.md, "Scenario block"
   objective: delta_v_sum      # one Isp for all burns: the same optimum as the propellant
   max_iterations: 3000        # per Ipopt solve
   tolerance: 1.0e-4
-  dual_tolerance: 1.0e-5      # m/s per km and per s (1e-4 stops on the flat TEI-2/TEI-3 split)
+  dual_tolerance: 1.0e-5      # m/s per 10 km and per 10 s (position_scale_km, time_scale_s;
+                              # 1e-4 stops on the flat TEI-2/TEI-3 split)
   constraint_tolerance: 0.1
   fix_coast_epochs: true      # coast-point epochs are null directions: held
   epoch_separation_s: 600     # burn epochs >= 10 min from their held neighbours
   respreads: 5                # a burn epoch at its bound: re-spread the coast points, again
+  condense_coast_points: true # coast, first-burn and entry points eliminated by their rows
+                              # (Newton inside each evaluation): 9 variables instead of 46
+  position_scale_km: 10       # one variable unit of a position
+  time_scale_s: 10            # one variable unit of an epoch
   min_lunar_altitude_km: 90   # on every free arc near the Moon, burn arcs included
 output:
   samples_per_arc: 40

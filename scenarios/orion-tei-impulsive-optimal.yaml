@@ -70,6 +70,10 @@ optimization:                 # docs/methods-optimization.md, "Scenario block"
   fix_coast_epochs: true      # coast-point epochs are null directions: held
   epoch_separation_s: 600     # maneuver epochs >= 10 min from their held neighbours
   respreads: 5                # a maneuver epoch at its bound: re-spread the coast points, again
+  condense_coast_points: true # coast, first-maneuver and entry points eliminated by their rows
+                              # (Newton inside each evaluation): 9 variables instead of 46
+  curvature_scaling: true     # units from the curvature of the impulses' |ΔV| at the start
+  hessian_initial_value: 1    # one m/s per unit² in those units
   min_lunar_altitude_km: 90
 output:
   samples_per_arc: 40

@@ -149,6 +149,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   scale_ = VecX::Ones(nd_);
   origin_ = VecX::Zero(nd_);
   VecX x0 = VecX::Zero(nd_);
+  std::vector<bool> is_epoch(static_cast<std::size_t>(nd_), false);
   const VecX lle = options.lyapunov_scaling ? local_lyapunov_weights(start, l1.ends)
                                             : VecX::Ones(layout_.point_count());
   for (int i = 0; i < layout_.point_count(); ++i) {
@@ -167,6 +168,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
       // (~1e9) would put Ipopt's relative bound push and relaxation at minutes.
       scale_[j] = options.time_scale * f;
       origin_[j] = p.t;
+      is_epoch[static_cast<std::size_t>(j)] = true;
       x0[j] = 0.0;
     }
   }
@@ -244,6 +246,13 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   lower_ = lower(indep_);
   upper_ = upper(indep_);
   out_scale_ = scale_(indep_);
+  base_factor_ = VecX(n_);
+  for (int j = 0; j < n_; ++j) {
+    const int c = indep_[static_cast<std::size_t>(j)];
+    base_factor_[j] =
+        (is_epoch[static_cast<std::size_t>(c)] ? options.time_scale : options.position_scale) /
+        scale_[c];
+  }
   for (const int i : kept_rows_) {
     row_names_.push_back(names[static_cast<std::size_t>(i)]);
     sense_.push_back(sense[static_cast<std::size_t>(i)]);

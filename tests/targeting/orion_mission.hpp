@@ -71,6 +71,26 @@ inline TrajectoryOptimizationOptions orion_optimum_options() {
   o.epoch_separation = 600.0;
   o.respreads = 5;
   o.min_lunar_altitude = 90e3;
+  o.condense_coast_points = true;
+  o.curvature_scaling = true;
+  o.hessian_initial_value = 1.0;
+  return o;
+}
+
+/// The optimization settings of scenarios/orion-tei-finite-aux-optimal.yaml (main_engine false)
+/// or orion-tei-finite-main-optimal.yaml (true).
+inline TrajectoryOptimizationOptions orion_finite_optimum_options(bool main_engine) {
+  TrajectoryOptimizationOptions o = orion_optimum_options();
+  o.curvature_scaling = false;
+  o.hessian_initial_value = TrajectoryOptimizationOptions{}.hessian_initial_value;
+  o.position_scale = 10e3;
+  if (main_engine) {
+    o.max_iterations = 3000;
+    o.dual_tolerance = 1e-5;
+    o.time_scale = 10.0;
+  } else {
+    o.objective = OptimizationObjective::Propellant;
+  }
   return o;
 }
 

@@ -137,6 +137,10 @@ class TargeterNlp {
   [[nodiscard]] const std::vector<int>& row_sense() const { return sense_; }
   /// Scale of each variable (x = (X_II - origin) / scale).
   [[nodiscard]] const VecX& variable_scales() const { return out_scale_; }
+  /// Per variable: its base unit (position_scale or time_scale) over its scale, so that a
+  /// derivative per variable unit times this is the derivative per base unit (1 unless
+  /// lyapunov_scaling or curvature_scaling changed the units).
+  [[nodiscard]] const VecX& base_unit_factors() const { return base_factor_; }
   /// Number of design columns eliminated by condense_coast_points (0 without it).
   [[nodiscard]] int condensed_variables() const { return static_cast<int>(dep_.size()); }
   /// Scaled variable bounds (±infinity where unbounded; epoch_separation).
@@ -183,6 +187,7 @@ class TargeterNlp {
   int n_ = 0, m_ = 0, slack_count_ = 0;
   int nd_ = 0, md_ = 0;  ///< design columns (without slacks) and Level II rows
   VecX x0_, out_scale_;  ///< the solver's variables (the independent design columns)
+  VecX base_factor_;     ///< base unit / scale per solver variable
   VecX scale_, origin_;  ///< per design column
   std::vector<std::string> row_names_;
   std::vector<int> sense_;
@@ -241,7 +246,8 @@ struct TrajectoryOptimizationResult {
   double objective = 0.0;
   std::string objective_name;  ///< "delta_v_sum_mps" or "propellant_kg"
   /// Certificates at the answer, unscaled: dual infeasibility ‖∇f + Jᵀλ‖∞ (objective units
-  /// per variable unit), complementarity, and the largest constraint violation |F_i| / tol_i.
+  /// per base unit, position_scale and time_scale: m/s per km and per s by default),
+  /// complementarity, and the largest constraint violation |F_i| / tol_i.
   double dual_infeasibility = 0.0;
   double complementarity = 0.0;
   double constraint_violation = 0.0;

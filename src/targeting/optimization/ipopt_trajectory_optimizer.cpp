@@ -201,7 +201,10 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   opt->SetIntegerValue("limited_memory_max_history", options.hessian_memory);
   opt->SetNumericValue("tol", options.tolerance);
   opt->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-  opt->SetNumericValue("dual_inf_tol", options.dual_tolerance);
+  // dual_tolerance is per base unit (position_scale, time_scale); in Ipopt's variables it is
+  // never looser than that.
+  const double largest_factor = nlp.base_unit_factors().maxCoeff();
+  opt->SetNumericValue("dual_inf_tol", options.dual_tolerance / std::max(1.0, largest_factor));
   opt->SetIntegerValue("max_iter", options.max_iterations);
   opt->SetStringValue("mu_strategy", "adaptive");
   // A constant initial L-BFGS matrix: the default (s'y/s's) took a 12,000 km first step on the
@@ -258,7 +261,8 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   out.multipliers.assign(tnlp->lambda().data(), tnlp->lambda().data() + tnlp->lambda().size());
   const VecX lagrangian =
       e.gradient + e.jacobian.transpose() * tnlp->lambda() + tnlp->bound_multipliers();
-  out.dual_infeasibility = lagrangian.lpNorm<Eigen::Infinity>();
+  out.dual_infeasibility =
+      lagrangian.cwiseProduct(nlp.base_unit_factors()).lpNorm<Eigen::Infinity>();
   for (int i = 0; i < nlp.constraints(); ++i) {
     const int s = nlp.row_sense()[static_cast<std::size_t>(i)];
     const double g = e.g[i];
