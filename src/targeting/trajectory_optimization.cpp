@@ -331,8 +331,10 @@ const TargeterNlp::Evaluation& TargeterNlp::evaluate(const VecX& x) const {
   }
   cached_ = Evaluation{};
   fill(x, cached_);
-  // Successes only: a failed trial must not push out the iterate Ipopt asks for next.
-  if (cached_.ok) {
+  // Successes only: a failed trial must not push out the iterate Ipopt asks for next. Only when
+  // condensed: without condensation an evaluation is Level I from the last success, and its
+  // re-evaluation is the documented behaviour.
+  if (cached_.ok && !dep_.empty()) {
     if (recent_.size() >= kRecentEvaluations) recent_.pop_front();
     recent_.emplace_back(x, cached_);
   }
