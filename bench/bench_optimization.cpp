@@ -57,11 +57,14 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   o.level1_position_tolerance = 1e-2;
   const auto targeter = tei_optimization_targeter(f.pb, f.stages.back(), o);
   const TargeterNlp nlp(*targeter, f.stages.back().solved.points, o);
-  VecX x = nlp.start();
+  const VecX x0 = nlp.start();
+  VecX x = x0;
   double sign = 1.0;
+  int k = 0;
   for (auto _ : state) {
-    // Alternate between two points 100 m (or 0.1 s) apart in every coordinate (no cache hit).
-    x.array() += sign * 0.1;
+    // Alternate about the start by 100 m (or 0.1 s) in every coordinate, each point new (the
+    // condensed NLP keeps its recent evaluations).
+    x = x0.array() + sign * (0.1 + 1e-6 * ++k);
     sign = -sign;
     const auto& e = nlp.evaluate(x);
     if (!e.ok) state.SkipWithError(e.message.c_str());

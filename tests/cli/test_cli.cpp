@@ -1531,6 +1531,29 @@ TEST_F(CliTest, OptimizationNegativeSmoothingIsBadInput) {
 
 // The optimization block's lunar altitude limit is validated at load with file:line:key
 // (docs/methods-optimization.md, "Scenario block"); below the Moon's centre is bad input.
+// A condensation tolerance of zero (the Newton solve of the eliminated rows could never stop)
+// and a misspelled condensation key are refused at load with the file, line and key.
+TEST_F(CliTest, OptimizationCondensationKeysAreChecked) {
+  std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive-optimal.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string body = text.str();
+  ASSERT_NE(body.find("\n  condense_coast_points: true"), std::string::npos);
+  std::string edited = body.substr(0, body.find("output:\n"));
+  const auto before = static_cast<int>(std::count(edited.begin(), edited.end(), '\n'));
+  const auto zero = write("zero.yaml", edited + "  condensation_tolerance: 0\n");
+  auto o = run_cli({"check", zero});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("zero.yaml:" + std::to_string(before + 1) +
+                       ": optimization.condensation_tolerance"),
+            std::string::npos)
+      << o.out;
+  const auto typo = write("typo.yaml", edited + "  condense_coast_point: true\n");
+  o = run_cli({"check", typo});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("condense_coast_point"), std::string::npos) << o.out;
+}
+
 TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {
   std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive.yaml");
   std::stringstream text;
