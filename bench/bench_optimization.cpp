@@ -57,7 +57,7 @@ void BM_OrionTeiNlpEvaluation(benchmark::State& state) {
   o.level1_position_tolerance = 1e-2;
   const auto targeter = tei_optimization_targeter(f.pb, f.stages.back(), o);
   const TargeterNlp nlp(*targeter, f.stages.back().solved.points, o);
-  const VecX x0 = nlp.start();
+  const VecX& x0 = nlp.start();
   VecX x = x0;
   double sign = 1.0;
   int k = 0;

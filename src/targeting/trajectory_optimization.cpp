@@ -460,7 +460,7 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
         return (x - l.xi).squaredNorm() < (x - r.xi).squaredNorm();
       });
   std::vector<VecX> starts;
-  starts.push_back(near.xd + near.s * (x - near.xi));
+  starts.emplace_back(near.xd + near.s * (x - near.xi));
   starts.push_back(near.xd);
   VecX xd;
   Evaluation f;
