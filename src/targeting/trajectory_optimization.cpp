@@ -139,7 +139,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   layout_ = sys0.layout;
   nd_ = layout_.design_size() - slack_count_;
   md_ = static_cast<int>(sys0.f.size());
-  std::vector<std::string> names = sys0.row_names;
+  const std::vector<std::string>& names = sys0.row_names;
   row_tol_ = sys0.tol;
   std::vector<int> sense(static_cast<std::size_t>(md_), 0);
   for (int i = 0; i < md_; ++i) {
@@ -205,12 +205,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     // norm's curvature; the second derivatives of ΔV_k(x) are left out). Each independent
     // column is rescaled so that H_jj = 1 objective unit per unit².
     const auto& lay = sys0.layout;
-    MatX s0;
-    if (!dep_.empty()) {
-      const MatX j0 =
-          row_tol_.cwiseInverse().asDiagonal() * sys0.df.leftCols(nd_) * scale_.asDiagonal();
-      s0 = -j0(cont_rows_, dep_).partialPivLu().solve(j0(cont_rows_, indep_));
-    }
+    const MatX s0 = dep_.empty() ? MatX() : reduction(scaled_jacobian(sys0.df));
     const int ni = static_cast<int>(indep_.size());
     MatX h = MatX::Zero(ni, ni);
     for (int k = 0; k < lay.point_count(); ++k) {
@@ -268,10 +263,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     for (int i = 0; i < m_; ++i) {
       for (int j = 0; j < n_; ++j) structure_.emplace_back(i, j);
     }
-    const MatX j0 =
-        row_tol_.cwiseInverse().asDiagonal() * sys0.df.leftCols(nd_) * scale_.asDiagonal();
-    anchors_.push_back(
-        {x0_, x0(dep_), -j0(cont_rows_, dep_).partialPivLu().solve(j0(cont_rows_, indep_)), start});
+    anchors_.push_back({x0_, x0(dep_), reduction(scaled_jacobian(sys0.df)), start});
   }
   warm_ = std::move(start);
 }
@@ -341,6 +333,14 @@ const TargeterNlp::Evaluation& TargeterNlp::evaluate(const VecX& x) const {
   return cached_;
 }
 
+MatX TargeterNlp::scaled_jacobian(const MatX& df) const {
+  return row_tol_.cwiseInverse().asDiagonal() * df.leftCols(nd_) * scale_.asDiagonal();
+}
+
+MatX TargeterNlp::reduction(const MatX& jacobian) const {
+  return -jacobian(cont_rows_, dep_).partialPivLu().solve(MatX(jacobian(cont_rows_, indep_)));
+}
+
 void TargeterNlp::choose_condensation(const std::vector<PatchPoint>& start,
                                       const Level2System& sys0, const std::vector<int>& sense) {
   // A velocity-continuity row of point k writes U on v_k^- (and v_k^+) only: its point is the
@@ -349,6 +349,12 @@ void TargeterNlp::choose_condensation(const std::vector<PatchPoint>& start,
   const auto& lay = sys0.layout;
   std::vector<bool> dependent(static_cast<std::size_t>(nd_), false);
   std::vector<bool> eliminated(static_cast<std::size_t>(md_), false);
+  // Number of the three position components of point k that are design columns.
+  auto free_components = [&](int k) {
+    int n = 0;
+    for (int c = 0; c < 3; ++c) n += lay.design_r(k, c) >= 0 ? 1 : 0;
+    return n;
+  };
   for (int i = 0; i < md_; ++i) {
     if (sys0.row_roles[static_cast<std::size_t>(i)] != ConstraintRole::VelocityContinuity) continue;
     int k = -1;
@@ -359,16 +365,14 @@ void TargeterNlp::choose_condensation(const std::vector<PatchPoint>& start,
     }
     if (k < 0) continue;
     const auto& p = start[static_cast<std::size_t>(k)];
-    if (p.maneuver || p.burn) continue;
-    bool free = true;
-    for (int c = 0; c < 3; ++c) free = free && lay.design_r(k, c) >= 0;
-    if (!free) continue;
+    if (p.maneuver || p.burn || free_components(k) < 3) continue;
     eliminated[static_cast<std::size_t>(i)] = true;
     for (int c = 0; c < 3; ++c) dependent[static_cast<std::size_t>(lay.design_r(k, c))] = true;
   }
   // A fixed outgoing velocity at a point with fixed position and epoch (a fixed initial state)
   // starts a coast chain whose end is the next point that is not a condensed coast point: with
   // the fixed state, that point's position is dependent too (it lies on the fixed trajectory).
+  // The targeter's own constraints follow the continuity rows (all_constraints).
   int row = 0;
   for (int i = 0; i < md_; ++i) {
     if (sys0.row_roles[static_cast<std::size_t>(i)] == ConstraintRole::VelocityContinuity)
@@ -380,19 +384,13 @@ void TargeterNlp::choose_condensation(const std::vector<PatchPoint>& start,
     row += c->rows();
     if (fixed == nullptr || !fixed->outgoing()) continue;
     const int k = fixed->point();
-    if (lay.design_t(k) >= 0) continue;
-    bool held = true;
-    for (int cc = 0; cc < 3; ++cc) held = held && lay.design_r(k, cc) < 0;
-    if (!held) continue;
+    if (lay.design_t(k) >= 0 || free_components(k) > 0) continue;
     int q = k + 1;
     while (q < lay.point_count() && lay.design_r(q, 0) >= 0 &&
            dependent[static_cast<std::size_t>(lay.design_r(q, 0))]) {
       ++q;
     }
-    if (q >= lay.point_count()) continue;
-    bool free = true;
-    for (int cc = 0; cc < 3; ++cc) free = free && lay.design_r(q, cc) >= 0;
-    if (!free) continue;
+    if (q >= lay.point_count() || free_components(q) < 3) continue;
     for (int r = first; r < first + 3; ++r) eliminated[static_cast<std::size_t>(r)] = true;
     for (int cc = 0; cc < 3; ++cc) dependent[static_cast<std::size_t>(lay.design_r(q, cc))] = true;
   }
@@ -482,8 +480,7 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
         starts.size(), norm, goal, why.empty() ? "" : ": " + why);
     return;
   }
-  const MatX s =
-      -f.jacobian(cont_rows_, dep_).partialPivLu().solve(MatX(f.jacobian(cont_rows_, indep_)));
+  const MatX s = reduction(f.jacobian);
   e.objective = f.objective;
   e.gradient = VecX(f.gradient(indep_)) + s.transpose() * VecX(f.gradient(dep_));
   e.g = f.g(kept_rows_);
@@ -573,7 +570,7 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e) const {
   const auto& lay = sys.layout;
   const MatX v = sys.v.leftCols(nd_);
   e.g = sys.f.cwiseQuotient(row_tol_);
-  e.jacobian = row_tol_.cwiseInverse().asDiagonal() * sys.df.leftCols(nd_) * scale_.asDiagonal();
+  e.jacobian = scaled_jacobian(sys.df);
   if (options_.objective == OptimizationObjective::DeltaVSum) {
     MatX u = MatX::Zero(1, lay.intermediate_size());
     e.objective = DeltaVSumLimit::delta_v_sum_partials(pts, lay, u);

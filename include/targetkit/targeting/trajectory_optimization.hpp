@@ -215,6 +215,11 @@ class TargeterNlp {
       held_epoch_;      ///< per point: epoch held by fix_coast_epochs or fix_thrust_junction_epochs
   VecX lower_, upper_;  ///< scaled variable bounds (±inf: none)
   void fill(const VecX& x, Evaluation& e) const;
+  /// dg/dx at all design columns: DF (slack columns dropped) with rows over their tolerances and
+  /// columns times their scales.
+  [[nodiscard]] MatX scaled_jacobian(const MatX& df) const;
+  /// S = dx_D/dx_I = -J_ED^-1 J_EI from a scaled design Jacobian (condensation).
+  [[nodiscard]] MatX reduction(const MatX& jacobian) const;
   /// One evaluation at all design columns (no condensation).
   void fill_design(const VecX& x, Evaluation& e) const;
   /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I; f: the evaluation
