@@ -114,6 +114,34 @@ TEST_P(BurnArc, AugmentedStmAndBurnPartialsMatchFiniteDifferencesBlockByBlock) {
 INSTANTIATE_TEST_SUITE_P(Axes, BurnArc,
                          ::testing::Values(dynamics::ThrustAxes::Model, dynamics::ThrustAxes::Vnb));
 
+// ModelArcPropagator::sample flies one propagation through the dense output: its samples
+// are the closed-form Kepler states at the requested times (the base class's restart at
+// every sample gives the same to the integrator's tolerance), the first x0 and the last t1.
+TEST(ArcSampling, DenseOutputSamplesAreTheKeplerStates) {
+  const auto prop = moon_propagator();
+  const Vec6 x0 = lunar_state();
+  const double t0 = 1000.0, t1 = t0 + 9000.0;  // more than one lunar orbit
+  const auto s = prop->sample(t0, x0, t1, 24);
+  const auto restarted = prop->ArcPropagator::sample(t0, x0, t1, 24);
+  ASSERT_EQ(s.size(), 24U);
+  ASSERT_EQ(restarted.size(), 24U);
+  EXPECT_EQ(s.front().first, t0);
+  EXPECT_EQ(s.front().second, x0);
+  EXPECT_EQ(s.back().first, t1);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double t = t0 + (t1 - t0) * static_cast<double>(i) / 23.0;
+    EXPECT_NEAR(s[i].first, t, 1e-9 * t1);
+    const Vec6 exact = propagation::kepler_propagate(kGm, x0, s[i].first - t0);
+    EXPECT_LT((s[i].second.head<3>() - exact.head<3>()).norm(), 1e-3) << "sample " << i;
+    EXPECT_LT((s[i].second.tail<3>() - exact.tail<3>()).norm(), 1e-6) << "sample " << i;
+    EXPECT_LT((s[i].second - restarted[i].second).head<3>().norm(), 1e-3) << "sample " << i;
+  }
+  EXPECT_THROW((void)prop->sample(t0, x0, t1, 1), InputError);
+  const auto still = prop->sample(t0, x0, t0, 3);
+  ASSERT_EQ(still.size(), 3U);
+  EXPECT_EQ(still.back().second, x0);
+}
+
 TEST(BurnArc, RejectsABurnThatDoesNotFitAndAPropagatorWithoutBurns) {
   const auto prop = moon_propagator();
   Burn b = main_engine();

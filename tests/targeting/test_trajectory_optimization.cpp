@@ -701,6 +701,33 @@ TEST(TeiStageTargeter, OnTheProblemsOwnModelIsTheStagesProblem) {
   EXPECT_EQ(r.result.iterations, 0);
 }
 
+// A perturbed plan's re-flight before (kilometres off) and its re-targeting (90 km lunar rows).
+struct PerturbedRetarget {
+  TeiReflight off;
+  TeiTailRetarget tr;
+};
+PerturbedRetarget retarget_perturbed(const Chain& c, const TeiStage& st) {
+  PerturbedRetarget out{reflight_tei(c.pb, st, c.pb.source_ephemeris), {}};
+  EXPECT_GT(std::abs(out.off.altitude_error_m), 1000.0);
+  TrajectoryOptimizationOptions o;
+  o.min_lunar_altitude = 90e3;
+  out.tr = retarget_after_last_maneuver(c.pb, st, o);
+  EXPECT_GT(out.tr.record.cut_position_gap_m, 1.0);
+  return out;
+}
+
+// The re-flight after a re-targeting within the 10 m and 1e-3 deg at entry.
+void expect_reflight_closed(const TeiReflight& before, const TeiReflight& f,
+                            const TeiRetarget& record) {
+  std::printf("re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s)\n",
+              before.altitude_error_m, f.altitude_error_m, record.iterations,
+              record.from_point.c_str());
+  EXPECT_LT(std::abs(f.altitude_error_m), 10.0);
+  EXPECT_LT(std::abs(f.longitude_error_deg), 1e-3);
+  EXPECT_LT(std::abs(f.azimuth_error_deg), 1e-3);
+  EXPECT_LT(std::abs(f.flight_path_angle_error_deg), 1e-3);
+}
+
 // The auxiliary-engine feasible plan with its TEI-1 burn 10 ms longer than the targeter's
 // answer: its continuous flight misses the entry by kilometres. Re-targeted after the last
 // burn (TEI-3) from the state that flight reaches, the plan re-flies on the uncached ephemeris
@@ -715,14 +742,9 @@ TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
   }
   ASSERT_GE(first_burn, 0);
   st.solved.points[static_cast<std::size_t>(first_burn)].burn->duration += 0.01;
-  const TeiReflight off = reflight_tei(c.pb, st, c.pb.source_ephemeris);
-  EXPECT_GT(std::abs(off.altitude_error_m), 1000.0);
-  TrajectoryOptimizationOptions o;
-  o.min_lunar_altitude = 90e3;
-  const TeiTailRetarget tr = retarget_after_last_burn(c.pb, st, o);
+  const auto [off, tr] = retarget_perturbed(c, st);
   ASSERT_TRUE(tr.record.attempted);
   EXPECT_EQ(tr.record.from_point, "TEI-3");
-  EXPECT_GT(tr.record.cut_position_gap_m, 1.0);
   ASSERT_TRUE(tr.stage.has_value()) << tr.record.message;
   EXPECT_EQ(tr.record.status, SolveStatus::Converged);
   EXPECT_GE(tr.record.iterations, 1);
@@ -744,15 +766,52 @@ TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
   }
   EXPECT_TRUE(propellant_row);
   const TeiReflight f = reflight_tei(c.pb, re, c.pb.source_ephemeris);
-  std::printf("re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s)\n",
-              off.altitude_error_m, f.altitude_error_m, tr.record.iterations,
-              tr.record.from_point.c_str());
-  EXPECT_LT(std::abs(f.altitude_error_m), 10.0);
-  EXPECT_LT(std::abs(f.longitude_error_deg), 1e-3);
-  EXPECT_LT(std::abs(f.azimuth_error_deg), 1e-3);
-  EXPECT_LT(std::abs(f.flight_path_angle_error_deg), 1e-3);
+  expect_reflight_closed(off, f, tr.record);
   // The budget row of the tail holds what the flight to the cut left.
   EXPECT_LT(PropellantBudget::used(flown), c.pb.mission.propellant_budget_kg);
+}
+
+// The impulsive feasible plan with TEI-1's outgoing velocity 1 mm/s faster: its continuous
+// flight misses the entry by kilometres. The cut is the coast point before TEI-3 (an impulse
+// changes the velocity at its own point); from the state the flight reaches there, the tail
+// re-targeted on the uncached ephemeris re-flies within the limits, TEI-3's ΔV
+// absorbing the error, and the points before the cut are kept as they were.
+TEST(TeiRetarget, BeforeTheLastImpulseClosesTheReflight) {
+  const auto& c = impulsive_chain();
+  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
+  TeiStage st = c.stages.back();
+  auto& pts = st.solved.points;
+  std::size_t tei1 = 0, tei3 = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].name == "TEI-1") tei1 = i;
+    if (pts[i].name == "TEI-3") tei3 = i;
+  }
+  ASSERT_TRUE(pts[tei1].maneuver && pts[tei3].maneuver);
+  ASSERT_EQ(retarget_cut(pts), static_cast<int>(tei3) - 1);
+  pts[tei1].v_plus += 1e-3 * pts[tei1].v_plus.normalized();
+  const auto [off, tr] = retarget_perturbed(c, st);
+  ASSERT_TRUE(tr.record.attempted);
+  EXPECT_EQ(tr.record.from_point, pts[tei3 - 1].name);
+  ASSERT_TRUE(tr.stage.has_value()) << tr.record.message;
+  EXPECT_EQ(tr.record.status, SolveStatus::Converged);
+  const auto flown = tr.stage->flown_points();
+  ASSERT_EQ(flown.size(), pts.size());
+  for (std::size_t i = 0; i + 1 < tei3; ++i) EXPECT_EQ(flown[i].r, pts[i].r);
+  EXPECT_GT((delta_v(flown[tei3]) - delta_v(pts[tei3])).norm(), 1e-4);
+  const TeiReflight f = reflight_tei(c.pb, *tr.stage, c.pb.source_ephemeris);
+  expect_reflight_closed(off, f, tr.record);
+}
+
+// A plan whose last impulse follows another impulse has no coast point to cut at.
+TEST(TeiRetarget, NoCutBetweenTwoImpulses) {
+  std::vector<PatchPoint> pts(4);
+  pts[1].maneuver = true;
+  pts[2].maneuver = true;
+  EXPECT_EQ(retarget_cut(pts), -1);
+  pts[1].maneuver = false;
+  EXPECT_EQ(retarget_cut(pts), 1);
+  pts[2].maneuver = false;
+  EXPECT_EQ(retarget_cut(pts), -1);
 }
 
 }  // namespace

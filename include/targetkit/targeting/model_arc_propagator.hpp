@@ -7,10 +7,12 @@
 #include <cmath>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "targetkit/core/error.hpp"
 #include "targetkit/dynamics/finite_thrust.hpp"
 #include "targetkit/propagation/propagator.hpp"
+#include "targetkit/propagation/sampling.hpp"
 #include "targetkit/targeting/arc_propagator.hpp"
 
 namespace targetkit::targeting {
@@ -66,6 +68,19 @@ class ModelArcPropagator final : public ArcPropagator {
   }
   [[nodiscard]] Vec6 derivative(double t, const Vec6& x) const override {
     return model_.derivative(t, x);
+  }
+  /// One propagation through the DOP853 dense output (propagation/sampling.hpp), instead of
+  /// the base class's restart at every sample: the closest-approach rows sample every arc at
+  /// every evaluation.
+  [[nodiscard]] std::vector<std::pair<double, Vec6>> sample(double t0, const Vec6& x0, double t1,
+                                                            int count) const override {
+    if (count < 2 || t1 == t0) return ArcPropagator::sample(t0, x0, t1, count);
+    const auto s = propagation::propagate_uniform(model_, t0, x0, t1, count, options_, false);
+    std::vector<std::pair<double, Vec6>> out;
+    out.reserve(s.samples.size());
+    for (const auto& a : s.samples) out.emplace_back(a.t, a.x);
+    out.back() = {t1, s.final.x};
+    return out;
   }
   [[nodiscard]] std::string description() const override { return description_; }
   [[nodiscard]] const Model& model() const { return model_; }

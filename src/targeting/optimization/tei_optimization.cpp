@@ -67,15 +67,27 @@ TeiStageTargeter tei_optimization_targeter(const TeiProblem& problem, const TeiS
   return out;
 }
 
-TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiStage& stage,
-                                         const TrajectoryOptimizationOptions& options) {
+int retarget_cut(const std::vector<PatchPoint>& pts) {
+  int burn = -1, maneuver = -1;
+  for (int i = 0; i + 1 < static_cast<int>(pts.size()); ++i) {
+    const auto& p = pts[static_cast<std::size_t>(i)];
+    if (p.burn) burn = i;
+    if (p.maneuver) maneuver = i;
+  }
+  if (burn >= 0) return burn;
+  // An impulse changes the velocity at its point: the cut is the coast point before it, where
+  // the flown state is the outgoing one.
+  if (maneuver < 1) return -1;
+  const auto& before = pts[static_cast<std::size_t>(maneuver) - 1];
+  return before.maneuver || before.burn ? -1 : maneuver - 1;
+}
+
+TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const TeiStage& stage,
+                                             const TrajectoryOptimizationOptions& options) {
   TeiTailRetarget out;
   TeiRetarget& rt = out.record;
   const auto& pts = stage.solved.points;
-  int cut = -1;
-  for (int i = 0; i + 1 < static_cast<int>(pts.size()); ++i) {
-    if (pts[static_cast<std::size_t>(i)].burn) cut = i;
-  }
+  const int cut = retarget_cut(pts);
   if (cut < 0 || !problem.source_ephemeris) return out;
   rt.attempted = true;
   const auto c = static_cast<std::size_t>(cut);
@@ -149,7 +161,7 @@ TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiSta
   st.solved.slacks = full.targeter->initial_slacks(st.solved.points);
   st.solved.result.constraints = full.targeter->records(st.solved.points, st.solved.slacks);
   st.solved.result.message = fmt::format(
-      "{}; re-targeted after the last burn on the uncached ephemeris from {} (flown state off "
+      "{}; re-targeted after the last maneuver on the uncached ephemeris from {} (flown state off "
       "by {:.3f} m, {:.2e} m/s) in {} iterations",
       stage.solved.result.message, rt.from_point, rt.cut_position_gap_m, rt.cut_velocity_gap_mps,
       rt.iterations);
@@ -196,7 +208,7 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   // converged optimization has its status changed by the re-flight.
   const bool converged = out.optimization.status == SolveStatus::Converged;
   if (converged) {
-    TeiTailRetarget tr = retarget_after_last_burn(problem, st, options);
+    TeiTailRetarget tr = retarget_after_last_maneuver(problem, st, options);
     out.retarget = tr.record;
     if (tr.stage) {
       st = std::move(*tr.stage);

@@ -10,7 +10,7 @@
 
 namespace targetkit::targeting {
 
-/// The re-targeting of a finite-burn plan after its last burn, on the uncached ephemeris.
+/// The re-targeting of a plan after its last burn or impulse, on the uncached ephemeris.
 ///
 /// Why: one continuous flight of an optimum carries each arc's Level I position residual
 /// (up to the 1e-3 m tolerance) through every later arc. At the auxiliary-engine optimum, whose
@@ -21,19 +21,24 @@ namespace targetkit::targeting {
 /// the same optimum (docs/methods-optimization.md). Tighter Level I tolerances do not help: the
 /// integrator's noise floor is about 1e-5 m on the lunar-orbit arcs.
 ///
+/// An impulsive optimum, solved on the cached ephemeris, re-flew 1 to 10 m and 2e-4 to 1.6e-3
+/// deg off the entry depending on where Ipopt stopped in its flat valley (977.9967 m/s each
+/// time), so near or past the 1e-3 deg limit.
+///
 /// What: the plan is flown continuously on the uncached ephemeris, as the re-flight flies it, to
-/// its last burn point (TEI-3); from the state and mass reached there, held, the rest (the burn
-/// and the coast points to the entry) is solved again by the two-level targeter with the
+/// its last burn point (TEI-3), or in an impulsive plan to the coast point before its last
+/// impulse; from the state and mass reached there, held, the rest (the burn or impulse and the
+/// coast points to the entry) is solved again by the two-level targeter with the
 /// stage's constraints (entry interface, the ΔV-sum limit and propellant budget less what the
 /// flight to the cut used) and the lunar altitude rows, on the uncached ephemeris. The plan
 /// before the cut is kept as it is; its continuous flight reaches the cut exactly, so what is
 /// left to the re-flight is the tail's residuals, where the entry is insensitive.
 struct TeiRetarget {
-  bool attempted = false;  ///< a converged optimization with a burn
+  bool attempted = false;  ///< a converged optimization with a cut (retarget_cut)
   SolveStatus status = SolveStatus::NotConverged;
   int iterations = 0;  ///< targeter iterations of the tail
   std::string message;
-  std::string from_point;           ///< the last burn point, where the tail starts
+  std::string from_point;           ///< the point where the tail starts (retarget_cut)
   double cut_position_gap_m = 0.0;  ///< flown state at the cut against the plan's point
   double cut_velocity_gap_mps = 0.0;
   double objective_optimum = 0.0;      ///< objective of the optimum
@@ -82,14 +87,20 @@ TeiStageTargeter tei_optimization_targeter(const TeiProblem& problem, const TeiS
                                            const TrajectoryOptimizationOptions& options,
                                            const TeiModel& model);
 
-/// The re-targeting after the last burn of `stage` (a converged plan of `problem`) with the
-/// lunar altitude rows of `options` (TeiRetarget). Not attempted for a plan without burns.
-TeiTailRetarget retarget_after_last_burn(const TeiProblem& problem, const TeiStage& stage,
-                                         const TrajectoryOptimizationOptions& options);
+/// Where the tail of `pts` starts (retarget_after_last_maneuver): the last burn point of a
+/// finite-burn plan; in an impulsive plan the point before the last impulse when that point is
+/// a coast point; -1 when there is no such point.
+[[nodiscard]] int retarget_cut(const std::vector<PatchPoint>& pts);
+
+/// The re-targeting after the last burn or impulse of `stage` (a converged plan of `problem`,
+/// from retarget_cut) with the lunar altitude rows of `options` (TeiRetarget). Not attempted
+/// for a plan without a cut.
+TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const TeiStage& stage,
+                                             const TrajectoryOptimizationOptions& options);
 
 /// Optimizes `feasible` (a converged stage of solve_tei(problem)) with `options`, under the
-/// constraints of tei_optimization_targeter(); a converged finite-burn optimum is re-targeted
-/// after its last burn (retarget_after_last_burn) before its re-flight.
+/// constraints of tei_optimization_targeter(); a converged optimum is re-targeted after its last
+/// burn or impulse (retarget_after_last_maneuver) before its re-flight.
 /// Status: the optimizer's; a re-flight that misses an entry target by more than 10 m or
 /// 1e-3 deg, or whose closest approach to the Moon is more than 10 m below the limit, turns a
 /// converged optimization into ConstraintsNotMet.
