@@ -35,27 +35,33 @@ std::vector<std::pair<double, Vec6>> ArcPropagator::sample(double t0, const Vec6
   return out;
 }
 
-std::vector<ArcSample> ArcPropagator::sample_arc(double t0, const Vec6& x0, double m0,
-                                                 const Burn* burn, double t1, int count) const {
+std::vector<double> arc_sample_offsets(double span, const Burn* burn, int count) {
   if (count < 2) {
     throw InputError("sample_arc: count must be >= 2, got " + std::to_string(count));
   }
-  // Sample times as offsets from t0, so that the burn pieces add up to the burn duration to
-  // the rounding of seconds, not of absolute TDB seconds (~1e-7 s at 7.7e8 s, which would move
-  // the mass at the burn end by ~1e-6 kg for a 10 kg/s engine).
+  // Offsets from t0, so that the burn pieces add up to the burn duration to the rounding of
+  // seconds, not of absolute TDB seconds (~1e-7 s at 7.7e8 s, which would move the mass at the
+  // burn end by ~1e-6 kg for a 10 kg/s engine).
   std::vector<double> taus;
-  taus.reserve(static_cast<std::size_t>(count));
+  taus.reserve(static_cast<std::size_t>(count) + 20);
   for (int i = 0; i < count; ++i) {
-    taus.push_back((t1 - t0) * static_cast<double>(i) / static_cast<double>(count - 1));
+    taus.push_back(span * static_cast<double>(i) / static_cast<double>(count - 1));
   }
-  const double duration = burn ? burn->duration : 0.0;
   if (burn) {
     // At least 20 samples inside the burn, and the burn end itself.
+    const double duration = burn->duration;
     for (int i = 1; i < 20; ++i) taus.push_back(duration * i / 20.0);
     taus.push_back(duration);
     std::sort(taus.begin(), taus.end());
     taus.erase(std::unique(taus.begin(), taus.end()), taus.end());
   }
+  return taus;
+}
+
+std::vector<ArcSample> ArcPropagator::sample_arc(double t0, const Vec6& x0, double m0,
+                                                 const Burn* burn, double t1, int count) const {
+  const std::vector<double> taus = arc_sample_offsets(t1 - t0, burn, count);
+  const double duration = burn ? burn->duration : 0.0;
   std::vector<ArcSample> out;
   out.reserve(taus.size());
   out.push_back({t0, x0, m0, false});

@@ -142,6 +142,36 @@ TEST(ArcSampling, DenseOutputSamplesAreTheKeplerStates) {
   EXPECT_EQ(still.back().second, x0);
 }
 
+// ModelArcPropagator::sample_arc flies the burn and the coast after it once each through the
+// dense output; the base class flies piece by piece. Same times, flags and masses, and states
+// to the integrator's tolerance, in inertial and VNB axes.
+TEST(ArcSampling, SplitArcSamplesMatchThePieceByPieceFlight) {
+  const auto prop = moon_propagator();
+  const Vec6 x0 = lunar_state();
+  const double t0 = 2000.0, t1 = t0 + 5000.0;
+  for (const auto axes : {dynamics::ThrustAxes::Model, dynamics::ThrustAxes::Vnb}) {
+    const Burn b = main_engine(axes);
+    for (const Burn* burn : {&b, static_cast<const Burn*>(nullptr)}) {
+      const auto dense = prop->sample_arc(t0, x0, 20000.0, burn, t1, 24);
+      const auto pieces = prop->ArcPropagator::sample_arc(t0, x0, 20000.0, burn, t1, 24);
+      ASSERT_EQ(dense.size(), pieces.size());
+      ASSERT_EQ(dense.size(), burn ? 24U + 20U : 24U);
+      int thrusting = 0;
+      for (std::size_t i = 0; i < dense.size(); ++i) {
+        EXPECT_EQ(dense[i].t, pieces[i].t);
+        EXPECT_EQ(dense[i].thrusting, pieces[i].thrusting) << "sample " << i;
+        EXPECT_NEAR(dense[i].mass, pieces[i].mass, 1e-9) << "sample " << i;
+        EXPECT_LT((dense[i].x - pieces[i].x).head<3>().norm(), 1e-3) << "sample " << i;
+        EXPECT_LT((dense[i].x - pieces[i].x).tail<3>().norm(), 1e-6) << "sample " << i;
+        thrusting += dense[i].thrusting ? 1 : 0;
+      }
+      // 19 inside the burn, its end and the one equally spaced sample (217 s) inside it.
+      EXPECT_EQ(thrusting, burn ? 21 : 0);
+      if (burn) EXPECT_LT(dense.back().mass, 20000.0 - 1000.0);
+    }
+  }
+}
+
 TEST(BurnArc, RejectsABurnThatDoesNotFitAndAPropagatorWithoutBurns) {
   const auto prop = moon_propagator();
   Burn b = main_engine();

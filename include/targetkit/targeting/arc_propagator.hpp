@@ -61,13 +61,22 @@ class ArcPropagator {
   /// The default propagates segment by segment with propagate().
   [[nodiscard]] virtual std::vector<std::pair<double, Vec6>> sample(double t0, const Vec6& x0,
                                                                     double t1, int count) const;
-  /// Samples of a split arc (burn may be null: a coast arc): `count` >= 2 equally spaced
-  /// samples plus the end of the burn, with the mass and whether the engine is on.
-  [[nodiscard]] std::vector<ArcSample> sample_arc(double t0, const Vec6& x0, double m0,
-                                                  const Burn* burn, double t1, int count) const;
+  /// Samples of a split arc (burn may be null: a coast arc) at t0 + arc_sample_offsets(): `count`
+  /// >= 2 equally spaced samples plus 20 inside the burn and its end, with the mass and whether
+  /// the engine is on. The default flies piece by piece with propagate() and propagate_burn().
+  [[nodiscard]] virtual std::vector<ArcSample> sample_arc(double t0, const Vec6& x0, double m0,
+                                                          const Burn* burn, double t1,
+                                                          int count) const;
   /// Short description for result files, e.g. "ephemeris model, centre earth, sun moon".
   [[nodiscard]] virtual std::string description() const = 0;
 };
+
+/// Offsets from the arc start of ArcPropagator::sample_arc's samples, ascending: `count` >= 2
+/// equally spaced over `span` (the first 0, the last `span`), and with a burn 19 more inside it
+/// and its end (then distinct). Offsets, not absolute TDB seconds (resolved to ~1e-7 s at 7.7e8
+/// s), so that the pieces of a burn add up to its duration.
+/// @throws InputError unless count >= 2.
+[[nodiscard]] std::vector<double> arc_sample_offsets(double span, const Burn* burn, int count);
 
 /// A trajectory sample of a patch-point sequence, with the index of its arc.
 struct PatchSample {

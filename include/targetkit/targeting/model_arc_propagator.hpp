@@ -82,10 +82,89 @@ class ModelArcPropagator final : public ArcPropagator {
     out.back() = {t1, s.final.x};
     return out;
   }
+  /// The same samples from one propagation of the burn (in tau = t - t0, as propagate_burn) and
+  /// one of the coast, through the dense output. Arguments that propagate_burn rejects, and a
+  /// failed integration, go to the base class, which names them.
+  [[nodiscard]] std::vector<ArcSample> sample_arc(double t0, const Vec6& x0, double m0,
+                                                  const Burn* burn, double t1,
+                                                  int count) const override {
+    const std::vector<double> taus = arc_sample_offsets(t1 - t0, burn, count);
+    if (taus.back() == 0.0) return ArcPropagator::sample_arc(t0, x0, m0, burn, t1, count);
+    if (!burn) {
+      std::vector<double> times;
+      times.reserve(taus.size());
+      for (const double tau : taus) times.push_back(t0 + tau);
+      const auto s =
+          propagation::propagate_sampled(model_, t0, x0, times.back(), times, options_, false);
+      std::vector<ArcSample> out;
+      out.reserve(times.size());
+      for (std::size_t i = 0; i < times.size(); ++i) {
+        out.push_back({times[i], s.samples[i].x, m0, false});
+      }
+      return out;
+    }
+    const double duration = burn->duration;
+    if (!(duration > 0.0) || !std::isfinite(duration) || t0 + duration > t1 || !(m0 > 0.0) ||
+        !std::isfinite(m0)) {
+      return ArcPropagator::sample_arc(t0, x0, m0, burn, t1, count);
+    }
+    try {
+      if (burn->controls == BurnControls::ThrottleAngles) {
+        return sample_burn_arc<dynamics::FiniteThrustAngles<EpochOffsetModel<Model>>>(t0, x0, m0,
+                                                                                      *burn, taus);
+      }
+      return sample_burn_arc<dynamics::FiniteThrustVector<EpochOffsetModel<Model>>>(t0, x0, m0,
+                                                                                    *burn, taus);
+    } catch (const NumericalError&) {
+      return ArcPropagator::sample_arc(t0, x0, m0, burn, t1, count);
+    }
+  }
   [[nodiscard]] std::string description() const override { return description_; }
   [[nodiscard]] const Model& model() const { return model_; }
 
  private:
+  /// The burn's thrust model on `shifted` (time from the burn start t0): its axes' reference
+  /// time counted from t0 too.
+  template <class Thrust>
+  [[nodiscard]] static Thrust thrust_model(const EpochOffsetModel<Model>& shifted,
+                                           const Burn& burn) {
+    dynamics::ThrustAxesOptions axes = burn.axes;
+    axes.reference_time -= shifted.epoch;
+    return Thrust(shifted, burn.engine_parameters, axes);
+  }
+  /// sample_arc with a burn: the offsets up to the burn end on the thrust arc, the rest on the
+  /// coast from the burn end.
+  template <class Thrust>
+  [[nodiscard]] std::vector<ArcSample> sample_burn_arc(double t0, const Vec6& x0, double m0,
+                                                       const Burn& burn,
+                                                       const std::vector<double>& taus) const {
+    using Shifted = EpochOffsetModel<Model>;
+    const double duration = burn.duration;
+    const Shifted shifted{&model_, t0};
+    const Thrust thrust = thrust_model<Thrust>(shifted, burn);
+    typename Thrust::State y0;
+    y0 << x0, m0, burn.control();
+    std::vector<double> in_burn, after;
+    for (const double tau : taus) (tau <= duration ? in_burn : after).push_back(tau);
+    const auto sb =
+        propagation::propagate_sampled(thrust, 0.0, y0, duration, in_burn, options_, false);
+    std::vector<ArcSample> out;
+    out.reserve(taus.size());
+    for (std::size_t i = 0; i < in_burn.size(); ++i) {
+      const auto& y = sb.samples[i].x;
+      out.push_back({t0 + in_burn[i], y.template head<6>(), y[Thrust::kMass], i > 0});
+    }
+    if (after.empty()) return out;
+    const Vec6 x_end = sb.final.x.template head<6>();
+    const double m_end = sb.final.x[Thrust::kMass];
+    const auto sc = propagation::propagate_sampled(shifted, duration, x_end, after.back(), after,
+                                                   options_, false);
+    for (std::size_t i = 0; i < after.size(); ++i) {
+      out.push_back({t0 + after[i], sc.samples[i].x, m_end, false});
+    }
+    return out;
+  }
+
   /// The split arc with Thrust = FiniteThrustVector (controls u) or FiniteThrustAngles
   /// (controls γ, α, β): both carry [r v m] then the three controls at index 7.
   template <class Thrust>
@@ -106,9 +185,7 @@ class ModelArcPropagator final : public ArcPropagator {
                                    burn.engine, m0));
     }
     const Shifted shifted{&model_, t0};
-    dynamics::ThrustAxesOptions axes = burn.axes;
-    axes.reference_time -= t0;
-    const Thrust thrust(shifted, burn.engine_parameters, axes);
+    const Thrust thrust = thrust_model<Thrust>(shifted, burn);
     typename Thrust::State y0;
     y0 << x0, m0, burn.control();
     // Thrust subarc (augmented state [r v m c], eq. 1), then the coast subarc (eq. 2), both in
