@@ -75,7 +75,7 @@ Vec6 HermiteEphemerisCache::node(const Track& track, std::size_t i) const {
   return x;
 }
 
-Vec6 HermiteEphemerisCache::interpolate(const Track& track, double t) const {
+Vec3 HermiteEphemerisCache::interpolate(const Track& track, double t, Vec3* velocity) const {
   const double h = track.step;
   const double u = (t - t0_) / h;
   auto i = static_cast<std::size_t>(std::floor(u));
@@ -86,33 +86,44 @@ Vec6 HermiteEphemerisCache::interpolate(const Track& track, double t) const {
   const double s2 = s * s, s3 = s2 * s;
   const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s, h01 = -2 * s3 + 3 * s2,
                h11 = s3 - s2;
-  const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
-               d11 = 3 * s2 - 2 * s;
-  Vec6 out;
-  out.head<3>() =
-      h00 * a.head<3>() + h10 * h * a.tail<3>() + h01 * b.head<3>() + h11 * h * b.tail<3>();
-  out.tail<3>() =
-      (d00 * a.head<3>() + d01 * b.head<3>()) / h + d10 * a.tail<3>() + d11 * b.tail<3>();
-  return out;
+  if (velocity) {
+    const double d00 = 6 * s2 - 6 * s, d10 = 3 * s2 - 4 * s + 1, d01 = -6 * s2 + 6 * s,
+                 d11 = 3 * s2 - 2 * s;
+    *velocity = (d00 * a.head<3>() + d01 * b.head<3>()) / h + d10 * a.tail<3>() + d11 * b.tail<3>();
+  }
+  return h00 * a.head<3>() + h10 * h * a.tail<3>() + h01 * b.head<3>() + h11 * h * b.tail<3>();
 }
 
-Vec6 HermiteEphemerisCache::wrt_earth(Body body, double t) const {
+Vec3 HermiteEphemerisCache::wrt_earth(Body body, double t, Vec3* velocity) const {
   switch (body) {
     case Body::Earth:
-      return Vec6::Zero();
+      break;
     case Body::Moon:
-      return interpolate(moon_, t);
+      return interpolate(moon_, t, velocity);
     case Body::Sun:
-      return interpolate(sun_, t);
+      return interpolate(sun_, t, velocity);
   }
-  return Vec6::Zero();
+  if (velocity) velocity->setZero();
+  return Vec3::Zero();
 }
 
 Vec6 HermiteEphemerisCache::state(Body target, Body center, const Epoch& epoch) const {
   const double t = epoch.tdb_seconds();
   if (!(t >= t0_ && t <= t1_)) return source_->state(target, center, epoch);
   if (target == center) return Vec6::Zero();
-  return wrt_earth(target, t) - wrt_earth(center, t);
+  Vec3 vt, vc;
+  const Vec3 rt = wrt_earth(target, t, &vt);
+  const Vec3 rc = wrt_earth(center, t, &vc);
+  Vec6 out;
+  out << rt - rc, vt - vc;
+  return out;
+}
+
+Vec3 HermiteEphemerisCache::position(Body target, Body center, const Epoch& epoch) const {
+  const double t = epoch.tdb_seconds();
+  if (!(t >= t0_ && t <= t1_)) return source_->position(target, center, epoch);
+  if (target == center) return Vec3::Zero();
+  return wrt_earth(target, t, nullptr) - wrt_earth(center, t, nullptr);
 }
 
 void HermiteEphemerisCache::fill_all() const {

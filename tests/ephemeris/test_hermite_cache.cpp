@@ -191,6 +191,24 @@ TEST(HermiteEphemerisCache, OutsideTheSpanDefersToTheSource) {
   EXPECT_EQ(cache.evaluated_nodes(), 0u);
 }
 
+// position() is the position of state(), bit for bit, for every pair of bodies, inside the span
+// and outside it (the source's).
+TEST(HermiteEphemerisCache, PositionIsTheStatesPosition) {
+  auto eph = std::make_shared<AnalyticEphemeris>();
+  const HermiteEphemerisCache cache(eph, kT0, kT0 + 3.0 * 86400.0);
+  const Body bodies[] = {Body::Earth, Body::Moon, Body::Sun};
+  for (double t = kT0 - 500.0; t < kT0 + 3.1 * 86400.0; t += 4321.0) {
+    const Epoch e = Epoch::from_tdb_seconds(t);
+    for (const Body target : bodies) {
+      for (const Body center : bodies) {
+        const Vec3 r = cache.position(target, center, e);
+        EXPECT_EQ(r, Vec3(cache.state(target, center, e).head<3>())) << t - kT0;
+        if (target != center) EXPECT_GT(r.norm(), 1e8);
+      }
+    }
+  }
+}
+
 TEST(HermiteEphemerisCache, RejectsBadSpans) {
   auto eph = std::make_shared<AnalyticEphemeris>();
   EXPECT_THROW(HermiteEphemerisCache(nullptr, 0.0, 1.0), InputError);

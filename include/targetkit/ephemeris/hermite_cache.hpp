@@ -51,6 +51,9 @@ class HermiteEphemerisCache final : public Ephemeris {
   /// from the source outside it. No allocation. Thread-safe.
   /// @throws InputError (from the source) when the epoch is not finite.
   [[nodiscard]] Vec6 state(Body target, Body center, const Epoch& epoch) const override;
+  /// The position of state() (the same interpolant, bit for bit) without its velocity: what
+  /// the dynamics models ask for at every right-hand side.
+  [[nodiscard]] Vec3 position(Body target, Body center, const Epoch& epoch) const override;
   [[nodiscard]] const char* name() const override { return name_.c_str(); }
 
   /// Evaluates every node now (what the cache did eagerly before lazy evaluation). Optional:
@@ -73,8 +76,10 @@ class HermiteEphemerisCache final : public Ephemeris {
   void init_track(Track& track, Body body, double step, bool fd_velocity);
   [[nodiscard]] Vec6 evaluate_node(const Track& track, std::size_t i) const;
   [[nodiscard]] Vec6 node(const Track& track, std::size_t i) const;
-  [[nodiscard]] Vec6 interpolate(const Track& track, double t) const;
-  [[nodiscard]] Vec6 wrt_earth(Body body, double t) const;
+  /// The Hermite interpolant on the interval holding t: its position, and its velocity when
+  /// `velocity` is not null.
+  [[nodiscard]] Vec3 interpolate(const Track& track, double t, Vec3* velocity) const;
+  [[nodiscard]] Vec3 wrt_earth(Body body, double t, Vec3* velocity) const;
 
   std::shared_ptr<const Ephemeris> source_;
   double t0_, t1_;
