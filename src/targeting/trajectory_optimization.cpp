@@ -263,7 +263,11 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     for (int i = 0; i < m_; ++i) {
       for (int j = 0; j < n_; ++j) structure_.emplace_back(i, j);
     }
-    anchors_.push_back({x0_, x0(dep_), reduction(scaled_jacobian(sys0.df)), start});
+    Evaluation first;
+    first.points = start;
+    first.design = x0;
+    first.v_plus_sensitivity = v_plus_sensitivity(sys0);
+    anchors_.push_back({x0_, x0(dep_), reduction(scaled_jacobian(sys0.df)), std::move(first)});
   }
   warm_ = std::move(start);
 }
@@ -335,6 +339,15 @@ const TargeterNlp::Evaluation& TargeterNlp::evaluate(const VecX& x) const {
 
 MatX TargeterNlp::scaled_jacobian(const MatX& df) const {
   return row_tol_.cwiseInverse().asDiagonal() * df.leftCols(nd_) * scale_.asDiagonal();
+}
+
+MatX TargeterNlp::v_plus_sensitivity(const Level2System& sys) const {
+  const int n = sys.layout.point_count();
+  MatX out(3 * n, nd_);
+  for (int k = 0; k < n; ++k) {
+    out.middleRows(3 * k, 3) = sys.v.block(sys.layout.v_plus(k), 0, 3, nd_) * scale_.asDiagonal();
+  }
+  return out;
 }
 
 MatX TargeterNlp::reduction(const MatX& jacobian) const {
@@ -466,9 +479,8 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
   std::string why;
   for (const VecX& s0 : starts) {
     // Level I from the anchor's own converged points (its burn solutions): the branch it was on.
-    warm_ = near.points;
     xd = s0;
-    norm = newton_condensation(x, xd, f);
+    norm = newton_condensation(x, xd, f, near.start);
     if (norm <= goal) break;
     why = f.ok ? "" : f.message;
   }
@@ -489,25 +501,32 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
     e.message = "non-finite reduced derivatives (singular continuity block)";
     return;
   }
+  Evaluation start;
+  start.points = f.points;
+  start.design = f.design;
+  start.v_plus_sensitivity = f.v_plus_sensitivity;
+  e.design = std::move(f.design);
+  e.v_plus_sensitivity = std::move(f.v_plus_sensitivity);
   e.points = std::move(f.points);
   e.ends = std::move(f.ends);
   e.ok = true;
   if (anchors_.size() >= kRecentEvaluations) anchors_.erase(anchors_.begin());
-  anchors_.push_back({x, xd, s, e.points});
+  anchors_.push_back({x, xd, s, std::move(start)});
 }
 
-double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f) const {
+double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f,
+                                        const Evaluation& from) const {
   const double goal = options_.condensation_tolerance;
   VecX xf(nd_);
   xf(indep_) = x;
-  auto at = [&](const VecX& d, Evaluation& out) {
+  auto at = [&](const VecX& d, Evaluation& out, const Evaluation& start) {
     xf(dep_) = d;
     out = Evaluation{};
-    fill_design(xf, out);
+    fill_design(xf, out, &start);
     return out.ok ? out.g(cont_rows_).lpNorm<Eigen::Infinity>()
                   : std::numeric_limits<double>::infinity();
   };
-  double norm = at(xd, f);
+  double norm = at(xd, f, from);
   if (!f.ok) return norm;
   for (int steps = 0; steps < kCondensationIterations && !(norm <= goal); ++steps) {
     VecX step = -f.jacobian(cont_rows_, dep_).partialPivLu().solve(VecX(f.g(cont_rows_)));
@@ -515,7 +534,7 @@ double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f) 
     bool decreased = false;
     for (int h = 0; h <= kCondensationHalvings && !decreased; ++h, step *= 0.5) {
       Evaluation trial;
-      const double trial_norm = at(xd + step, trial);
+      const double trial_norm = at(xd + step, trial, f);
       if (trial_norm < norm) {
         xd += step;
         norm = trial_norm;
@@ -528,12 +547,12 @@ double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f) 
   return norm;
 }
 
-void TargeterNlp::fill_design(const VecX& x, Evaluation& e) const {
+void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* from) const {
   if (x.size() != nd_ || !x.allFinite()) {
     e.message = fmt::format("{} finite variables expected", nd_);
     return;
   }
-  std::vector<PatchPoint> pts = warm_;
+  std::vector<PatchPoint> pts = from ? from->points : warm_;
   for (int i = 0; i < layout_.point_count(); ++i) {
     auto& p = pts[static_cast<std::size_t>(i)];
     for (int c = 0; c < 3; ++c) {
@@ -545,6 +564,19 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e) const {
     if (i > 0 && !(p.t > pts[static_cast<std::size_t>(i - 1)].t)) {
       e.message = fmt::format("epochs out of order at patch point {}", p.name);
       return;
+    }
+  }
+  if (from && from->design.size() == nd_ &&
+      from->v_plus_sensitivity.rows() == 3 * layout_.point_count()) {
+    // Level I from the first-order prediction v⁺ + (dv⁺/dX)(X - X_from) of the coast and
+    // impulse arcs: their Newton then starts a second-order error away (burn arcs keep their
+    // solution).
+    const VecX delta = x - from->design;
+    for (int k = 0; k < layout_.point_count(); ++k) {
+      auto& p = pts[static_cast<std::size_t>(k)];
+      if (p.burn) continue;
+      p.v_plus = from->points[static_cast<std::size_t>(k)].v_plus +
+                 from->v_plus_sensitivity.middleRows(3 * k, 3) * delta;
     }
   }
   ++evaluations_;
@@ -601,6 +633,10 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e) const {
   e.ok = true;
   e.ends = l1.ends;
   e.points = pts;
+  if (!dep_.empty()) {
+    e.design = x;
+    e.v_plus_sensitivity = v_plus_sensitivity(sys);
+  }
   warm_ = std::move(pts);
 }
 

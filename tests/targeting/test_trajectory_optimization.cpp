@@ -211,6 +211,42 @@ TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
   }
 }
 
+// The impulsive optimum's condensed problem (coast epochs held, Level I at 1 mm, curvature units
+// or not) and the whole design's (no condensation, no curvature units), on the tight targeter.
+struct CondensedAndWhole {
+  explicit CondensedAndWhole(bool curvature)
+      : tight(tight_problem()),
+        opts(options(curvature)),
+        whole(whole_of(opts)),
+        targeter(tight_optimization_targeter(tight, impulsive_chain().stages.back(), opts)),
+        nlp(*targeter, impulsive_chain().stages.back().solved.points, opts),
+        full(*targeter, impulsive_chain().stages.back().solved.points, whole) {}
+  static TrajectoryOptimizationOptions options(bool curvature) {
+    TrajectoryOptimizationOptions o;
+    o.fix_coast_epochs = true;
+    o.condense_coast_points = true;
+    o.curvature_scaling = curvature;
+    o.level1_position_tolerance = 1e-3;
+    return o;
+  }
+  static TrajectoryOptimizationOptions whole_of(TrajectoryOptimizationOptions o) {
+    o.condense_coast_points = false;
+    o.curvature_scaling = false;
+    return o;
+  }
+  struct View {
+    const TrajectoryOptimizationOptions& opts;
+    const TrajectoryOptimizationOptions& whole;
+    const TargeterNlp& nlp;
+    const TargeterNlp& full;
+  };
+  [[nodiscard]] View view() const { return {opts, whole, nlp, full}; }
+  TeiProblem tight;
+  TrajectoryOptimizationOptions opts, whole;
+  std::shared_ptr<TwoLevelTargeter> targeter;
+  TargeterNlp nlp, full;
+};
+
 // Condensed coast points (condense_coast_points) with curvature scaling, the shipped impulsive
 // configuration: the coast positions, the first maneuver point (on the fixed initial orbit) and
 // the entry point are eliminated by their rows, so that only the maneuver points' free columns
@@ -219,21 +255,9 @@ TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
 // the eliminated rows (to 1e-2 of their tolerances: the checker's tolerances allow for that
 // noise, far below a wrong S, which is off by the whole coupling).
 TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
-  const auto& c = impulsive_chain();
-  ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
-  const TeiProblem tight = tight_problem();
-  TrajectoryOptimizationOptions opts;
-  opts.fix_coast_epochs = true;
-  opts.condense_coast_points = true;
-  opts.curvature_scaling = true;
-  opts.level1_position_tolerance = 1e-3;
-  const auto targeter = tight_optimization_targeter(tight, c.stages.back(), opts);
-  const auto& pts = c.stages.back().solved.points;
-  const TargeterNlp nlp(*targeter, pts, opts);
-  TrajectoryOptimizationOptions whole = opts;
-  whole.condense_coast_points = false;
-  whole.curvature_scaling = false;
-  const TargeterNlp full(*targeter, pts, whole);
+  ASSERT_EQ(impulsive_chain().stages.back().solved.result.status, SolveStatus::Converged);
+  const CondensedAndWhole pair(true);
+  const auto& [opts, whole, nlp, full] = pair.view();
   // TEI-1's epoch (its position lies on the fixed initial orbit), TEI-2's and TEI-3's
   // positions and epochs remain.
   EXPECT_EQ(nlp.variables(), 9);
@@ -285,6 +309,40 @@ TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
   const auto rep = targetkit::test_support::check_jacobian_scaled(
       fg, nlp.start(), analytic, VecX::Ones(nlp.variables()), row_scale, o);
   EXPECT_TRUE(rep.ok) << rep.text;
+}
+
+// The first-order Level I start of the condensed evaluations: dv⁺_k/dX of every point
+// (Evaluation::v_plus_sensitivity, the targeter's V rows in solver units) against central
+// differences of the converged v⁺ of the whole design's evaluations (100 m and 1 s steps).
+TEST(TrajectoryOptimization, VelocitySensitivitiesMatchFiniteDifferences) {
+  ASSERT_EQ(impulsive_chain().stages.back().solved.result.status, SolveStatus::Converged);
+  const CondensedAndWhole pair(false);
+  const auto& [opts, whole, nlp, full] = pair.view();
+  const auto& pts = impulsive_chain().stages.back().solved.points;
+  const auto e = nlp.evaluate(nlp.start());  // NOLINT(performance-unnecessary-copy-initialization)
+  ASSERT_TRUE(e.ok) << e.message;
+  const auto n = static_cast<Eigen::Index>(pts.size());
+  ASSERT_EQ(e.design.size(), full.variables());
+  ASSERT_EQ(e.v_plus_sensitivity.rows(), 3 * n);
+  ASSERT_EQ(e.v_plus_sensitivity.cols(), full.variables());
+  auto v_plus = [&](const VecX& x) {
+    const auto& ev = full.evaluate(x);
+    if (!ev.ok) throw NumericalError(ev.message);
+    VecX out(3 * n);
+    for (Eigen::Index k = 0; k < n; ++k) {
+      out.segment<3>(3 * k) = ev.points[static_cast<std::size_t>(k)].v_plus;
+    }
+    return out;
+  };
+  EXPECT_LT((v_plus(e.design) - v_plus(full.start())).lpNorm<Eigen::Infinity>(), 1.0);
+  targetkit::test_support::DerivativeCheckOptions o;
+  o.steps = check_steps(full, whole);
+  o.rel_tol = 1e-4;
+  o.abs_tol = 1e-7;
+  const auto rep =
+      targetkit::test_support::check_jacobian(v_plus, e.design, e.v_plus_sensitivity, o);
+  EXPECT_TRUE(rep.ok) << rep.text;
+  EXPECT_GT(e.v_plus_sensitivity.lpNorm<Eigen::Infinity>(), 1e-3);
 }
 
 // Inertial burns (the paper's model) and TEI-1 / TEI-3 held in VNB axes, whose direction

@@ -161,6 +161,10 @@ class TargeterNlp {
     MatX jacobian;  ///< dg/dx (dense; jacobian_structure() lists the nonzeros)
     std::vector<PatchPoint> points;
     std::vector<ArcEnd> ends;
+    /// With condensation: the design columns evaluated (solver units) and dv⁺_k/d(design) of
+    /// every point k (rows 3k..3k+2, from V), from which Level I's next start is predicted.
+    VecX design;
+    MatX v_plus_sensitivity;
   };
   /// Evaluates (Level I, Level II system, objective) at x, or returns the cached evaluation.
   const Evaluation& evaluate(const VecX& x) const;
@@ -196,11 +200,11 @@ class TargeterNlp {
   /// condensation: all columns independent, all rows kept).
   std::vector<int> indep_, dep_, kept_rows_, cont_rows_;
   /// A successful condensed evaluation: x_I, its x_D, S = dx_D/dx_I and its Level-I-converged
-  /// points (Newton and Level I start from the nearest one).
+  /// points, design and velocity sensitivities (Newton and Level I start from the nearest one).
   struct Anchor {
     VecX xi, xd;
     MatX s;
-    std::vector<PatchPoint> points;
+    Evaluation start;  ///< points, design and v_plus_sensitivity only
   };
   static constexpr std::size_t kRecentEvaluations = 4;
   mutable std::vector<Anchor> anchors_;
@@ -220,11 +224,17 @@ class TargeterNlp {
   [[nodiscard]] MatX scaled_jacobian(const MatX& df) const;
   /// S = dx_D/dx_I = -J_ED^-1 J_EI from a scaled design Jacobian (condensation).
   [[nodiscard]] MatX reduction(const MatX& jacobian) const;
-  /// One evaluation at all design columns (no condensation).
-  void fill_design(const VecX& x, Evaluation& e) const;
-  /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I; f: the evaluation
-  /// at the final x_D. @return the largest eliminated residual (infinity if f failed).
-  double newton_condensation(const VecX& x, VecX& xd, Evaluation& f) const;
+  /// dv⁺_k/d(design) of every point k in solver units (rows 3k..3k+2 of Evaluation's
+  /// v_plus_sensitivity) from a Level II system.
+  [[nodiscard]] MatX v_plus_sensitivity(const Level2System& sys) const;
+  /// One evaluation at all design columns (no condensation). With `from` (an evaluation with
+  /// design and v_plus_sensitivity), Level I starts from its points with every coast or impulse
+  /// point's v⁺ moved to first order to x; else from the last evaluation's points.
+  void fill_design(const VecX& x, Evaluation& e, const Evaluation* from = nullptr) const;
+  /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I, Level I started
+  /// from `from`, then from the current iterate; f: the evaluation at the final x_D.
+  /// @return the largest eliminated residual (infinity if f failed).
+  double newton_condensation(const VecX& x, VecX& xd, Evaluation& f, const Evaluation& from) const;
   void choose_condensation(const std::vector<PatchPoint>& start, const Level2System& sys0,
                            const std::vector<int>& sense);
 };
