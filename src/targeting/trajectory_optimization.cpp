@@ -266,7 +266,7 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
     Evaluation first;
     first.points = start;
     first.design = x0;
-    first.v_plus_sensitivity = v_plus_sensitivity(sys0);
+    first.level1_sensitivity = level1_sensitivity(sys0);
     anchors_.push_back({x0_, x0(dep_), reduction(scaled_jacobian(sys0.df)), std::move(first)});
   }
   warm_ = std::move(start);
@@ -341,13 +341,18 @@ MatX TargeterNlp::scaled_jacobian(const MatX& df) const {
   return row_tol_.cwiseInverse().asDiagonal() * df.leftCols(nd_) * scale_.asDiagonal();
 }
 
-MatX TargeterNlp::v_plus_sensitivity(const Level2System& sys) const {
-  const int n = sys.layout.point_count();
-  MatX out(3 * n, nd_);
+MatX TargeterNlp::level1_sensitivity(const Level2System& sys) const {
+  const auto& lay = sys.layout;
+  const int n = lay.point_count();
+  MatX out = MatX::Zero(kLevel1Rows * n, nd_);
   for (int k = 0; k < n; ++k) {
-    out.middleRows(3 * k, 3) = sys.v.block(sys.layout.v_plus(k), 0, 3, nd_) * scale_.asDiagonal();
+    out.middleRows(kLevel1Rows * k, 3) = sys.v.block(lay.v_plus(k), 0, 3, nd_);
+    if (lay.has_burn(k)) {
+      out.middleRows(kLevel1Rows * k + 3, 3) = sys.v.block(lay.burn_direction(k), 0, 3, nd_);
+      out.row(kLevel1Rows * k + 6) = sys.v.block(lay.burn_duration(k), 0, 1, nd_);
+    }
   }
-  return out;
+  return out * scale_.asDiagonal();
 }
 
 MatX TargeterNlp::reduction(const MatX& jacobian) const {
@@ -504,9 +509,9 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
   Evaluation start;
   start.points = f.points;
   start.design = f.design;
-  start.v_plus_sensitivity = f.v_plus_sensitivity;
+  start.level1_sensitivity = f.level1_sensitivity;
   e.design = std::move(f.design);
-  e.v_plus_sensitivity = std::move(f.v_plus_sensitivity);
+  e.level1_sensitivity = std::move(f.level1_sensitivity);
   e.points = std::move(f.points);
   e.ends = std::move(f.ends);
   e.ok = true;
@@ -567,16 +572,29 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* fr
     }
   }
   if (from && from->design.size() == nd_ &&
-      from->v_plus_sensitivity.rows() == 3 * layout_.point_count()) {
-    // Level I from the first-order prediction v⁺ + (dv⁺/dX)(X - X_from) of the coast and
-    // impulse arcs: their Newton then starts a second-order error away (burn arcs keep their
-    // solution).
-    const VecX delta = x - from->design;
+      from->level1_sensitivity.rows() == kLevel1Rows * layout_.point_count()) {
+    // Level I from the first-order prediction of its solution, e.g. v⁺ + (dv⁺/dX)(X - X_from):
+    // its Newton then starts a second-order error away. A predicted burn that does not fit its
+    // arc keeps the solution of `from`.
+    const VecX d = from->level1_sensitivity * (x - from->design);
     for (int k = 0; k < layout_.point_count(); ++k) {
       auto& p = pts[static_cast<std::size_t>(k)];
-      if (p.burn) continue;
-      p.v_plus = from->points[static_cast<std::size_t>(k)].v_plus +
-                 from->v_plus_sensitivity.middleRows(3 * k, 3) * delta;
+      const auto& q = from->points[static_cast<std::size_t>(k)];
+      const Eigen::Index row = static_cast<Eigen::Index>(kLevel1Rows) * k;
+      if (!p.burn) {
+        p.v_plus = q.v_plus + d.segment<3>(row);
+        continue;
+      }
+      if (!q.burn) continue;
+      Burn b = *q.burn;
+      b.control() += d.segment<3>(row + 3);
+      if (!b.whole_arc) b.duration += d[row + 6];
+      const double available =
+          k + 1 < layout_.point_count() ? pts[static_cast<std::size_t>(k) + 1].t - p.t : 0.0;
+      if (b.duration > 0.0 && b.duration < available && b.control().allFinite()) {
+        p.burn = b;
+        if (b.velocity_design) p.v_plus = q.v_plus + d.segment<3>(row);
+      }
     }
   }
   ++evaluations_;
@@ -635,7 +653,7 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* fr
   e.points = pts;
   if (!dep_.empty()) {
     e.design = x;
-    e.v_plus_sensitivity = v_plus_sensitivity(sys);
+    e.level1_sensitivity = level1_sensitivity(sys);
   }
   warm_ = std::move(pts);
 }

@@ -209,6 +209,41 @@ TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
       EXPECT_GT(e.jacobian.row(i).norm(), 0.0) << name;
     }
   }
+  // The condensed evaluations' first-order Level I start on the burns (Evaluation::
+  // level1_sensitivity, rows 7k+3..7k+6: controls and duration) against central differences of
+  // the burns that Level I converges to on the whole design.
+  TrajectoryOptimizationOptions condensed = opts;
+  condensed.condense_coast_points = true;
+  const TargeterNlp reduced(*targeter, finite.solved.points, condensed);
+  const auto r =
+      reduced.evaluate(reduced.start());  // NOLINT(performance-unnecessary-copy-initialization)
+  ASSERT_TRUE(r.ok) << r.message;
+  ASSERT_EQ(r.design.size(), nlp.variables());
+  std::vector<Eigen::Index> burns;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    if (p[k].burn) burns.push_back(static_cast<Eigen::Index>(k));
+  }
+  ASSERT_EQ(burns.size(), 3U);
+  MatX analytic(4 * std::ssize(burns), nlp.variables());
+  for (std::size_t b = 0; b < burns.size(); ++b) {
+    analytic.middleRows(4 * static_cast<Eigen::Index>(b), 4) =
+        r.level1_sensitivity.middleRows(7 * burns[b] + 3, 4);
+  }
+  auto burn_solution = [&](const VecX& x) {
+    const auto& ev = nlp.evaluate(x);
+    if (!ev.ok) throw NumericalError(ev.message);
+    VecX out(analytic.rows());
+    for (std::size_t b = 0; b < burns.size(); ++b) {
+      const Burn& burn = *ev.points[static_cast<std::size_t>(burns[b])].burn;
+      out.segment<4>(4 * static_cast<Eigen::Index>(b)) << burn.control(), burn.duration;
+    }
+    return out;
+  };
+  targetkit::test_support::DerivativeCheckOptions ob = o;
+  ob.abs_tol = 1e-8;
+  const auto rb = targetkit::test_support::check_jacobian(burn_solution, r.design, analytic, ob);
+  EXPECT_TRUE(rb.ok) << rb.text;
+  EXPECT_GT(analytic.lpNorm<Eigen::Infinity>(), 1e-6);
 }
 
 // The impulsive optimum's condensed problem (coast epochs held, Level I at 1 mm, curvature units
@@ -312,7 +347,7 @@ TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
 }
 
 // The first-order Level I start of the condensed evaluations: dv⁺_k/dX of every point
-// (Evaluation::v_plus_sensitivity, the targeter's V rows in solver units) against central
+// (Evaluation::level1_sensitivity, the targeter's V rows in solver units) against central
 // differences of the converged v⁺ of the whole design's evaluations (100 m and 1 s steps).
 TEST(TrajectoryOptimization, VelocitySensitivitiesMatchFiniteDifferences) {
   ASSERT_EQ(impulsive_chain().stages.back().solved.result.status, SolveStatus::Converged);
@@ -323,8 +358,11 @@ TEST(TrajectoryOptimization, VelocitySensitivitiesMatchFiniteDifferences) {
   ASSERT_TRUE(e.ok) << e.message;
   const auto n = static_cast<Eigen::Index>(pts.size());
   ASSERT_EQ(e.design.size(), full.variables());
-  ASSERT_EQ(e.v_plus_sensitivity.rows(), 3 * n);
-  ASSERT_EQ(e.v_plus_sensitivity.cols(), full.variables());
+  ASSERT_EQ(e.level1_sensitivity.rows(), 7 * n);
+  ASSERT_EQ(e.level1_sensitivity.cols(), full.variables());
+  MatX dv(3 * n, full.variables());
+  for (Eigen::Index k = 0; k < n; ++k)
+    dv.middleRows(3 * k, 3) = e.level1_sensitivity.middleRows(7 * k, 3);
   auto v_plus = [&](const VecX& x) {
     const auto& ev = full.evaluate(x);
     if (!ev.ok) throw NumericalError(ev.message);
@@ -339,10 +377,9 @@ TEST(TrajectoryOptimization, VelocitySensitivitiesMatchFiniteDifferences) {
   o.steps = check_steps(full, whole);
   o.rel_tol = 1e-4;
   o.abs_tol = 1e-7;
-  const auto rep =
-      targetkit::test_support::check_jacobian(v_plus, e.design, e.v_plus_sensitivity, o);
+  const auto rep = targetkit::test_support::check_jacobian(v_plus, e.design, dv, o);
   EXPECT_TRUE(rep.ok) << rep.text;
-  EXPECT_GT(e.v_plus_sensitivity.lpNorm<Eigen::Infinity>(), 1e-3);
+  EXPECT_GT(dv.lpNorm<Eigen::Infinity>(), 1e-3);
 }
 
 // Inertial burns (the paper's model) and TEI-1 / TEI-3 held in VNB axes, whose direction

@@ -161,10 +161,12 @@ class TargeterNlp {
     MatX jacobian;  ///< dg/dx (dense; jacobian_structure() lists the nonzeros)
     std::vector<PatchPoint> points;
     std::vector<ArcEnd> ends;
-    /// With condensation: the design columns evaluated (solver units) and dv⁺_k/d(design) of
-    /// every point k (rows 3k..3k+2, from V), from which Level I's next start is predicted.
+    /// With condensation: the design columns evaluated (solver units) and the derivatives of
+    /// Level I's solution with respect to them (from V), from which Level I's next start is
+    /// predicted: rows 7k..7k+2 dv⁺_k/dX, 7k+3..7k+5 the burn controls', 7k+6 the burn
+    /// duration's (zero at a point without a burn).
     VecX design;
-    MatX v_plus_sensitivity;
+    MatX level1_sensitivity;
   };
   /// Evaluates (Level I, Level II system, objective) at x, or returns the cached evaluation.
   const Evaluation& evaluate(const VecX& x) const;
@@ -204,7 +206,7 @@ class TargeterNlp {
   struct Anchor {
     VecX xi, xd;
     MatX s;
-    Evaluation start;  ///< points, design and v_plus_sensitivity only
+    Evaluation start;  ///< points, design and level1_sensitivity only
   };
   static constexpr std::size_t kRecentEvaluations = 4;
   mutable std::vector<Anchor> anchors_;
@@ -224,12 +226,13 @@ class TargeterNlp {
   [[nodiscard]] MatX scaled_jacobian(const MatX& df) const;
   /// S = dx_D/dx_I = -J_ED^-1 J_EI from a scaled design Jacobian (condensation).
   [[nodiscard]] MatX reduction(const MatX& jacobian) const;
-  /// dv⁺_k/d(design) of every point k in solver units (rows 3k..3k+2 of Evaluation's
-  /// v_plus_sensitivity) from a Level II system.
-  [[nodiscard]] MatX v_plus_sensitivity(const Level2System& sys) const;
+  /// Rows of Evaluation::level1_sensitivity per point.
+  static constexpr int kLevel1Rows = 7;
+  /// Evaluation::level1_sensitivity (solver units) from a Level II system.
+  [[nodiscard]] MatX level1_sensitivity(const Level2System& sys) const;
   /// One evaluation at all design columns (no condensation). With `from` (an evaluation with
-  /// design and v_plus_sensitivity), Level I starts from its points with every coast or impulse
-  /// point's v⁺ moved to first order to x; else from the last evaluation's points.
+  /// design and level1_sensitivity), Level I starts from its points with their v⁺ and burns
+  /// moved to first order to x; else from the last evaluation's points.
   void fill_design(const VecX& x, Evaluation& e, const Evaluation* from = nullptr) const;
   /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I, Level I started
   /// from `from`, then from the current iterate; f: the evaluation at the final x_D.
