@@ -893,6 +893,11 @@ TEST(TeiRetarget, BeforeTheLastImpulseClosesTheReflight) {
   ASSERT_EQ(flown.size(), pts.size());
   for (std::size_t i = 0; i + 1 < tei3; ++i) EXPECT_EQ(flown[i].r, pts[i].r);
   EXPECT_GT((delta_v(flown[tei3]) - delta_v(pts[tei3])).norm(), 1e-4);
+  // The mass at the cut is the plan's (TEI-1 and TEI-2 spent), not the initial mass that a
+  // flight without burns carries.
+  EXPECT_EQ(flown[tei3 - 1].mass, pts[tei3 - 1].mass);
+  EXPECT_LT(pts[tei3 - 1].mass, pts.front().mass - 1000.0);
+  EXPECT_NEAR(flown.back().mass, pts.back().mass, 10.0);
   const TeiReflight f = reflight_tei(c.pb, *tr.stage, c.pb.source_ephemeris);
   expect_reflight_closed(off, f, tr.record);
 }

@@ -112,7 +112,9 @@ TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const Te
   rt.cut_velocity_gap_mps = (flight.states.back().tail<3>() - first.v_plus).norm();
   first.r = flight.states.back().head<3>();
   first.v_plus = first.v_minus = flight.states.back().tail<3>();
-  first.mass = flight.masses.back();
+  // A flight carries the mass through burns only; an impulsive plan's masses are its
+  // rocket-equation bookkeeping, which the points before the cut keep.
+  first.mass = first.burn ? flight.masses.back() : pts[c].mass;
   first.free_position = {false, false, false};
   first.free_epoch = false;
   // The limits less what the flight to the cut used.
