@@ -209,6 +209,8 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   // The last iterate is re-flown and certified too (what it lacks is then visible), but only a
   // converged optimization has its status changed by the re-flight.
   const bool converged = out.optimization.status == SolveStatus::Converged;
+  // The certificates are the optimum's (the primer below); the re-targeted plan is flown.
+  const std::vector<PatchPoint> optimum = st.flown_points();
   if (converged) {
     TeiTailRetarget tr = retarget_after_last_maneuver(problem, st, options);
     out.retarget = tr.record;
@@ -258,7 +260,7 @@ TeiOptimization optimize_tei(const TeiProblem& problem, const TeiStage& feasible
   for (const auto& p : st.solved.points) impulsive = impulsive && !p.burn;
   if (impulsive) {
     try {
-      out.primer = impulsive_primer(*problem.propagator, st.flown_points(), primer_samples_per_arc);
+      out.primer = impulsive_primer(*problem.propagator, optimum, primer_samples_per_arc);
     } catch (const Error&) {
       if (converged) throw;  // a converged impulsive plan always has its primer
     }
