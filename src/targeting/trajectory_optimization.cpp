@@ -591,7 +591,8 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* fr
       if (!b.whole_arc) b.duration += d[row + 6];
       const double available =
           k + 1 < layout_.point_count() ? pts[static_cast<std::size_t>(k) + 1].t - p.t : 0.0;
-      if (b.duration > 0.0 && b.duration < available && b.control().allFinite()) {
+      const bool fits = b.whole_arc ? b.duration <= available : b.duration < available;
+      if (b.duration > 0.0 && fits && b.control().allFinite()) {
         p.burn = b;
         if (b.velocity_design) p.v_plus = q.v_plus + d.segment<3>(row);
       }
