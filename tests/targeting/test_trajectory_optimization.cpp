@@ -215,8 +215,7 @@ TEST_P(FiniteBurnGradients, MatchFiniteDifferences) {
   TrajectoryOptimizationOptions condensed = opts;
   condensed.condense_coast_points = true;
   const TargeterNlp reduced(*targeter, finite.solved.points, condensed);
-  const auto r =
-      reduced.evaluate(reduced.start());  // NOLINT(performance-unnecessary-copy-initialization)
+  const auto& r = reduced.evaluate(reduced.start());  // nothing evaluates `reduced` again
   ASSERT_TRUE(r.ok) << r.message;
   ASSERT_EQ(r.design.size(), nlp.variables());
   std::vector<Eigen::Index> burns;
@@ -269,13 +268,6 @@ struct CondensedAndWhole {
     o.curvature_scaling = false;
     return o;
   }
-  struct View {
-    const TrajectoryOptimizationOptions& opts;
-    const TrajectoryOptimizationOptions& whole;
-    const TargeterNlp& nlp;
-    const TargeterNlp& full;
-  };
-  [[nodiscard]] View view() const { return {opts, whole, nlp, full}; }
   TeiProblem tight;
   TrajectoryOptimizationOptions opts, whole;
   std::shared_ptr<TwoLevelTargeter> targeter;
@@ -292,7 +284,9 @@ struct CondensedAndWhole {
 TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
   ASSERT_EQ(impulsive_chain().stages.back().solved.result.status, SolveStatus::Converged);
   const CondensedAndWhole pair(true);
-  const auto& [opts, whole, nlp, full] = pair.view();
+  const auto& opts = pair.opts;
+  const TargeterNlp& nlp = pair.nlp;
+  const TargeterNlp& full = pair.full;
   // TEI-1's epoch (its position lies on the fixed initial orbit), TEI-2's and TEI-3's
   // positions and epochs remain.
   EXPECT_EQ(nlp.variables(), 9);
@@ -352,7 +346,9 @@ TEST(TrajectoryOptimization, CondensedGradientsMatchFiniteDifferences) {
 TEST(TrajectoryOptimization, VelocitySensitivitiesMatchFiniteDifferences) {
   ASSERT_EQ(impulsive_chain().stages.back().solved.result.status, SolveStatus::Converged);
   const CondensedAndWhole pair(false);
-  const auto& [opts, whole, nlp, full] = pair.view();
+  const auto& whole = pair.whole;
+  const TargeterNlp& nlp = pair.nlp;
+  const TargeterNlp& full = pair.full;
   const auto& pts = impulsive_chain().stages.back().solved.points;
   const auto e = nlp.evaluate(nlp.start());  // NOLINT(performance-unnecessary-copy-initialization)
   ASSERT_TRUE(e.ok) << e.message;
