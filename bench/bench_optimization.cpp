@@ -137,6 +137,7 @@ void BM_OrionTeiFiniteOptimum(benchmark::State& state) {
     o.hessian_initial_value = TrajectoryOptimizationOptions{}.hessian_initial_value;
     o.objective = OptimizationObjective::Propellant;
     o.restarts = 3;
+    o.dense_hessian = false;
   }
   state.SetLabel(which == 0   ? "main engine"
                  : which == 1 ? "auxiliary engines"

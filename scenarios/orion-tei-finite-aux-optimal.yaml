@@ -85,6 +85,7 @@ optimization:                 # docs/methods-optimization.md, "Scenario block"
   respreads: 5                # a burn epoch at its bound: re-spread the coast points, again
   condense_coast_points: true # coast, first-burn and entry points eliminated by their rows
                               # (Newton inside each evaluation): 9 variables instead of 46
+  hessian: dense_bfgs         # a dense damped BFGS matrix as Ipopt's Hessian (9 variables)
   position_scale_km: 10       # one variable unit of a position
   min_lunar_altitude_km: 90   # on every free arc near the Moon, burn arcs included
 output:

@@ -74,6 +74,7 @@ optimization:                 # docs/methods-optimization.md, "Scenario block"
                               # (Newton inside each evaluation): 9 variables instead of 46
   curvature_scaling: true     # units from the curvature of the impulses' |ΔV| at the start
   hessian_initial_value: 1    # one m/s per unit² in those units
+  hessian: dense_bfgs         # a dense damped BFGS matrix as Ipopt's Hessian (9 variables)
   min_lunar_altitude_km: 90
 output:
   samples_per_arc: 40

@@ -1149,6 +1149,8 @@ TrajectoryOptimizationOptions read_optimization(const ScenarioNode& n) {
       n.boolean_or("fix_thrust_junction_epochs", o.fix_thrust_junction_epochs);
   o.condense_coast_points = n.boolean_or("condense_coast_points", o.condense_coast_points);
   o.curvature_scaling = n.boolean_or("curvature_scaling", o.curvature_scaling);
+  o.dense_hessian =
+      n.string_or("hessian", "limited_memory", {"limited_memory", "dense_bfgs"}) == "dense_bfgs";
   o.condensation_tolerance =
       n.number_or("condensation_tolerance", o.condensation_tolerance, Range::positive());
   o.epoch_separation = n.number_or("epoch_separation_s", 0.0, Range::non_negative());

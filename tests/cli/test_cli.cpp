@@ -1552,6 +1552,16 @@ TEST_F(CliTest, OptimizationCondensationKeysAreChecked) {
   o = run_cli({"check", typo});
   EXPECT_EQ(o.code, 2) << o.out;
   EXPECT_NE(o.out.find("condense_coast_point"), std::string::npos) << o.out;
+  // The Hessian model is one of two names; the scenario already sets it, so the edited file
+  // replaces that line.
+  ASSERT_NE(edited.find("\n  hessian: dense_bfgs"), std::string::npos);
+  std::string other = edited;
+  other.replace(other.find("hessian: dense_bfgs"), std::string("hessian: dense_bfgs").size(),
+                "hessian: dense");
+  o = run_cli({"check", write("hessian.yaml", other)});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("optimization.hessian"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("dense_bfgs"), std::string::npos) << o.out;
 }
 
 TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {

@@ -74,6 +74,7 @@ inline TrajectoryOptimizationOptions orion_optimum_options() {
   o.condense_coast_points = true;
   o.curvature_scaling = true;
   o.hessian_initial_value = 1.0;
+  o.dense_hessian = true;
   return o;
 }
 

@@ -5,6 +5,7 @@
 // feasible start's ΔV sum (the optimum must lie below it) and Lawden's primer conditions.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 
@@ -17,6 +18,7 @@
 #include "targetkit/propagation/kepler.hpp"
 #include "targetkit/targeting/constraints.hpp"
 #include "targetkit/targeting/model_arc_propagator.hpp"
+#include "targetkit/targeting/optimization/ipopt_trajectory_optimizer.hpp"
 #include "targetkit/targeting/optimization/tei_optimization.hpp"
 #include "targetkit/targeting/tei.hpp"
 #include "targetkit/targeting/trajectory_optimization.hpp"
@@ -986,3 +988,57 @@ TEST(TrajectoryOptimization, ThrustJunctionEpochsAreHeldOnlyInsideAThrustRun) {
 }
 
 }  // namespace
+
+// The dense quasi-Newton Hessian (DampedBfgs, docs/methods-optimization.md "Dense quasi-Newton
+// Hessian"). On a convex pair the update is plain BFGS: symmetric, positive definite and
+// B s = y with y = σ Δ∇f + ΔJᵀ λ (the constraints' curvature enters through λ).
+TEST(DampedBfgs, MeetsTheSecantConditionOfTheLagrangian) {
+  Mat3 a;
+  a << 4.0, 1.0, 0.5, 1.0, 3.0, -0.2, 0.5, -0.2, 2.0;  // objective Hessian
+  Mat3 c;
+  c << 2.0, 0.3, 0.0, 0.3, 1.0, 0.1, 0.0, 0.1, 0.5;  // Hessian of the one constraint row
+  const double sigma = 0.5;
+  VecX lambda(1);
+  lambda << 2.0;
+  auto at = [&](const Vec3& x, DampedBfgs& q) {
+    const VecX grad = a * x;
+    const MatX jac = (c * x).transpose();
+    q.update(x, sigma, grad, jac, lambda, 10.0);
+  };
+  DampedBfgs q;
+  const Vec3 x0(0.3, -1.0, 2.0);
+  at(x0, q);
+  ASSERT_EQ(q.b.rows(), 3);
+  EXPECT_TRUE(q.b.isApprox(10.0 * MatX::Identity(3, 3)));
+  at(x0, q);  // the same point again: nothing to learn
+  EXPECT_TRUE(q.b.isApprox(10.0 * MatX::Identity(3, 3)));
+  const Vec3 x1(0.5, -0.4, 1.1);
+  at(x1, q);
+  const Vec3 s = x1 - x0;
+  const Vec3 y = (sigma * a + lambda[0] * c) * s;
+  EXPECT_LT((q.b * s - y).norm(), 1e-12 * y.norm());
+  EXPECT_LT((q.b - q.b.transpose()).norm(), 1e-12 * q.b.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(q.b).eigenvalues().minCoeff(), 0.0);
+}
+
+// Negative curvature along the step (sᵀy < 0.2 sᵀBs): Powell's damping takes
+// r = θ y + (1 − θ) B s, θ = 0.8 sᵀBs / (sᵀBs − sᵀy), so that B s = r and B stays positive
+// definite (an undamped update would make it indefinite here).
+TEST(DampedBfgs, DampsNegativeCurvatureAndStaysPositiveDefinite) {
+  Mat3 a;
+  a << -3.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 2.0;  // indefinite
+  DampedBfgs q;
+  const Vec3 x0(0.0, 0.0, 0.0);
+  const Vec3 x1(1.0, 0.2, 0.0);
+  const VecX none(0);
+  q.update(x0, 1.0, a * x0, MatX(0, 3), none, 1.0);
+  q.update(x1, 1.0, a * x1, MatX(0, 3), none, 1.0);
+  const Vec3 s = x1 - x0;
+  const Vec3 y = a * s;
+  const double sbs = s.squaredNorm();  // B = I before
+  ASSERT_LT(s.dot(y), 0.2 * sbs);
+  const double theta = 0.8 * sbs / (sbs - s.dot(y));
+  const Vec3 r = theta * y + (1.0 - theta) * s;
+  EXPECT_LT((q.b * s - r).norm(), 1e-12 * r.norm());
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(q.b).eigenvalues().minCoeff(), 0.0);
+}

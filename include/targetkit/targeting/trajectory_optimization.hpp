@@ -95,6 +95,13 @@ struct TrajectoryOptimizationOptions {
   /// derivatives only: H ≈ Σ J_kᵀ (I − û_k û_kᵀ) J_k / |ΔV_k|): each free column's unit is
   /// 1/√H_jj, where the objective curves by one objective unit per unit².
   bool curvature_scaling = false;
+  /// Hessian of the Lagrangian given to Ipopt (scenario key `hessian`): false, Ipopt's own
+  /// limited-memory BFGS (hessian_memory pairs through a low-rank update of its KKT system);
+  /// true, a dense Powell-damped BFGS matrix of all the pairs, passed to Ipopt as the Hessian,
+  /// with a second one for Ipopt's restoration phase (docs/methods-optimization.md, "Dense
+  /// quasi-Newton Hessian"). Both start from hessian_initial_value times the identity. Meant for
+  /// the condensed problems, whose few variables make a dense matrix cheap.
+  bool dense_hessian = false;
 };
 
 /// The objective of a Level-I-converged point set: Σ|ΔV| and the burns' rocket-equation ΔV

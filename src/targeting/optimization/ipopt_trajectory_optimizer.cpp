@@ -12,6 +12,28 @@
 
 namespace targetkit::targeting {
 
+void DampedBfgs::update(const VecX& at, double sigma, const VecX& grad, const MatX& jac,
+                        const VecX& lambda, double b0) {
+  const auto n = at.size();
+  if (b.rows() != n) b = b0 * MatX::Identity(n, n);
+  if (x.size() == n && x != at) {
+    const VecX s = at - x;
+    const VecX y = sigma * (grad - gradient) + (jac - jacobian).transpose() * lambda;
+    const VecX bs = b * s;
+    const double sbs = s.dot(bs);
+    const double sy = s.dot(y);
+    if (sbs > 0.0) {
+      const double theta = sy >= 0.2 * sbs ? 1.0 : 0.8 * sbs / (sbs - sy);
+      const VecX r = theta * y + (1.0 - theta) * bs;
+      const double sr = s.dot(r);
+      if (sr > 0.0) b += r * r.transpose() / sr - bs * bs.transpose() / sbs;
+    }
+  }
+  x = at;
+  gradient = grad;
+  jacobian = jac;
+}
+
 namespace {
 
 constexpr double kInf = 2e19;
@@ -55,8 +77,9 @@ const char* status_name(Ipopt::ApplicationReturnStatus s) {
 
 class TargeterTnlp final : public Ipopt::TNLP {
  public:
-  TargeterTnlp(const TargeterNlp& nlp, std::vector<IterationRecord>& history)
-      : nlp_(nlp), history_(history) {}
+  TargeterTnlp(const TargeterNlp& nlp, std::vector<IterationRecord>& history, bool dense_hessian,
+               double initial_value)
+      : nlp_(nlp), history_(history), dense_(dense_hessian), initial_value_(initial_value) {}
 
   // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
@@ -64,7 +87,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
     n = nlp_.variables();
     m = nlp_.constraints();
     nnz_jac = static_cast<Ipopt::Index>(nlp_.jacobian_structure().size());
-    nnz_h = 0;
+    nnz_h = dense_ ? n * (n + 1) / 2 : 0;
     style = C_STYLE;
     return true;
   }
@@ -121,6 +144,34 @@ class TargeterTnlp final : public Ipopt::TNLP {
     accepted_ = e;
     return true;
   }
+  // The dense quasi-Newton Hessian (TrajectoryOptimizationOptions::dense_hessian): a damped
+  // BFGS matrix of the Lagrangian (DampedBfgs), updated whenever Ipopt asks at a new x. Ipopt's
+  // restoration phase asks for the constraints' part alone (obj_factor 0), whose curvature is
+  // another matrix: it has one of its own, so that neither spoils the other.
+  bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor,
+              Ipopt::Index m, const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
+              Ipopt::Index* cols, Ipopt::Number* vals) override {
+    if (vals == nullptr) {
+      Ipopt::Index k = 0;
+      for (Ipopt::Index i = 0; i < n; ++i) {
+        for (Ipopt::Index j = 0; j <= i; ++j, ++k) {
+          rows[k] = i;
+          cols[k] = j;
+        }
+      }
+      return true;
+    }
+    const auto& e = at(n, x);
+    if (!e.ok) return false;
+    DampedBfgs& q = obj_factor == 0.0 ? restoration_ : lagrangian_;
+    q.update(Eigen::Map<const VecX>(x, n), obj_factor, e.gradient, e.jacobian,
+             Eigen::Map<const VecX>(lambda, m), initial_value_);
+    Ipopt::Index k = 0;
+    for (Ipopt::Index i = 0; i < n; ++i) {
+      for (Ipopt::Index j = 0; j <= i; ++j, ++k) vals[k] = q.b(i, j);
+    }
+    return true;
+  }
   // NOLINTNEXTLINE(bugprone-easily-swappable-parameters): Ipopt::TNLP's signature
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Ipopt::Index iter, Ipopt::Number obj,
                              Ipopt::Number inf_pr, Ipopt::Number inf_du, Ipopt::Number mu,
@@ -161,6 +212,9 @@ class TargeterTnlp final : public Ipopt::TNLP {
   }
   const TargeterNlp& nlp_;
   std::vector<IterationRecord>& history_;
+  bool dense_ = false;
+  double initial_value_ = 1.0;
+  DampedBfgs lagrangian_, restoration_;
   VecX x_, lambda_, bound_;
   TargeterNlp::Evaluation accepted_;
 };
@@ -192,12 +246,14 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   out.objective_start = nlp.objective_of(start);
 
   std::vector<IterationRecord> history;
-  Ipopt::SmartPtr<TargeterTnlp> tnlp = new TargeterTnlp(nlp, history);
+  Ipopt::SmartPtr<TargeterTnlp> tnlp =
+      new TargeterTnlp(nlp, history, options.dense_hessian, options.hessian_initial_value);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   auto opt = app->Options();
   opt->SetIntegerValue("print_level", 0);
   opt->SetStringValue("sb", "yes");
-  opt->SetStringValue("hessian_approximation", "limited-memory");
+  // The dense Hessian goes to Ipopt as an exact one (it never sees second derivatives of ours).
+  opt->SetStringValue("hessian_approximation", options.dense_hessian ? "exact" : "limited-memory");
   opt->SetIntegerValue("limited_memory_max_history", options.hessian_memory);
   opt->SetNumericValue("tol", options.tolerance);
   opt->SetNumericValue("constr_viol_tol", options.constraint_tolerance);
