@@ -147,7 +147,8 @@ class TargeterTnlp final : public Ipopt::TNLP {
   // The dense quasi-Newton Hessian (TrajectoryOptimizationOptions::dense_hessian): a damped
   // BFGS matrix of the Lagrangian (DampedBfgs), updated whenever Ipopt asks at a new x. Ipopt's
   // restoration phase asks for the constraints' part alone (obj_factor 0), whose curvature is
-  // another matrix: it has one of its own, so that neither spoils the other.
+  // another matrix: it has one of its own, so that neither spoils the other, and each learns
+  // only from pairs inside its own phase.
   bool eval_h(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number obj_factor,
               Ipopt::Index m, const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* rows,
               Ipopt::Index* cols, Ipopt::Number* vals) override {
@@ -163,7 +164,13 @@ class TargeterTnlp final : public Ipopt::TNLP {
     }
     const auto& e = at(n, x);
     if (!e.ok) return false;
-    DampedBfgs& q = obj_factor == 0.0 ? restoration_ : lagrangian_;
+    const bool restoration = obj_factor == 0.0;
+    DampedBfgs& q = restoration ? restoration_ : lagrangian_;
+    // No secant pair spans the other phase: its step is the other phase's work, and its
+    // multipliers are not this phase's (after a restoration the pair from the last iterate
+    // before it took the main-engine benchmark's steps to 1e11 units).
+    if (restoration != in_restoration_) q.x.resize(0);
+    in_restoration_ = restoration;
     q.update(Eigen::Map<const VecX>(x, n), obj_factor, e.gradient, e.jacobian,
              Eigen::Map<const VecX>(lambda, m), initial_value_);
     Ipopt::Index k = 0;
@@ -215,6 +222,7 @@ class TargeterTnlp final : public Ipopt::TNLP {
   bool dense_ = false;
   double initial_value_ = 1.0;
   DampedBfgs lagrangian_, restoration_;
+  bool in_restoration_ = false;  ///< the phase of the last Hessian asked for
   VecX x_, lambda_, bound_;
   TargeterNlp::Evaluation accepted_;
 };
