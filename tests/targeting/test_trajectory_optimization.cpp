@@ -809,22 +809,33 @@ PerturbedRetarget retarget_perturbed(const Chain& c, const TeiStage& st) {
   return out;
 }
 
-// The re-flight after a re-targeting within the 10 m and 1e-3 deg at entry.
+// The re-flight after a re-targeting within the 10 m and 1e-3 deg at entry, and within
+// the targeter's own entry tolerances (1 m, 1e-5 deg): the tail is propagated on the Hermite
+// cache but its constraints see the uncached body states, as the re-flight does (with the
+// cache's Earth track the flight-path angle ended 1.3e-5 deg off, the cache's Moon velocity
+// being ~3 mm/s off Moon98's).
 void expect_reflight_closed(const TeiReflight& before, const TeiReflight& f,
                             const TeiRetarget& record) {
-  std::printf("re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s)\n",
-              before.altitude_error_m, f.altitude_error_m, record.iterations,
-              record.from_point.c_str());
+  std::printf(
+      "re-flight altitude error %+.1f m before, %+.4f m after (%d iterations from %s); angles "
+      "%+.2e %+.2e %+.2e deg\n",
+      before.altitude_error_m, f.altitude_error_m, record.iterations, record.from_point.c_str(),
+      f.longitude_error_deg, f.azimuth_error_deg, f.flight_path_angle_error_deg);
   EXPECT_LT(std::abs(f.altitude_error_m), 10.0);
   EXPECT_LT(std::abs(f.longitude_error_deg), 1e-3);
   EXPECT_LT(std::abs(f.azimuth_error_deg), 1e-3);
   EXPECT_LT(std::abs(f.flight_path_angle_error_deg), 1e-3);
+  EXPECT_LT(std::abs(f.altitude_error_m), 1.0);
+  EXPECT_LT(std::abs(f.longitude_error_deg), 1e-5);
+  EXPECT_LT(std::abs(f.azimuth_error_deg), 1e-5);
+  EXPECT_LT(std::abs(f.flight_path_angle_error_deg), 1e-5);
 }
 
 // The auxiliary-engine feasible plan with its TEI-1 burn 10 ms longer than the targeter's
 // answer: its continuous flight misses the entry by kilometres. Re-targeted after the last
 // burn (TEI-3) from the state that flight reaches, the plan re-flies on the uncached ephemeris
-// within the 10 m and 1e-3 deg; the points before TEI-3 are kept as they were.
+// within the 10 m and 1e-3 deg (and the targeter's 1 m, 1e-5 deg); the points before
+// TEI-3 are kept as they were.
 TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
   const auto& c = aux_chain();
   ASSERT_EQ(c.stages.back().solved.result.status, SolveStatus::Converged);
@@ -866,8 +877,8 @@ TEST(TeiRetarget, AfterTheLastBurnClosesTheReflight) {
 
 // The impulsive feasible plan with TEI-1's outgoing velocity 1 mm/s faster: its continuous
 // flight misses the entry by kilometres. The cut is the coast point before TEI-3 (an impulse
-// changes the velocity at its own point); from the state the flight reaches there, the tail
-// re-targeted on the uncached ephemeris re-flies within the limits, TEI-3's ΔV
+// changes the velocity at its own point); from the state the flight on the uncached ephemeris
+// reaches there, the re-targeted tail re-flies within the limits, TEI-3's ΔV
 // absorbing the error, and the points before the cut are kept as they were.
 TEST(TeiRetarget, BeforeTheLastImpulseClosesTheReflight) {
   const auto& c = impulsive_chain();

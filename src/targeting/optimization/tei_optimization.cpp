@@ -92,13 +92,20 @@ TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const Te
   rt.attempted = true;
   const auto c = static_cast<std::size_t>(cut);
   rt.from_point = pts[c].name;
-  const TeiModel model = tei_model(problem, problem.source_ephemeris);
-  // The continuous flight from the first point to the cut, as the re-flight flies it.
+  // The continuous flight from the first point to the cut, as the re-flight flies it: on the
+  // uncached ephemeris. The tail is propagated on the problem's own model (its Hermite cache:
+  // its positions are the source's to far below what the flight to the cut carries), its
+  // constraints (entry interface, lunar altitude) evaluated on the uncached body states, as the
+  // re-flight evaluates them: the cache's Moon velocity differs from Moon98's by ~3 mm/s, 1.6e-5°
+  // of the entry's flight-path angle (docs/methods-optimization.md, "Re-targeting after the
+  // last burn").
+  const TeiModel flown = tei_model(problem, problem.source_ephemeris);
+  const TeiModel model{problem.propagator, flown.origin_wrt_earth, flown.moon};
   std::vector<PatchPoint> upto = stage.flown_points();
   upto.resize(stage.prefix.size() + c + 1);
   ContinuousFlight flight;
   try {
-    flight = fly_continuously(*model.propagator, upto);
+    flight = fly_continuously(*flown.propagator, upto);
   } catch (const NumericalError& e) {
     rt.message = fmt::format("the flight to {} failed: {}", rt.from_point, e.what());
     return out;
@@ -140,7 +147,7 @@ TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const Te
   if (r.result.status != SolveStatus::Converged) return out;
   // The whole plan: the points before the cut as they were, the re-targeted tail (its first
   // point's freedom flags the optimum's again), the arc ends of both, and the records of the
-  // whole problem on the uncached ephemeris evaluated there (without iterating: a Level I pass
+  // whole problem on the tail's model evaluated there (without iterating: a Level I pass
   // would move the points before the cut, whose flight reaches the cut exactly).
   std::vector<PatchPoint> whole(pts.begin(), pts.begin() + cut);
   whole.insert(whole.end(), r.points.begin(), r.points.end());
@@ -163,8 +170,8 @@ TeiTailRetarget retarget_after_last_maneuver(const TeiProblem& problem, const Te
   st.solved.slacks = full.targeter->initial_slacks(st.solved.points);
   st.solved.result.constraints = full.targeter->records(st.solved.points, st.solved.slacks);
   st.solved.result.message = fmt::format(
-      "{}; re-targeted after the last maneuver on the uncached ephemeris from {} (flown state off "
-      "by {:.3f} m, {:.2e} m/s) in {} iterations",
+      "{}; re-targeted after the last maneuver from {} (reached there by the flight on the "
+      "uncached ephemeris, off the plan by {:.3f} m, {:.2e} m/s) in {} iterations",
       stage.solved.result.message, rt.from_point, rt.cut_position_gap_m, rt.cut_velocity_gap_mps,
       rt.iterations);
   st.targeter = full.targeter;

@@ -10,7 +10,8 @@
 
 namespace targetkit::targeting {
 
-/// The re-targeting of a plan after its last burn or impulse, on the uncached ephemeris.
+/// The re-targeting of a plan after its last burn or impulse, from the state its flight on the
+/// uncached ephemeris reaches there.
 ///
 /// Why: one continuous flight of an optimum carries each arc's Level I position residual
 /// (up to the 1e-3 m tolerance) through every later arc. At the auxiliary-engine optimum, whose
@@ -30,9 +31,15 @@ namespace targetkit::targeting {
 /// impulse; from the state and mass reached there, held, the rest (the burn or impulse and the
 /// coast points to the entry) is solved again by the two-level targeter with the
 /// stage's constraints (entry interface, the ΔV-sum limit and propellant budget less what the
-/// flight to the cut used) and the lunar altitude rows, on the uncached ephemeris. The plan
-/// before the cut is kept as it is; its continuous flight reaches the cut exactly, so what is
-/// left to the re-flight is the tail's residuals, where the entry is insensitive.
+/// flight to the cut used) and the lunar altitude rows: propagated on the problem's own model
+/// (the Hermite cache, whose positions are the source's to ~1e-5 m at 300 s nodes), with the
+/// constraints' body states (the Earth at entry, the Moon for the altitude rows) from the
+/// uncached ephemeris, as the re-flight evaluates them (the cache's Moon velocity follows
+/// Moon98's positions and differs from its velocity series by ~3 mm/s: 1.6e-5 deg of entry
+/// angles). The plan before the cut is kept as it is; its continuous flight reaches the cut
+/// exactly, so what is left to the re-flight is the tail's residuals, where the entry is
+/// insensitive. (Until 2026-12-25, session 12, the tail was propagated on the uncached
+/// ephemeris too: the same closure, 1.1 s more CPU on the impulsive case.)
 struct TeiRetarget {
   bool attempted = false;  ///< a converged optimization with a cut (retarget_cut)
   SolveStatus status = SolveStatus::NotConverged;
@@ -50,8 +57,8 @@ struct TeiRetarget {
 /// The record, and the re-targeted stage when the tail converged: its solved points those of
 /// `stage` before the cut followed by the re-targeted tail, its arc ends likewise, its records
 /// those of the whole problem (the stage's constraints and limits, the altitude rows) evaluated
-/// at them on the uncached ephemeris without iterating; its history and iteration count the
-/// stage's; its targeter and entry constraint on the uncached ephemeris.
+/// at them on the tail's model without iterating; its history and iteration count the
+/// stage's; its targeter and entry constraint on that model.
 struct TeiTailRetarget {
   TeiRetarget record;
   std::optional<TeiStage> stage;
