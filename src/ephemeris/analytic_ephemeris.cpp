@@ -57,15 +57,17 @@ Vec6 earth_state_heliocentric(const Epoch& epoch) {
   return earth_helio(epoch.tdb_seconds());
 }
 
-Vec6 AnalyticEphemeris::state(Body target, Body center, const Epoch& epoch) const {
-  check_epoch(epoch);
-  if (target == center) return Vec6::Zero();
-  const double t = epoch.tdb_seconds();
-  const bool need_moon = target == Body::Moon || center == Body::Moon;
-  const bool need_sun = target == Body::Sun || center == Body::Sun;
-  Vec6 moon = need_moon ? moon_gcrs(t) : Vec6::Zero();
-  Vec6 sun = need_sun ? Vec6(-earth_helio(t)) : Vec6::Zero();
-  auto geocentric = [&](Body b) -> Vec6 {
+namespace {
+
+// The geocentric states of the Moon and the Sun at t, each series evaluated only if asked for.
+struct Geocentric {
+  Vec6 moon = Vec6::Zero();
+  Vec6 sun = Vec6::Zero();
+  Geocentric(double t, bool need_moon, bool need_sun) {
+    if (need_moon) moon = moon_gcrs(t);
+    if (need_sun) sun = -earth_helio(t);
+  }
+  [[nodiscard]] Vec6 of(Body b) const {
     switch (b) {
       case Body::Earth:
         return Vec6::Zero();
@@ -75,8 +77,33 @@ Vec6 AnalyticEphemeris::state(Body target, Body center, const Epoch& epoch) cons
         return sun;
     }
     return Vec6::Zero();
-  };
-  return geocentric(target) - geocentric(center);
+  }
+};
+
+}  // namespace
+
+Vec6 AnalyticEphemeris::state(Body target, Body center, const Epoch& epoch) const {
+  check_epoch(epoch);
+  if (target == center) return Vec6::Zero();
+  const Geocentric g(epoch.tdb_seconds(), target == Body::Moon || center == Body::Moon,
+                     target == Body::Sun || center == Body::Sun);
+  return g.of(target) - g.of(center);
+}
+
+void AnalyticEphemeris::positions(const Body* targets, int count, Body center, const Epoch& epoch,
+                                  Vec3* out) const {
+  check_epoch(epoch);
+  bool need_moon = false, need_sun = false;
+  for (int i = 0; i < count; ++i) {
+    if (targets[i] == center) continue;
+    need_moon = need_moon || targets[i] == Body::Moon || center == Body::Moon;
+    need_sun = need_sun || targets[i] == Body::Sun || center == Body::Sun;
+  }
+  const Geocentric g(epoch.tdb_seconds(), need_moon, need_sun);
+  for (int i = 0; i < count; ++i) {
+    out[i] =
+        targets[i] == center ? Vec3::Zero() : Vec3((g.of(targets[i]) - g.of(center)).head<3>());
+  }
 }
 
 std::unique_ptr<Ephemeris> make_ephemeris(std::string_view model) {

@@ -126,6 +126,19 @@ Vec3 HermiteEphemerisCache::position(Body target, Body center, const Epoch& epoc
   return wrt_earth(target, t, nullptr) - wrt_earth(center, t, nullptr);
 }
 
+void HermiteEphemerisCache::positions(const Body* targets, int count, Body center,
+                                      const Epoch& epoch, Vec3* out) const {
+  const double t = epoch.tdb_seconds();
+  if (!(t >= t0_ && t <= t1_)) {
+    source_->positions(targets, count, center, epoch, out);
+    return;
+  }
+  const Vec3 rc = wrt_earth(center, t, nullptr);
+  for (int i = 0; i < count; ++i) {
+    out[i] = targets[i] == center ? Vec3::Zero() : Vec3(wrt_earth(targets[i], t, nullptr) - rc);
+  }
+}
+
 void HermiteEphemerisCache::fill_all() const {
   for (const Track* track : {&moon_, &sun_}) {
     for (std::size_t i = 0; i < track->nodes.size(); ++i) (void)node(*track, i);

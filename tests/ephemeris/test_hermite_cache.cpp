@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <memory>
@@ -204,6 +205,35 @@ TEST(HermiteEphemerisCache, PositionIsTheStatesPosition) {
         const Vec3 r = cache.position(target, center, e);
         EXPECT_EQ(r, Vec3(cache.state(target, center, e).head<3>())) << t - kT0;
         if (target != center) EXPECT_GT(r.norm(), 1e8);
+      }
+    }
+  }
+}
+
+// positions(): each target's position() bit for bit, for the cache (inside and outside its
+// span, where it defers to the source) and for the analytic source itself, every centre, with a
+// target equal to the centre among the others.
+TEST(HermiteEphemerisCache, PositionsAreEachPosition) {
+  auto eph = std::make_shared<AnalyticEphemeris>();
+  const HermiteEphemerisCache cache(eph, kT0, kT0 + 3.0 * 86400.0);
+  const Body bodies[] = {Body::Earth, Body::Moon, Body::Sun};
+  const Ephemeris* both[] = {&cache, eph.get()};
+  for (double t = kT0 - 500.0; t < kT0 + 3.1 * 86400.0; t += 4321.0) {
+    const Epoch e = Epoch::from_tdb_seconds(t);
+    for (const Ephemeris* x : both) {
+      for (const Body center : bodies) {
+        std::array<Vec3, 3> out;
+        x->positions(bodies, 3, center, e, out.data());
+        for (int i = 0; i < 3; ++i) {
+          EXPECT_EQ(out[static_cast<std::size_t>(i)], x->position(bodies[i], center, e))
+              << x->name() << " " << t - kT0;
+        }
+        // Two targets, neither the centre (the case of the Moon-centred dynamics).
+        const Body pair[] = {center == Body::Earth ? Body::Moon : Body::Earth, Body::Sun};
+        if (center == Body::Sun) continue;
+        x->positions(pair, 2, center, e, out.data());
+        EXPECT_EQ(out[0], x->position(pair[0], center, e));
+        EXPECT_EQ(out[1], x->position(pair[1], center, e));
       }
     }
   }

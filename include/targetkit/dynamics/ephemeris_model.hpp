@@ -53,11 +53,10 @@ class EphemerisModel {
     Vec3 a = point_mass_acceleration(gm_, r);
     if (j2_) a += j2_acceleration(gm_, j2_value_, j2_radius_, pole_, r);
     if (n_third_ > 0) {
-      const Epoch epoch = Epoch::from_tdb_seconds(t);
-      for (int i = 0; i < n_third_; ++i) {
-        const Vec3 rb = ephemeris_->position(third_[i], central_, epoch);
-        a += third_body_acceleration(third_gm_[i], r, rb);
-      }
+      std::array<Vec3, kMaxThirdBodies> rb;
+      ephemeris_->positions(third_.data(), n_third_, central_, Epoch::from_tdb_seconds(t),
+                            rb.data());
+      for (int i = 0; i < n_third_; ++i) a += third_body_acceleration(third_gm_[i], r, rb[i]);
     }
     return a;
   }
@@ -71,10 +70,11 @@ class EphemerisModel {
       dadr += gi;
     }
     if (n_third_ > 0) {
-      const Epoch epoch = Epoch::from_tdb_seconds(t);
+      std::array<Vec3, kMaxThirdBodies> rb;
+      ephemeris_->positions(third_.data(), n_third_, central_, Epoch::from_tdb_seconds(t),
+                            rb.data());
       for (int i = 0; i < n_third_; ++i) {
-        const Vec3 rb = ephemeris_->position(third_[i], central_, epoch);
-        third_body_acceleration_and_gradient(third_gm_[i], r, rb, ai, gi);
+        third_body_acceleration_and_gradient(third_gm_[i], r, rb[i], ai, gi);
         a += ai;
         dadr += gi;
       }

@@ -32,6 +32,9 @@ class AnalyticEphemeris final : public Ephemeris {
   /// remaining < 30 us move the Moon by < 3 cm). No allocation.
   /// @throws InputError when the epoch is not finite.
   [[nodiscard]] Vec6 state(Body target, Body center, const Epoch& epoch) const override;
+  /// position() of each target, each series (Moon98, Epv00) evaluated at most once.
+  void positions(const Body* targets, int count, Body center, const Epoch& epoch,
+                 Vec3* out) const override;
   [[nodiscard]] const char* name() const override { return "analytic (ERFA Moon98 + Epv00)"; }
 };
 

@@ -17,6 +17,13 @@ class Ephemeris {
   [[nodiscard]] virtual Vec3 position(Body target, Body center, const Epoch& epoch) const {
     return state(target, center, epoch).head<3>();
   }
+  /// Positions of `count` targets relative to one `center` at one epoch, out[i] bit for bit
+  /// position(targets[i], center, epoch): what a dynamics model asks for at every right-hand
+  /// side, so that an ephemeris can evaluate the centre once (default: position() for each).
+  virtual void positions(const Body* targets, int count, Body center, const Epoch& epoch,
+                         Vec3* out) const {
+    for (int i = 0; i < count; ++i) out[i] = position(targets[i], center, epoch);
+  }
   /// Short description for result files, e.g. "analytic (ERFA Moon98 + Epv00)".
   [[nodiscard]] virtual const char* name() const = 0;
 };

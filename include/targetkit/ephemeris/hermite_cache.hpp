@@ -54,6 +54,9 @@ class HermiteEphemerisCache final : public Ephemeris {
   /// The position of state() (the same interpolant, bit for bit) without its velocity: what
   /// the dynamics models ask for at every right-hand side.
   [[nodiscard]] Vec3 position(Body target, Body center, const Epoch& epoch) const override;
+  /// position() of each target, the centre interpolated once.
+  void positions(const Body* targets, int count, Body center, const Epoch& epoch,
+                 Vec3* out) const override;
   [[nodiscard]] const char* name() const override { return name_.c_str(); }
 
   /// Evaluates every node now (what the cache did eagerly before lazy evaluation). Optional:
