@@ -502,8 +502,8 @@ VecX TwoLevelTargeter::initial_slacks(const std::vector<PatchPoint>& points) con
 }
 
 Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& points,
-                                             const std::vector<ArcEnd>& ends,
-                                             const VecX& slacks) const {
+                                             const std::vector<ArcEnd>& ends, const VecX& slacks,
+                                             const std::vector<bool>* defer_rows) const {
   const auto all = all_constraints(points);
   int ns = 0, m = 0;
   for (const auto& c : all) {
@@ -514,6 +514,10 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     throw InputError(
         fmt::format("Level II: {} slack values given, the constraints need {}", slacks.size(), ns));
   }
+  if (defer_rows && static_cast<int>(defer_rows->size()) != m) {
+    throw InputError(
+        fmt::format("Level II: {} row flags given for {} rows", defer_rows->size(), m));
+  }
   Level2System sys;
   sys.layout = Level2Layout(points, ns);
   const auto& lay = sys.layout;
@@ -523,11 +527,13 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   sys.tol = VecX::Zero(m);
   sys.u = MatX::Zero(m, nint);
   int row = 0, off = 0;
+  if (defer_rows) sys.deferred.assign(all.size(), false);
   // A constraint declares its rows; the error rows start at a sentinel so that a constraint
   // that writes fewer rows than it declares is caught (writing more is refused by the block
   // sizes of f and u).
   constexpr double kUnwritten = std::numeric_limits<double>::max();
-  for (const auto& c : all) {
+  for (std::size_t ci = 0; ci < all.size(); ++ci) {
+    const auto& c = all[ci];
     const int r = c->rows();
     const VecX tol = c->tolerances();
     const auto names = c->row_names();
@@ -538,10 +544,18 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
           "row names and {} slack scales",
           c->name(), r, c->slack_count(), tol.size(), names.size(), c->slack_scales().size()));
     }
+    bool defer = defer_rows != nullptr && r > 0;
+    for (int i = 0; i < r && defer; ++i) {
+      defer = (*defer_rows)[static_cast<std::size_t>(row) + static_cast<std::size_t>(i)];
+    }
     const ConstraintContext ctx{points, lay, slacks, off};
-    sys.f.segment(row, r).setConstant(kUnwritten);
-    c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
-    for (int i = 0; i < r; ++i) {
+    if (defer) {
+      sys.deferred[ci] = true;
+    } else {
+      sys.f.segment(row, r).setConstant(kUnwritten);
+      c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
+    }
+    for (int i = 0; i < r && !defer; ++i) {
       if (sys.f[row + i] == kUnwritten) {
         throw Error(
             fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
@@ -642,6 +656,40 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   for (int j = 0; j < ns; ++j) sys.v(lay.slack(j), lay.design_slack(j)) = 1.0;
   sys.df = sys.u * sys.v;
   return sys;
+}
+
+void TwoLevelTargeter::complete_level2_system(const std::vector<PatchPoint>& points,
+                                              const VecX& slacks, Level2System& sys) const {
+  if (sys.deferred.empty()) return;
+  const auto all = all_constraints(points);
+  if (all.size() != sys.deferred.size()) {
+    throw InputError(fmt::format("Level II: {} deferral flags for {} constraints",
+                                 sys.deferred.size(), all.size()));
+  }
+  int row = 0, off = 0;
+  for (std::size_t ci = 0; ci < all.size(); ++ci) {
+    const auto& c = all[ci];
+    const int r = c->rows();
+    if (sys.deferred[ci]) {
+      const ConstraintContext ctx{points, sys.layout, slacks, off};
+      constexpr double kUnwritten = std::numeric_limits<double>::max();
+      sys.f.segment(row, r).setConstant(kUnwritten);
+      c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
+      for (int i = 0; i < r; ++i) {
+        if (sys.f[row + i] == kUnwritten) {
+          throw Error(
+              fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
+                          c->name(), r, i));
+        }
+      }
+    }
+    row += r;
+    off += c->slack_count();
+  }
+  // The whole product again, not the new rows alone: a row block of U V is not always the
+  // same product to the last bit (the kernel's blocking depends on the shapes).
+  sys.df = sys.u * sys.v;
+  sys.deferred.clear();
 }
 
 VecX local_lyapunov_weights(const std::vector<PatchPoint>& points,

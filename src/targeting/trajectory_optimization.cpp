@@ -198,7 +198,14 @@ TargeterNlp::TargeterNlp(const TwoLevelTargeter& targeter, std::vector<PatchPoin
   for (int j = 0; j < nd_; ++j) indep_[static_cast<std::size_t>(j)] = j;
   kept_rows_.resize(static_cast<std::size_t>(md_));
   for (int i = 0; i < md_; ++i) kept_rows_[static_cast<std::size_t>(i)] = i;
-  if (options.condense_coast_points) choose_condensation(start, sys0, sense);
+  if (options.condense_coast_points) {
+    choose_condensation(start, sys0, sense);
+    // The Newton trials need the eliminated rows only: the constraints of the kept rows alone
+    // (the lunar altitude rows, whose closest approaches cost a propagation each) wait until
+    // it stops.
+    defer_rows_.assign(static_cast<std::size_t>(md_), false);
+    for (const int i : kept_rows_) defer_rows_[static_cast<std::size_t>(i)] = true;
+  }
   if (options.curvature_scaling) {
     // Units from the curvature of Σ|ΔV_k| through the first derivatives alone: with
     // J_k = dΔV_k/dx (reduced by S when condensed), H ≈ Σ J_kᵀ (I − û_k û_kᵀ) J_k / |ΔV_k| (the
@@ -497,6 +504,10 @@ void TargeterNlp::fill(const VecX& x, Evaluation& e) const {
         starts.size(), norm, goal, why.empty() ? "" : ": " + why);
     return;
   }
+  if (!complete(f)) {
+    e.message = f.message;
+    return;
+  }
   const MatX s = reduction(f.jacobian);
   e.objective = f.objective;
   e.gradient = VecX(f.gradient(indep_)) + s.transpose() * VecX(f.gradient(dep_));
@@ -527,7 +538,7 @@ double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f,
   auto at = [&](const VecX& d, Evaluation& out, const Evaluation& start) {
     xf(dep_) = d;
     out = Evaluation{};
-    fill_design(xf, out, &start);
+    fill_design(xf, out, &start, true);
     return out.ok ? out.g(cont_rows_).lpNorm<Eigen::Infinity>()
                   : std::numeric_limits<double>::infinity();
   };
@@ -552,7 +563,29 @@ double TargeterNlp::newton_condensation(const VecX& x, VecX& xd, Evaluation& f,
   return norm;
 }
 
-void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* from) const {
+bool TargeterNlp::complete(Evaluation& e) const {
+  if (!e.pending) return true;
+  Level2System& sys = *e.pending;
+  try {
+    targeter_->complete_level2_system(e.points, VecX::Zero(slack_count_), sys);
+  } catch (const NumericalError& err) {
+    ++failures_;
+    e.message = err.what();
+    return false;
+  }
+  e.g = sys.f.cwiseQuotient(row_tol_);
+  e.jacobian = scaled_jacobian(sys.df);
+  e.pending.reset();
+  if (!e.g.allFinite() || !e.jacobian.allFinite()) {
+    ++failures_;
+    e.message = "non-finite constraints or derivatives";
+    return false;
+  }
+  return true;
+}
+
+void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* from,
+                              bool defer) const {
   if (x.size() != nd_ || !x.allFinite()) {
     e.message = fmt::format("{} finite variables expected", nd_);
     return;
@@ -608,7 +641,8 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* fr
       e.message = l1.message;
       return;
     }
-    sys = targeter_->level2_system(pts, l1.ends, VecX::Zero(slack_count_));
+    sys = targeter_->level2_system(pts, l1.ends, VecX::Zero(slack_count_),
+                                   defer && !defer_rows_.empty() ? &defer_rows_ : nullptr);
   } catch (const NumericalError& err) {
     ++failures_;
     e.message = err.what();
@@ -656,6 +690,7 @@ void TargeterNlp::fill_design(const VecX& x, Evaluation& e, const Evaluation* fr
     e.design = x;
     e.level1_sensitivity = level1_sensitivity(sys);
   }
+  if (!sys.deferred.empty()) e.pending = std::make_shared<Level2System>(std::move(sys));
   warm_ = std::move(pts);
 }
 

@@ -153,6 +153,58 @@ TEST(TrajectoryOptimization, ObjectiveAndConstraintGradientsMatchFiniteDifferenc
   EXPECT_EQ(outside_structure(nlp, e.jacobian), 0.0);
 }
 
+// Deferred constraints (TwoLevelTargeter::level2_system with row flags, then
+// complete_level2_system; the condensation's Newton trials): a constraint with every row flagged
+// is left out (its rows zero), one with only some flagged is evaluated, and the completed system
+// is the full one bit for bit (f, U and DF), on the Orion impulsive plan with its lunar rows.
+TEST(TrajectoryOptimization, DeferredLevelTwoRowsCompleteToTheFullSystem) {
+  const auto& c = impulsive_chain();
+  const auto& st = c.stages.back();
+  TrajectoryOptimizationOptions opts;
+  const auto targeter = tei_optimization_targeter(c.pb, st, opts);
+  std::vector<PatchPoint> pts = st.solved.points;
+  const Level1Report l1 = targeter->level1(pts);
+  ASSERT_TRUE(l1.converged) << l1.message;
+  const VecX slacks = targeter->initial_slacks(pts);
+  const Level2System full = targeter->level2_system(pts, l1.ends, slacks);
+  std::vector<bool> flags(full.f.size(), false);
+  int altitude_rows = 0, partial = -1;
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    if (full.row_names[i].find("min_altitude_arc") != std::string::npos) {
+      flags[i] = true;
+      ++altitude_rows;
+    }
+    // One row of the four-row entry interface: that constraint is not deferred.
+    if (partial < 0 && full.row_names[i].find("entry") != std::string::npos) {
+      partial = static_cast<int>(i);
+      flags[i] = true;
+    }
+  }
+  ASSERT_GE(altitude_rows, 8);
+  ASSERT_GE(partial, 0);
+  Level2System sys = targeter->level2_system(pts, l1.ends, slacks, &flags);
+  int deferred = 0;
+  for (const bool d : sys.deferred) deferred += d ? 1 : 0;
+  EXPECT_EQ(deferred, altitude_rows);  // one row each
+  for (std::size_t i = 0; i < flags.size(); ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    if (flags[i] && static_cast<int>(i) != partial) {
+      EXPECT_EQ(sys.f[r], 0.0) << full.row_names[i];
+      EXPECT_EQ(sys.u.row(r).norm(), 0.0) << full.row_names[i];
+    } else {
+      EXPECT_EQ(sys.f[r], full.f[r]) << full.row_names[i];
+    }
+  }
+  EXPECT_NE(full.f.size(), 0);
+  targeter->complete_level2_system(pts, slacks, sys);
+  EXPECT_TRUE(sys.deferred.empty());
+  EXPECT_EQ(sys.f, full.f);
+  EXPECT_EQ(sys.u, full.u);
+  EXPECT_EQ(sys.df, full.df);
+  EXPECT_EQ(sys.tol, full.tol);
+  EXPECT_EQ(sys.row_names, full.row_names);
+}
+
 // The finite-burn NLP (auxiliary engines, sec. IV.C) at the targeter's converged finite plan:
 // the propellant objective and the scaled constraints, with the lunar minimum-altitude rows on
 // the burn arcs (their partials through the burn's mass, direction and duration and Level I's

@@ -74,6 +74,9 @@ struct Level2System {
   MatX df;   ///< U V
   std::vector<std::string> row_names;
   std::vector<ConstraintRole> row_roles;  ///< the role of each row's constraint
+  /// Per constraint (all of them, continuity rows first): not evaluated yet (its rows of f, U
+  /// and DF zero; TwoLevelTargeter::complete_level2_system evaluates them). Empty: none.
+  std::vector<bool> deferred;
 };
 
 /// Result of one Level I pass over all arcs.
@@ -120,9 +123,16 @@ class TwoLevelTargeter {
   /// Level I on every arc in order, with mass feed-forward; fills v_minus. Public for tests.
   Level1Report level1(std::vector<PatchPoint>& points) const;
   /// Level II system at Level-I-converged points (`ends` from level1()). Public for tests.
+  /// With `defer_rows` (one flag per row of the system), a constraint all of whose rows are
+  /// flagged is left out (Level2System::deferred): a caller that needs other rows first (the
+  /// optimizer's condensation Newton) evaluates the expensive ones only where it stops.
   [[nodiscard]] Level2System level2_system(const std::vector<PatchPoint>& points,
-                                           const std::vector<ArcEnd>& ends,
-                                           const VecX& slacks) const;
+                                           const std::vector<ArcEnd>& ends, const VecX& slacks,
+                                           const std::vector<bool>* defer_rows = nullptr) const;
+  /// Evaluates the deferred constraints of `sys` (built by level2_system at the same points and
+  /// slacks): their rows of f, U and DF = U V, as level2_system would have written them.
+  void complete_level2_system(const std::vector<PatchPoint>& points, const VecX& slacks,
+                              Level2System& sys) const;
   /// Initial slack values for `points`.
   [[nodiscard]] VecX initial_slacks(const std::vector<PatchPoint>& points) const;
   /// The records solve() reports at its answer (every target constraint's, then the largest

@@ -174,6 +174,10 @@ class TargeterNlp {
     /// duration's (zero at a point without a burn).
     VecX design;
     MatX level1_sensitivity;
+    /// A trial of the condensation's Newton: its Level II system with the constraints that
+    /// touch only kept rows deferred (their rows of g and the Jacobian not yet written);
+    /// completed where the Newton stops.
+    std::shared_ptr<Level2System> pending;
   };
   /// Evaluates (Level I, Level II system, objective) at x, or returns the cached evaluation.
   const Evaluation& evaluate(const VecX& x) const;
@@ -240,7 +244,13 @@ class TargeterNlp {
   /// One evaluation at all design columns (no condensation). With `from` (an evaluation with
   /// design and level1_sensitivity), Level I starts from its points with their v⁺ and burns
   /// moved to first order to x; else from the last evaluation's points.
-  void fill_design(const VecX& x, Evaluation& e, const Evaluation* from = nullptr) const;
+  /// With `defer`, the constraints whose rows are all kept rows are left to complete()
+  /// (Evaluation::pending).
+  void fill_design(const VecX& x, Evaluation& e, const Evaluation* from = nullptr,
+                   bool defer = false) const;
+  /// Writes the deferred rows of a pending evaluation; false (with e.message) if they fail.
+  bool complete(Evaluation& e) const;
+  std::vector<bool> defer_rows_;  ///< per Level II row: not eliminated (condensation)
   /// Newton on the eliminated rows from x_D (updated in place) at fixed x_I, Level I started
   /// from `from`, then from the current iterate; f: the evaluation at the final x_D.
   /// @return the largest eliminated residual (infinity if f failed).
