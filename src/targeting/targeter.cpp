@@ -501,6 +501,26 @@ VecX TwoLevelTargeter::initial_slacks(const std::vector<PatchPoint>& points) con
   return slacks;
 }
 
+namespace {
+
+// A constraint's rows of f and U from `row` on. The error rows start at a sentinel so that a
+// constraint that writes fewer rows than it declares is caught (writing more is refused by the
+// block sizes of f and u).
+void evaluate_rows(const Constraint& c, const ConstraintContext& ctx, int row, Level2System& sys) {
+  constexpr double kUnwritten = std::numeric_limits<double>::max();
+  const int r = c.rows();
+  sys.f.segment(row, r).setConstant(kUnwritten);
+  c.evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
+  for (int i = 0; i < r; ++i) {
+    if (sys.f[row + i] == kUnwritten) {
+      throw Error(fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
+                              c.name(), r, i));
+    }
+  }
+}
+
+}  // namespace
+
 Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& points,
                                              const std::vector<ArcEnd>& ends, const VecX& slacks,
                                              const std::vector<bool>* defer_rows) const {
@@ -528,10 +548,6 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
   sys.u = MatX::Zero(m, nint);
   int row = 0, off = 0;
   if (defer_rows) sys.deferred.assign(all.size(), false);
-  // A constraint declares its rows; the error rows start at a sentinel so that a constraint
-  // that writes fewer rows than it declares is caught (writing more is refused by the block
-  // sizes of f and u).
-  constexpr double kUnwritten = std::numeric_limits<double>::max();
   for (std::size_t ci = 0; ci < all.size(); ++ci) {
     const auto& c = all[ci];
     const int r = c->rows();
@@ -548,19 +564,10 @@ Level2System TwoLevelTargeter::level2_system(const std::vector<PatchPoint>& poin
     for (int i = 0; i < r && defer; ++i) {
       defer = (*defer_rows)[static_cast<std::size_t>(row) + static_cast<std::size_t>(i)];
     }
-    const ConstraintContext ctx{points, lay, slacks, off};
     if (defer) {
       sys.deferred[ci] = true;
     } else {
-      sys.f.segment(row, r).setConstant(kUnwritten);
-      c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
-    }
-    for (int i = 0; i < r && !defer; ++i) {
-      if (sys.f[row + i] == kUnwritten) {
-        throw Error(
-            fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
-                        c->name(), r, i));
-      }
+      evaluate_rows(*c, {points, lay, slacks, off}, row, sys);
     }
     sys.tol.segment(row, r) = tol;
     sys.row_names.insert(sys.row_names.end(), names.begin(), names.end());
@@ -670,19 +677,7 @@ void TwoLevelTargeter::complete_level2_system(const std::vector<PatchPoint>& poi
   for (std::size_t ci = 0; ci < all.size(); ++ci) {
     const auto& c = all[ci];
     const int r = c->rows();
-    if (sys.deferred[ci]) {
-      const ConstraintContext ctx{points, sys.layout, slacks, off};
-      constexpr double kUnwritten = std::numeric_limits<double>::max();
-      sys.f.segment(row, r).setConstant(kUnwritten);
-      c->evaluate(ctx, sys.f.segment(row, r), sys.u.middleRows(row, r));
-      for (int i = 0; i < r; ++i) {
-        if (sys.f[row + i] == kUnwritten) {
-          throw Error(
-              fmt::format("Level II: constraint '{}' declares {} rows but did not write row {}",
-                          c->name(), r, i));
-        }
-      }
-    }
+    if (sys.deferred[ci]) evaluate_rows(*c, {points, sys.layout, slacks, off}, row, sys);
     row += r;
     off += c->slack_count();
   }
