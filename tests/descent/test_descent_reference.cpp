@@ -7,6 +7,7 @@
 
 #include "derivative_check.hpp"
 #include "descent_cases.hpp"
+#include "ipopt_options_file.hpp"
 #include "targetkit/descent/constant_accel.hpp"
 #include "targetkit/descent/reference/ipopt_descent.hpp"
 
@@ -99,6 +100,14 @@ void expect_analytic_matches_ipopt(const DescentProblem& p, const char* what) {
 
 TEST(DescentReference, Table1PrintedStateAnalyticMatchesIpopt) {
   expect_analytic_matches_ipopt(table1(-21120.0), "Table 1, east -21120 m");
+}
+
+// An ipopt.opt in the working directory is not read (it would stop this solve after one
+// iteration).
+TEST(DescentReference, IgnoresAnIpoptOptionsFileInTheWorkingDirectory) {
+  const targetkit::test_support::IpoptOptionsFileDirectory cwd("targetkit-ipopt-opt-descent",
+                                                               "max_iter 1\n");
+  expect_analytic_matches_ipopt(table1(-21120.0), "Table 1 beside an ipopt.opt");
 }
 
 TEST(DescentReference, Table1EastVariantAnalyticMatchesIpopt) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "ipopt_options_file.hpp"
 #include "opburn_cases.hpp"
 #include "targetkit/core/error.hpp"
 #include "targetkit/optimal/multiburn.hpp"
@@ -186,6 +187,9 @@ TEST(DirectShooting, GeoTwoBurnTableVSecondBurnCostsMillimetresPerSecond) {
   tr::DirectMultiburnStart start = tr::start_from(r);
   start.steering = geo_direct_free().steering;
   o.fixed_switch_times = {{3, 20250.0}};
+  // Beside an ipopt.opt that would stop the solve after one iteration: it is not read.
+  const targetkit::test_support::IpoptOptionsFileDirectory cwd("targetkit-ipopt-opt-direct",
+                                                               "max_iter 1\n");
   const auto d = tr::solve_direct(geo_problem(), start, o);
   print("direct, t3 fixed at Table V", d);
   ASSERT_TRUE(d.converged);

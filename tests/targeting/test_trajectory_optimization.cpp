@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <Eigen/QR>
 #include <cmath>
 #include <cstdio>
 
 #include "derivative_check.hpp"
+#include "ipopt_options_file.hpp"
 #include "orion_mission.hpp"
 #include "targetkit/core/constants.hpp"
 #include "targetkit/core/error.hpp"
@@ -859,6 +862,19 @@ TEST(TrajectoryOptimization, RestartsAddTheirIterations) {
   EXPECT_EQ(h.back().iteration, 15);
 }
 
+// An ipopt.opt in the working directory is not read: the solve is the options' alone (Ipopt's
+// default Initialize() reads that file and lets it override every option set in code).
+TEST(TrajectoryOptimization, IgnoresAnIpoptOptionsFileInTheWorkingDirectory) {
+  const auto& c = impulsive_chain();
+  const auto& st = c.stages.back();
+  const test_support::IpoptOptionsFileDirectory cwd("targetkit-ipopt-opt-trajectory",
+                                                    "max_iter 1\n");
+  TrajectoryOptimizationOptions o;
+  o.max_iterations = 4;
+  const auto r = optimize_trajectory(*st.targeter, st.solved.points, o);
+  EXPECT_EQ(r.iterations, 4);
+}
+
 TEST(TrajectoryOptimization, RejectsBadOptions) {
   const auto& c = impulsive_chain();
   TrajectoryOptimizationOptions o;
@@ -1146,4 +1162,48 @@ TEST(DampedBfgs, DampsNegativeCurvatureAndStaysPositiveDefinite) {
   const Vec3 r = theta * y + (1.0 - theta) * s;
   EXPECT_LT((q.b * s - r).norm(), 1e-12 * r.norm());
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<MatX>(q.b).eigenvalues().minCoeff(), 0.0);
+}
+
+// Least-squares multipliers (least_squares_stationarity). With ∇f = −Jᵀλ* + r, r orthogonal
+// (in the weights' metric) to every row, the best multipliers are λ* and the dual
+// infeasibility is ‖W r‖∞. An active inequality whose best multiplier has the wrong sign is no
+// multiplier at all: dropped, the others solved again.
+TEST(LeastSquaresStationarity, RecoversTheMultipliersAndTheResidualOutsideTheRows) {
+  MatX jac(3, 4);
+  jac << 1.0, 2.0, 0.0, -1.0,  //
+      0.0, 1.0, 3.0, 0.5,      //
+      2.0, -1.0, 1.0, 0.0;
+  VecX w(4);
+  w << 1.0, 2.0, 0.5, 1.0;
+  // W r in the kernel of (W Jᵀ)ᵀ: no multipliers reach it.
+  const MatX wjt = w.asDiagonal() * jac.transpose();  // 4 x 3
+  const Eigen::FullPivLU<MatX> lu(wjt.transpose());
+  ASSERT_EQ(lu.kernel().cols(), 1);
+  const VecX wr = 1e-3 * lu.kernel().col(0).normalized();  // W r
+  const VecX r = wr.cwiseQuotient(w);
+  VecX lambda_star(3);
+  lambda_star << 0.7, -1.3, 2.1;
+  const VecX grad = -jac.transpose() * lambda_star + r;
+  const std::vector<int> sense = {0, 0, 1};
+  const auto c = least_squares_stationarity(grad, jac, {0, 1, 2}, sense, w);
+  EXPECT_EQ(c.dropped_rows, 0);
+  EXPECT_LT((c.multipliers - lambda_star).norm(), 1e-12);
+  EXPECT_NEAR(c.dual_infeasibility, wr.lpNorm<Eigen::Infinity>(), 1e-15);
+  // The inequality row (sense +1) with a negative best multiplier: dropped.
+  lambda_star[2] = -2.1;
+  const VecX grad2 = -jac.transpose() * lambda_star + r;
+  const auto d = least_squares_stationarity(grad2, jac, {0, 1, 2}, sense, w);
+  EXPECT_EQ(d.dropped_rows, 1);
+  EXPECT_EQ(d.multipliers[2], 0.0);
+  // The rest is the least-squares fit on rows 0 and 1 alone.
+  MatX a = wjt.leftCols(2);
+  const VecX l2 = a.colPivHouseholderQr().solve(-w.cwiseProduct(grad2));
+  EXPECT_LT((d.multipliers.head(2) - l2).norm(), 1e-12);
+  EXPECT_NEAR(d.dual_infeasibility, (w.cwiseProduct(grad2) + a * l2).lpNorm<Eigen::Infinity>(),
+              1e-14);
+  EXPECT_GT(d.dual_infeasibility, 0.1);  // far from stationary without that row
+  // A listed subset: rows not listed carry no multiplier.
+  const auto e = least_squares_stationarity(grad, jac, {0, 1}, sense, w);
+  EXPECT_EQ(e.multipliers[2], 0.0);
+  EXPECT_GT(e.dual_infeasibility, 0.1);
 }

@@ -291,6 +291,12 @@ struct TrajectoryOptimizationResult {
   int jacobian_nonzeros = 0;
   /// Ipopt ended at a trial point where Level I fails: the answer is its last accepted iterate.
   bool last_accepted_iterate = false;
+  /// Ipopt stopped at its acceptable level and the certificates above are those of
+  /// least-squares multipliers (least_squares_stationarity), which meet the tolerances.
+  bool least_squares_multipliers = false;
+  /// The dual infeasibility with Ipopt's own multipliers (the same as dual_infeasibility
+  /// unless least_squares_multipliers).
+  double ipopt_dual_infeasibility = 0.0;
   /// The answer with Level I converged, in targeter form (points, ends, slacks from the
   /// inequality margins), so that reports, re-flights and primer vectors treat it as a
   /// targeter solution; result.history holds one record per Ipopt iteration.

@@ -354,7 +354,8 @@ IpoptDescentResult solve_once(const DescentProblem& problem, const IpoptDescentO
   if (options.max_cpu_time_s > 0.0) {
     app->Options()->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) return out;
+  // No options file: an ipopt.opt in the working directory would silently change the solve.
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) return out;
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
   out.iterations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   out.converged =

@@ -397,7 +397,8 @@ DirectMultiburnResult solve_once(const MultiburnProblem& problem, const DirectMu
   app->Options()->SetStringValue("hessian_approximation", "limited-memory");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   app->Options()->SetIntegerValue("limited_memory_max_history", 50);
-  if (app->Initialize() != Ipopt::Solve_Succeeded) return out;
+  // No options file: an ipopt.opt in the working directory would silently change the solve.
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) return out;
   const Ipopt::ApplicationReturnStatus st = app->OptimizeTNLP(nlp);
   out.iterations = Ipopt::IsValid(app->Statistics()) ? app->Statistics()->IterationCount() : 0;
   out.converged =

@@ -112,6 +112,7 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
   opt.objective *= o.mass_kg;
   opt.objective_start *= o.mass_kg;
   opt.dual_infeasibility *= o.mass_kg;
+  opt.ipopt_dual_infeasibility *= o.mass_kg;
   opt.complementarity *= o.mass_kg;
   for (auto& s : opt.stages) {
     s.objective *= o.mass_kg;
@@ -120,9 +121,9 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
   if (opt.status == SolveStatus::Converged) {
     opt.message = fmt::format(
         "optimized in {}: propellant {:.3f} -> {:.3f} kg, dual infeasibility "
-        "{:.2e} kg per variable unit, constraint violation {:.2e} of the tolerances",
+        "{:.2e} kg per variable unit{}, constraint violation {:.2e} of the tolerances",
         count_text(opt.iterations, "Ipopt iteration"), opt.objective_start, opt.objective,
-        opt.dual_infeasibility, opt.constraint_violation);
+        opt.dual_infeasibility, least_squares_note(opt), opt.constraint_violation);
     opt.solved.result.message = opt.message;
   } else if (!opt.solved.points.empty() && opt.ipopt_status != "Solve_Succeeded") {
     // Ipopt's own failure: the solve's message gives the certificates in the NLP's units (of

@@ -35,6 +35,41 @@ void DampedBfgs::update(const VecX& at, double sigma, const VecX& grad, const Ma
   jacobian = jac;
 }
 
+StationarityCertificate least_squares_stationarity(const VecX& gradient, const MatX& jacobian,
+                                                   const std::vector<int>& rows,
+                                                   const std::vector<int>& sense,
+                                                   const VecX& weights) {
+  StationarityCertificate out;
+  out.multipliers = VecX::Zero(jacobian.rows());
+  std::vector<int> active = rows;
+  const VecX wg = weights.cwiseProduct(gradient);
+  for (;;) {
+    MatX a(jacobian.cols(), static_cast<Eigen::Index>(active.size()));
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      a.col(static_cast<Eigen::Index>(k)) =
+          weights.cwiseProduct(jacobian.row(active[k]).transpose());
+    }
+    const VecX lambda =
+        active.empty() ? VecX() : VecX(a.colPivHouseholderQr().solve(-wg));
+    std::vector<int> keep;
+    for (std::size_t k = 0; k < active.size(); ++k) {
+      const int s = sense[static_cast<std::size_t>(active[k])];
+      if (s * lambda[static_cast<Eigen::Index>(k)] >= 0.0) keep.push_back(active[k]);
+    }
+    if (keep.size() == active.size()) {
+      out.multipliers.setZero();
+      for (std::size_t k = 0; k < active.size(); ++k) {
+        out.multipliers[active[k]] = lambda[static_cast<Eigen::Index>(k)];
+      }
+      out.dual_infeasibility = active.empty() ? wg.lpNorm<Eigen::Infinity>()
+                                              : (wg + a * lambda).lpNorm<Eigen::Infinity>();
+      return out;
+    }
+    out.dropped_rows += static_cast<int>(active.size() - keep.size());
+    active = std::move(keep);
+  }
+}
+
 namespace {
 
 constexpr double kInf = 2e19;
@@ -230,16 +265,25 @@ class TargeterTnlp final : public Ipopt::TNLP {
 
 }  // namespace
 
+std::string least_squares_note(const TrajectoryOptimizationResult& r, double unit) {
+  if (!r.least_squares_multipliers) return {};
+  return fmt::format(
+      " with least-squares multipliers (Ipopt stopped at its acceptable level, its own "
+      "multipliers at {:.2e})",
+      r.ipopt_dual_infeasibility * unit);
+}
+
 namespace {
 
 // The message of a converged optimization of `solves` Ipopt solves (totals in `r`).
 std::string converged_message(const TrajectoryOptimizationResult& r, int solves) {
   return fmt::format(
-      "optimized in {}{}: {} {:.4f} -> {:.4f}, dual infeasibility {:.2e}, "
+      "optimized in {}{}: {} {:.4f} -> {:.4f}, dual infeasibility {:.2e}{}, "
       "constraint violation {:.2e} of the tolerances",
       count_text(r.iterations, "Ipopt iteration"),
       solves > 1 ? fmt::format(" ({} solves)", solves) : std::string(), r.objective_name,
-      r.objective_start, r.objective, r.dual_infeasibility, r.constraint_violation);
+      r.objective_start, r.objective, r.dual_infeasibility, least_squares_note(r),
+      r.constraint_violation);
 }
 
 TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
@@ -281,7 +325,8 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   opt->SetNumericValue("bound_push", 1e-8);
   opt->SetNumericValue("bound_frac", 1e-8);
   if (options.max_cpu_time_s > 0.0) opt->SetNumericValue("max_cpu_time", options.max_cpu_time_s);
-  Ipopt::ApplicationReturnStatus st = app->Initialize();
+  // No options file: an ipopt.opt in the working directory would silently change the solve.
+  Ipopt::ApplicationReturnStatus st = app->Initialize("");
   if (st == Ipopt::Solve_Succeeded) st = app->OptimizeTNLP(tnlp);
   out.ipopt_status = status_name(st);
   // Without statistics (an exit on an evaluation error) the iterations are those recorded.
@@ -328,6 +373,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
       e.gradient + e.jacobian.transpose() * tnlp->lambda() + tnlp->bound_multipliers();
   out.dual_infeasibility =
       lagrangian.cwiseProduct(nlp.base_unit_factors()).lpNorm<Eigen::Infinity>();
+  out.ipopt_dual_infeasibility = out.dual_infeasibility;
   for (int i = 0; i < nlp.constraints(); ++i) {
     const int s = nlp.row_sense()[static_cast<std::size_t>(i)];
     const double g = e.g[i];
@@ -338,6 +384,56 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
     }
   }
   out.objective = e.objective;
+  // Ipopt at its acceptable level: the first-order conditions with the best multipliers on the
+  // equality rows, the inequality rows at their bound (within constraint_tolerance) and the
+  // variable bounds reached. Near a solution Ipopt's own multipliers, updated along
+  // quasi-Newton steps, can leave its dual infeasibility orders of magnitude above what the
+  // point has (the 49.71 N DRO member: 1.25e-3 kg per variable unit, the iterate unchanged to
+  // 1e-6 kg over its last 40 iterations).
+  bool certified = false;
+  if (st == Ipopt::Solved_To_Acceptable_Level &&
+      out.constraint_violation <= options.constraint_tolerance) {
+    VecX lo, hi;
+    nlp.variable_bounds(lo, hi, kInf);
+    std::vector<int> rows, sense = nlp.row_sense();
+    std::vector<std::pair<int, int>> bounds;  // (variable, sense) of each bound reached
+    for (int i = 0; i < nlp.constraints(); ++i) {
+      const int s = sense[static_cast<std::size_t>(i)];
+      if (s == 0 || std::abs(e.g[i]) <= options.constraint_tolerance) rows.push_back(i);
+    }
+    const VecX& x = tnlp->x();
+    for (int j = 0; j < nlp.variables(); ++j) {
+      if (hi[j] < kInf && x[j] >= hi[j] - 1e-9 * std::max(1.0, std::abs(hi[j]))) {
+        bounds.emplace_back(j, 1);
+      } else if (lo[j] > -kInf && x[j] <= lo[j] + 1e-9 * std::max(1.0, std::abs(lo[j]))) {
+        bounds.emplace_back(j, -1);
+      }
+    }
+    MatX jac(nlp.constraints() + static_cast<Eigen::Index>(bounds.size()), nlp.variables());
+    jac.topRows(nlp.constraints()) = e.jacobian;
+    jac.bottomRows(static_cast<Eigen::Index>(bounds.size())).setZero();
+    for (std::size_t k = 0; k < bounds.size(); ++k) {
+      const int row = nlp.constraints() + static_cast<int>(k);
+      jac(row, bounds[k].first) = 1.0;
+      rows.push_back(row);
+      sense.push_back(bounds[k].second);
+    }
+    const StationarityCertificate c =
+        least_squares_stationarity(e.gradient, jac, rows, sense, nlp.base_unit_factors());
+    double compl_ls = 0.0;
+    for (int i = 0; i < nlp.constraints(); ++i) {
+      if (sense[static_cast<std::size_t>(i)] != 0) {
+        compl_ls = std::max(compl_ls, std::abs(c.multipliers[i] * e.g[i]));
+      }
+    }
+    if (c.dual_infeasibility <= options.dual_tolerance) {
+      certified = true;
+      out.dual_infeasibility = c.dual_infeasibility;
+      out.complementarity = compl_ls;
+      out.least_squares_multipliers = true;
+      out.multipliers.assign(c.multipliers.data(), c.multipliers.data() + nlp.constraints());
+    }
+  }
   // The targeter's own check of the answer (its tolerances, its records).
   out.solved = targeter.solve(nlp.with_start_flags(e.points));
   res.history = history;
@@ -345,7 +441,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   res.iterations = out.iterations;
   out.objective = nlp.objective_of(out.solved.points);
   const bool feasible = res.status == SolveStatus::Converged && check_iterations == 0;
-  if (ipopt_ok && feasible) {
+  if ((ipopt_ok || certified) && feasible) {
     res.status = SolveStatus::Converged;
     res.message = converged_message(out, 1);
   } else {
@@ -440,7 +536,9 @@ TrajectoryOptimizationResult optimize_trajectory(const TwoLevelTargeter& targete
     }
     if (!adopt(next)) break;
   }
-  for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded"; ++r) {
+  for (int r = 0; r < options.restarts && out.ipopt_status != "Solve_Succeeded" &&
+                  !out.least_squares_multipliers;
+       ++r) {
     // A restart needs a Level-I-converged, targeter-feasible point: the targeter's check of the
     // last iterate.
     if (out.solved.points.empty() || out.solved.result.constraints.empty()) break;

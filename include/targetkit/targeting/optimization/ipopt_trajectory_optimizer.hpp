@@ -4,6 +4,7 @@
 /// objective's row of U times V), sparse Jacobian, a quasi-Newton Hessian (Ipopt's
 /// limited-memory one, or a dense damped BFGS matrix passed as the Hessian). Its own library
 /// (tk_targeting_optimization) so that the targeter itself never links an NLP solver.
+#include <string>
 #include <vector>
 
 #include "targetkit/targeting/trajectory_optimization.hpp"
@@ -25,6 +26,30 @@ struct DampedBfgs {
   void update(const VecX& at, double sigma, const VecX& grad, const MatX& jac, const VecX& lambda,
               double b0);
 };
+
+/// First-order stationarity of a point with least-squares multipliers: the multipliers λ of
+/// the rows listed in `rows` (zero for the others) minimizing ‖W (∇f + Jᵀλ)‖₂ with
+/// W = diag(weights), subject to s_i λ_i ≥ 0 for each listed row of sense s_i ≠ 0 (an active
+/// inequality s_i g_i ≤ 0; sense 0: an equality, either sign). A row whose multiplier comes out
+/// of the wrong sign is dropped and the rest solved again (an active-set pass). This is the
+/// smallest dual infeasibility any multipliers give on those rows, whatever the solver's own
+/// estimate; Ipopt's, with a quasi-Newton Hessian, can stall well above it near a solution.
+struct StationarityCertificate {
+  double dual_infeasibility = 0.0;  ///< ‖W (∇f + Jᵀλ)‖∞ at the multipliers below
+  VecX multipliers;                 ///< λ per row of `jacobian`
+  int dropped_rows = 0;             ///< inequality rows dropped for their multiplier's sign
+};
+[[nodiscard]] StationarityCertificate least_squares_stationarity(const VecX& gradient,
+                                                                 const MatX& jacobian,
+                                                                 const std::vector<int>& rows,
+                                                                 const std::vector<int>& sense,
+                                                                 const VecX& weights);
+
+/// ", with least-squares multipliers (Ipopt stopped at its acceptable level, its own multipliers
+/// at …)" for an answer certified so (least_squares_multipliers), else empty; Ipopt's dual
+/// infeasibility times `unit` (the caller's objective unit).
+[[nodiscard]] std::string least_squares_note(const TrajectoryOptimizationResult& r,
+                                             double unit = 1.0);
 
 /// Minimizes the objective of `options` over the free patch-point positions and epochs of
 /// `targeter`'s problem, from `start` (Level-I-converged points, normally the targeter's
