@@ -1,13 +1,17 @@
 # Minimum-propellant DRO mission at the lowest thrust the continuation reaches (issue #14,
 # docs/methods-optimization.md): the continuation of scenarios/earth-moon-dro-continuation.yaml,
-# then its last (lowest-thrust) member optimized on its own discretization, the DRO coast held,
-# re-solved, re-flown and polished.
-# STATUS: does not converge (measured, docs/validation.md): at 49.71 N (194 patch points, 767
-# variables, 583 rows) Ipopt stops at its 500-iteration limit 6.2 kg below the member, crawling
-# towards a later arrival (the propellant falls about 0.001 kg per second of delay); the run
-# exits 1. With `hold_arrival_epoch: true` (the fixed-time problem) the member itself is within
-# 0.01 kg of a stationary point. The members' DRO coast points are no longer named dro-<j>, so
-# hold_dro holds nothing here.
+# then its last (lowest-thrust) member optimized on its own discretization at the member's own
+# flight time (hold_arrival_epoch), re-solved, re-flown and polished.
+# STATUS (measured, docs/validation.md): at 49.71 N (194 patch points, 587 variables, 583 rows)
+# Ipopt stops at its acceptable level after 121 iterations, 2606.499 -> 2606.490 kg; least-squares
+# multipliers certify the point (dual infeasibility 2.2e-8 kg per variable unit against Ipopt's
+# own 1.25e-3; docs/methods-optimization.md, "Least-squares multipliers"); the run exits 0.
+# result.json's arrival_sensitivity_kg_per_h is -9.44: each hour of later arrival would save
+# about 9.4 kg, so the free-time optimum lies later. With the arrival free
+# (`--set optimization.hold_arrival_epoch=false`) Ipopt crawls towards it and stops at its
+# 500-iteration limit (exits 1); the targeter does not re-converge the member even 1 h later
+# (arrival_epoch_shift_s). The members' DRO coast points are no longer named dro-<j>, so hold_dro
+# holds nothing here.
 name: earth-moon-dro-continuation-optimal
 description: The EM-1-like finite-burn DRO mission (earth-moon-dro-finite-burn.yaml), then its Isp continuation from 500 to 3000 s and its thrust continuation from 26.7 kN down to the 75 N milestone and on towards 10 N, with step control and automatic arc refinement (York & Howell, Thrust Parameter Continuation)
 problem: two_level_targeter
@@ -48,7 +52,9 @@ optimization:                  # docs/scenarios.md, case dro_mission; SI units
   constraint_tolerance: 0.1
   position_scale_km: 100
   time_scale_s: 3600
-  level1_position_tolerance_m: 1.0e-5
+  level1_position_tolerance_m: 1.0e-6   # at 1e-5 m: 500 iterations, not converged (2611.26 kg)
+  hold_arrival_epoch: true     # the fixed-time problem, at the member's own flight time
+  fix_thrust_junction_epochs: true   # near-null directions of the piecewise-constant controls
 output:
   samples_per_arc: 40
 continuation:

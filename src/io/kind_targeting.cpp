@@ -1461,6 +1461,14 @@ class DroMissionRun final : public ProblemRun {
       j["improvement"] = o.objective_start - o.objective;
       j["optimal_delta_v_sum_mps"] = d.optimal_delta_v_mps;
     }
+    if (d.arrival_epoch_shift_s != 0.0) {
+      j["arrival_epoch_shift_s"] = d.arrival_epoch_shift_s;
+      j["arrival_shift_iterations"] = d.shift_iterations;
+      j["unshifted_propellant_kg"] = d.unshifted_propellant_kg;
+    }
+    if (d.arrival_sensitivity_kg_per_h) {
+      j["arrival_sensitivity_kg_per_h"] = *d.arrival_sensitivity_kg_per_h;
+    }
     const auto& fl = d.optimal.reflight;
     if (!o.solved.points.empty()) {
       j["reflight_position_gap_km"] = fl.max_position_gap * l_km;
@@ -1636,6 +1644,13 @@ DroMissionSpec parse_dro_mission(const ScenarioNode& root, const Epoch& epoch) {
       op->fail("from", "lowest_thrust needs a continuation block");
     d.hold_dro = op->boolean_or("hold_dro", d.hold_dro);
     d.hold_arrival_epoch = op->boolean_or("hold_arrival_epoch", d.hold_arrival_epoch);
+    if (op->has("arrival_epoch_shift_s")) {
+      d.arrival_epoch_shift_s = op->number("arrival_epoch_shift_s");
+      if (!d.hold_arrival_epoch)
+        op->fail("arrival_epoch_shift_s",
+                 "needs hold_arrival_epoch: true (it sets the flight time of the fixed-time "
+                 "problem)");
+    }
     d.options = read_optimization(*op);
     d.options.objective = OptimizationObjective::Propellant;
     opt = d;

@@ -294,6 +294,14 @@ void TargeterNlp::variable_bounds(VecX& lower, VecX& upper, double infinity) con
   upper = upper_.cwiseMin(infinity);
 }
 
+int TargeterNlp::epoch_variable(int point) const {
+  if (point < 0 || point >= layout_.point_count()) return -1;
+  const int column = layout_.design_t(point);
+  if (column < 0) return -1;
+  const auto it = std::find(indep_.begin(), indep_.end(), column);
+  return it == indep_.end() ? -1 : static_cast<int>(it - indep_.begin());
+}
+
 void TargeterNlp::set_smoothing(double epsilon) {
   if (!(epsilon >= 0.0) || !std::isfinite(epsilon)) {
     throw InputError(

@@ -1598,6 +1598,38 @@ TEST_F(CliTest, ImpulsiveSeedKeysAreChecked) {
   EXPECT_NE(o.out.find("finite-burn chains"), std::string::npos) << o.out;
 }
 
+// arrival_epoch_shift_s sets the flight time of the fixed-time problem: without
+// hold_arrival_epoch it has none to set, and it must be a number.
+TEST_F(CliTest, DroArrivalShiftNeedsTheArrivalHeld) {
+  std::ifstream in(std::string(TK_SOURCE_DIR) +
+                   "/scenarios/earth-moon-dro-finite-burn-optimal.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string body = text.str();
+  // The keys go on the line after the block's own (which carries a comment).
+  const auto block = body.find("\noptimization:");
+  ASSERT_NE(block, std::string::npos);
+  const auto at = body.find('\n', block + 1) + 1;
+  auto with = [&](const std::string& keys) {
+    std::string b = body;
+    b.insert(at, keys);
+    return b;
+  };
+  auto o = run_cli({"check", write("dro-shift.yaml", with("  arrival_epoch_shift_s: 3600\n"))});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("optimization.arrival_epoch_shift_s"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("needs hold_arrival_epoch: true"), std::string::npos) << o.out;
+  o = run_cli(
+      {"check", write("dro-shift-text.yaml",
+                      with("  hold_arrival_epoch: true\n  arrival_epoch_shift_s: one hour\n"))});
+  EXPECT_EQ(o.code, 2) << o.out;
+  EXPECT_NE(o.out.find("optimization.arrival_epoch_shift_s"), std::string::npos) << o.out;
+  o = run_cli(
+      {"check", write("dro-shift-ok.yaml",
+                      with("  hold_arrival_epoch: true\n  arrival_epoch_shift_s: 3600\n"))});
+  EXPECT_EQ(o.code, 0) << o.out;
+}
+
 TEST_F(CliTest, OptimizationLunarAltitudeOutOfRangeIsBadInput) {
   std::ifstream in(std::string(TK_SOURCE_DIR) + "/scenarios/orion-tei-impulsive.yaml");
   std::stringstream text;

@@ -2,6 +2,9 @@
 // derivatives on the mission (shared derivative checker) and the optimization end to end.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "derivative_check.hpp"
 #include "dro_optimization_spec.hpp"
 #include "targetkit/core/error.hpp"
@@ -117,4 +120,41 @@ TEST(DroOptimization, HoldArrivalEpochTakesTheArrivalEpochAway) {
   EXPECT_EQ(held.optimization.variables, free_end.optimization.variables - 1);
   ASSERT_FALSE(held.optimization.solved.points.empty());
   EXPECT_EQ(held.optimization.solved.points.back().t, c.finite.solved.points.back().t);
+}
+
+// The fixed-time optimum's arrival sensitivity (the envelope theorem, optimize_dro_mission)
+// against central differences of fixed-time optima solved at arrivals moved by ±30 min
+// (arrival_epoch_shift_s: the start re-converged there, then optimized).
+TEST(DroOptimization, ArrivalSensitivityIsTheSlopeOfTheFixedTimeOptima) {
+  const auto& c = mission();
+  ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
+  DroOptimizationSpec spec = test::dro_optimization_spec();
+  spec.hold_arrival_epoch = true;
+  auto at = [&](double shift_s) {
+    spec.arrival_epoch_shift_s = shift_s;
+    return optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
+  };
+  const double h = 1800.0;
+  const DroOptimization mid = at(0.0), later = at(h), earlier = at(-h);
+  for (const auto* d : {&mid, &later, &earlier}) {
+    ASSERT_EQ(d->optimization.status, tk::SolveStatus::Converged) << d->optimization.message;
+  }
+  ASSERT_TRUE(mid.arrival_sensitivity_kg_per_h.has_value());
+  // The shifted starts arrive where asked and re-converged from the mission.
+  EXPECT_NEAR(
+      (later.optimization.solved.points.back().t - mid.optimization.solved.points.back().t) *
+          DroMissionOptions{}.system.time_s,
+      h, 1e-6);
+  EXPECT_GT(later.shift_iterations, 0);
+  EXPECT_DOUBLE_EQ(later.unshifted_propellant_kg, mid.feasible_propellant_kg);
+  const double slope =
+      (later.optimal_propellant_kg - earlier.optimal_propellant_kg) / (2.0 * h / 3600.0);
+  std::printf(
+      "  arrival sensitivity %.6f kg/h, central difference of the optima %.6f kg/h "
+      "(%.4f / %.4f / %.4f kg; later %.6f, earlier %.6f kg/h)\n",
+      *mid.arrival_sensitivity_kg_per_h, slope, earlier.optimal_propellant_kg,
+      mid.optimal_propellant_kg, later.optimal_propellant_kg,
+      later.arrival_sensitivity_kg_per_h.value_or(0.0),
+      earlier.arrival_sensitivity_kg_per_h.value_or(0.0));
+  EXPECT_NEAR(*mid.arrival_sensitivity_kg_per_h, slope, 0.01 * std::abs(slope));
 }

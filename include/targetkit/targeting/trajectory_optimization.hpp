@@ -148,6 +148,9 @@ class TargeterNlp {
   /// derivative per variable unit times this is the derivative per base unit (1 unless
   /// lyapunov_scaling or curvature_scaling changed the units).
   [[nodiscard]] const VecX& base_unit_factors() const { return base_factor_; }
+  /// The solver variable of patch point `point`'s epoch, or -1 when that epoch is held or
+  /// eliminated by condensation.
+  [[nodiscard]] int epoch_variable(int point) const;
   /// Number of design columns eliminated by condense_coast_points (0 without it).
   [[nodiscard]] int condensed_variables() const { return static_cast<int>(dep_.size()); }
   /// Scaled variable bounds (±infinity where unbounded; epoch_separation).

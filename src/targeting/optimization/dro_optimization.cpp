@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cmath>
+#include <optional>
 #include <utility>
 
 #include "targetkit/core/error.hpp"
@@ -70,6 +72,32 @@ double propellant_kg(const DroMissionOptions& o, const std::vector<PatchPoint>& 
   return points.empty() ? 0.0 : PropellantBudget::used(points) * o.mass_kg;
 }
 
+// The envelope theorem at a fixed-time optimum: the NLP with the arrival epoch free again,
+// evaluated at the answer, and ∂L/∂t_arrival = ∂f/∂t + λᵀ ∂g/∂t with the optimum's
+// multipliers (the rows are the same with the epoch held or free). In the NLP's units (of the
+// initial mass per variable unit), converted to kg per hour. Empty if the rows differ.
+std::optional<double> arrival_sensitivity(const DroMissionOptions& o,
+                                          const TwoLevelTargeter& targeter,
+                                          std::vector<PatchPoint> answer,
+                                          const TrajectoryOptimizationOptions& nd,
+                                          const TrajectoryOptimizationResult& opt) {
+  if (answer.empty()) return std::nullopt;
+  const int last = static_cast<int>(answer.size()) - 1;
+  answer.back().free_epoch = true;
+  const TargeterNlp nlp(targeter, std::move(answer), nd);
+  const int j = nlp.epoch_variable(last);
+  if (j < 0 || static_cast<std::size_t>(nlp.constraints()) != opt.multipliers.size()) {
+    return std::nullopt;
+  }
+  const auto& e = nlp.evaluate(nlp.start());
+  if (!e.ok) return std::nullopt;
+  const Eigen::Map<const VecX> lambda(opt.multipliers.data(),
+                                      static_cast<Eigen::Index>(opt.multipliers.size()));
+  const double per_unit = e.gradient[j] + e.jacobian.col(j).dot(lambda);
+  const double unit_s = nlp.variable_scales()[j] * o.system.time_s;
+  return per_unit * o.mass_kg / unit_s * 3600.0;
+}
+
 }  // namespace
 
 DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissionCase& c,
@@ -100,10 +128,53 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
     out.thrust_n = last.thrust_n;
     out.isp_s = last.isp_s;
   }
-  // The freedoms of the mission's own problem, for the re-solve and polish of the answer.
+  // The freedoms of the mission's own problem (only the flags are used), for the re-solve and
+  // polish of the answer.
   const std::vector<PatchPoint> unheld = out.problem.points;
   if (spec.hold_dro) out.held_dro_points = hold_dro_coast(out.problem.points);
   if (spec.hold_arrival_epoch) out.problem.points.back().free_epoch = false;
+  if (spec.arrival_epoch_shift_s != 0.0) {
+    if (!spec.hold_arrival_epoch) {
+      throw InputError(
+          "DRO mission optimization: arrival_epoch_shift_s needs hold_arrival_epoch: true (it "
+          "sets the flight time of the fixed-time problem)");
+    }
+    if (!std::isfinite(spec.arrival_epoch_shift_s)) {
+      throw InputError("DRO mission optimization: arrival_epoch_shift_s must be finite");
+    }
+    // The start at the new arrival, re-converged with the same points held (the held DRO stays
+    // where it was), so that only the flight time differs. The shift is spread over the points
+    // after the last held epoch before the arrival, each moved in proportion to its time from
+    // that epoch (moving the arrival alone, 6 h on the 49.71 N member, left a Level II update
+    // that reordered the epochs).
+    out.unshifted_propellant_kg = propellant_kg(o, out.problem.points);
+    out.arrival_epoch_shift_s = spec.arrival_epoch_shift_s;
+    std::vector<PatchPoint> moved = out.problem.points;
+    std::size_t anchor = 0;
+    for (std::size_t k = 1; k + 1 < moved.size(); ++k) {
+      if (!moved[k].free_epoch) anchor = k;
+    }
+    const double t0 = moved[anchor].t, span = moved.back().t - t0;
+    const double stretch = 1.0 + spec.arrival_epoch_shift_s / o.system.time_s / span;
+    if (!(span > 0.0) || !(stretch > 0.0)) {
+      throw InputError(fmt::format(
+          "DRO mission optimization: arrival_epoch_shift_s {:g} s moves the arrival before "
+          "{} (epoch held), {:g} s ahead of it",
+          spec.arrival_epoch_shift_s, moved[anchor].name, span * o.system.time_s));
+    }
+    for (std::size_t k = anchor + 1; k < moved.size(); ++k) {
+      moved[k].t = t0 + (moved[k].t - t0) * stretch;
+    }
+    const TargeterResult r = make_custom_targeter(out.problem).solve(std::move(moved));
+    if (r.result.status != SolveStatus::Converged) {
+      throw NumericalError(fmt::format(
+          "DRO mission optimization: the start with its arrival moved by {:g} h did not "
+          "re-converge: {}",
+          spec.arrival_epoch_shift_s / 3600.0, r.result.message));
+    }
+    out.shift_iterations = r.result.iterations;
+    out.problem.points = r.points;
+  }
   const TrajectoryOptimizationOptions nd = dro_nondimensional_options(o, spec.options);
   const TwoLevelTargeter targeter = make_custom_targeter(out.problem);
   out.optimization = optimize_trajectory(targeter, out.problem.points, nd);
@@ -136,6 +207,14 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
         opt.objective, opt.dual_infeasibility, opt.constraint_violation,
         opt.last_accepted_iterate ? "; Ipopt's last accepted iterate is reported" : "");
     opt.solved.result.message = opt.message;
+  }
+  if (spec.hold_arrival_epoch && opt.status == SolveStatus::Converged) {
+    try {
+      out.arrival_sensitivity_kg_per_h =
+          arrival_sensitivity(o, targeter, opt.solved.points, nd, opt);
+    } catch (const Error&) {
+      // Level I fails at the answer with the arrival free: no sensitivity to report.
+    }
   }
   out.feasible_propellant_kg = propellant_kg(o, out.problem.points);
   out.feasible_burns = burn_figures(o, out.problem.points, &out.feasible_delta_v_mps);

@@ -49,8 +49,7 @@ StationarityCertificate least_squares_stationarity(const VecX& gradient, const M
       a.col(static_cast<Eigen::Index>(k)) =
           weights.cwiseProduct(jacobian.row(active[k]).transpose());
     }
-    const VecX lambda =
-        active.empty() ? VecX() : VecX(a.colPivHouseholderQr().solve(-wg));
+    const VecX lambda = active.empty() ? VecX() : VecX(a.colPivHouseholderQr().solve(-wg));
     std::vector<int> keep;
     for (std::size_t k = 0; k < active.size(); ++k) {
       const int s = sense[static_cast<std::size_t>(active[k])];

@@ -37,6 +37,10 @@ struct DroOptimizationSpec {
   /// continuation's lowest thrust the propellant falls slowly and steadily as the arrival is
   /// delayed, and with the epoch free the optimizer crawls along that direction.
   bool hold_arrival_epoch = false;
+  /// With hold_arrival_epoch: the arrival epoch moved by this much [s] before the optimization
+  /// (the start re-converged by the targeter at that arrival, every other point where it was),
+  /// so that the fixed-time problem is solved at another flight time.
+  double arrival_epoch_shift_s = 0.0;
 };
 
 /// `si` in the mission's CR3BP units: position_scale and level1_position_tolerance / l*,
@@ -81,6 +85,15 @@ struct DroOptimization {
   std::vector<DroBurnFigures> feasible_burns, optimal_burns;
   DroAltitudes feasible_altitudes, optimal_altitudes;  ///< sampled, 50 per arc
   RotatingPath optimal_path;                           ///< the optimum, `samples_per_arc` per arc
+  /// The start's re-convergence at the shifted arrival (arrival_epoch_shift_s): targeter
+  /// iterations, and its propellant before the shift (feasible_propellant_kg is after).
+  double arrival_epoch_shift_s = 0.0;
+  int shift_iterations = 0;
+  double unshifted_propellant_kg = 0.0;
+  /// A converged fixed-time optimum (hold_arrival_epoch): d(optimal propellant)/d(arrival
+  /// epoch) [kg per hour], the Lagrangian's derivative along the held arrival epoch at the
+  /// optimum's multipliers (the envelope theorem); negative: a later arrival costs less.
+  std::optional<double> arrival_sensitivity_kg_per_h;
 };
 
 /// Optimizes the design of `mission` (the finite-burn answer, or its continuation's lowest
