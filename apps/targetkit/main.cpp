@@ -205,7 +205,13 @@ int cmd_run(const Process& p, const std::string& path, const std::string& out_di
       fmt::print(stderr, "{}\n", line);
     };
     ctx.status = [status_open, tty](const std::string& line) {
-      std::fputs(tty ? "\r\x1b[K" : "\r", stderr);
+      if (!tty) {
+        // A log or a pipe keeps every status, one per line (a carriage return would run them
+        // together into one line there).
+        fmt::print(stderr, "{}\n", line);
+        return;
+      }
+      std::fputs("\r\x1b[K", stderr);
       std::fputs(line.c_str(), stderr);
       std::fflush(stderr);
       *status_open = true;

@@ -1598,6 +1598,20 @@ TEST_F(CliTest, ImpulsiveSeedKeysAreChecked) {
   EXPECT_NE(o.out.find("finite-burn chains"), std::string::npos) << o.out;
 }
 
+// Status lines (the DRO continuation's members) written to a log, not a terminal: one per line,
+// none run together by carriage returns.
+TEST_F(CliTest, StatusLinesInALogAreWholeLines) {
+  Outcome o;
+  (void)run_scenario("earth-moon-dro-continuation.yaml", dir_ / "cont", o,
+                     {"--set", "continuation.thrust_milestone_N=20000", "--set",
+                      "continuation.thrust_floor_N=19000", "--set", "continuation.isp_s=[500]"});
+  EXPECT_EQ(o.code, 0) << o.out;
+  EXPECT_EQ(o.out.find('\r'), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("retained mass 0.83643\ncontinuation: T_max 26700 N, Isp 500 s"),
+            std::string::npos)
+      << o.out;
+}
+
 // arrival_epoch_shift_s sets the flight time of the fixed-time problem: without
 // hold_arrival_epoch it has none to set, and it must be a number.
 TEST_F(CliTest, DroArrivalShiftNeedsTheArrivalHeld) {
