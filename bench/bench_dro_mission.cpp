@@ -70,6 +70,33 @@ void BM_DroMissionOptimization(benchmark::State& state) {
 }
 BENCHMARK(BM_DroMissionOptimization)->Unit(benchmark::kMillisecond);
 
+// The continuation's lowest-thrust member (49.71 N) optimized at its own flight time (scenario
+// earth-moon-dro-continuation-optimal.yaml: hold_arrival_epoch, fix_thrust_junction_epochs,
+// Level I at 1e-6 m); the continuation itself (~20 s) is set-up, not timed.
+void BM_DroLowestThrustOptimization(benchmark::State& state) {
+  const DroMissionOptions o;
+  const auto c = solve_dro_mission_case(o, DroContinuationOptions{}, 2);
+  DroOptimizationSpec spec = test::dro_optimization_spec();
+  spec.start = DroOptimizationStart::LowestThrust;
+  spec.hold_arrival_epoch = true;
+  spec.options.fix_thrust_junction_epochs = true;
+  spec.options.level1_position_tolerance = 1e-6;
+  double kg = 0.0, sensitivity = 0.0;
+  int iterations = 0;
+  for (auto _ : state) {
+    const auto d = optimize_dro_mission(o, c, spec, 2);
+    if (d.report.status != SolveStatus::Converged) state.SkipWithError(d.report.message.c_str());
+    kg = d.optimal_propellant_kg;
+    iterations = d.optimization.iterations;
+    sensitivity = d.arrival_sensitivity_kg_per_h.value_or(0.0);
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["propellant_kg"] = kg;
+  state.counters["ipopt_iterations"] = iterations;
+  state.counters["arrival_kg_per_h"] = sensitivity;
+}
+BENCHMARK(BM_DroLowestThrustOptimization)->Unit(benchmark::kSecond)->Iterations(1);
+
 // The converged finite-burn mission the continuation starts from, and its problem.
 struct ContinuationStart {
   DroMissionOptions o;

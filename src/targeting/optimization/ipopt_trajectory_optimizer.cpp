@@ -390,7 +390,7 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
   // point has (the 49.71 N DRO member: 1.25e-3 kg per variable unit, the iterate unchanged to
   // 1e-6 kg over its last 40 iterations).
   bool certified = false;
-  if (st == Ipopt::Solved_To_Acceptable_Level &&
+  if (st == Ipopt::Solved_To_Acceptable_Level && !out.last_accepted_iterate &&
       out.constraint_violation <= options.constraint_tolerance) {
     VecX lo, hi;
     nlp.variable_bounds(lo, hi, kInf);
