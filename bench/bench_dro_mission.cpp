@@ -49,24 +49,32 @@ void BM_DroFiniteBurnSolveWithoutPolish(benchmark::State& s) { finite_burn(s, fa
 BENCHMARK(BM_DroFiniteBurnSolve)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DroFiniteBurnSolveWithoutPolish)->Unit(benchmark::kMillisecond);
 
-// The 26.7 kN mission's optimization after the targeter (scenario
-// earth-moon-dro-finite-burn-optimal.yaml): Ipopt, the re-solve, re-flight and polish of the
-// answer.
-void BM_DroMissionOptimization(benchmark::State& state) {
-  const DroMissionOptions o;
-  const auto c = solve_dro_mission_case(o, std::nullopt, 2);
-  const DroOptimizationSpec spec = test::dro_optimization_spec();
-  double kg = 0.0;
+// optimize_dro_mission(o, c, spec) timed; counters: propellant, Ipopt iterations and, for a
+// fixed-time problem, the arrival sensitivity.
+void optimization(benchmark::State& state, const DroMissionOptions& o, const DroMissionCase& c,
+                  const DroOptimizationSpec& spec) {
+  double kg = 0.0, sensitivity = 0.0;
   int iterations = 0;
   for (auto _ : state) {
     const auto d = optimize_dro_mission(o, c, spec, 2);
     if (d.report.status != SolveStatus::Converged) state.SkipWithError(d.report.message.c_str());
     kg = d.optimal_propellant_kg;
     iterations = d.optimization.iterations;
+    sensitivity = d.arrival_sensitivity_kg_per_h.value_or(0.0);
     benchmark::DoNotOptimize(d);
   }
   state.counters["propellant_kg"] = kg;
   state.counters["ipopt_iterations"] = iterations;
+  if (spec.hold_arrival_epoch) state.counters["arrival_kg_per_h"] = sensitivity;
+}
+
+// The 26.7 kN mission's optimization after the targeter (scenario
+// earth-moon-dro-finite-burn-optimal.yaml): Ipopt, the re-solve, re-flight and polish of the
+// answer.
+void BM_DroMissionOptimization(benchmark::State& state) {
+  const DroMissionOptions o;
+  const auto c = solve_dro_mission_case(o, std::nullopt, 2);
+  optimization(state, o, c, test::dro_optimization_spec());
 }
 BENCHMARK(BM_DroMissionOptimization)->Unit(benchmark::kMillisecond);
 
@@ -81,19 +89,7 @@ void BM_DroLowestThrustOptimization(benchmark::State& state) {
   spec.hold_arrival_epoch = true;
   spec.options.fix_thrust_junction_epochs = true;
   spec.options.level1_position_tolerance = 1e-6;
-  double kg = 0.0, sensitivity = 0.0;
-  int iterations = 0;
-  for (auto _ : state) {
-    const auto d = optimize_dro_mission(o, c, spec, 2);
-    if (d.report.status != SolveStatus::Converged) state.SkipWithError(d.report.message.c_str());
-    kg = d.optimal_propellant_kg;
-    iterations = d.optimization.iterations;
-    sensitivity = d.arrival_sensitivity_kg_per_h.value_or(0.0);
-    benchmark::DoNotOptimize(d);
-  }
-  state.counters["propellant_kg"] = kg;
-  state.counters["ipopt_iterations"] = iterations;
-  state.counters["arrival_kg_per_h"] = sensitivity;
+  optimization(state, o, c, spec);
 }
 BENCHMARK(BM_DroLowestThrustOptimization)->Unit(benchmark::kSecond)->Iterations(1);
 
