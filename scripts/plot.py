@@ -250,6 +250,8 @@ def draw_history(d, name, hist, objective_label=None):
                                          gridspec_kw={"height_ratios": [3, 2]})
         ax_obj.plot(range(len(objective)), objective, ".-", color="tab:green", ms=3, lw=1.0)
         ax_obj.set_ylabel(objective_label)
+        # Values, not an offset: "+2.6064e3" above the axis hides what the objective is.
+        ax_obj.ticklabel_format(axis="y", useOffset=False, style="plain")
         ax_obj.grid(True, lw=0.3)
         ax_obj.set_title(f"objective: {objective[0]:.6g} -> {objective[-1]:.6g}", fontsize=9)
     else:

@@ -33,14 +33,23 @@ def history_stages(hist):
     """Splits result.json's history[] into the solver's stages.
 
     A stage ends where the iteration number does not increase (OPBURN's costate estimate, ω
-    and inverse-square stages and the members of a thrust continuation each count from 0).
+    and inverse-square stages and the members of a thrust continuation each count from 0),
+    except where Ipopt comes back from its restoration phase: that entry repeats the number of
+    the last restoration iteration (note "restoration", or "...; restoration") within the same
+    solve.
     Returns [{"label", "entries"}]; the label is the note every entry of the stage carries
     (OPBURN names its stage there), or the part before "; " that every note shares (an
     optimization started from an impulsive seed: "impulsive seed; restoration"), otherwise
     "stage k"."""
+    def restoration(entry):
+        return "restoration" in str(entry.get("note", "")).split("; ")
+
     stages = []
     for h in hist:
-        if not stages or h["iteration"] <= stages[-1]["entries"][-1]["iteration"]:
+        last = stages[-1]["entries"][-1] if stages else None
+        back = (last is not None and h["iteration"] == last["iteration"] and restoration(last)
+                and not restoration(h))
+        if last is None or (h["iteration"] <= last["iteration"] and not back):
             stages.append({"entries": []})
         stages[-1]["entries"].append(h)
     for k, s in enumerate(stages):

@@ -65,6 +65,23 @@ def test_stages_are_named_by_the_note_their_entries_lead_with():
     assert [b[2] for b in d["boundaries"]] == ["impulsive seed", "finite"]
 
 
+def test_the_return_from_ipopts_restoration_phase_stays_in_its_stage():
+    # Ipopt's first iteration after its restoration phase repeats the number of the last
+    # restoration iteration; a new solve (a restart) repeating the last number is a stage.
+    hist = [entry(0, 1.0, 0.0), entry(1, 0.5, 2.0, "restoration"), entry(2, 0.4, 1.0, "restoration"),
+            entry(2, 0.3, 0.5), entry(3, 0.1, 0.2),
+            entry(3, 0.2, 0.0), entry(4, 0.01, 0.1)]
+    d = plotlib.history_series(hist)
+    assert [b[:2] for b in d["boundaries"]] == [(0, 4), (5, 6)]
+    # The same with the notes of a seeded optimization ("impulsive seed; restoration").
+    seeded = [entry(0, 1.0, 0.0, "impulsive seed"), entry(1, 0.5, 2.0, "impulsive seed; restoration"),
+              entry(1, 0.3, 0.5, "impulsive seed"), entry(2, 0.1, 0.2, "impulsive seed"),
+              entry(0, 0.2, 0.0, "finite"), entry(1, 0.01, 0.5, "finite")]
+    d = plotlib.history_series(seeded)
+    assert [b[2] for b in d["boundaries"]] == ["impulsive seed", "finite"]
+    assert [b[:2] for b in d["boundaries"]] == [(0, 3), (4, 5)]
+
+
 def test_one_entry_history_is_a_text_not_a_point():
     d = plotlib.history_series([entry(2, 3.5e-13, 1.25e-10, "final corrector residual")])
     assert d["series"] == []
