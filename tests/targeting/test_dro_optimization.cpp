@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "derivative_check.hpp"
 #include "dro_optimization_spec.hpp"
@@ -157,4 +158,24 @@ TEST(DroOptimization, ArrivalSensitivityIsTheSlopeOfTheFixedTimeOptima) {
       later.arrival_sensitivity_kg_per_h.value_or(0.0),
       earlier.arrival_sensitivity_kg_per_h.value_or(0.0));
   EXPECT_NEAR(*mid.arrival_sensitivity_kg_per_h, slope, 0.01 * std::abs(slope));
+}
+
+// A shift that would put the arrival before the point it is spread from (DRD, whose epoch the
+// held DRO fixes), or one without the arrival held, is refused with the reason.
+TEST(DroOptimization, ArrivalShiftOutOfReachIsRefused) {
+  const auto& c = mission();
+  ASSERT_EQ(c.finite.solved.result.status, tk::SolveStatus::Converged);
+  DroOptimizationSpec spec = test::dro_optimization_spec();
+  spec.hold_arrival_epoch = true;
+  spec.arrival_epoch_shift_s = -1e8;  // three years earlier
+  try {
+    (void)optimize_dro_mission(DroMissionOptions{}, c, spec, 2);
+    FAIL() << "no throw";
+  } catch (const tk::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("moves the arrival before DRD"), std::string::npos)
+        << e.what();
+  }
+  spec.hold_arrival_epoch = false;
+  spec.arrival_epoch_shift_s = 3600.0;
+  EXPECT_THROW((void)optimize_dro_mission(DroMissionOptions{}, c, spec, 2), tk::InputError);
 }

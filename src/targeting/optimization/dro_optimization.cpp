@@ -159,7 +159,7 @@ DroOptimization optimize_dro_mission(const DroMissionOptions& o, const DroMissio
     if (!(span > 0.0) || !(stretch > 0.0)) {
       throw InputError(fmt::format(
           "DRO mission optimization: arrival_epoch_shift_s {:g} s moves the arrival before "
-          "{} (epoch held), {:g} s ahead of it",
+          "{}, {:g} s ahead of it (the point the shift is spread from)",
           spec.arrival_epoch_shift_s, moved[anchor].name, span * o.system.time_s));
     }
     for (std::size_t k = anchor + 1; k < moved.size(); ++k) {

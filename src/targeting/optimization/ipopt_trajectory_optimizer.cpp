@@ -264,12 +264,12 @@ class TargeterTnlp final : public Ipopt::TNLP {
 
 }  // namespace
 
-std::string least_squares_note(const TrajectoryOptimizationResult& r, double unit) {
+std::string least_squares_note(const TrajectoryOptimizationResult& r) {
   if (!r.least_squares_multipliers) return {};
   return fmt::format(
       " with least-squares multipliers (Ipopt stopped at its acceptable level, its own "
       "multipliers at {:.2e})",
-      r.ipopt_dual_infeasibility * unit);
+      r.ipopt_dual_infeasibility);
 }
 
 namespace {

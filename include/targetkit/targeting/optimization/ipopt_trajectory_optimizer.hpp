@@ -32,8 +32,9 @@ struct DampedBfgs {
 /// W = diag(weights), subject to s_i λ_i ≥ 0 for each listed row of sense s_i ≠ 0 (an active
 /// inequality s_i g_i ≤ 0; sense 0: an equality, either sign). A row whose multiplier comes out
 /// of the wrong sign is dropped and the rest solved again (an active-set pass). This is the
-/// smallest dual infeasibility any multipliers give on those rows, whatever the solver's own
-/// estimate; Ipopt's, with a quasi-Newton Hessian, can stall well above it near a solution.
+/// smallest dual infeasibility (in the 2-norm) any multipliers give on those rows, whatever the
+/// solver's own estimate; Ipopt's, with a quasi-Newton Hessian, can stall well above it near a
+/// solution.
 struct StationarityCertificate {
   double dual_infeasibility = 0.0;  ///< ‖W (∇f + Jᵀλ)‖∞ at the multipliers below
   VecX multipliers;                 ///< λ per row of `jacobian`
@@ -45,11 +46,10 @@ struct StationarityCertificate {
                                                                  const std::vector<int>& sense,
                                                                  const VecX& weights);
 
-/// ", with least-squares multipliers (Ipopt stopped at its acceptable level, its own multipliers
+/// " with least-squares multipliers (Ipopt stopped at its acceptable level, its own multipliers
 /// at …)" for an answer certified so (least_squares_multipliers), else empty; Ipopt's dual
-/// infeasibility times `unit` (the caller's objective unit).
-[[nodiscard]] std::string least_squares_note(const TrajectoryOptimizationResult& r,
-                                             double unit = 1.0);
+/// infeasibility in the units of `r`.
+[[nodiscard]] std::string least_squares_note(const TrajectoryOptimizationResult& r);
 
 /// Minimizes the objective of `options` over the free patch-point positions and epochs of
 /// `targeter`'s problem, from `start` (Level-I-converged points, normally the targeter's
