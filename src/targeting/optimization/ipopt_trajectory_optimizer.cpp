@@ -285,6 +285,53 @@ std::string converged_message(const TrajectoryOptimizationResult& r, int solves)
       r.constraint_violation);
 }
 
+// The first-order conditions at evaluation `e` (at x) with the best multipliers on the equality
+// rows, the inequality rows at their bound (within `active_tolerance`, rows in tolerance units)
+// and the variable bounds reached. Near a solution Ipopt's own multipliers, updated along
+// quasi-Newton steps, can leave its dual infeasibility orders of magnitude above what the point
+// has (the 49.71 N DRO member: 1.25e-3 kg per variable unit, the iterate unchanged to 1e-6 kg
+// over its last 40 iterations). `complementarity`: max |λ_i g_i| over the inequality rows.
+StationarityCertificate least_squares_certificate(const TargeterNlp& nlp,
+                                                  const TargeterNlp::Evaluation& e, const VecX& x,
+                                                  double active_tolerance,
+                                                  double& complementarity) {
+  const int m = nlp.constraints();
+  VecX lo, hi;
+  nlp.variable_bounds(lo, hi, kInf);
+  std::vector<int> rows, sense = nlp.row_sense();
+  for (int i = 0; i < m; ++i) {
+    if (sense[static_cast<std::size_t>(i)] == 0 || std::abs(e.g[i]) <= active_tolerance) {
+      rows.push_back(i);
+    }
+  }
+  // A bound reached is a row of its own: +1 at an upper bound, -1 at a lower one.
+  std::vector<std::pair<int, int>> bounds;
+  for (int j = 0; j < nlp.variables(); ++j) {
+    if (hi[j] < kInf && x[j] >= hi[j] - 1e-9 * std::max(1.0, std::abs(hi[j]))) {
+      bounds.emplace_back(j, 1);
+    } else if (lo[j] > -kInf && x[j] <= lo[j] + 1e-9 * std::max(1.0, std::abs(lo[j]))) {
+      bounds.emplace_back(j, -1);
+    }
+  }
+  MatX jac = MatX::Zero(m + static_cast<Eigen::Index>(bounds.size()), nlp.variables());
+  jac.topRows(m) = e.jacobian;
+  for (std::size_t k = 0; k < bounds.size(); ++k) {
+    const int row = m + static_cast<int>(k);
+    jac(row, bounds[k].first) = 1.0;
+    rows.push_back(row);
+    sense.push_back(bounds[k].second);
+  }
+  StationarityCertificate c =
+      least_squares_stationarity(e.gradient, jac, rows, sense, nlp.base_unit_factors());
+  complementarity = 0.0;
+  for (int i = 0; i < m; ++i) {
+    if (sense[static_cast<std::size_t>(i)] != 0) {
+      complementarity = std::max(complementarity, std::abs(c.multipliers[i] * e.g[i]));
+    }
+  }
+  return c;
+}
+
 TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
                                         const std::vector<PatchPoint>& start,
                                         const TrajectoryOptimizationOptions& options) {
@@ -383,52 +430,18 @@ TrajectoryOptimizationResult solve_once(const TwoLevelTargeter& targeter,
     }
   }
   out.objective = e.objective;
-  // Ipopt at its acceptable level: the first-order conditions with the best multipliers on the
-  // equality rows, the inequality rows at their bound (within constraint_tolerance) and the
-  // variable bounds reached. Near a solution Ipopt's own multipliers, updated along
-  // quasi-Newton steps, can leave its dual infeasibility orders of magnitude above what the
-  // point has (the 49.71 N DRO member: 1.25e-3 kg per variable unit, the iterate unchanged to
-  // 1e-6 kg over its last 40 iterations).
+  // Ipopt at its acceptable level: the certificates again with least-squares multipliers
+  // (least_squares_certificate); if they meet the tolerances the answer counts as converged.
   bool certified = false;
   if (st == Ipopt::Solved_To_Acceptable_Level && !out.last_accepted_iterate &&
       out.constraint_violation <= options.constraint_tolerance) {
-    VecX lo, hi;
-    nlp.variable_bounds(lo, hi, kInf);
-    std::vector<int> rows, sense = nlp.row_sense();
-    std::vector<std::pair<int, int>> bounds;  // (variable, sense) of each bound reached
-    for (int i = 0; i < nlp.constraints(); ++i) {
-      const int s = sense[static_cast<std::size_t>(i)];
-      if (s == 0 || std::abs(e.g[i]) <= options.constraint_tolerance) rows.push_back(i);
-    }
-    const VecX& x = tnlp->x();
-    for (int j = 0; j < nlp.variables(); ++j) {
-      if (hi[j] < kInf && x[j] >= hi[j] - 1e-9 * std::max(1.0, std::abs(hi[j]))) {
-        bounds.emplace_back(j, 1);
-      } else if (lo[j] > -kInf && x[j] <= lo[j] + 1e-9 * std::max(1.0, std::abs(lo[j]))) {
-        bounds.emplace_back(j, -1);
-      }
-    }
-    MatX jac(nlp.constraints() + static_cast<Eigen::Index>(bounds.size()), nlp.variables());
-    jac.topRows(nlp.constraints()) = e.jacobian;
-    jac.bottomRows(static_cast<Eigen::Index>(bounds.size())).setZero();
-    for (std::size_t k = 0; k < bounds.size(); ++k) {
-      const int row = nlp.constraints() + static_cast<int>(k);
-      jac(row, bounds[k].first) = 1.0;
-      rows.push_back(row);
-      sense.push_back(bounds[k].second);
-    }
+    double complementarity = 0.0;
     const StationarityCertificate c =
-        least_squares_stationarity(e.gradient, jac, rows, sense, nlp.base_unit_factors());
-    double compl_ls = 0.0;
-    for (int i = 0; i < nlp.constraints(); ++i) {
-      if (sense[static_cast<std::size_t>(i)] != 0) {
-        compl_ls = std::max(compl_ls, std::abs(c.multipliers[i] * e.g[i]));
-      }
-    }
+        least_squares_certificate(nlp, e, tnlp->x(), options.constraint_tolerance, complementarity);
     if (c.dual_infeasibility <= options.dual_tolerance) {
       certified = true;
       out.dual_infeasibility = c.dual_infeasibility;
-      out.complementarity = compl_ls;
+      out.complementarity = complementarity;
       out.least_squares_multipliers = true;
       out.multipliers.assign(c.multipliers.data(), c.multipliers.data() + nlp.constraints());
     }
